@@ -1,0 +1,232 @@
+//! Parameters of the Calspan model (Table 6 and Appendix A), in SI.
+
+/// Rider upper-body lean parameters (section 2.1, roll equation input `M_R g k φ_R`).
+///
+/// Not given in Table 6: files and presets that carry them say where they came from.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RiderLean {
+    /// M_R, rider upper-body mass (kg).
+    pub upper_body_mass: f64,
+    /// k, height of the upper-body c.g. above its pivot (m).
+    pub cg_above_pivot: f64,
+}
+
+/// A bicycle and rider in the Calspan parameterisation, SI units throughout.
+///
+/// Field names are the canonical keys of a bicycle file; the symbols are the report's.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CalspanBicycle {
+    /// l, wheelbase (m).
+    pub wheelbase: f64,
+    /// σ, steer-axis inclination from the vertical ("caster angle", 90° − head angle), rad.
+    pub steer_axis_tilt: f64,
+    /// t, mechanical trail, normal to the steer axis (m); positive behind the axis.
+    pub trail: f64,
+    /// f, perpendicular distance of the steering-assembly c.g. ahead of the steer axis (m).
+    pub fork_cg_offset: f64,
+    /// h, height of the total c.g. above the ground (m).
+    pub cg_height: f64,
+    /// b, horizontal distance of the total c.g. ahead of the rear axle (m).
+    pub cg_ahead_of_rear_axle: f64,
+    /// R, tyre rolling radius (m).
+    pub wheel_radius: f64,
+    /// C_αF, front cornering stiffness (N/rad), negative by SAE convention.
+    pub front_cornering_stiffness: f64,
+    /// C_αR, rear cornering stiffness (N/rad), negative by SAE convention.
+    pub rear_cornering_stiffness: f64,
+    /// M, total mass of bicycle and rider (kg).
+    pub total_mass: f64,
+    /// M_F, steering-assembly mass (kg).
+    pub fork_mass: f64,
+    /// I_x, roll inertia of the whole system about its c.g. (kg·m²).
+    pub roll_inertia: f64,
+    /// I_z, yaw inertia of the whole system about its c.g. (kg·m²).
+    pub yaw_inertia: f64,
+    /// I_3, steering-assembly inertia about the steer axis (kg·m²).
+    pub steer_inertia: f64,
+    /// i_F, front-wheel spin inertia (kg·m²).
+    pub front_spin_inertia: f64,
+    /// i_R, rear-wheel spin inertia (kg·m²).
+    pub rear_spin_inertia: f64,
+    /// K, viscous steer damping (N·m·s/rad); 0 in the report.
+    pub steer_damping: f64,
+    /// g, gravitational acceleration (m/s²).
+    pub gravity: f64,
+    /// Rider-lean input parameters, when known.
+    pub rider_lean: Option<RiderLean>,
+}
+
+/// A parameter outside what the model allows.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{field} = {value} {unit} is not allowed: {allowed}")]
+pub struct ParameterError {
+    /// The canonical key of the parameter.
+    pub field: &'static str,
+    /// The offending value, in SI.
+    pub value: f64,
+    /// SI unit of `value`.
+    pub unit: &'static str,
+    /// What the model accepts.
+    pub allowed: String,
+}
+
+/// Standard gravity (m/s²), the default `g`.
+pub const STANDARD_GRAVITY: f64 = 9.80665;
+
+impl CalspanBicycle {
+    /// a = l − b, horizontal distance from the total c.g. to the front axle (m).
+    pub fn a(&self) -> f64 {
+        self.wheelbase - self.cg_ahead_of_rear_axle
+    }
+
+    /// Z_F = M g b / l, front-wheel vertical load (N).
+    pub fn front_load(&self) -> f64 {
+        self.total_mass * self.gravity * self.cg_ahead_of_rear_axle / self.wheelbase
+    }
+
+    /// A = Z_F t + M_F g f (N·m), the physical, positive fork-geometry term; the report
+    /// prints −A in its formulas (see the module documentation).
+    pub fn a_fork(&self) -> f64 {
+        self.front_load() * self.trail + self.fork_mass * self.gravity * self.fork_cg_offset
+    }
+
+    /// i_T = i_F + i_R, total spin inertia (kg·m²).
+    pub fn total_spin_inertia(&self) -> f64 {
+        self.front_spin_inertia + self.rear_spin_inertia
+    }
+
+    /// I_0 = I_x + M h², roll inertia about the ground line (kg·m²).
+    pub fn roll_inertia_about_ground(&self) -> f64 {
+        self.roll_inertia + self.total_mass * self.cg_height * self.cg_height
+    }
+
+    /// Head angle, 90° − σ (rad).
+    pub fn head_angle(&self) -> f64 {
+        std::f64::consts::FRAC_PI_2 - self.steer_axis_tilt
+    }
+
+    /// Checks every parameter against what the model can represent.
+    pub fn validate(&self) -> Result<(), ParameterError> {
+        let err = |field: &'static str, value: f64, unit: &'static str, allowed: &str| {
+            Err(ParameterError {
+                field,
+                value,
+                unit,
+                allowed: allowed.to_string(),
+            })
+        };
+        let all = [
+            ("wheelbase", self.wheelbase, "m"),
+            ("steer_axis_tilt", self.steer_axis_tilt, "rad"),
+            ("trail", self.trail, "m"),
+            ("fork_cg_offset", self.fork_cg_offset, "m"),
+            ("cg_height", self.cg_height, "m"),
+            ("cg_ahead_of_rear_axle", self.cg_ahead_of_rear_axle, "m"),
+            ("wheel_radius", self.wheel_radius, "m"),
+            ("front_cornering_stiffness", self.front_cornering_stiffness, "N/rad"),
+            ("rear_cornering_stiffness", self.rear_cornering_stiffness, "N/rad"),
+            ("total_mass", self.total_mass, "kg"),
+            ("fork_mass", self.fork_mass, "kg"),
+            ("roll_inertia", self.roll_inertia, "kg*m^2"),
+            ("yaw_inertia", self.yaw_inertia, "kg*m^2"),
+            ("steer_inertia", self.steer_inertia, "kg*m^2"),
+            ("front_spin_inertia", self.front_spin_inertia, "kg*m^2"),
+            ("rear_spin_inertia", self.rear_spin_inertia, "kg*m^2"),
+            ("steer_damping", self.steer_damping, "N*m*s"),
+            ("gravity", self.gravity, "m/s^2"),
+        ];
+        for (field, value, unit) in all {
+            if !value.is_finite() {
+                return err(field, value, unit, "a finite number");
+            }
+        }
+        let positive = [
+            ("wheelbase", self.wheelbase, "m"),
+            ("cg_height", self.cg_height, "m"),
+            ("wheel_radius", self.wheel_radius, "m"),
+            ("total_mass", self.total_mass, "kg"),
+            ("roll_inertia", self.roll_inertia, "kg*m^2"),
+            ("yaw_inertia", self.yaw_inertia, "kg*m^2"),
+            ("steer_inertia", self.steer_inertia, "kg*m^2"),
+            ("gravity", self.gravity, "m/s^2"),
+        ];
+        for (field, value, unit) in positive {
+            if value <= 0.0 {
+                return err(field, value, unit, "a value greater than zero");
+            }
+        }
+        let non_negative = [
+            ("fork_mass", self.fork_mass, "kg"),
+            ("front_spin_inertia", self.front_spin_inertia, "kg*m^2"),
+            ("rear_spin_inertia", self.rear_spin_inertia, "kg*m^2"),
+            ("steer_damping", self.steer_damping, "N*m*s"),
+        ];
+        for (field, value, unit) in non_negative {
+            if value < 0.0 {
+                return err(field, value, unit, "zero or more");
+            }
+        }
+        if self.steer_axis_tilt.abs() >= std::f64::consts::FRAC_PI_2 {
+            return err(
+                "steer_axis_tilt",
+                self.steer_axis_tilt,
+                "rad",
+                "|tilt| < 90 deg (head angle between 0 and 180 deg)",
+            );
+        }
+        if self.cg_ahead_of_rear_axle <= 0.0 || self.cg_ahead_of_rear_axle >= self.wheelbase {
+            return err(
+                "cg_ahead_of_rear_axle",
+                self.cg_ahead_of_rear_axle,
+                "m",
+                &format!(
+                    "a c.g. strictly between the axles: 0 < b < wheelbase ({} m)",
+                    self.wheelbase
+                ),
+            );
+        }
+        for (field, value) in [
+            ("front_cornering_stiffness", self.front_cornering_stiffness),
+            ("rear_cornering_stiffness", self.rear_cornering_stiffness),
+        ] {
+            if value >= 0.0 {
+                return err(
+                    field,
+                    value,
+                    "N/rad",
+                    "a negative value (SAE sign convention, report Appendix A: C_alpha < 0)",
+                );
+            }
+        }
+        if self.fork_mass >= self.total_mass {
+            return err(
+                "fork_mass",
+                self.fork_mass,
+                "kg",
+                &format!("less than total_mass ({} kg)", self.total_mass),
+            );
+        }
+        if let Some(r) = self.rider_lean {
+            if !r.upper_body_mass.is_finite()
+                || r.upper_body_mass <= 0.0
+                || r.upper_body_mass >= self.total_mass
+            {
+                return err(
+                    "rider_upper_body_mass",
+                    r.upper_body_mass,
+                    "kg",
+                    &format!("greater than zero and less than total_mass ({} kg)", self.total_mass),
+                );
+            }
+            if !r.cg_above_pivot.is_finite() || r.cg_above_pivot <= 0.0 {
+                return err(
+                    "rider_upper_body_cg_above_pivot",
+                    r.cg_above_pivot,
+                    "m",
+                    "a finite value greater than zero",
+                );
+            }
+        }
+        Ok(())
+    }
+}

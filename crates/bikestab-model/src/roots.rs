@@ -1,0 +1,693 @@
+//! Roots of real polynomials of degree ≤ 8: bounded, scaled, residual-checked.
+//!
+//! # Method
+//!
+//! The characteristic polynomials of the bicycle models have coefficients spanning many
+//! orders of magnitude (in SI the Calspan baseline's run from about 10⁻¹ to 10⁸). Before
+//! iterating, the polynomial `p(s) = Σ a_k s^k` is rescaled to `q(z) = p(ρ z) / m`, with
+//! `ρ = (|a_0| / |a_n|)^{1/n}` and `m` the largest scaled coefficient, so that the
+//! geometric mean of the root moduli is one.
+//!
+//! * **Cold start** — the Aberth–Ehrlich simultaneous iteration, with initial points on the
+//!   circles given by the Newton polygon of `q` (the upper convex hull of `(k, log|q_k|)`),
+//!   at most [`MAX_ABERTH_ITERATIONS`] sweeps.
+//! * **Warm start** ([`solve_near`]) — roots move continuously with speed, so each previous
+//!   root is polished by Newton's method: real roots in real arithmetic, one member of each
+//!   conjugate pair in complex arithmetic, at most [`MAX_NEWTON_ITERATIONS`] steps. The
+//!   result is accepted only when every root converged, the roots are distinct, and their
+//!   sum equals `−a_{n−1}/a_n` (Vieta); otherwise the solve falls back to Aberth started
+//!   from the previous roots, then to a cold start.
+//!
+//! Every accepted root has a backward error `|q(z)| / Σ|q_k||z|^k` below
+//! [`BACKWARD_ERROR_TOLERANCE`]; a solve that cannot reach it returns
+//! [`RootError::NoConvergence`] instead of a wrong answer. Near a double root (two real
+//! roots meeting to form a pair) the roots themselves are only determined to about the
+//! square root of machine precision (~1e-8 relative), whatever the method.
+//!
+//! Results are conjugate-symmetric: a root is made exactly real when it is nearer to its
+//! own conjugate than to any other root, and the rest are paired with their nearest
+//! conjugate and averaged.
+
+use crate::poly::Poly;
+use num_complex::Complex64;
+
+/// Bound on Aberth sweeps for one solve.
+pub const MAX_ABERTH_ITERATIONS: usize = 500;
+/// Bound on Newton steps per root in a warm-started solve.
+pub const MAX_NEWTON_ITERATIONS: usize = 12;
+/// Largest accepted backward error of a root of the scaled polynomial. A simple root
+/// found in double precision has a backward error of a few ulps (≈1e-16); 1e-10 leaves
+/// room for clusters while rejecting anything that is not a root.
+pub const BACKWARD_ERROR_TOLERANCE: f64 = 1e-10;
+
+/// Why a root solve failed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum RootError {
+    /// The polynomial is identically zero, or constant: it has no roots to find.
+    #[error("the polynomial has degree {degree}: there are no roots to solve for")]
+    Degenerate {
+        /// Degree found (0 for a non-zero constant; 0 also for the zero polynomial).
+        degree: usize,
+    },
+    /// A coefficient is NaN or infinite.
+    #[error("polynomial coefficient of s^{index} is not finite ({value})")]
+    NonFinite {
+        /// Power of `s` whose coefficient is bad.
+        index: usize,
+        /// The offending value.
+        value: f64,
+    },
+    /// The iteration did not reach the residual tolerance within its bound.
+    #[error(
+        "root solve did not converge in {iterations} iterations (worst backward error {backward_error:.3e}, tolerance {BACKWARD_ERROR_TOLERANCE:e})"
+    )]
+    NoConvergence {
+        /// Iterations spent.
+        iterations: usize,
+        /// Worst backward error reached.
+        backward_error: f64,
+    },
+}
+
+/// Up to eight roots, conjugate-symmetric, stored inline.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Roots {
+    z: [Complex64; 8],
+    n: usize,
+}
+
+impl Roots {
+    const EMPTY: Complex64 = Complex64::new(0.0, 0.0);
+
+    fn new() -> Self {
+        Roots {
+            z: [Self::EMPTY; 8],
+            n: 0,
+        }
+    }
+
+    fn push(&mut self, z: Complex64) {
+        // The count never exceeds the polynomial degree, which is at most 8.
+        if self.n < self.z.len() {
+            self.z[self.n] = z;
+            self.n += 1;
+        }
+    }
+
+    /// The roots, reals exactly real and complex ones in exact conjugate pairs.
+    pub fn as_slice(&self) -> &[Complex64] {
+        &self.z[..self.n]
+    }
+
+    /// Number of roots (the polynomial's degree).
+    pub fn len(&self) -> usize {
+        self.n
+    }
+
+    /// `true` when there are no roots.
+    pub fn is_empty(&self) -> bool {
+        self.n == 0
+    }
+
+    /// Largest real part (−∞ for no roots).
+    pub fn max_real(&self) -> f64 {
+        self.as_slice()
+            .iter()
+            .map(|z| z.re)
+            .fold(f64::NEG_INFINITY, f64::max)
+    }
+}
+
+/// Solves `p(s) = 0` from scratch.
+pub fn solve(p: &Poly) -> Result<Roots, RootError> {
+    solve_impl(p, None)
+}
+
+/// Solves `p(s) = 0` starting from `previous`, the roots of a nearby polynomial (the same
+/// model at a nearby speed). The order of the result follows the order of `previous`
+/// wherever the warm start succeeds, which is what lets a sweep follow each root.
+pub fn solve_near(p: &Poly, previous: &Roots) -> Result<Roots, RootError> {
+    solve_impl(p, Some(previous))
+}
+
+/// Backward error of `z` as a root of `p`: `|p(z)| / Σ|a_k||z|^k`.
+pub fn backward_error(p: &Poly, z: Complex64) -> f64 {
+    let r = z.norm();
+    let bound = p
+        .coeffs()
+        .iter()
+        .rev()
+        .fold(0.0, |acc: f64, &a| acc * r + a.abs());
+    if bound == 0.0 {
+        return 0.0;
+    }
+    p.eval_complex(z).norm() / bound
+}
+
+struct Scaled {
+    /// Ascending coefficients of q(z) = p(ρ z)/m, degree n.
+    q: [f64; 9],
+    n: usize,
+    rho: f64,
+}
+
+fn validate(p: &Poly) -> Result<(usize, usize), RootError> {
+    for (index, &value) in p.coeffs().iter().enumerate() {
+        if !value.is_finite() {
+            return Err(RootError::NonFinite { index, value });
+        }
+    }
+    let degree = p.degree().unwrap_or(0);
+    let zeros = p.coeffs().iter().position(|&v| v != 0.0).unwrap_or(0);
+    if degree == 0 {
+        return Err(RootError::Degenerate { degree });
+    }
+    Ok((degree, zeros))
+}
+
+fn scale(p: &Poly, lo: usize, hi: usize) -> Scaled {
+    let n = hi - lo;
+    let a = p.coeffs();
+    let rho = (a[lo].abs() / a[hi].abs()).powf(1.0 / n as f64);
+    let rho = if rho.is_finite() && rho > 0.0 { rho } else { 1.0 };
+    let mut q = [0.0; 9];
+    let mut pw = 1.0;
+    for k in 0..=n {
+        q[k] = a[lo + k] * pw;
+        pw *= rho;
+    }
+    let m = q[..=n].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    for v in &mut q[..=n] {
+        *v /= m;
+    }
+    Scaled { q, n, rho }
+}
+
+/// `(q(z), q'(z), Σ|q_k||z|^k)` by Horner.
+#[inline]
+fn horner(q: &[f64], z: Complex64) -> (Complex64, Complex64, f64) {
+    let n = q.len() - 1;
+    let mut p = Complex64::new(q[n], 0.0);
+    let mut d = Complex64::new(0.0, 0.0);
+    let r = z.norm();
+    let mut b = q[n].abs();
+    for k in (0..n).rev() {
+        d = d * z + p;
+        p = p * z + q[k];
+        b = b * r + q[k].abs();
+    }
+    (p, d, b)
+}
+
+#[inline]
+fn horner_real(q: &[f64], x: f64) -> (f64, f64, f64) {
+    let n = q.len() - 1;
+    let mut p = q[n];
+    let mut d = 0.0;
+    let r = x.abs();
+    let mut b = q[n].abs();
+    for k in (0..n).rev() {
+        d = d * x + p;
+        p = p * x + q[k];
+        b = b * r + q[k].abs();
+    }
+    (p, d, b)
+}
+
+fn solve_impl(p: &Poly, previous: Option<&Roots>) -> Result<Roots, RootError> {
+    let (degree, zeros) = validate(p)?;
+    let mut out = Roots::new();
+    for _ in 0..zeros {
+        out.push(Complex64::new(0.0, 0.0));
+    }
+    if zeros == degree {
+        return Ok(out);
+    }
+    let sc = scale(p, zeros, degree);
+    let q = &sc.q[..=sc.n];
+
+    // Previous roots, without the exact zeros (they are added back above), in scaled units.
+    let mut guess = [Complex64::new(0.0, 0.0); 8];
+    let mut ng = 0;
+    if let Some(prev) = previous {
+        for z in prev.as_slice().iter().filter(|z| z.norm() != 0.0) {
+            if ng < sc.n {
+                guess[ng] = z / sc.rho;
+                ng += 1;
+            }
+        }
+    }
+    let warm = ng == sc.n;
+
+    let mut z = [Complex64::new(0.0, 0.0); 8];
+    let solved = if sc.n <= 2 {
+        small_degree(q, &mut z[..sc.n]);
+        true
+    } else if warm && newton_polish(q, &guess[..sc.n], &mut z[..sc.n]) {
+        true
+    } else {
+        false
+    };
+    if !solved {
+        let first = if warm {
+            z[..sc.n].copy_from_slice(&guess[..sc.n]);
+            separate(&mut z[..sc.n]);
+            aberth(q, &mut z[..sc.n])
+        } else {
+            Err(RootError::NoConvergence {
+                iterations: 0,
+                backward_error: f64::INFINITY,
+            })
+        };
+        if first.is_err() {
+            newton_polygon_start(q, &mut z[..sc.n]);
+            aberth(q, &mut z[..sc.n])?;
+        }
+    }
+    symmetrize(&mut z[..sc.n]);
+    let worst = z[..sc.n]
+        .iter()
+        .map(|&zi| {
+            let (v, _, b) = horner(q, zi);
+            if b == 0.0 {
+                0.0
+            } else {
+                v.norm() / b
+            }
+        })
+        .fold(0.0, f64::max);
+    if !(worst <= BACKWARD_ERROR_TOLERANCE) {
+        return Err(RootError::NoConvergence {
+            iterations: MAX_ABERTH_ITERATIONS,
+            backward_error: worst,
+        });
+    }
+    for zi in &z[..sc.n] {
+        out.push(zi * sc.rho);
+    }
+    Ok(out)
+}
+
+/// Degree 1 and 2, in closed form (the quadratic without cancellation).
+fn small_degree(q: &[f64], z: &mut [Complex64]) {
+    if q.len() == 2 {
+        z[0] = Complex64::new(-q[0] / q[1], 0.0);
+        return;
+    }
+    let (a, b, c) = (q[2], q[1], q[0]);
+    let disc = b * b - 4.0 * a * c;
+    if disc >= 0.0 {
+        let t = -0.5 * (b + b.signum() * disc.sqrt());
+        let t = if t == 0.0 { -0.5 * disc.sqrt() } else { t };
+        z[0] = Complex64::new(t / a, 0.0);
+        z[1] = Complex64::new(if t != 0.0 { c / t } else { 0.0 }, 0.0);
+    } else {
+        let re = -b / (2.0 * a);
+        let im = (-disc).sqrt() / (2.0 * a);
+        z[0] = Complex64::new(re, im.abs());
+        z[1] = Complex64::new(re, -im.abs());
+    }
+}
+
+/// Newton polishing of every previous root; `true` when the result is trustworthy.
+fn newton_polish(q: &[f64], guess: &[Complex64], z: &mut [Complex64]) -> bool {
+    const TOL: f64 = 4.0 * f64::EPSILON;
+    let n = guess.len();
+    let mut i = 0;
+    while i < n {
+        let g = guess[i];
+        if g.im == 0.0 {
+            let mut x = g.re;
+            let mut ok = false;
+            for _ in 0..MAX_NEWTON_ITERATIONS {
+                let (v, d, b) = horner_real(q, x);
+                if v.abs() <= TOL * b {
+                    ok = true;
+                    break;
+                }
+                if d == 0.0 {
+                    break;
+                }
+                let dx = v / d;
+                x -= dx;
+                if dx.abs() <= TOL * x.abs() {
+                    ok = true;
+                    break;
+                }
+            }
+            if !ok || !x.is_finite() {
+                return false;
+            }
+            z[i] = Complex64::new(x, 0.0);
+            i += 1;
+        } else {
+            // A conjugate pair is stored as (z, z̄) next to each other by `symmetrize`.
+            if i + 1 >= n || guess[i + 1] != g.conj() {
+                return false;
+            }
+            let mut w = if g.im > 0.0 { g } else { g.conj() };
+            let mut ok = false;
+            for _ in 0..MAX_NEWTON_ITERATIONS {
+                let (v, d, b) = horner(q, w);
+                if v.norm() <= TOL * b {
+                    ok = true;
+                    break;
+                }
+                if d.norm() == 0.0 {
+                    break;
+                }
+                let dw = v / d;
+                w -= dw;
+                if dw.norm() <= TOL * w.norm() {
+                    ok = true;
+                    break;
+                }
+            }
+            // A pair whose imaginary part collapses is about to split into two real roots:
+            // leave that to the simultaneous iteration.
+            if !ok || !w.is_finite() || w.im.abs() <= 1e-6 * w.norm() {
+                return false;
+            }
+            let w = Complex64::new(w.re, w.im.abs());
+            z[i] = w;
+            z[i + 1] = w.conj();
+            i += 2;
+        }
+    }
+    // Distinct roots, and none lost: their sum must be −q_{n−1}/q_n (Vieta).
+    for a in 0..n {
+        for b in a + 1..n {
+            let scale = z[a].norm().max(z[b].norm());
+            if (z[a] - z[b]).norm() <= 1e-6 * scale {
+                return false;
+            }
+        }
+    }
+    let sum: Complex64 = z.iter().sum();
+    let abs_sum: f64 = z.iter().map(|w| w.norm()).sum();
+    let expected = -q[n - 1] / q[n];
+    (sum.re - expected).abs() <= 1e-9 * abs_sum.max(expected.abs()) && sum.im.abs() <= 1e-9 * abs_sum
+}
+
+/// Nudges coincident starting points apart (Aberth divides by their differences).
+fn separate(z: &mut [Complex64]) {
+    let n = z.len();
+    for a in 0..n {
+        for b in a + 1..n {
+            let scale = z[a].norm().max(z[b].norm()).max(1e-3);
+            if (z[a] - z[b]).norm() <= 1e-7 * scale {
+                let k = (b + 1) as f64;
+                z[b] += Complex64::new(1e-4 * scale * k.cos(), 1e-4 * scale * k.sin());
+            }
+        }
+    }
+}
+
+/// Initial points on the circles of the Newton polygon of `q`.
+fn newton_polygon_start(q: &[f64], z: &mut [Complex64]) {
+    let n = q.len() - 1;
+    // Upper convex hull of (k, log|q_k|) over non-zero coefficients.
+    let pts: Vec<(usize, f64)> = q
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| **v != 0.0)
+        .map(|(k, v)| (k, v.abs().ln()))
+        .collect();
+    let mut hull: Vec<(usize, f64)> = Vec::with_capacity(pts.len());
+    for &p in &pts {
+        while hull.len() >= 2 {
+            let (k1, y1) = hull[hull.len() - 2];
+            let (k2, y2) = hull[hull.len() - 1];
+            // Remove the middle point when it lies on or below the chord.
+            let cross = (k2 as f64 - k1 as f64) * (p.1 - y1) - (y2 - y1) * (p.0 as f64 - k1 as f64);
+            if cross >= 0.0 {
+                hull.pop();
+            } else {
+                break;
+            }
+        }
+        hull.push(p);
+    }
+    let mut idx = 0;
+    for w in hull.windows(2) {
+        let (k1, y1) = w[0];
+        let (k2, y2) = w[1];
+        let m = k2 - k1;
+        let r = ((y1 - y2) / m as f64).exp();
+        for j in 0..m {
+            let angle = std::f64::consts::TAU * j as f64 / m as f64 + 0.4 + 0.7 * idx as f64 / n as f64;
+            if idx < z.len() {
+                z[idx] = Complex64::from_polar(r, angle);
+                idx += 1;
+            }
+        }
+    }
+    // Zero coefficients at the ends cannot occur here (exact zero roots were removed and the
+    // leading coefficient is non-zero), but fill any gap on the unit circle regardless.
+    while idx < z.len() {
+        z[idx] = Complex64::from_polar(1.0, 0.4 + idx as f64);
+        idx += 1;
+    }
+}
+
+/// Aberth–Ehrlich iteration (Gauss–Seidel style), bounded.
+fn aberth(q: &[f64], z: &mut [Complex64]) -> Result<(), RootError> {
+    let n = z.len();
+    let mut done = [false; 8];
+    let mut worst = f64::INFINITY;
+    for iter in 0..MAX_ABERTH_ITERATIONS {
+        let mut all = true;
+        worst = 0.0f64;
+        for i in 0..n {
+            if done[i] {
+                continue;
+            }
+            let (v, d, b) = horner(q, z[i]);
+            let be = if b == 0.0 { 0.0 } else { v.norm() / b };
+            worst = worst.max(be);
+            if be <= 2.0 * f64::EPSILON {
+                done[i] = true;
+                continue;
+            }
+            let w = v / d;
+            let mut s = Complex64::new(0.0, 0.0);
+            for j in 0..n {
+                if j != i {
+                    s += (z[i] - z[j]).inv();
+                }
+            }
+            let step = w / (Complex64::new(1.0, 0.0) - w * s);
+            if !step.is_finite() {
+                // Perturb and carry on; the bound on sweeps still applies.
+                z[i] += Complex64::new(1e-3 * (1.0 + z[i].norm()), 1e-3);
+                all = false;
+                continue;
+            }
+            z[i] -= step;
+            if step.norm() <= 2.0 * f64::EPSILON * z[i].norm() {
+                done[i] = true;
+            } else {
+                all = false;
+            }
+        }
+        if all && iter > 0 {
+            return Ok(());
+        }
+    }
+    let worst_now = z
+        .iter()
+        .map(|&zi| {
+            let (v, _, b) = horner(q, zi);
+            if b == 0.0 {
+                0.0
+            } else {
+                v.norm() / b
+            }
+        })
+        .fold(0.0, f64::max);
+    if worst_now <= BACKWARD_ERROR_TOLERANCE {
+        // Stalled at the rounding floor (clusters do this); accepted on the residual.
+        return Ok(());
+    }
+    Err(RootError::NoConvergence {
+        iterations: MAX_ABERTH_ITERATIONS,
+        backward_error: worst.min(worst_now),
+    })
+}
+
+/// Makes the set exactly conjugate-symmetric and orders it: real roots as found, each
+/// complex pair as `(z, z̄)` with `Im z > 0`, adjacent.
+fn symmetrize(z: &mut [Complex64]) {
+    let n = z.len();
+    let mut is_real = [false; 8];
+    for i in 0..n {
+        let zc = z[i].conj();
+        let nearest_other = (0..n)
+            .filter(|&j| j != i)
+            .map(|j| (z[j] - zc).norm())
+            .fold(f64::INFINITY, f64::min);
+        is_real[i] = 2.0 * z[i].im.abs() <= nearest_other;
+    }
+    let mut out = [Complex64::new(0.0, 0.0); 8];
+    let mut used = [false; 8];
+    let mut k = 0;
+    for i in 0..n {
+        if used[i] {
+            continue;
+        }
+        if is_real[i] {
+            out[k] = Complex64::new(z[i].re, 0.0);
+            used[i] = true;
+            k += 1;
+            continue;
+        }
+        // Pair with the nearest unused non-real root to the conjugate.
+        let zc = z[i].conj();
+        let partner = (0..n)
+            .filter(|&j| j != i && !used[j] && !is_real[j])
+            .min_by(|&a, &b| (z[a] - zc).norm().total_cmp(&(z[b] - zc).norm()));
+        used[i] = true;
+        match partner {
+            Some(j) => {
+                used[j] = true;
+                let re = 0.5 * (z[i].re + z[j].re);
+                let im = 0.5 * (z[i].im.abs() + z[j].im.abs());
+                out[k] = Complex64::new(re, im);
+                out[k + 1] = Complex64::new(re, -im);
+                k += 2;
+            }
+            None => {
+                // No partner: rounding put a real root slightly off the axis.
+                out[k] = Complex64::new(z[i].re, 0.0);
+                k += 1;
+            }
+        }
+    }
+    z.copy_from_slice(&out[..n]);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn poly_from_roots(reals: &[f64], pairs: &[(f64, f64)]) -> Poly {
+        let mut p = Poly::constant(1.0);
+        for &r in reals {
+            p = p.checked_mul(&Poly::quadratic(-r, 1.0, 0.0)).unwrap();
+        }
+        for &(re, im) in pairs {
+            p = p
+                .checked_mul(&Poly::quadratic(re * re + im * im, -2.0 * re, 1.0))
+                .unwrap();
+        }
+        p
+    }
+
+    fn assert_has_root(r: &Roots, want: Complex64, tol: f64) {
+        let best = r
+            .as_slice()
+            .iter()
+            .map(|z| (z - want).norm())
+            .fold(f64::INFINITY, f64::min);
+        assert!(best <= tol * want.norm().max(1.0), "missing {want}: {:?}", r.as_slice());
+    }
+
+    #[test]
+    fn widely_spread_roots_are_found() {
+        // Root moduli from 1e-2 to 1e3, like a bicycle's capsize and fast real modes.
+        let p = poly_from_roots(&[-1200.0, 0.013, -7.5], &[(-0.4, 3.7), (-15.0, 80.0)]);
+        let p = p.scale(3.0e7);
+        let r = solve(&p).unwrap();
+        assert_eq!(r.len(), 7);
+        // Simple, well-separated roots: relative accuracy near machine precision; 1e-10
+        // allows for the conditioning of the product form.
+        for want in [
+            Complex64::new(-1200.0, 0.0),
+            Complex64::new(0.013, 0.0),
+            Complex64::new(-7.5, 0.0),
+            Complex64::new(-0.4, 3.7),
+            Complex64::new(-0.4, -3.7),
+            Complex64::new(-15.0, 80.0),
+        ] {
+            assert_has_root(&r, want, 1e-10);
+        }
+        // reals exactly real, pairs exactly conjugate
+        let nreal = r.as_slice().iter().filter(|z| z.im == 0.0).count();
+        assert_eq!(nreal, 3);
+    }
+
+    #[test]
+    fn warm_start_follows_and_agrees_with_cold() {
+        let p1 = poly_from_roots(&[-20.0, -0.5], &[(-1.0, 4.0), (-3.0, 30.0)]);
+        let p2 = poly_from_roots(&[-20.5, -0.45], &[(-1.1, 4.1), (-3.0, 31.0)]);
+        let r1 = solve(&p1).unwrap();
+        let r2w = solve_near(&p2, &r1).unwrap();
+        let r2c = solve(&p2).unwrap();
+        for z in r2c.as_slice() {
+            assert_has_root(&r2w, *z, 1e-12);
+        }
+        // order follows the previous roots
+        for (a, b) in r1.as_slice().iter().zip(r2w.as_slice()) {
+            assert!((a - b).norm() < 2.0, "{a} -> {b}");
+        }
+    }
+
+    #[test]
+    fn double_root_is_handled_within_sqrt_eps() {
+        let p = poly_from_roots(&[-2.0, -2.0, 5.0], &[(1.0, 1.0)]);
+        let r = solve(&p).unwrap();
+        // a double root is determined only to ~sqrt(eps) ≈ 1.5e-8
+        assert_has_root(&r, Complex64::new(-2.0, 0.0), 1e-7);
+        assert_has_root(&r, Complex64::new(5.0, 0.0), 1e-12);
+    }
+
+    #[test]
+    fn zero_roots_and_low_degrees() {
+        let p = Poly::from_ascending(&[0.0, 0.0, 2.0, -1.0]).unwrap();
+        let r = solve(&p).unwrap();
+        assert_eq!(r.len(), 3);
+        assert_has_root(&r, Complex64::new(2.0, 0.0), 1e-14);
+        assert_eq!(r.as_slice().iter().filter(|z| z.norm() == 0.0).count(), 2);
+        let q = Poly::quadratic(5.0, 2.0, 1.0);
+        let r = solve(&q).unwrap();
+        assert_has_root(&r, Complex64::new(-1.0, 2.0), 1e-14);
+    }
+
+    #[test]
+    fn bad_polynomials_are_errors() {
+        assert!(matches!(
+            solve(&Poly::constant(3.0)),
+            Err(RootError::Degenerate { .. })
+        ));
+        assert!(matches!(
+            solve(&Poly::quadratic(1.0, f64::NAN, 1.0)),
+            Err(RootError::NonFinite { index: 1, .. })
+        ));
+    }
+
+    #[test]
+    fn every_root_has_small_residual_on_random_polynomials() {
+        // A deterministic pseudo-random family (xorshift) of degree-6 polynomials with
+        // coefficients over 12 decades; each root must satisfy the backward-error bound.
+        let mut s: u64 = 0x9E3779B97F4A7C15;
+        let mut next = || {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            (s >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for _ in 0..2000 {
+            let mut c = [0.0; 7];
+            for v in &mut c {
+                let mag = 10f64.powf(12.0 * next() - 6.0);
+                *v = if next() < 0.5 { -mag } else { mag };
+            }
+            let p = Poly::from_ascending(&c).unwrap();
+            let r = solve(&p).unwrap();
+            assert_eq!(r.len(), 6);
+            for z in r.as_slice() {
+                assert!(backward_error(&p, *z) <= 1e-10, "{z} of {c:?}");
+            }
+        }
+    }
+}
