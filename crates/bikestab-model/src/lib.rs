@@ -5,5 +5,13 @@
 pub mod poly;
 pub mod roots;
 pub mod calspan;
+pub mod model;
+pub mod modes;
+mod linalg;
+pub mod transfer;
+pub mod gains;
+pub mod indices;
 #[cfg(test)]
 mod testdata;
+#[cfg(test)]
+mod tests;

@@ -76,6 +76,12 @@ pub struct Roots {
     n: usize,
 }
 
+impl Default for Roots {
+    fn default() -> Self {
+        Roots::new()
+    }
+}
+
 impl Roots {
     const EMPTY: Complex64 = Complex64::new(0.0, 0.0);
 

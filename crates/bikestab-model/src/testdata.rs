@@ -61,19 +61,3 @@ pub(crate) fn configurations() -> [CalspanBicycle; 8] {
         CalspanBicycle { steer_inertia: 0.71 * LBF_IN_S2, ..b },
     ]
 }
-
-#[test]
-fn explore() {
-    use crate::calspan::{characteristic, CalspanForm};
-    let b = baseline();
-    for form in [CalspanForm::Reduced, CalspanForm::Full] {
-        println!("{form:?}");
-        for mph in [0.5, 1.0, 2.0, 4.0, 6.0, 8.0, 10.0, 10.72, 12.0, 16.0, 20.0, 30.0, 35.0, 40.0, 63.0, 80.0] {
-            let p = characteristic(&b, form, mph * MPH);
-            let r = crate::roots::solve(&p).unwrap();
-            let mut s = String::new();
-            for z in r.as_slice() { s += &format!(" {:9.4}{:+9.4}i", z.re, z.im); }
-            println!("{mph:6.2} {s}");
-        }
-    }
-}

@@ -3,15 +3,6 @@
 use super::CalspanBicycle;
 use crate::poly::{Poly, PolyMatrix4};
 
-/// Column indices of the unknowns in `x = (β, r, φ, δ)`.
-pub(crate) const BETA: usize = 0;
-pub(crate) const YAW_RATE: usize = 1;
-pub(crate) const ROLL: usize = 2;
-pub(crate) const STEER: usize = 3;
-/// Row indices: side force ×V, yaw ×V, roll, steer torque ×V.
-pub(crate) const ROLL_ROW: usize = 2;
-pub(crate) const STEER_ROW: usize = 3;
-
 /// `M(s)` at speed `v` (m/s): `M(s) x = (0, 0, M_R g k φ_R, V T)`.
 ///
 /// Figure 2 with the sign reconciliation (A physical), the steering-assembly inertia I_3

@@ -14,7 +14,7 @@ mod params;
 mod reduced;
 
 pub use full::equations_of_motion;
-pub use params::{CalspanBicycle, ParameterError, RiderLean};
+pub use params::{CalspanBicycle, ParameterError, RiderLean, STANDARD_GRAVITY};
 pub use reduced::{reduced_coefficients, ReducedCoefficients};
 
 use crate::poly::Poly;

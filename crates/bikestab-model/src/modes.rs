@@ -1,0 +1,388 @@
+//! Modes: roots labelled by classification and continuity across speed.
+//!
+//! A root's mode is never read off its position in a root list. Labels are assigned once,
+//! at a low anchor speed ([`ANCHOR_SPEED`]) where the structure is unambiguous, and carried
+//! to every other speed by following each root continuously (warm-started solves over
+//! small speed steps, then matching each root to its nearest successor).
+//!
+//! At the anchor speed the six Calspan roots are: the two of largest modulus, the fast
+//! steering pair (its frequency grows like 1/V as V → 0); the two most positive of the
+//! remaining four, the real roots that merge into the **oscillatory** pair as speed rises
+//! (Figure B-1's loop); the next, the **capsize** root, which "decreases with increasing
+//! speed and moves into the right half plane at the inversion speed" (Appendix B); and the
+//! most negative, the **fast real** root ("time constant in the range of .15 to .07 s").
+//! A pair formed from roots of different lineages takes the lineage that ranks first in
+//! Weave > Steer > Capsize > Castor.
+
+use crate::model::{AnalysisError, Model};
+use crate::roots::Roots;
+use num_complex::Complex64;
+
+/// Speed at which lineages are first assigned (m/s).
+pub const ANCHOR_SPEED: f64 = 0.05;
+/// Largest ratio between consecutive tracked speeds.
+pub const MAX_STEP_RATIO: f64 = 1.02;
+
+/// The lineage of a root: which family it belongs to as speed varies.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+enum Lineage {
+    Weave,
+    Steer,
+    Capsize,
+    Castor,
+}
+
+/// The mode of a root at one speed, as a user reads it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Mode {
+    /// The oscillatory (weave) pair of the report.
+    Oscillatory,
+    /// The two real roots that become the oscillatory pair at higher speed (or that it
+    /// splits into).
+    OscillatoryReal,
+    /// The slow real capsize root.
+    Capsize,
+    /// Fast, stable real roots (the report's root with a time constant of .15–.07 s, and
+    /// the steering pair where it splits into two real roots).
+    FastReal,
+    /// Any other complex pair: the fast steering pair of the Calspan model.
+    SecondOscillatory,
+}
+
+impl Mode {
+    /// Machine-readable name (JSON, CSV).
+    pub fn key(self) -> &'static str {
+        match self {
+            Mode::Oscillatory => "oscillatory",
+            Mode::OscillatoryReal => "oscillatory-real",
+            Mode::Capsize => "capsize",
+            Mode::FastReal => "fast-real",
+            Mode::SecondOscillatory => "second-oscillatory",
+        }
+    }
+
+    /// Human-readable name.
+    pub fn label(self) -> &'static str {
+        match self {
+            Mode::Oscillatory => "oscillatory",
+            Mode::OscillatoryReal => "oscillatory (real, not yet a pair)",
+            Mode::Capsize => "capsize",
+            Mode::FastReal => "fast real",
+            Mode::SecondOscillatory => "second oscillatory",
+        }
+    }
+}
+
+/// Stability of one root.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RootStability {
+    /// Re λ < 0.
+    Stable,
+    /// Re λ = 0.
+    Neutral,
+    /// Re λ > 0.
+    Unstable,
+}
+
+/// One root with its mode.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ModalRoot {
+    /// The root λ (1/s).
+    pub value: Complex64,
+    /// Its mode.
+    pub mode: Mode,
+}
+
+impl ModalRoot {
+    /// `true` for a member of a complex pair.
+    pub fn is_complex(&self) -> bool {
+        self.value.im != 0.0
+    }
+    /// Natural frequency |λ|/2π (Hz), for complex roots.
+    pub fn natural_frequency_hz(&self) -> Option<f64> {
+        self.is_complex()
+            .then(|| self.value.norm() / std::f64::consts::TAU)
+    }
+    /// Damped frequency |Im λ|/2π (Hz), for complex roots.
+    pub fn damped_frequency_hz(&self) -> Option<f64> {
+        self.is_complex()
+            .then(|| self.value.im.abs() / std::f64::consts::TAU)
+    }
+    /// Damping ratio −Re λ / |λ|, for complex roots.
+    pub fn damping_ratio(&self) -> Option<f64> {
+        self.is_complex().then(|| -self.value.re / self.value.norm())
+    }
+    /// Time constant 1/|λ| (s), for real non-zero roots: the e-folding time of decay
+    /// (stable) or of growth (unstable).
+    pub fn time_constant_s(&self) -> Option<f64> {
+        (!self.is_complex() && self.value.re != 0.0).then(|| 1.0 / self.value.re.abs())
+    }
+    /// Sign of the real part.
+    pub fn stability(&self) -> RootStability {
+        if self.value.re < 0.0 {
+            RootStability::Stable
+        } else if self.value.re > 0.0 {
+            RootStability::Unstable
+        } else {
+            RootStability::Neutral
+        }
+    }
+}
+
+/// All roots at one speed, with modes, ordered by mode.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ModalRoots {
+    /// Forward speed (m/s).
+    pub speed: f64,
+    /// The roots: oscillatory pair first, then real roots, then other pairs.
+    pub roots: Vec<ModalRoot>,
+}
+
+impl ModalRoots {
+    /// Largest real part.
+    pub fn max_real(&self) -> f64 {
+        self.roots
+            .iter()
+            .map(|r| r.value.re)
+            .fold(f64::NEG_INFINITY, f64::max)
+    }
+    /// The roots of a mode (both members of a pair; both real roots of
+    /// [`Mode::OscillatoryReal`]).
+    pub fn of_mode(&self, mode: Mode) -> impl Iterator<Item = &ModalRoot> {
+        self.roots.iter().filter(move |r| r.mode == mode)
+    }
+    /// Upper member (Im > 0) of the complex pair of lowest natural frequency: the
+    /// oscillatory mode as the report's Table 7 evaluates it.
+    pub fn lowest_frequency_pair(&self) -> Option<&ModalRoot> {
+        self.roots
+            .iter()
+            .filter(|r| r.value.im > 0.0)
+            .min_by(|a, b| a.value.norm().total_cmp(&b.value.norm()))
+    }
+    /// Every root is in the open left half plane.
+    pub fn is_stable(&self) -> bool {
+        self.max_real() < 0.0
+    }
+}
+
+/// Follows every root of a model continuously in speed, keeping its lineage.
+#[derive(Clone, Debug)]
+pub struct Tracker {
+    model: Model,
+    speed: f64,
+    roots: Roots,
+    lineage: [Lineage; 8],
+}
+
+impl Tracker {
+    /// Starts at [`ANCHOR_SPEED`] with lineages assigned there.
+    pub fn new(model: &Model) -> Result<Tracker, AnalysisError> {
+        let roots = model.roots(ANCHOR_SPEED)?;
+        let lineage = anchor_lineages(&roots);
+        Ok(Tracker {
+            model: *model,
+            speed: ANCHOR_SPEED,
+            roots,
+            lineage,
+        })
+    }
+
+    /// Current speed (m/s).
+    pub fn speed(&self) -> f64 {
+        self.speed
+    }
+
+    /// Moves to speed `v` (m/s) in steps no larger than [`MAX_STEP_RATIO`], and returns
+    /// the labelled roots there.
+    pub fn advance_to(&mut self, v: f64) -> Result<ModalRoots, AnalysisError> {
+        crate::model::check_speed(v)?;
+        let ratio = v / self.speed;
+        let steps = (ratio.ln().abs() / MAX_STEP_RATIO.ln()).ceil().max(1.0);
+        // Bounded: a finite positive v gives a finite number of steps; cap it regardless.
+        let steps = steps.min(1.0e6) as usize;
+        let start = self.speed;
+        for k in 1..=steps {
+            let vk = if k == steps {
+                v
+            } else {
+                start * ratio.powf(k as f64 / steps as f64)
+            };
+            self.step(vk)?;
+        }
+        Ok(self.current())
+    }
+
+    fn step(&mut self, v: f64) -> Result<(), AnalysisError> {
+        let new = self.model.roots_near(v, &self.roots)?;
+        let perm = match_roots(self.roots.as_slice(), new.as_slice());
+        let mut lineage = [Lineage::Castor; 8];
+        for (i, &j) in perm.iter().enumerate().take(new.len()) {
+            lineage[j] = self.lineage[i];
+        }
+        reconcile(new.as_slice(), &mut lineage);
+        self.roots = new;
+        self.lineage = lineage;
+        self.speed = v;
+        Ok(())
+    }
+
+    /// Labelled roots at the current speed.
+    pub fn current(&self) -> ModalRoots {
+        let mut roots: Vec<ModalRoot> = self
+            .roots
+            .as_slice()
+            .iter()
+            .zip(self.lineage.iter())
+            .map(|(&value, &l)| ModalRoot {
+                value,
+                mode: display_mode(l, value),
+            })
+            .collect();
+        roots.sort_by(|a, b| {
+            a.mode
+                .cmp(&b.mode)
+                .then(b.value.re.total_cmp(&a.value.re))
+                .then(b.value.im.total_cmp(&a.value.im))
+        });
+        ModalRoots {
+            speed: self.speed,
+            roots,
+        }
+    }
+}
+
+/// Labelled roots at one speed, tracked from the anchor speed.
+pub fn modal_roots(model: &Model, v: f64) -> Result<ModalRoots, AnalysisError> {
+    Tracker::new(model)?.advance_to(v)
+}
+
+/// Labelled roots at each speed, in the order given, tracked continuously between them.
+pub fn sweep(model: &Model, speeds: &[f64]) -> Result<Vec<ModalRoots>, AnalysisError> {
+    let mut t = Tracker::new(model)?;
+    speeds.iter().map(|&v| t.advance_to(v)).collect()
+}
+
+fn display_mode(l: Lineage, z: Complex64) -> Mode {
+    match (l, z.im != 0.0) {
+        (Lineage::Weave, true) => Mode::Oscillatory,
+        (Lineage::Weave, false) => Mode::OscillatoryReal,
+        (_, true) => Mode::SecondOscillatory,
+        (Lineage::Capsize, false) => Mode::Capsize,
+        (_, false) => Mode::FastReal,
+    }
+}
+
+fn anchor_lineages(roots: &Roots) -> [Lineage; 8] {
+    let z = roots.as_slice();
+    let n = z.len();
+    let mut lineage = [Lineage::Castor; 8];
+    let mut idx: Vec<usize> = (0..n).collect();
+    // Largest modulus first.
+    idx.sort_by(|&a, &b| z[b].norm().total_cmp(&z[a].norm()));
+    let fast = n.saturating_sub(4);
+    for &i in &idx[..fast] {
+        lineage[i] = Lineage::Steer;
+    }
+    let slow = &idx[fast..];
+    let (complex, mut real): (Vec<usize>, Vec<usize>) = slow.iter().partition(|&&i| z[i].im != 0.0);
+    real.sort_by(|&a, &b| z[b].re.total_cmp(&z[a].re)); // most positive first
+    let mut real = real.into_iter();
+    if complex.is_empty() {
+        for i in real.by_ref().take(2) {
+            lineage[i] = Lineage::Weave;
+        }
+    } else {
+        // The slowest pair is the weave; any other slow pair is steer-like.
+        let mut pairs = complex.clone();
+        pairs.sort_by(|&a, &b| z[a].norm().total_cmp(&z[b].norm()));
+        for (k, &i) in pairs.iter().enumerate() {
+            lineage[i] = if k < 2 { Lineage::Weave } else { Lineage::Steer };
+        }
+    }
+    if let Some(i) = real.next() {
+        lineage[i] = Lineage::Capsize;
+    }
+    for i in real {
+        lineage[i] = Lineage::Castor;
+    }
+    lineage
+}
+
+/// `perm[i]` = index in `new` of the continuation of `old[i]`: nearest neighbours when
+/// they form a permutation, otherwise the assignment of least total distance.
+fn match_roots(old: &[Complex64], new: &[Complex64]) -> [usize; 8] {
+    let n = old.len().min(new.len());
+    let mut perm = [0usize; 8];
+    let mut taken = [false; 8];
+    let mut ok = true;
+    for i in 0..n {
+        let j = (0..n)
+            .min_by(|&a, &b| (new[a] - old[i]).norm().total_cmp(&(new[b] - old[i]).norm()))
+            .unwrap_or(i);
+        if taken[j] {
+            ok = false;
+            break;
+        }
+        taken[j] = true;
+        perm[i] = j;
+    }
+    if ok {
+        return perm;
+    }
+    // Exhaustive search over permutations (n ≤ 8; in practice 6: 720 candidates).
+    let mut best = f64::INFINITY;
+    let mut cur: Vec<usize> = (0..n).collect();
+    permute(&mut cur, 0, &mut |p| {
+        let cost: f64 = (0..n).map(|i| (new[p[i]] - old[i]).norm()).sum();
+        if cost < best {
+            best = cost;
+            perm[..n].copy_from_slice(p);
+        }
+    });
+    perm
+}
+
+fn permute(a: &mut [usize], k: usize, f: &mut dyn FnMut(&[usize])) {
+    if k == a.len() {
+        f(a);
+        return;
+    }
+    for i in k..a.len() {
+        a.swap(k, i);
+        permute(a, k + 1, f);
+        a.swap(k, i);
+    }
+}
+
+/// Makes lineages consistent with the structure: both members of a pair share the
+/// higher-ranked lineage, and at most one real root is the capsize root (the slowest
+/// divergence, i.e. the one with the largest real part, keeps it).
+fn reconcile(z: &[Complex64], lineage: &mut [Lineage; 8]) {
+    let n = z.len();
+    let mut i = 0;
+    while i < n {
+        if z[i].im != 0.0 && i + 1 < n && z[i + 1] == z[i].conj() {
+            let l = lineage[i].min(lineage[i + 1]);
+            lineage[i] = l;
+            lineage[i + 1] = l;
+            i += 2;
+        } else {
+            i += 1;
+        }
+    }
+    let capsize: Vec<usize> = (0..n)
+        .filter(|&i| z[i].im == 0.0 && lineage[i] == Lineage::Capsize)
+        .collect();
+    if capsize.len() > 1 {
+        let keep = capsize
+            .iter()
+            .copied()
+            .max_by(|&a, &b| z[a].re.total_cmp(&z[b].re))
+            .unwrap_or(capsize[0]);
+        for &i in &capsize {
+            if i != keep {
+                lineage[i] = Lineage::Castor;
+            }
+        }
+    }
+}

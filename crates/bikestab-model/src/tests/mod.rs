@@ -1,0 +1,4 @@
+//! Tests against the report's tables (as reconstructed in `shared/spec/calspan-model.md`)
+//! and against invariants that any correct implementation satisfies.
+mod invariants;
+mod reference;
