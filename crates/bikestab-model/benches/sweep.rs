@@ -1,1 +1,122 @@
-fn main(){}
+//! `cargo bench -p bikestab-model --bench sweep`: nanoseconds per root solve over a sweep
+//! of 10⁵ speeds, for both Calspan models, against a cold-start baseline measured in the
+//! same run.
+//!
+//! A sweep is the inner loop of every later feature (plots, maps, the web page), so this
+//! is the figure the README states. Each measurement is the best of several repetitions
+//! (the minimum is the least noisy estimate of the cost on an otherwise idle core).
+
+use bikestab_model::calspan::{CalspanBicycle, RiderLean, STANDARD_GRAVITY};
+use bikestab_model::model::{Model, ModelId};
+use bikestab_model::roots::{self, Roots};
+use std::hint::black_box;
+use std::time::Instant;
+
+const N: usize = 100_000;
+const REPS: usize = 7;
+
+fn baseline() -> CalspanBicycle {
+    // Table 6 of the report, in SI (the same numbers as the `baseline` preset).
+    let inch = 0.0254;
+    let lbf = 4.448_221_615_260_5;
+    let deg = std::f64::consts::PI / 180.0;
+    let g = STANDARD_GRAVITY;
+    CalspanBicycle {
+        wheelbase: 41.5 * inch,
+        steer_axis_tilt: 21.0 * deg,
+        trail: 3.0 * inch,
+        fork_cg_offset: 1.5 * inch,
+        cg_height: 39.54 * inch,
+        cg_ahead_of_rear_axle: 16.57 * inch,
+        wheel_radius: 13.6 * inch,
+        front_cornering_stiffness: -14.19 * lbf / deg,
+        rear_cornering_stiffness: -18.46 * lbf / deg,
+        total_mass: 200.8 * lbf / g,
+        fork_mass: 11.4 * lbf / g,
+        roll_inertia: 134.22 * lbf * inch,
+        yaw_inertia: 42.39 * lbf * inch,
+        steer_inertia: 1.86 * lbf * inch,
+        front_spin_inertia: 1.76 * lbf * inch,
+        rear_spin_inertia: 1.76 * lbf * inch,
+        steer_damping: 0.0,
+        gravity: g,
+        rider_lean: Some(RiderLean {
+            upper_body_mass: 90.0 * lbf / g,
+            cg_above_pivot: 12.0 * inch,
+        }),
+    }
+}
+
+fn speeds() -> Vec<f64> {
+    // 1 to 40 mph.
+    (0..N)
+        .map(|k| 0.447_04 * (1.0 + 39.0 * k as f64 / (N - 1) as f64))
+        .collect()
+}
+
+fn best_ns_per_speed(mut f: impl FnMut() -> f64) -> f64 {
+    let mut best = f64::INFINITY;
+    for _ in 0..REPS {
+        let t = Instant::now();
+        black_box(f());
+        best = best.min(t.elapsed().as_nanos() as f64 / N as f64);
+    }
+    best
+}
+
+fn warm_sweep(model: &Model, v: &[f64]) -> f64 {
+    let mut prev: Roots = model.roots(v[0]).expect("roots");
+    let mut acc = 0.0;
+    for &s in v {
+        prev = model.roots_near(s, &prev).expect("roots");
+        acc += prev.max_real();
+    }
+    acc
+}
+
+fn cold_sweep(model: &Model, v: &[f64]) -> f64 {
+    v.iter()
+        .map(|&s| model.roots(s).expect("roots").max_real())
+        .sum()
+}
+
+fn polynomial_only(model: &Model, v: &[f64]) -> f64 {
+    v.iter()
+        .map(|&s| model.characteristic(s).expect("poly").coeff(0))
+        .sum()
+}
+
+fn main() {
+    let v = speeds();
+    let bike = baseline();
+    println!("bikestab sweep benchmark: {N} speeds from 1 to 40 mph, best of {REPS}, one thread");
+    println!(
+        "{:<18} {:>14} {:>14} {:>16} {:>10}",
+        "model", "poly only ns", "cold ns/speed", "sweep ns/speed", "speed-up"
+    );
+    for id in ModelId::ALL {
+        let model = Model::new(id, bike).expect("valid preset");
+        let poly = best_ns_per_speed(|| polynomial_only(&model, &v));
+        let cold = best_ns_per_speed(|| cold_sweep(&model, &v));
+        let warm = best_ns_per_speed(|| warm_sweep(&model, &v));
+        println!(
+            "{:<18} {:>14.1} {:>14.1} {:>16.1} {:>9.1}x",
+            id.name(),
+            poly,
+            cold,
+            warm,
+            cold / warm
+        );
+    }
+    // Reference point: one cold Aberth solve of a fixed polynomial.
+    let p = Model::new(ModelId::CalspanReduced, bike)
+        .expect("valid")
+        .characteristic(12.0 * 0.447_04)
+        .expect("poly");
+    let fixed = best_ns_per_speed(|| {
+        (0..N)
+            .map(|_| roots::solve(black_box(&p)).expect("roots").max_real())
+            .sum()
+    });
+    println!("cold solve of one fixed degree-6 polynomial: {fixed:.1} ns");
+}

@@ -94,7 +94,10 @@ fn free_control_exact(bike: &CalspanBicycle, v: f64, rhs: [f64; 4]) -> Option<[f
 }
 
 /// All steady-state gains at speed `v` (m/s).
-pub fn steady_state_gains(bike: &CalspanBicycle, v: f64) -> Result<SteadyStateGains, AnalysisError> {
+pub fn steady_state_gains(
+    bike: &CalspanBicycle,
+    v: f64,
+) -> Result<SteadyStateGains, AnalysisError> {
     check_speed(v)?;
     bike.validate()?;
     let cos = bike.steer_axis_tilt.cos();

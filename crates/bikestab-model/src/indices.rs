@@ -205,8 +205,9 @@ pub fn vg_speed(bike: &CalspanBicycle) -> Option<f64> {
     let c2 = bike.steer_axis_tilt.cos().powi(2);
     let l = bike.wheelbase;
     let t = bike.trail;
-    let v2 = (bike.steer_inertia * l * c2 + bike.yaw_inertia * t) * bike.gravity * bike.wheel_radius
-        / (bike.front_spin_inertia * (l * c2 + 2.0 * t));
+    let v2 =
+        (bike.steer_inertia * l * c2 + bike.yaw_inertia * t) * bike.gravity * bike.wheel_radius
+            / (bike.front_spin_inertia * (l * c2 + 2.0 * t));
     (v2.is_finite() && v2 > 0.0).then(|| v2.sqrt())
 }
 
@@ -254,7 +255,8 @@ pub fn stability_indices(
     }
 
     // Stable intervals.
-    let unstable = |v: f64| -> Result<bool, AnalysisError> { Ok(model.roots(v)?.max_real() >= 0.0) };
+    let unstable =
+        |v: f64| -> Result<bool, AnalysisError> { Ok(model.roots(v)?.max_real() >= 0.0) };
     let mut stable_intervals = Vec::new();
     let mut start: Option<Limit> = (max_re[0] < 0.0).then_some(Limit::SearchBound(grid[0]));
     for k in 1..grid.len() {
@@ -265,7 +267,10 @@ pub fn stability_indices(
             if is {
                 start = Some(Limit::Crossing(v));
             } else if let Some(s) = start.take() {
-                stable_intervals.push(SpeedInterval { lo: s, hi: Limit::Crossing(v) });
+                stable_intervals.push(SpeedInterval {
+                    lo: s,
+                    hi: Limit::Crossing(v),
+                });
             }
         }
     }
@@ -284,8 +289,9 @@ pub fn stability_indices(
     let mut oscillatory_onset = None;
     if let Some(range) = stable_range {
         let lo_speed = range.lo.speed();
-        let pair_unstable =
-            |v: f64| -> Result<bool, AnalysisError> { Ok(max_real_complex(model.roots(v)?.as_slice()) >= 0.0) };
+        let pair_unstable = |v: f64| -> Result<bool, AnalysisError> {
+            Ok(max_real_complex(model.roots(v)?.as_slice()) >= 0.0)
+        };
         for k in 1..grid.len() {
             if grid[k - 1] <= lo_speed {
                 continue;

@@ -110,7 +110,8 @@ impl ModalRoot {
     }
     /// Damping ratio −Re λ / |λ|, for complex roots.
     pub fn damping_ratio(&self) -> Option<f64> {
-        self.is_complex().then(|| -self.value.re / self.value.norm())
+        self.is_complex()
+            .then(|| -self.value.re / self.value.norm())
     }
     /// Time constant 1/|λ| (s), for real non-zero roots: the e-folding time of decay
     /// (stable) or of growth (unstable).
@@ -296,7 +297,11 @@ fn anchor_lineages(roots: &Roots) -> [Lineage; 8] {
         let mut pairs = complex.clone();
         pairs.sort_by(|&a, &b| z[a].norm().total_cmp(&z[b].norm()));
         for (k, &i) in pairs.iter().enumerate() {
-            lineage[i] = if k < 2 { Lineage::Weave } else { Lineage::Steer };
+            lineage[i] = if k < 2 {
+                Lineage::Weave
+            } else {
+                Lineage::Steer
+            };
         }
     }
     if let Some(i) = real.next() {
@@ -317,7 +322,11 @@ fn match_roots(old: &[Complex64], new: &[Complex64]) -> [usize; 8] {
     let mut ok = true;
     for i in 0..n {
         let j = (0..n)
-            .min_by(|&a, &b| (new[a] - old[i]).norm().total_cmp(&(new[b] - old[i]).norm()))
+            .min_by(|&a, &b| {
+                (new[a] - old[i])
+                    .norm()
+                    .total_cmp(&(new[b] - old[i]).norm())
+            })
             .unwrap_or(i);
         if taken[j] {
             ok = false;

@@ -198,12 +198,30 @@ impl PolyMatrix4 {
     /// Determinant by cofactor expansion along the first row: exact polynomial algebra
     /// (sums of products of the entries), no numerical fitting.
     pub fn det(&self) -> Poly {
+        if let Some(q) = self.quadratic_entries() {
+            return det_quadratic(&q);
+        }
         let mut acc = Poly::zero();
         for j in 0..4 {
             let term = self.m[0][j].mul_small(&self.minor(0, j));
             acc = if j % 2 == 0 { acc + term } else { acc - term };
         }
         acc
+    }
+
+    /// The entries as `[c0, c1, c2]` when every entry has degree ≤ 2.
+    fn quadratic_entries(&self) -> Option<[[[f64; 3]; 4]; 4]> {
+        let mut q = [[[0.0; 3]; 4]; 4];
+        for i in 0..4 {
+            for j in 0..4 {
+                let c = self.m[i][j].coeffs();
+                if c[3..].iter().any(|&v| v != 0.0) {
+                    return None;
+                }
+                q[i][j] = [c[0], c[1], c[2]];
+            }
+        }
+        Some(q)
     }
 
     /// The (i, j) minor: determinant of the 3×3 matrix left after deleting row `i` and
@@ -239,6 +257,57 @@ impl PolyMatrix4 {
         }
         out
     }
+}
+
+/// Laplace expansion along rows (0, 1) by complementary 2×2 minors:
+/// `det = Σ_{j<k} (−1)^{j+k+1} det[rows 0,1; cols j,k] · det[rows 2,3; the other cols]`,
+/// with fixed-degree products (quadratic × quadratic → quartic, quartic × quartic → octic).
+/// The same exact sum of products as the cofactor expansion, in about a third of the work.
+fn det_quadratic(q: &[[[f64; 3]; 4]; 4]) -> Poly {
+    fn mul2(a: &[f64; 3], b: &[f64; 3]) -> [f64; 5] {
+        [
+            a[0] * b[0],
+            a[0] * b[1] + a[1] * b[0],
+            a[0] * b[2] + a[1] * b[1] + a[2] * b[0],
+            a[1] * b[2] + a[2] * b[1],
+            a[2] * b[2],
+        ]
+    }
+    fn minor2(q: &[[[f64; 3]; 4]; 4], r: usize, j: usize, k: usize) -> [f64; 5] {
+        let x = mul2(&q[r][j], &q[r + 1][k]);
+        let y = mul2(&q[r][k], &q[r + 1][j]);
+        [
+            x[0] - y[0],
+            x[1] - y[1],
+            x[2] - y[2],
+            x[3] - y[3],
+            x[4] - y[4],
+        ]
+    }
+    // Column pairs (j, k) and their complements, with the sign (−1)^{0+1+j+k+1}.
+    type ColumnPair = (usize, usize);
+    const PAIRS: [(ColumnPair, ColumnPair, f64); 6] = [
+        ((0, 1), (2, 3), 1.0),
+        ((0, 2), (1, 3), -1.0),
+        ((0, 3), (1, 2), 1.0),
+        ((1, 2), (0, 3), 1.0),
+        ((1, 3), (0, 2), -1.0),
+        ((2, 3), (0, 1), 1.0),
+    ];
+    let mut c = [0.0; Poly::CAPACITY];
+    for ((j, k), (l, m), sign) in PAIRS {
+        let top = minor2(q, 0, j, k);
+        let bottom = minor2(q, 2, l, m);
+        for (a, &ta) in top.iter().enumerate() {
+            if ta == 0.0 {
+                continue;
+            }
+            for (b, &tb) in bottom.iter().enumerate() {
+                c[a + b] += sign * ta * tb;
+            }
+        }
+    }
+    Poly { c }
 }
 
 fn others(k: usize) -> [usize; 3] {
@@ -283,6 +352,21 @@ mod tests {
             }
         }
         let d = m.det();
+        // The fast (complementary-minor) and the general (cofactor) expansions agree.
+        let mut general = Poly::zero();
+        for j in 0..4 {
+            let term = m.m[0][j].mul_small(&m.minor(0, j));
+            general = if j % 2 == 0 {
+                general + term
+            } else {
+                general - term
+            };
+        }
+        for k in 0..Poly::CAPACITY {
+            assert!(
+                (d.coeff(k) - general.coeff(k)).abs() <= 1e-12 * general.coeff(k).abs().max(1.0)
+            );
+        }
         for s in [-1.3, 0.0, 0.4, 2.2] {
             let num = numeric_det(m.eval(s));
             assert!((d.eval(s) - num).abs() <= 1e-9 * num.abs().max(1.0), "{s}");

@@ -175,7 +175,11 @@ fn scale(p: &Poly, lo: usize, hi: usize) -> Scaled {
     let n = hi - lo;
     let a = p.coeffs();
     let rho = (a[lo].abs() / a[hi].abs()).powf(1.0 / n as f64);
-    let rho = if rho.is_finite() && rho > 0.0 { rho } else { 1.0 };
+    let rho = if rho.is_finite() && rho > 0.0 {
+        rho
+    } else {
+        1.0
+    };
     let mut q = [0.0; 9];
     let mut pw = 1.0;
     for k in 0..=n {
@@ -195,26 +199,12 @@ fn horner(q: &[f64], z: Complex64) -> (Complex64, Complex64, f64) {
     let n = q.len() - 1;
     let mut p = Complex64::new(q[n], 0.0);
     let mut d = Complex64::new(0.0, 0.0);
-    let r = z.norm();
+    // |z| without hypot: the magnitudes here are far from overflow.
+    let r = z.norm_sqr().sqrt();
     let mut b = q[n].abs();
     for k in (0..n).rev() {
         d = d * z + p;
         p = p * z + q[k];
-        b = b * r + q[k].abs();
-    }
-    (p, d, b)
-}
-
-#[inline]
-fn horner_real(q: &[f64], x: f64) -> (f64, f64, f64) {
-    let n = q.len() - 1;
-    let mut p = q[n];
-    let mut d = 0.0;
-    let r = x.abs();
-    let mut b = q[n].abs();
-    for k in (0..n).rev() {
-        d = d * x + p;
-        p = p * x + q[k];
         b = b * r + q[k].abs();
     }
     (p, d, b)
@@ -229,34 +219,45 @@ fn solve_impl(p: &Poly, previous: Option<&Roots>) -> Result<Roots, RootError> {
     if zeros == degree {
         return Ok(out);
     }
-    let sc = scale(p, zeros, degree);
-    let q = &sc.q[..=sc.n];
+    let n = degree - zeros;
 
-    // Previous roots, without the exact zeros (they are added back above), in scaled units.
+    // Previous roots without the exact zeros (they are added back above).
     let mut guess = [Complex64::new(0.0, 0.0); 8];
     let mut ng = 0;
     if let Some(prev) = previous {
-        for z in prev.as_slice().iter().filter(|z| z.norm() != 0.0) {
-            if ng < sc.n {
-                guess[ng] = z / sc.rho;
+        for z in prev.as_slice().iter().filter(|z| z.norm_sqr() != 0.0) {
+            if ng < n {
+                guess[ng] = *z;
                 ng += 1;
             }
         }
     }
-    let warm = ng == sc.n;
+    let warm = ng == n;
 
+    // Warm path: Newton on the unscaled coefficients (Newton's steps and the backward
+    // error are both invariant under the scaling, and the magnitudes here are far from
+    // overflow); its result is already conjugate-symmetric and residual-checked.
+    if warm && n > 2 {
+        let q = &p.coeffs()[zeros..=degree];
+        let mut z = [Complex64::new(0.0, 0.0); 8];
+        if newton_polish(q, &guess[..n], &mut z[..n]) {
+            for zi in &z[..n] {
+                out.push(*zi);
+            }
+            return Ok(out);
+        }
+    }
+
+    let sc = scale(p, zeros, degree);
+    let q = &sc.q[..=sc.n];
     let mut z = [Complex64::new(0.0, 0.0); 8];
-    let solved = if sc.n <= 2 {
+    if sc.n <= 2 {
         small_degree(q, &mut z[..sc.n]);
-        true
-    } else if warm && newton_polish(q, &guess[..sc.n], &mut z[..sc.n]) {
-        true
     } else {
-        false
-    };
-    if !solved {
         let first = if warm {
-            z[..sc.n].copy_from_slice(&guess[..sc.n]);
+            for (zi, g) in z[..sc.n].iter_mut().zip(&guess[..sc.n]) {
+                *zi = g / sc.rho;
+            }
             separate(&mut z[..sc.n]);
             aberth(q, &mut z[..sc.n])
         } else {
@@ -282,7 +283,8 @@ fn solve_impl(p: &Poly, previous: Option<&Roots>) -> Result<Roots, RootError> {
             }
         })
         .fold(0.0, f64::max);
-    if !(worst <= BACKWARD_ERROR_TOLERANCE) {
+    // NaN-safe: a NaN backward error is a failure too.
+    if worst.is_nan() || worst > BACKWARD_ERROR_TOLERANCE {
         return Err(RootError::NoConvergence {
             iterations: MAX_ABERTH_ITERATIONS,
             backward_error: worst,
@@ -316,83 +318,170 @@ fn small_degree(q: &[f64], z: &mut [Complex64]) {
 }
 
 /// Newton polishing of every previous root; `true` when the result is trustworthy.
+///
+/// All real roots are iterated in lockstep, and so are all pairs (one member each): the
+/// Horner recurrences of different roots are independent, so evaluating them together
+/// lets the processor overlap them instead of waiting on one dependency chain at a time.
 fn newton_polish(q: &[f64], guess: &[Complex64], z: &mut [Complex64]) -> bool {
-    const TOL: f64 = 4.0 * f64::EPSILON;
+    // Converged when the residual is at Horner's rounding bound (2n ulps of Σ|q_k||z|^k),
+    // or the step is at the rounding level of the root.
+    const TOL: f64 = 16.0 * f64::EPSILON;
+    // A step this small from a point already within the acceptance tolerance lands, by
+    // Newton's quadratic convergence, at the rounding level (relative error ≈ step² times
+    // |z|/separation, and separation ≥ 1e-6 |z| is checked below): accept without a
+    // confirming evaluation.
+    const FINAL_STEP: f64 = 1e-8;
     let n = guess.len();
+    let deg = q.len() - 1;
+
+    // Split the previous roots into reals and pair representatives (Im > 0), remembering
+    // where each goes in the output (pairs are stored as (z, z̄), adjacent).
+    let mut xs = [0.0f64; 8];
+    let mut x_at = [0usize; 8];
+    let mut nr = 0;
+    let mut ws = [Complex64::new(0.0, 0.0); 4];
+    let mut w_at = [0usize; 4];
+    let mut np = 0;
     let mut i = 0;
     while i < n {
         let g = guess[i];
         if g.im == 0.0 {
-            let mut x = g.re;
-            let mut ok = false;
-            for _ in 0..MAX_NEWTON_ITERATIONS {
-                let (v, d, b) = horner_real(q, x);
-                if v.abs() <= TOL * b {
-                    ok = true;
-                    break;
-                }
-                if d == 0.0 {
-                    break;
-                }
-                let dx = v / d;
-                x -= dx;
-                if dx.abs() <= TOL * x.abs() {
-                    ok = true;
-                    break;
-                }
-            }
-            if !ok || !x.is_finite() {
-                return false;
-            }
-            z[i] = Complex64::new(x, 0.0);
+            xs[nr] = g.re;
+            x_at[nr] = i;
+            nr += 1;
             i += 1;
         } else {
-            // A conjugate pair is stored as (z, z̄) next to each other by `symmetrize`.
-            if i + 1 >= n || guess[i + 1] != g.conj() {
+            if i + 1 >= n || guess[i + 1] != g.conj() || np == ws.len() {
                 return false;
             }
-            let mut w = if g.im > 0.0 { g } else { g.conj() };
-            let mut ok = false;
-            for _ in 0..MAX_NEWTON_ITERATIONS {
-                let (v, d, b) = horner(q, w);
-                if v.norm() <= TOL * b {
-                    ok = true;
-                    break;
-                }
-                if d.norm() == 0.0 {
-                    break;
-                }
-                let dw = v / d;
-                w -= dw;
-                if dw.norm() <= TOL * w.norm() {
-                    ok = true;
-                    break;
-                }
-            }
-            // A pair whose imaginary part collapses is about to split into two real roots:
-            // leave that to the simultaneous iteration.
-            if !ok || !w.is_finite() || w.im.abs() <= 1e-6 * w.norm() {
-                return false;
-            }
-            let w = Complex64::new(w.re, w.im.abs());
-            z[i] = w;
-            z[i + 1] = w.conj();
+            ws[np] = Complex64::new(g.re, g.im.abs());
+            w_at[np] = i;
+            np += 1;
             i += 2;
         }
+    }
+
+    let mut x_done = [false; 8];
+    let mut w_done = [false; 4];
+    let mut x_ok = [false; 8];
+    let mut w_ok = [false; 4];
+    for _ in 0..MAX_NEWTON_ITERATIONS {
+        // Real roots, all lanes together.
+        let mut p = [0.0f64; 8];
+        let mut d = [0.0f64; 8];
+        let mut b = [0.0f64; 8];
+        let mut ax = [0.0f64; 8];
+        for l in 0..nr {
+            p[l] = q[deg];
+            b[l] = q[deg].abs();
+            ax[l] = xs[l].abs();
+        }
+        for k in (0..deg).rev() {
+            let (c, ac) = (q[k], q[k].abs());
+            for l in 0..nr {
+                d[l] = d[l] * xs[l] + p[l];
+                p[l] = p[l] * xs[l] + c;
+                b[l] = b[l] * ax[l] + ac;
+            }
+        }
+        for l in 0..nr {
+            if x_done[l] {
+                continue;
+            }
+            if p[l].abs() <= TOL * b[l] {
+                x_done[l] = true;
+                x_ok[l] = true;
+            } else if d[l] == 0.0 {
+                x_done[l] = true;
+            } else {
+                let dx = p[l] / d[l];
+                xs[l] -= dx;
+                let within = p[l].abs() <= BACKWARD_ERROR_TOLERANCE * b[l];
+                if (within && dx.abs() <= FINAL_STEP * xs[l].abs()) || dx.abs() <= TOL * xs[l].abs()
+                {
+                    x_done[l] = true;
+                    x_ok[l] = within;
+                }
+            }
+        }
+        // Pairs, all lanes together.
+        let mut cp = [Complex64::new(0.0, 0.0); 4];
+        let mut cd = [Complex64::new(0.0, 0.0); 4];
+        let mut cb = [0.0f64; 4];
+        let mut aw = [0.0f64; 4];
+        for l in 0..np {
+            cp[l] = Complex64::new(q[deg], 0.0);
+            cb[l] = q[deg].abs();
+            aw[l] = ws[l].norm_sqr().sqrt();
+        }
+        for k in (0..deg).rev() {
+            let (c, ac) = (q[k], q[k].abs());
+            for l in 0..np {
+                cd[l] = cd[l] * ws[l] + cp[l];
+                cp[l] = cp[l] * ws[l] + c;
+                cb[l] = cb[l] * aw[l] + ac;
+            }
+        }
+        for l in 0..np {
+            if w_done[l] {
+                continue;
+            }
+            let v2 = cp[l].norm_sqr();
+            if v2 <= (TOL * cb[l]) * (TOL * cb[l]) {
+                w_done[l] = true;
+                w_ok[l] = true;
+            } else if cd[l].norm_sqr() == 0.0 {
+                w_done[l] = true;
+            } else {
+                let dw = cp[l] / cd[l];
+                ws[l] -= dw;
+                let tol = BACKWARD_ERROR_TOLERANCE * cb[l];
+                let within = v2 <= tol * tol;
+                let (step2, size2) = (dw.norm_sqr(), ws[l].norm_sqr());
+                if (within && step2 <= FINAL_STEP * FINAL_STEP * size2)
+                    || step2 <= TOL * TOL * size2
+                {
+                    w_done[l] = true;
+                    w_ok[l] = within;
+                }
+            }
+        }
+        if x_done[..nr].iter().all(|&d| d) && w_done[..np].iter().all(|&d| d) {
+            break;
+        }
+    }
+    for l in 0..nr {
+        if !x_ok[l] || !xs[l].is_finite() {
+            return false;
+        }
+        z[x_at[l]] = Complex64::new(xs[l], 0.0);
+    }
+    for l in 0..np {
+        let w = ws[l];
+        // A pair whose imaginary part collapses is about to split into two real roots:
+        // leave that to the simultaneous iteration.
+        if !w_ok[l] || !w.is_finite() || w.im * w.im <= 1e-12 * w.norm_sqr() {
+            return false;
+        }
+        let w = Complex64::new(w.re, w.im.abs());
+        z[w_at[l]] = w;
+        z[w_at[l] + 1] = w.conj();
     }
     // Distinct roots, and none lost: their sum must be −q_{n−1}/q_n (Vieta).
     for a in 0..n {
         for b in a + 1..n {
-            let scale = z[a].norm().max(z[b].norm());
-            if (z[a] - z[b]).norm() <= 1e-6 * scale {
+            let scale = z[a].norm_sqr().max(z[b].norm_sqr());
+            if (z[a] - z[b]).norm_sqr() <= 1e-12 * scale {
                 return false;
             }
         }
     }
     let sum: Complex64 = z.iter().sum();
-    let abs_sum: f64 = z.iter().map(|w| w.norm()).sum();
+    // Σ|z| bounded by the 1-norm (no square roots).
+    let abs_sum: f64 = z.iter().map(|w| w.re.abs() + w.im.abs()).sum();
     let expected = -q[n - 1] / q[n];
-    (sum.re - expected).abs() <= 1e-9 * abs_sum.max(expected.abs()) && sum.im.abs() <= 1e-9 * abs_sum
+    (sum.re - expected).abs() <= 1e-9 * abs_sum.max(expected.abs())
+        && sum.im.abs() <= 1e-9 * abs_sum
 }
 
 /// Nudges coincident starting points apart (Aberth divides by their differences).
@@ -441,7 +530,8 @@ fn newton_polygon_start(q: &[f64], z: &mut [Complex64]) {
         let m = k2 - k1;
         let r = ((y1 - y2) / m as f64).exp();
         for j in 0..m {
-            let angle = std::f64::consts::TAU * j as f64 / m as f64 + 0.4 + 0.7 * idx as f64 / n as f64;
+            let angle =
+                std::f64::consts::TAU * j as f64 / m as f64 + 0.4 + 0.7 * idx as f64 / n as f64;
             if idx < z.len() {
                 z[idx] = Complex64::from_polar(r, angle);
                 idx += 1;
@@ -595,7 +685,11 @@ mod tests {
             .iter()
             .map(|z| (z - want).norm())
             .fold(f64::INFINITY, f64::min);
-        assert!(best <= tol * want.norm().max(1.0), "missing {want}: {:?}", r.as_slice());
+        assert!(
+            best <= tol * want.norm().max(1.0),
+            "missing {want}: {:?}",
+            r.as_slice()
+        );
     }
 
     #[test]

@@ -44,10 +44,22 @@ pub(crate) fn configurations() -> [CalspanBicycle; 8] {
     let b = baseline();
     [
         b,
-        CalspanBicycle { trail: 1.0 * IN, ..b },
-        CalspanBicycle { trail: 4.0 * IN, ..b },
-        CalspanBicycle { steer_axis_tilt: 16.0 * DEG, ..b },
-        CalspanBicycle { steer_axis_tilt: 26.0 * DEG, ..b },
+        CalspanBicycle {
+            trail: 1.0 * IN,
+            ..b
+        },
+        CalspanBicycle {
+            trail: 4.0 * IN,
+            ..b
+        },
+        CalspanBicycle {
+            steer_axis_tilt: 16.0 * DEG,
+            ..b
+        },
+        CalspanBicycle {
+            steer_axis_tilt: 26.0 * DEG,
+            ..b
+        },
         CalspanBicycle {
             front_spin_inertia: 0.73 * LBF_IN_S2,
             rear_spin_inertia: 0.73 * LBF_IN_S2,
@@ -58,6 +70,9 @@ pub(crate) fn configurations() -> [CalspanBicycle; 8] {
             rear_cornering_stiffness: -7.38 * LBF / DEG,
             ..b
         },
-        CalspanBicycle { steer_inertia: 0.71 * LBF_IN_S2, ..b },
+        CalspanBicycle {
+            steer_inertia: 0.71 * LBF_IN_S2,
+            ..b
+        },
     ]
 }

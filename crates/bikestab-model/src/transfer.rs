@@ -187,10 +187,13 @@ pub fn transfer_function(
             }
         },
     };
-    let poles = roots::solve(&denominator).map_err(|source| AnalysisError::Roots { speed: v, source })?;
+    let poles =
+        roots::solve(&denominator).map_err(|source| AnalysisError::Roots { speed: v, source })?;
     let zeros = match numerator.degree() {
         None | Some(0) => Roots::default(),
-        Some(_) => roots::solve(&numerator).map_err(|source| AnalysisError::Roots { speed: v, source })?,
+        Some(_) => {
+            roots::solve(&numerator).map_err(|source| AnalysisError::Roots { speed: v, source })?
+        }
     };
     Ok(TransferFunction {
         model: model.id,

@@ -123,8 +123,16 @@ impl CalspanBicycle {
             ("cg_height", self.cg_height, "m"),
             ("cg_ahead_of_rear_axle", self.cg_ahead_of_rear_axle, "m"),
             ("wheel_radius", self.wheel_radius, "m"),
-            ("front_cornering_stiffness", self.front_cornering_stiffness, "N/rad"),
-            ("rear_cornering_stiffness", self.rear_cornering_stiffness, "N/rad"),
+            (
+                "front_cornering_stiffness",
+                self.front_cornering_stiffness,
+                "N/rad",
+            ),
+            (
+                "rear_cornering_stiffness",
+                self.rear_cornering_stiffness,
+                "N/rad",
+            ),
             ("total_mass", self.total_mass, "kg"),
             ("fork_mass", self.fork_mass, "kg"),
             ("roll_inertia", self.roll_inertia, "kg*m^2"),
@@ -215,7 +223,10 @@ impl CalspanBicycle {
                     "rider_upper_body_mass",
                     r.upper_body_mass,
                     "kg",
-                    &format!("greater than zero and less than total_mass ({} kg)", self.total_mass),
+                    &format!(
+                        "greater than zero and less than total_mass ({} kg)",
+                        self.total_mass
+                    ),
                 );
             }
             if !r.cg_above_pivot.is_finite() || r.cg_above_pivot <= 0.0 {

@@ -60,7 +60,8 @@ pub fn reduced_coefficients(bike: &CalspanBicycle, v: f64) -> ReducedCoefficient
     // A_Δ = M I_x I_z I_3 V²
     let coef_a = m * i_x * i_z * i_3 * v2;
     // B_Δ = −V [M I_x I_z C_αF t² + M I_x I_3 (a² C_αF + b² C_αR) + I_z I_3 I_0 (C_αF + C_αR)]
-    let coef_b = -v * (m * i_x * i_z * c_f * t * t + m * i_x * i_3 * a2b2 + i_z * i_3 * i_0 * (c_f + c_r));
+    let coef_b =
+        -v * (m * i_x * i_z * c_f * t * t + m * i_x * i_3 * a2b2 + i_z * i_3 * i_0 * (c_f + c_r));
     // C_Δ = C_αF C_αR [I_3 l² I_0 + I_z t² I_0 + M I_x b l t²] − V² M I_x I_z (A sin σ + t C_αF cos σ)
     let coef_c = cc * (i_3 * l * l * i_0 + i_z * t * t * i_0 + m * i_x * b * l * t * t)
         - v2 * m * i_x * i_z * (big_a * sin + t * c_f * cos);

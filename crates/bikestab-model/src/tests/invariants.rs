@@ -60,7 +60,11 @@ fn full_model_roots_make_the_equations_of_motion_singular() {
                     }
                 }
                 let (d, bound) = complex_det(a);
-                assert!(d.norm() <= 1e-9 * bound, "{mph} mph root {z}: {}", d.norm() / bound);
+                assert!(
+                    d.norm() <= 1e-9 * bound,
+                    "{mph} mph root {z}: {}",
+                    d.norm() / bound
+                );
             }
         }
     }
@@ -119,7 +123,12 @@ fn reduced_model_upper_stable_limit_is_the_inversion_speed() {
         let ix = stability_indices(&m, &IndexSettings::default()).unwrap();
         let hi = ix.stable_range.unwrap().hi.speed();
         let vi = ix.inversion_speed.unwrap();
-        assert!((hi - vi).abs() / MPH <= 1e-6, "{} vs {}", hi / MPH, vi / MPH);
+        assert!(
+            (hi - vi).abs() / MPH <= 1e-6,
+            "{} vs {}",
+            hi / MPH,
+            vi / MPH
+        );
         let g = reduced_coefficients(&bike, vi).g;
         let g_scale = reduced_coefficients(&bike, 0.5 * vi).g.abs();
         assert!(g.abs() <= 1e-12 * g_scale);
@@ -168,14 +177,30 @@ fn cramers_rule_numerators_solve_the_equations_of_motion() {
         for s in [-0.37, 0.25, 1.9] {
             for (input, rhs) in [
                 (Input::SteerTorque, [0.0, 0.0, 0.0, v]),
-                (Input::RiderLean, [0.0, 0.0, lean.upper_body_mass * bike.gravity * lean.cg_above_pivot, 0.0]),
+                (
+                    Input::RiderLean,
+                    [
+                        0.0,
+                        0.0,
+                        lean.upper_body_mass * bike.gravity * lean.cg_above_pivot,
+                        0.0,
+                    ],
+                ),
             ] {
                 let x = crate::linalg::solve(pm.eval(s), rhs).unwrap();
-                for output in [Output::Sideslip, Output::YawRate, Output::Roll, Output::Steer] {
+                for output in [
+                    Output::Sideslip,
+                    Output::YawRate,
+                    Output::Roll,
+                    Output::Steer,
+                ] {
                     let tf = transfer_function(&m, v, input, output).unwrap();
                     let h = tf.numerator.eval(s) / tf.denominator.eval(s);
                     let want = x[output.column()];
-                    assert!((h - want).abs() <= 1e-8 * want.abs().max(1e-12), "{mph} {s} {input:?} {output:?}: {h} vs {want}");
+                    assert!(
+                        (h - want).abs() <= 1e-8 * want.abs().max(1e-12),
+                        "{mph} {s} {input:?} {output:?}: {h} vs {want}"
+                    );
                 }
             }
         }
@@ -194,16 +219,38 @@ fn steady_state_gains_are_the_s_to_zero_limits() {
         let g = steady_state_gains(&bike, v).unwrap();
         let pairs = [
             (g.delta_per_torque.exact, Input::SteerTorque, Output::Steer),
-            (g.yaw_rate_per_torque.exact, Input::SteerTorque, Output::YawRate),
+            (
+                g.yaw_rate_per_torque.exact,
+                Input::SteerTorque,
+                Output::YawRate,
+            ),
             (g.roll_per_torque.exact, Input::SteerTorque, Output::Roll),
-            (g.delta_per_lean.unwrap().exact, Input::RiderLean, Output::Steer),
-            (g.roll_per_lean.unwrap().exact, Input::RiderLean, Output::Roll),
-            (g.yaw_rate_per_lean.unwrap().exact, Input::RiderLean, Output::YawRate),
+            (
+                g.delta_per_lean.unwrap().exact,
+                Input::RiderLean,
+                Output::Steer,
+            ),
+            (
+                g.roll_per_lean.unwrap().exact,
+                Input::RiderLean,
+                Output::Roll,
+            ),
+            (
+                g.yaw_rate_per_lean.unwrap().exact,
+                Input::RiderLean,
+                Output::YawRate,
+            ),
         ];
         for (gain, input, output) in pairs {
-            let dc = transfer_function(&m, v, input, output).unwrap().dc_gain().unwrap();
+            let dc = transfer_function(&m, v, input, output)
+                .unwrap()
+                .dc_gain()
+                .unwrap();
             let gain = gain.unwrap();
-            assert!((gain - dc).abs() <= 1e-9 * dc.abs(), "{mph} {input:?} {output:?}: {gain} vs {dc}");
+            assert!(
+                (gain - dc).abs() <= 1e-9 * dc.abs(),
+                "{mph} {input:?} {output:?}: {gain} vs {dc}"
+            );
         }
     }
 }
@@ -238,7 +285,11 @@ fn closed_form_gains_agree_in_sign_and_roughly_in_size_with_exact() {
             g.roll_per_delta,
             g.yaw_rate_per_delta,
         ];
-        all.extend([g.delta_per_lean, g.roll_per_lean, g.yaw_rate_per_lean].into_iter().flatten());
+        all.extend(
+            [g.delta_per_lean, g.roll_per_lean, g.yaw_rate_per_lean]
+                .into_iter()
+                .flatten(),
+        );
         for gain in all {
             let (e, r) = (gain.exact.unwrap(), gain.reduced.unwrap());
             assert_eq!(e.signum(), r.signum(), "{mph} mph {gain:?}");
@@ -307,18 +358,42 @@ fn mode_structure_of_the_baseline() {
 fn bad_speeds_and_parameters_are_errors() {
     let m = Model::new(ModelId::CalspanFull, baseline()).unwrap();
     for v in [0.0, -1.0, f64::NAN, f64::INFINITY] {
-        assert!(matches!(m.roots(v), Err(AnalysisError::InvalidSpeed { .. })));
+        assert!(matches!(
+            m.roots(v),
+            Err(AnalysisError::InvalidSpeed { .. })
+        ));
         assert!(steady_state_gains(&baseline(), v).is_err());
     }
-    let bad = CalspanBicycle { cg_ahead_of_rear_axle: 2.0, ..baseline() };
+    let bad = CalspanBicycle {
+        cg_ahead_of_rear_axle: 2.0,
+        ..baseline()
+    };
     let e = Model::new(ModelId::CalspanFull, bad).unwrap_err();
     assert!(e.to_string().contains("cg_ahead_of_rear_axle"), "{e}");
-    let bad = CalspanBicycle { steer_axis_tilt: 1.6, ..baseline() };
-    assert!(Model::new(ModelId::CalspanReduced, bad).unwrap_err().to_string().contains("steer_axis_tilt"));
-    let bad = CalspanBicycle { front_cornering_stiffness: 100.0, ..baseline() };
-    assert!(Model::new(ModelId::CalspanReduced, bad).unwrap_err().to_string().contains("SAE"));
-    let bad = CalspanBicycle { roll_inertia: f64::NAN, ..baseline() };
-    assert!(Model::new(ModelId::CalspanReduced, bad).unwrap_err().to_string().contains("finite"));
+    let bad = CalspanBicycle {
+        steer_axis_tilt: 1.6,
+        ..baseline()
+    };
+    assert!(Model::new(ModelId::CalspanReduced, bad)
+        .unwrap_err()
+        .to_string()
+        .contains("steer_axis_tilt"));
+    let bad = CalspanBicycle {
+        front_cornering_stiffness: 100.0,
+        ..baseline()
+    };
+    assert!(Model::new(ModelId::CalspanReduced, bad)
+        .unwrap_err()
+        .to_string()
+        .contains("SAE"));
+    let bad = CalspanBicycle {
+        roll_inertia: f64::NAN,
+        ..baseline()
+    };
+    assert!(Model::new(ModelId::CalspanReduced, bad)
+        .unwrap_err()
+        .to_string()
+        .contains("finite"));
 }
 
 #[test]

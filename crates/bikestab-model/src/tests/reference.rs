@@ -18,14 +18,70 @@ struct Table7Column {
 
 /// `shared/spec/calspan-model.md`, "What reproduces what", configurations 1–8.
 const TABLE7: [Table7Column; 8] = [
-    Table7Column { range_mph: (10.72, 16.90), onset_mph: 35.01, freq_12_hz: 0.57, damping_12: 0.33, capsize_tau_20_s: Some((8.57, 0.005)), freq_onset_hz: 3.80 },
-    Table7Column { range_mph: (8.74, 10.39), onset_mph: 14.05, freq_12_hz: 1.24, damping_12: 0.03, capsize_tau_20_s: Some((3.32, 0.005)), freq_onset_hz: 1.54 },
-    Table7Column { range_mph: (11.61, 19.35), onset_mph: 44.15, freq_12_hz: 0.46, damping_12: 0.09, capsize_tau_20_s: Some((38.5, 0.05)), freq_onset_hz: 4.24 },
-    Table7Column { range_mph: (10.05, 16.66), onset_mph: 35.86, freq_12_hz: 0.63, damping_12: 0.42, capsize_tau_20_s: Some((10.7, 0.05)), freq_onset_hz: 3.79 },
-    Table7Column { range_mph: (11.33, 17.23), onset_mph: 34.11, freq_12_hz: 0.53, damping_12: 0.19, capsize_tau_20_s: Some((7.48, 0.005)), freq_onset_hz: 3.79 },
-    Table7Column { range_mph: (14.28, 26.24), onset_mph: 45.55, freq_12_hz: 0.38, damping_12: -0.34, capsize_tau_20_s: None, freq_onset_hz: 4.11 },
-    Table7Column { range_mph: (10.88, 16.90), onset_mph: 26.36, freq_12_hz: 0.52, damping_12: 0.35, capsize_tau_20_s: Some((8.30, 0.005)), freq_onset_hz: 2.53 },
-    Table7Column { range_mph: (10.25, 16.90), onset_mph: 54.33, freq_12_hz: 0.57, damping_12: 0.43, capsize_tau_20_s: Some((8.80, 0.005)), freq_onset_hz: 5.62 },
+    Table7Column {
+        range_mph: (10.72, 16.90),
+        onset_mph: 35.01,
+        freq_12_hz: 0.57,
+        damping_12: 0.33,
+        capsize_tau_20_s: Some((8.57, 0.005)),
+        freq_onset_hz: 3.80,
+    },
+    Table7Column {
+        range_mph: (8.74, 10.39),
+        onset_mph: 14.05,
+        freq_12_hz: 1.24,
+        damping_12: 0.03,
+        capsize_tau_20_s: Some((3.32, 0.005)),
+        freq_onset_hz: 1.54,
+    },
+    Table7Column {
+        range_mph: (11.61, 19.35),
+        onset_mph: 44.15,
+        freq_12_hz: 0.46,
+        damping_12: 0.09,
+        capsize_tau_20_s: Some((38.5, 0.05)),
+        freq_onset_hz: 4.24,
+    },
+    Table7Column {
+        range_mph: (10.05, 16.66),
+        onset_mph: 35.86,
+        freq_12_hz: 0.63,
+        damping_12: 0.42,
+        capsize_tau_20_s: Some((10.7, 0.05)),
+        freq_onset_hz: 3.79,
+    },
+    Table7Column {
+        range_mph: (11.33, 17.23),
+        onset_mph: 34.11,
+        freq_12_hz: 0.53,
+        damping_12: 0.19,
+        capsize_tau_20_s: Some((7.48, 0.005)),
+        freq_onset_hz: 3.79,
+    },
+    Table7Column {
+        range_mph: (14.28, 26.24),
+        onset_mph: 45.55,
+        freq_12_hz: 0.38,
+        damping_12: -0.34,
+        capsize_tau_20_s: None,
+        freq_onset_hz: 4.11,
+    },
+    Table7Column {
+        range_mph: (10.88, 16.90),
+        onset_mph: 26.36,
+        freq_12_hz: 0.52,
+        damping_12: 0.35,
+        capsize_tau_20_s: Some((8.30, 0.005)),
+        freq_onset_hz: 2.53,
+    },
+    Table7Column {
+        range_mph: (10.25, 16.90),
+        onset_mph: 54.33,
+        freq_12_hz: 0.57,
+        damping_12: 0.43,
+        capsize_tau_20_s: Some((8.80, 0.005)),
+        freq_onset_hz: 5.62,
+    },
 ];
 
 fn close(name: &str, cfg: usize, got: f64, want: f64, tol: f64) {
@@ -46,14 +102,50 @@ fn table7_all_48_entries_reduced_expression() {
         let ix = stability_indices(&m, &IndexSettings::default()).unwrap();
         let r = ix.stable_range.expect("stable range");
         assert!(matches!(r.lo, Limit::Crossing(_)) && matches!(r.hi, Limit::Crossing(_)));
-        close("range lo", cfg, r.lo.speed() / MPH, want.range_mph.0, 0.005 + 1e-9);
-        close("range hi", cfg, r.hi.speed() / MPH, want.range_mph.1, 0.005 + 1e-9);
+        close(
+            "range lo",
+            cfg,
+            r.lo.speed() / MPH,
+            want.range_mph.0,
+            0.005 + 1e-9,
+        );
+        close(
+            "range hi",
+            cfg,
+            r.hi.speed() / MPH,
+            want.range_mph.1,
+            0.005 + 1e-9,
+        );
         let onset = ix.oscillatory_onset.expect("onset");
-        close("onset", cfg, onset.speed / MPH, want.onset_mph, 0.005 + 1e-9);
-        close("freq at onset", cfg, onset.frequency_hz, want.freq_onset_hz, 0.005 + 1e-9);
+        close(
+            "onset",
+            cfg,
+            onset.speed / MPH,
+            want.onset_mph,
+            0.005 + 1e-9,
+        );
+        close(
+            "freq at onset",
+            cfg,
+            onset.frequency_hz,
+            want.freq_onset_hz,
+            0.005 + 1e-9,
+        );
         let osc = ix.oscillatory_at_eval.expect("oscillatory mode at 12 mph");
-        close("freq 12", cfg, osc.natural_frequency_hz, want.freq_12_hz, 0.005 + 1e-9);
-        close("damping 12", cfg, osc.damping_ratio, want.damping_12, 0.005 + 1e-9);
+        close(
+            "freq 12",
+            cfg,
+            osc.natural_frequency_hz,
+            want.freq_12_hz,
+            0.005 + 1e-9,
+        );
+        close(
+            "damping 12",
+            cfg,
+            osc.damping_ratio,
+            want.damping_12,
+            0.005 + 1e-9,
+        );
         match (ix.capsize_time_constant, want.capsize_tau_20_s) {
             (Some(got), Some((w, tol))) => close("capsize tau", cfg, got, w, tol + 1e-9),
             (None, None) => {}
