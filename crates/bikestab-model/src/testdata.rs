@@ -11,7 +11,8 @@ pub(crate) const MPH: f64 = 0.447_04;
 const DEG: f64 = std::f64::consts::PI / 180.0;
 const LBF_IN_S2: f64 = LBF * IN;
 
-/// Table 6: the 22 in Schwinn Suburban with a 160 lb rider.
+/// Table 6: the 22 in Schwinn Suburban with a 160 lb rider (rider-lean parameters assumed,
+/// as in the `baseline` preset).
 pub(crate) fn baseline() -> CalspanBicycle {
     CalspanBicycle {
         wheelbase: 41.5 * IN,
@@ -33,8 +34,8 @@ pub(crate) fn baseline() -> CalspanBicycle {
         steer_damping: 0.0,
         gravity: G,
         rider_lean: Some(RiderLean {
-            upper_body_mass: 100.0 * LBF / G,
-            cg_above_pivot: 10.0 * IN,
+            upper_body_mass: 90.0 * LBF / G,
+            cg_above_pivot: 12.0 * IN,
         }),
     }
 }
