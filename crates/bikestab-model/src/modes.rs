@@ -91,6 +91,9 @@ pub struct ModalRoot {
     pub value: Complex64,
     /// Its mode.
     pub mode: Mode,
+    /// Which continuous root track this is (0-based, stable across a sweep): tracks are
+    /// numbered at the anchor speed, oscillatory lineage first, and followed by continuity.
+    pub track: usize,
 }
 
 impl ModalRoot {
@@ -173,6 +176,7 @@ pub struct Tracker {
     speed: f64,
     roots: Roots,
     lineage: [Lineage; 8],
+    track: [usize; 8],
 }
 
 impl Tracker {
@@ -180,11 +184,24 @@ impl Tracker {
     pub fn new(model: &Model) -> Result<Tracker, AnalysisError> {
         let roots = model.roots(ANCHOR_SPEED)?;
         let lineage = anchor_lineages(&roots);
+        let z = roots.as_slice();
+        let mut order: Vec<usize> = (0..z.len()).collect();
+        order.sort_by(|&a, &b| {
+            lineage[a]
+                .cmp(&lineage[b])
+                .then(z[b].re.total_cmp(&z[a].re))
+                .then(z[b].im.total_cmp(&z[a].im))
+        });
+        let mut track = [0usize; 8];
+        for (id, &i) in order.iter().enumerate() {
+            track[i] = id;
+        }
         Ok(Tracker {
             model: *model,
             speed: ANCHOR_SPEED,
             roots,
             lineage,
+            track,
         })
     }
 
@@ -217,12 +234,15 @@ impl Tracker {
         let new = self.model.roots_near(v, &self.roots)?;
         let perm = match_roots(self.roots.as_slice(), new.as_slice());
         let mut lineage = [Lineage::Castor; 8];
+        let mut track = [0usize; 8];
         for (i, &j) in perm.iter().enumerate().take(new.len()) {
             lineage[j] = self.lineage[i];
+            track[j] = self.track[i];
         }
         reconcile(new.as_slice(), &mut lineage);
         self.roots = new;
         self.lineage = lineage;
+        self.track = track;
         self.speed = v;
         Ok(())
     }
@@ -233,10 +253,11 @@ impl Tracker {
             .roots
             .as_slice()
             .iter()
-            .zip(self.lineage.iter())
-            .map(|(&value, &l)| ModalRoot {
+            .zip(self.lineage.iter().zip(self.track.iter()))
+            .map(|(&value, (&l, &track))| ModalRoot {
                 value,
                 mode: display_mode(l, value),
+                track,
             })
             .collect();
         roots.sort_by(|a, b| {

@@ -1,0 +1,233 @@
+//! Command-line arguments.
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+
+/// bikestab: will this bicycle be stable, and how will it answer the rider's steering and
+/// leaning, at which speeds? The analysis of the Calspan report "Bicycle Dynamics —
+/// Simplified Dynamic Stability Analyses" (1976).
+///
+/// BIKE is a bicycle file (TOML, every value a string with its unit) or a preset name
+/// (`bikestab presets`). Speeds carry a unit: "12 mph", "19 km/h", "5.4 m/s".
+#[derive(Debug, Parser)]
+#[command(
+    name = "bikestab",
+    version,
+    about,
+    long_about,
+    arg_required_else_help = true
+)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// List the built-in bicycles (Calspan Table 6 and the section 2.5 variants).
+    Presets(FormatOnly),
+    /// Show a bicycle's parameters; `--format toml` prints a file to start a design from.
+    Show(ShowArgs),
+    /// The six roots at one speed, each with its mode, frequency, damping or time constant.
+    Roots(RootsArgs),
+    /// Roots against speed, modes followed by continuity.
+    Sweep(SweepArgs),
+    /// Every stability index: stable speed range, inversion speed, V_G, oscillatory onset,
+    /// capsize time constant, minimum free-control speeds.
+    Indices(IndicesArgs),
+    /// Steady-state control gains (section 2.3): exact (full model, s → 0) and the report's
+    /// closed forms.
+    Gains(GainsArgs),
+    /// A transfer function: coefficients, poles, zeros (and the report's Table 1 numerator).
+    Tf(TfArgs),
+    /// The report's Table 7 for any set of bicycles, with differences from the first.
+    Compare(CompareArgs),
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum, PartialEq, Eq)]
+pub enum Format {
+    /// Aligned table in the bicycle's units.
+    Table,
+    /// JSON, SI units, the unit in every key name.
+    Json,
+    /// Comma-separated values.
+    Csv,
+    /// A bicycle file (show only).
+    Toml,
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum, PartialEq, Eq)]
+pub enum ModelArg {
+    /// The report's reduced 6th-order characteristic expression (section 2.2; Table 7).
+    CalspanReduced,
+    /// The exact determinant of the 4-DOF equations of motion (section 2.1).
+    CalspanFull,
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum, PartialEq, Eq)]
+pub enum SpeedUnitArg {
+    /// Miles per hour.
+    Mph,
+    /// Kilometres per hour.
+    #[value(name = "km/h", alias = "kmh")]
+    KmH,
+    /// Metres per second.
+    #[value(name = "m/s", alias = "mps")]
+    MS,
+    /// Feet per second.
+    #[value(name = "ft/s", alias = "fps")]
+    FtS,
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum, PartialEq, Eq)]
+pub enum UnitsArg {
+    /// Inches, pounds-force, degrees.
+    Imperial,
+    /// Millimetres, kilograms, degrees.
+    Metric,
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum, PartialEq, Eq)]
+pub enum InputArg {
+    /// Steer torque T.
+    Torque,
+    /// Rider upper-body lean φ_R.
+    Lean,
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum, PartialEq, Eq)]
+pub enum OutputArg {
+    /// Steer angle δ.
+    Steer,
+    /// Roll angle φ.
+    Roll,
+    /// Yaw rate r.
+    Yaw,
+    /// Sideslip angle β.
+    Sideslip,
+}
+
+#[derive(Debug, Args)]
+pub struct FormatOnly {
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = Format::Table)]
+    pub format: Format,
+}
+
+#[derive(Debug, Args)]
+pub struct Common {
+    /// Which model computes the roots.
+    #[arg(long, value_enum, default_value_t = ModelArg::CalspanReduced)]
+    pub model: ModelArg,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = Format::Table)]
+    pub format: Format,
+    /// Speed unit of tables (default: mph for imperial files, km/h for metric ones).
+    #[arg(long, value_enum)]
+    pub speed_unit: Option<SpeedUnitArg>,
+}
+
+#[derive(Debug, Args)]
+pub struct ShowArgs {
+    /// Bicycle file or preset.
+    pub bike: String,
+    /// Output format: table, json (SI) or toml (a bicycle file).
+    #[arg(long, value_enum, default_value_t = Format::Table)]
+    pub format: Format,
+    /// Unit system of `--format toml` and the table (default: the file's own).
+    #[arg(long, value_enum)]
+    pub units: Option<UnitsArg>,
+}
+
+#[derive(Debug, Args)]
+pub struct RootsArgs {
+    /// Bicycle file or preset.
+    pub bike: String,
+    /// Forward speed, with its unit ("12 mph").
+    #[arg(long, allow_hyphen_values = true)]
+    pub speed: String,
+    #[command(flatten)]
+    pub common: Common,
+}
+
+#[derive(Debug, Args)]
+pub struct SweepArgs {
+    /// Bicycle file or preset.
+    pub bike: String,
+    /// Lowest speed, with its unit.
+    #[arg(long, default_value = "1 mph", allow_hyphen_values = true)]
+    pub from: String,
+    /// Highest speed, with its unit.
+    #[arg(long, default_value = "40 mph", allow_hyphen_values = true)]
+    pub to: String,
+    /// Number of speeds, evenly spaced, ends included (1 to 10,000,000).
+    #[arg(long, default_value_t = 40)]
+    pub points: u64,
+    #[command(flatten)]
+    pub common: Common,
+}
+
+#[derive(Debug, Args, Clone)]
+pub struct IndexOptions {
+    /// Speed at which the oscillatory mode is evaluated (the report: 12 mph).
+    #[arg(long, default_value = "12 mph", allow_hyphen_values = true)]
+    pub eval_speed: String,
+    /// Speed of the capsize time constant (the report: 20 mph).
+    #[arg(long, default_value = "20 mph", allow_hyphen_values = true)]
+    pub capsize_speed: String,
+    /// Highest speed searched for crossings.
+    #[arg(long, default_value = "100 mph", allow_hyphen_values = true)]
+    pub max_speed: String,
+}
+
+#[derive(Debug, Args)]
+pub struct IndicesArgs {
+    /// Bicycle file or preset.
+    pub bike: String,
+    #[command(flatten)]
+    pub index: IndexOptions,
+    #[command(flatten)]
+    pub common: Common,
+}
+
+#[derive(Debug, Args)]
+pub struct GainsArgs {
+    /// Bicycle file or preset.
+    pub bike: String,
+    /// Forward speed, with its unit.
+    #[arg(long, allow_hyphen_values = true)]
+    pub speed: String,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = Format::Table)]
+    pub format: Format,
+    /// Speed unit of the table.
+    #[arg(long, value_enum)]
+    pub speed_unit: Option<SpeedUnitArg>,
+}
+
+#[derive(Debug, Args)]
+pub struct TfArgs {
+    /// Bicycle file or preset.
+    pub bike: String,
+    /// Forward speed, with its unit.
+    #[arg(long, allow_hyphen_values = true)]
+    pub speed: String,
+    /// Input.
+    #[arg(long, value_enum, default_value_t = InputArg::Torque)]
+    pub input: InputArg,
+    /// Output.
+    #[arg(long, value_enum, default_value_t = OutputArg::Steer)]
+    pub output: OutputArg,
+    #[command(flatten)]
+    pub common: Common,
+}
+
+#[derive(Debug, Args)]
+pub struct CompareArgs {
+    /// Bicycle files or presets; the first is the reference.
+    #[arg(required = true, num_args = 1..)]
+    pub bikes: Vec<String>,
+    #[command(flatten)]
+    pub index: IndexOptions,
+    #[command(flatten)]
+    pub common: Common,
+}

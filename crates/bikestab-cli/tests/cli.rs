@@ -1,0 +1,409 @@
+//! The `bikestab` binary as a user runs it: outputs, JSON contracts, snapshots, errors.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn bikestab(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_bikestab"))
+        .args(args)
+        .env("RUST_BACKTRACE", "0")
+        .output()
+        .expect("run bikestab")
+}
+
+fn ok(args: &[&str]) -> String {
+    let out = bikestab(args);
+    assert!(
+        out.status.success(),
+        "bikestab {args:?} failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8(out.stdout).unwrap()
+}
+
+fn fails(args: &[&str]) -> String {
+    let out = bikestab(args);
+    let err = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert!(!out.status.success(), "bikestab {args:?} should fail");
+    assert!(
+        !err.contains("panicked"),
+        "bikestab {args:?} panicked: {err}"
+    );
+    assert!(
+        out.stdout.is_empty(),
+        "bikestab {args:?} printed output on failure"
+    );
+    assert_eq!(
+        err.trim()
+            .lines()
+            .filter(|l| l.starts_with("error"))
+            .count(),
+        1,
+        "{err}"
+    );
+    err
+}
+
+fn json(args: &[&str]) -> serde_json::Value {
+    serde_json::from_str(&ok(args)).expect("valid JSON")
+}
+
+/// Compares with `tests/snapshots/NAME.txt`; `BIKESTAB_UPDATE_SNAPSHOTS=1` rewrites it
+/// (CI never does: a missing or different snapshot fails).
+fn snapshot(name: &str, text: &str) {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/snapshots")
+        .join(format!("{name}.txt"));
+    if std::env::var_os("BIKESTAB_UPDATE_SNAPSHOTS").is_some() {
+        std::fs::write(&path, text).unwrap();
+        return;
+    }
+    let want = std::fs::read_to_string(&path)
+        .unwrap_or_else(|_| panic!("missing snapshot {}", path.display()));
+    assert_eq!(
+        text, want,
+        "snapshot {name} differs (BIKESTAB_UPDATE_SNAPSHOTS=1 to accept)"
+    );
+}
+
+const PRESETS: [&str; 8] = [
+    "baseline",
+    "short-trail",
+    "long-trail",
+    "steep-head",
+    "shallow-head",
+    "low-spin-inertia",
+    "soft-tyres",
+    "light-fork",
+];
+
+#[test]
+fn table7_reproduction_snapshot() {
+    let mut args = vec!["compare"];
+    args.extend(PRESETS);
+    snapshot("compare_table7", &ok(&args));
+}
+
+#[test]
+fn roots_and_indices_snapshots() {
+    snapshot(
+        "roots_baseline_12mph",
+        &ok(&["roots", "baseline", "--speed", "12 mph"]),
+    );
+    snapshot(
+        "indices_baseline_full",
+        &ok(&["indices", "baseline", "--model", "calspan-full"]),
+    );
+    snapshot(
+        "gains_baseline_10mph",
+        &ok(&["gains", "baseline", "--speed", "10 mph"]),
+    );
+}
+
+#[test]
+fn compare_json_holds_table7() {
+    let mut args = vec!["compare", "--format", "json"];
+    args.extend(PRESETS);
+    let v = json(&args);
+    let arr = v.as_array().unwrap();
+    assert_eq!(arr.len(), 8);
+    let mph = 0.44704;
+    // Configuration 1 against the spec's reconstruction, to its printed digits.
+    let c1 = &arr[0];
+    let r = c1["stable_speed_range_m_per_s"].as_array().unwrap();
+    assert!((r[0].as_f64().unwrap() / mph - 10.72).abs() < 0.005);
+    assert!((r[1].as_f64().unwrap() / mph - 16.90).abs() < 0.005);
+    assert!((c1["oscillatory_onset_speed_m_per_s"].as_f64().unwrap() / mph - 35.01).abs() < 0.005);
+    assert!((c1["capsize_time_constant_s"].as_f64().unwrap() - 8.57).abs() < 0.005);
+    assert!((c1["vg_speed_m_per_s"].as_f64().unwrap() / mph - 6.66).abs() < 0.005);
+    assert_eq!(c1["model"], "calspan-reduced");
+    // Configuration 6 has no positive real root at 20 mph: null, not a number.
+    assert!(arr[5]["capsize_time_constant_s"].is_null());
+}
+
+#[test]
+fn indices_json_has_every_documented_key() {
+    let v = json(&["indices", "baseline", "--format", "json"]);
+    for key in [
+        "stable_speed_range_m_per_s",
+        "stable_intervals_m_per_s",
+        "inversion_speed_m_per_s",
+        "vg_speed_m_per_s",
+        "oscillatory_onset_speed_m_per_s",
+        "oscillatory_frequency_at_onset_hz",
+        "oscillatory_natural_frequency_hz",
+        "oscillatory_damping_ratio",
+        "capsize_time_constant_s",
+        "min_free_control_speed_torque_m_per_s",
+        "min_free_control_speed_lean_exact_m_per_s",
+        "model",
+    ] {
+        assert!(v.get(key).is_some(), "missing {key}");
+    }
+    // The reduced model's upper limit is the inversion speed (to the 1e-6 mph promise).
+    let hi = v["stable_speed_range_m_per_s"][1].as_f64().unwrap();
+    let vi = v["inversion_speed_m_per_s"].as_f64().unwrap();
+    assert!((hi - vi).abs() / 0.44704 < 1e-6);
+}
+
+#[test]
+fn roots_json_contract() {
+    let v = json(&[
+        "roots",
+        "baseline",
+        "--speed",
+        "12 mph",
+        "--format",
+        "json",
+        "--model",
+        "calspan-full",
+    ]);
+    assert_eq!(v["model"], "calspan-full");
+    assert!((v["speed_m_per_s"].as_f64().unwrap() - 12.0 * 0.44704).abs() < 1e-12);
+    let roots = v["roots"].as_array().unwrap();
+    assert_eq!(roots.len(), 6);
+    for r in roots {
+        assert!(r["re"].is_f64() && r["im"].is_f64() && r["mode"].is_string());
+    }
+    assert_eq!(
+        roots.iter().filter(|r| r["mode"] == "oscillatory").count(),
+        2
+    );
+}
+
+#[test]
+fn gains_json_contract() {
+    let v = json(&["gains", "baseline", "--speed", "10 mph", "--format", "json"]);
+    for key in [
+        "delta_per_torque",
+        "yaw_rate_per_torque",
+        "roll_per_torque",
+        "roll_per_delta",
+        "yaw_rate_per_delta",
+        "delta_per_lean",
+        "roll_per_lean",
+        "yaw_rate_per_lean",
+    ] {
+        let g = &v[key];
+        assert!(
+            g["exact"].is_f64() && g["reduced"].is_f64() && g["unit"].is_string(),
+            "{key}: {g}"
+        );
+    }
+    // Spec: |r/T| ≈ 50 exact, 45 closed form (deg/s per ft·lb), outside 0.5–1.0.
+    let c = &v["yaw_rate_per_torque_criterion"];
+    assert!((c["exact_deg_per_s_per_ft_lbf"].as_f64().unwrap().abs() - 50.0).abs() < 1.0);
+    assert_eq!(c["exact_meets"], false);
+}
+
+#[test]
+fn lean_gains_are_null_without_rider_parameters() {
+    let dir = tempdir();
+    let text = ok(&["show", "baseline", "--format", "toml"]);
+    let stripped: String = text
+        .lines()
+        .filter(|l| !l.starts_with("rider_"))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    let path = dir.join("no-rider.toml");
+    std::fs::write(&path, stripped).unwrap();
+    let v = json(&[
+        "gains",
+        path.to_str().unwrap(),
+        "--speed",
+        "10 mph",
+        "--format",
+        "json",
+    ]);
+    assert!(v["delta_per_lean"].is_null());
+    assert!(v["delta_per_torque"]["exact"].is_f64());
+}
+
+#[test]
+fn sweep_csv_has_one_row_per_speed() {
+    let csv = ok(&[
+        "sweep", "baseline", "--from", "1 mph", "--to", "40 mph", "--points", "79", "--format",
+        "csv",
+    ]);
+    let lines: Vec<&str> = csv.lines().collect();
+    assert_eq!(lines.len(), 80);
+    assert!(lines[0].starts_with("speed_m_per_s,speed_mph,model,stable,max_re_per_s,root1_mode"));
+    assert!(lines[1].starts_with("0.44704,1,"));
+    assert!(lines[79].contains(",40,"));
+}
+
+fn tempdir() -> PathBuf {
+    let d = std::env::temp_dir().join(format!(
+        "bikestab-cli-test-{}-{}",
+        std::process::id(),
+        rand_suffix()
+    ));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn rand_suffix() -> u128 {
+    std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map(|d| d.as_nanos())
+        .unwrap_or(0)
+}
+
+#[test]
+fn the_same_bicycle_in_si_gives_the_same_indices() {
+    let dir = tempdir();
+    let si = ok(&["show", "baseline", "--format", "toml", "--units", "metric"]);
+    assert!(si.contains(" mm\"") && si.contains(" kg\""));
+    let path = dir.join("suburban-si.toml");
+    std::fs::write(&path, si).unwrap();
+    for model in ["calspan-reduced", "calspan-full"] {
+        let a = json(&["indices", "baseline", "--format", "json", "--model", model]);
+        let b = json(&[
+            "indices",
+            path.to_str().unwrap(),
+            "--format",
+            "json",
+            "--model",
+            model,
+        ]);
+        for key in [
+            "inversion_speed_m_per_s",
+            "vg_speed_m_per_s",
+            "oscillatory_onset_speed_m_per_s",
+            "capsize_time_constant_s",
+            "oscillatory_damping_ratio",
+        ] {
+            let (x, y) = (a[key].as_f64().unwrap(), b[key].as_f64().unwrap());
+            // 12 significant digits in the file; bisection to 1e-7 mph: 1e-8 relative.
+            assert!((x - y).abs() <= 1e-8 * x.abs(), "{model} {key}: {x} vs {y}");
+        }
+    }
+    // The metric file's tables default to km/h.
+    assert!(ok(&["indices", path.to_str().unwrap()]).contains("(km/h)"));
+}
+
+#[test]
+fn tf_reports_model_and_table1() {
+    let t = ok(&[
+        "tf",
+        "baseline",
+        "--speed",
+        "12 mph",
+        "--model",
+        "calspan-full",
+    ]);
+    assert!(t.contains("model calspan-full") && t.contains("Table 1 numerator"));
+    let v = json(&["tf", "baseline", "--speed", "12 mph", "--format", "json"]);
+    assert_eq!(v["model"], "calspan-reduced");
+    assert_eq!(v["numerator"].as_array().unwrap().len(), 5);
+    assert_eq!(v["poles"].as_array().unwrap().len(), 6);
+}
+
+#[test]
+fn show_toml_round_trips_and_presets_list() {
+    let text = ok(&["show", "short-trail", "--format", "toml"]);
+    assert!(text.contains("trail = \"1.0 in\"") && text.contains("ASSUMED"));
+    let list = ok(&["presets"]);
+    for p in PRESETS {
+        assert!(list.contains(p));
+    }
+    assert_eq!(
+        json(&["presets", "--format", "json"])
+            .as_array()
+            .unwrap()
+            .len(),
+        8
+    );
+}
+
+#[test]
+fn bad_input_exits_nonzero_with_one_clear_message() {
+    let cases: &[(&[&str], &str)] = &[
+        (
+            &["roots", "baseline", "--speed", "0 mph"],
+            "greater than zero",
+        ),
+        (
+            &["roots", "baseline", "--speed", "-3 mph"],
+            "greater than zero",
+        ),
+        (&["roots", "baseline", "--speed", "12"], "has no unit"),
+        (
+            &["roots", "baseline", "--speed", "12 lbf"],
+            "expected a speed",
+        ),
+        (
+            &["roots", "baseline", "--speed", "nan mph"],
+            "not a finite number",
+        ),
+        (
+            &["roots", "missing.toml", "--speed", "12 mph"],
+            "does not exist",
+        ),
+        (&["sweep", "baseline", "--points", "0"], "--points 0"),
+        (
+            &["sweep", "baseline", "--from", "30 mph", "--to", "10 mph"],
+            "must be below",
+        ),
+        (
+            &["indices", "baseline", "--max-speed", "0.05 mph"],
+            "--max-speed",
+        ),
+        (
+            &["tf", "baseline", "--speed", "12 mph", "--output", "roll"],
+            "calspan-full",
+        ),
+        (&["show", "baseline", "--format", "csv"], "not available"),
+    ];
+    for (args, needle) in cases {
+        let err = fails(args);
+        assert!(err.contains(needle), "{args:?}: {err}");
+    }
+    // Bad files.
+    let dir = tempdir();
+    let base = ok(&["show", "baseline", "--format", "toml"]);
+    let bad = [
+        (
+            "unknown.toml",
+            format!("{base}color = \"red\"\n"),
+            "unknown key `color`",
+        ),
+        (
+            "nounit.toml",
+            base.replace("trail = \"3.0 in\"", "trail = 3.0"),
+            "must be a string with its unit",
+        ),
+        (
+            "neg.toml",
+            base.replace(
+                "total_weight = \"200.8 lbf\"",
+                "total_weight = \"-200.8 lbf\"",
+            ),
+            "total_weight",
+        ),
+        (
+            "cg.toml",
+            base.replace(
+                "cg_ahead_of_rear_axle = \"16.57 in\"",
+                "cg_ahead_of_rear_axle = \"45 in\"",
+            ),
+            "between the axles",
+        ),
+        (
+            "broken.toml",
+            "wheelbase = \"41.5 in".to_string(),
+            "not a valid TOML",
+        ),
+        (
+            "missing.toml",
+            base.replace("wheel_radius = \"13.6 in\"", ""),
+            "missing key `wheel_radius`",
+        ),
+    ];
+    for (name, text, needle) in bad {
+        let p = dir.join(name);
+        std::fs::write(&p, text).unwrap();
+        let err = fails(&["indices", p.to_str().unwrap()]);
+        assert!(err.contains(needle), "{name}: {err}");
+    }
+}
