@@ -159,7 +159,7 @@ pub struct SweepArgs {
     /// Highest speed, with its unit.
     #[arg(long, default_value = "40 mph", allow_hyphen_values = true)]
     pub to: String,
-    /// Number of speeds, evenly spaced, ends included (1 to 10,000,000).
+    /// Number of speeds, evenly spaced, ends included (1 to 1,000,000; 10,000 for a table).
     #[arg(long, default_value_t = 40)]
     pub points: u64,
     #[command(flatten)]

@@ -295,8 +295,10 @@ fn opt_csv(x: Option<f64>) -> String {
     x.map(|v| v.to_string()).unwrap_or_default()
 }
 
-/// The speeds of a sweep: `points` evenly spaced from `from` to `to`, ends included.
-pub const MAX_SWEEP_POINTS: u64 = 10_000_000;
+/// Most speeds in one sweep (CSV and JSON; the output is built in memory, ~300 bytes a row).
+pub const MAX_SWEEP_POINTS: u64 = 1_000_000;
+/// Most rows of a sweep printed as a table.
+pub const MAX_TABLE_POINTS: u64 = 10_000;
 
 /// `points` speeds evenly spaced in the display unit from `from` to `to` (m/s), ends
 /// included, so that a sweep "from 1 mph to 40 mph" lands on round numbers of mph.
@@ -343,6 +345,12 @@ pub fn sweep_cmd(args: &SweepArgs) -> Result<String> {
     let from = speed_arg("--from", &args.from)?;
     let to = speed_arg("--to", &args.to)?;
     let unit = SpeedUnit::choose(args.common.speed_unit, loaded.units);
+    if args.common.format == Format::Table && args.points > MAX_TABLE_POINTS {
+        bail!(
+            "--points {} is too many rows for a table (at most {MAX_TABLE_POINTS}); use --format csv for up to {MAX_SWEEP_POINTS}",
+            args.points
+        );
+    }
     let speeds = sweep_speeds(from, to, args.points, &unit, &args.from, &args.to)?;
     let rows = sweep(&model, &speeds)?;
     match args.common.format {

@@ -342,6 +342,16 @@ fn bad_input_exits_nonzero_with_one_clear_message() {
         ),
         (&["sweep", "baseline", "--points", "0"], "--points 0"),
         (
+            &["sweep", "baseline", "--points", "20000"],
+            "use --format csv",
+        ),
+        (
+            &[
+                "sweep", "baseline", "--points", "2000000", "--format", "csv",
+            ],
+            "too many",
+        ),
+        (
             &["sweep", "baseline", "--from", "30 mph", "--to", "10 mph"],
             "must be below",
         ),

@@ -2,3 +2,4 @@
 //! and against invariants that any correct implementation satisfies.
 mod invariants;
 mod reference;
+mod robustness;
