@@ -156,7 +156,7 @@ fn the_same_bicycle_in_si_gives_the_same_results() {
     ] {
         assert!(rel(x, y) <= 1e-11, "{x} vs {y}");
     }
-    for id in ModelId::ALL {
+    for id in ModelId::CALSPAN {
         let ia = stability_indices(&Model::new(id, a).unwrap(), &IndexSettings::default()).unwrap();
         let ib = stability_indices(&Model::new(id, b).unwrap(), &IndexSettings::default()).unwrap();
         let (ra, rb) = (ia.stable_range.unwrap(), ib.stable_range.unwrap());

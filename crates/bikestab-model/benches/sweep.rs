@@ -94,7 +94,7 @@ fn main() {
         "{:<18} {:>14} {:>14} {:>16} {:>10}",
         "model", "poly only ns", "cold ns/speed", "sweep ns/speed", "speed-up"
     );
-    for id in ModelId::ALL {
+    for id in ModelId::CALSPAN {
         let model = Model::new(id, bike).expect("valid preset");
         let poly = best_ns_per_speed(|| polynomial_only(&model, &v));
         let cold = best_ns_per_speed(|| cold_sweep(&model, &v));

@@ -1,16 +1,21 @@
 //! The stability indices of the report (sections 2.3–2.5, Table 7), defined as in
 //! `shared/spec/calspan-model.md`.
 //!
-//! Speeds where stability changes are found on a grid from [`IndexSettings::min_speed`] to
-//! [`IndexSettings::max_speed`] and then refined by bisection to
-//! [`IndexSettings::tolerance`] (1e-7 mph by default, so every crossing is good to better
-//! than 1e-6 mph). A stability window narrower than the grid step (0.05 mph by default)
-//! can be missed; nothing else is read off the grid.
+//! Speeds where stability changes are bracketed on a grid from [`IndexSettings::min_speed`]
+//! to [`IndexSettings::max_speed`] (roots followed by continuity, so each crossing is known
+//! to be a real root or a complex pair), then solved on the polynomial criterion of that
+//! crossing (the constant coefficient, or the Hurwitz determinant Δ_{n−1}) by bisection to
+//! machine precision. Where the criterion does not change sign across the bracket, the
+//! crossing is bisected on the roots themselves to [`IndexSettings::tolerance`] (1e-7 mph)
+//! instead. A stability window narrower than the grid step (0.05 mph) can be missed;
+//! nothing else is read off the grid.
 
 use crate::calspan::{equations_of_motion, CalspanBicycle};
+use crate::criteria;
 use crate::gains;
 use crate::model::{check_speed, AnalysisError, Model, ModelId};
-use crate::modes::{modal_roots, Mode};
+use crate::modes::{modal_roots, ModalRoots, Mode, Tracker};
+use num_complex::Complex64;
 
 const MPH: f64 = 0.447_04;
 
@@ -178,9 +183,18 @@ pub struct StabilityIndices {
     pub stable_intervals: Vec<SpeedInterval>,
     /// The widest of them: the report's "speed range for unconditional stability".
     pub stable_range: Option<SpeedInterval>,
-    /// `V_i = √(A l R / (i_F cos σ))` (m/s), where G_Δ changes sign.
+    /// Weave speed (m/s): the lowest speed at which the oscillatory (weave) pair becomes
+    /// stable. Meijaard et al.'s v_w for the Whipple model.
+    pub weave_speed: Option<f64>,
+    /// Capsize speed (m/s): the lowest speed at which the capsize root becomes unstable.
+    /// Meijaard et al.'s v_c for the Whipple model.
+    pub capsize_speed: Option<f64>,
+    /// Where the two real roots that form the oscillatory pair meet (Meijaard et al.'s v_d).
+    pub oscillatory_bifurcation: Option<Bifurcation>,
+    /// `V_i = √(A l R / (i_F cos σ))` (m/s), where G_Δ changes sign (Calspan models).
     pub inversion_speed: Option<f64>,
-    /// `V_G² = (I_3 l cos²σ + I_z t) g R / (i_F (l cos²σ + 2t))` (m/s), section 2.4.
+    /// `V_G² = (I_3 l cos²σ + I_z t) g R / (i_F (l cos²σ + 2t))` (m/s), section 2.4
+    /// (Calspan models).
     pub vg_speed: Option<f64>,
     /// Onset of oscillatory instability above the stable range.
     pub oscillatory_onset: Option<OscillatoryOnset>,
@@ -189,8 +203,17 @@ pub struct StabilityIndices {
     /// 1/λ of the positive real root at [`IndexSettings::capsize_speed`] (s); `None` when
     /// no real root is positive there.
     pub capsize_time_constant: Option<f64>,
-    /// Minimum free-control speeds.
-    pub free_control: FreeControlSpeeds,
+    /// Minimum free-control speeds (Calspan models).
+    pub free_control: Option<FreeControlSpeeds>,
+}
+
+/// A double real root: where two real roots meet and become a complex pair.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Bifurcation {
+    /// Speed (m/s).
+    pub speed: f64,
+    /// The double root (1/s).
+    pub double_root: f64,
 }
 
 /// `V_i = √(A l R / (i_F cos σ))`.
@@ -234,6 +257,109 @@ fn bisect(
     Ok((lo, hi))
 }
 
+/// Which criterion a crossing satisfies.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Crossing {
+    Real,
+    Complex,
+}
+
+fn criterion(model: &Model, v: f64, kind: Crossing) -> Result<Option<f64>, AnalysisError> {
+    let p = model.characteristic(v)?;
+    Ok(match kind {
+        Crossing::Real => criteria::real_crossing(&p),
+        Crossing::Complex => criteria::complex_crossing(&p),
+    })
+}
+
+/// Solves a crossing in `[lo, hi]` on its polynomial criterion to machine precision, or,
+/// when the criterion does not change sign there, by bisection on `fallback` (a predicate
+/// that is false at `lo` and true at `hi`, or the reverse) to `tol`.
+fn solve_crossing(
+    model: &Model,
+    lo: f64,
+    hi: f64,
+    kind: Crossing,
+    tol: f64,
+    fallback: impl FnMut(f64) -> Result<bool, AnalysisError>,
+) -> Result<f64, AnalysisError> {
+    let (c_lo, c_hi) = (criterion(model, lo, kind)?, criterion(model, hi, kind)?);
+    if let (Some(a), Some(b)) = (c_lo, c_hi) {
+        if a != 0.0 && b != 0.0 && (a < 0.0) != (b < 0.0) {
+            let negative_at_lo = a < 0.0;
+            let (mut l, mut h) = (lo, hi);
+            for _ in 0..MAX_BISECTIONS {
+                let mid = 0.5 * (l + h);
+                if mid <= l || mid >= h {
+                    break; // adjacent doubles: done
+                }
+                match criterion(model, mid, kind)? {
+                    Some(c) if c == 0.0 => return Ok(mid),
+                    Some(c) if (c < 0.0) == negative_at_lo => l = mid,
+                    Some(_) => h = mid,
+                    None => break,
+                }
+            }
+            return Ok(0.5 * (l + h));
+        }
+    }
+    let (l, h) = bisect(lo, hi, tol, fallback)?;
+    Ok(0.5 * (l + h))
+}
+
+/// Root of a tracked mode by track id.
+fn by_track(r: &ModalRoots, track: usize) -> Option<Complex64> {
+    r.roots.iter().find(|x| x.track == track).map(|x| x.value)
+}
+
+/// The first speed (after `after`) where the tracked roots of `mode` change the sign of
+/// their real part in the direction `to_unstable`, with the crossing's kind.
+fn first_mode_crossing(
+    grid: &[f64],
+    tracked: &[ModalRoots],
+    mode: Mode,
+    to_unstable: bool,
+    after: f64,
+) -> Option<(usize, Crossing)> {
+    for k in 1..grid.len() {
+        if grid[k - 1] < after {
+            continue;
+        }
+        for r0 in tracked[k - 1]
+            .roots
+            .iter()
+            .filter(|x| x.mode == mode && x.value.im >= 0.0)
+        {
+            let Some(z1) = by_track(&tracked[k], r0.track) else {
+                continue;
+            };
+            let m1 = tracked[k]
+                .roots
+                .iter()
+                .find(|x| x.track == r0.track)
+                .map(|x| x.mode);
+            if m1 != Some(mode) {
+                continue;
+            }
+            let (a, b) = (r0.value.re, z1.re);
+            let crossed = if to_unstable {
+                a < 0.0 && b >= 0.0
+            } else {
+                a >= 0.0 && b < 0.0
+            };
+            if crossed {
+                let kind = if r0.value.im != 0.0 && z1.im != 0.0 {
+                    Crossing::Complex
+                } else {
+                    Crossing::Real
+                };
+                return Some((k, kind));
+            }
+        }
+    }
+    None
+}
+
 /// Computes every index.
 pub fn stability_indices(
     model: &Model,
@@ -243,16 +369,30 @@ pub fn stability_indices(
     let grid = settings.grid();
     let tol = settings.tolerance;
 
-    // Max real part, and max real part among complex roots, on the grid (warm-started).
-    let mut max_re = Vec::with_capacity(grid.len());
-    let mut max_re_complex = Vec::with_capacity(grid.len());
-    let mut prev = model.roots(grid[0])?;
-    for &v in &grid {
-        let r = model.roots_near(v, &prev)?;
-        max_re.push(r.max_real());
-        max_re_complex.push(max_real_complex(r.as_slice()));
-        prev = r;
-    }
+    // Every root on the grid, followed by continuity.
+    let mut tracker = Tracker::new(model)?;
+    let tracked: Vec<ModalRoots> = grid
+        .iter()
+        .map(|&v| tracker.advance_to(v))
+        .collect::<Result<_, _>>()?;
+    let max_re: Vec<f64> = tracked.iter().map(|r| r.max_real()).collect();
+
+    // The kind of the crossing between grid points k−1 and k: the root whose real part
+    // changed sign.
+    let kind_at = |k: usize| -> Crossing {
+        for r0 in &tracked[k - 1].roots {
+            if let Some(z1) = by_track(&tracked[k], r0.track) {
+                if (r0.value.re < 0.0) != (z1.re < 0.0) {
+                    return if r0.value.im != 0.0 && z1.im != 0.0 {
+                        Crossing::Complex
+                    } else {
+                        Crossing::Real
+                    };
+                }
+            }
+        }
+        Crossing::Real
+    };
 
     // Stable intervals.
     let unstable =
@@ -262,8 +402,7 @@ pub fn stability_indices(
     for k in 1..grid.len() {
         let (was, is) = (max_re[k - 1] < 0.0, max_re[k] < 0.0);
         if was != is {
-            let (lo, hi) = bisect(grid[k - 1], grid[k], tol, unstable)?;
-            let v = 0.5 * (lo + hi);
+            let v = solve_crossing(model, grid[k - 1], grid[k], kind_at(k), tol, unstable)?;
             if is {
                 start = Some(Limit::Crossing(v));
             } else if let Some(s) = start.take() {
@@ -285,6 +424,45 @@ pub fn stability_indices(
         .copied()
         .max_by(|a, b| a.width().total_cmp(&b.width()));
 
+    // Weave and capsize speeds, by mode.
+    let weave_speed = match first_mode_crossing(&grid, &tracked, Mode::Oscillatory, false, 0.0) {
+        Some((k, kind)) => {
+            let osc_unstable = |v: f64| -> Result<bool, AnalysisError> {
+                let r = modal_roots(model, v)?;
+                let unstable = r.of_mode(Mode::Oscillatory).any(|x| x.value.re >= 0.0);
+                Ok(unstable)
+            };
+            Some(solve_crossing(
+                model,
+                grid[k - 1],
+                grid[k],
+                kind,
+                tol,
+                osc_unstable,
+            )?)
+        }
+        None => None,
+    };
+    let capsize_speed = match first_mode_crossing(&grid, &tracked, Mode::Capsize, true, 0.0) {
+        Some((k, kind)) => {
+            let cap_unstable = |v: f64| -> Result<bool, AnalysisError> {
+                let r = modal_roots(model, v)?;
+                let unstable = r.of_mode(Mode::Capsize).any(|x| x.value.re >= 0.0);
+                Ok(unstable)
+            };
+            Some(solve_crossing(
+                model,
+                grid[k - 1],
+                grid[k],
+                kind,
+                tol,
+                cap_unstable,
+            )?)
+        }
+        None => None,
+    };
+    let oscillatory_bifurcation = bifurcation(model, &grid, &tracked)?;
+
     // Oscillatory onset: first upward crossing of a complex pair above the lower limit.
     let mut oscillatory_onset = None;
     if let Some(range) = stable_range {
@@ -296,10 +474,17 @@ pub fn stability_indices(
             if grid[k - 1] <= lo_speed {
                 continue;
             }
-            if max_re_complex[k - 1] < 0.0 && max_re_complex[k] >= 0.0 {
-                let (lo, hi) = bisect(grid[k - 1], grid[k], tol, pair_unstable)?;
-                let v = 0.5 * (lo + hi);
-                let at = modal_roots(model, hi)?;
+            let (a, b) = (max_complex(&tracked[k - 1]), max_complex(&tracked[k]));
+            if a < 0.0 && b >= 0.0 {
+                let v = solve_crossing(
+                    model,
+                    grid[k - 1],
+                    grid[k],
+                    Crossing::Complex,
+                    tol,
+                    pair_unstable,
+                )?;
+                let at = modal_roots(model, v)?;
                 let root = at
                     .roots
                     .iter()
@@ -343,20 +528,105 @@ pub fn stability_indices(
         });
     let capsize_time_constant = capsize_root.map(|r| 1.0 / r.value.re);
 
-    let free_control = free_control_speeds(&model.bike, &grid, tol)?;
+    let calspan = model.calspan_bicycle();
+    let free_control = match calspan {
+        Some(b) => Some(free_control_speeds(b, &grid, tol)?),
+        None => None,
+    };
 
     Ok(StabilityIndices {
-        model: model.id,
+        model: model.id(),
         settings: *settings,
         stable_intervals,
         stable_range,
-        inversion_speed: inversion_speed(&model.bike),
-        vg_speed: vg_speed(&model.bike),
+        weave_speed,
+        capsize_speed,
+        oscillatory_bifurcation,
+        inversion_speed: calspan.and_then(inversion_speed),
+        vg_speed: calspan.and_then(vg_speed),
         oscillatory_onset,
         oscillatory_at_eval,
         capsize_time_constant,
         free_control,
     })
+}
+
+fn max_complex(r: &ModalRoots) -> f64 {
+    r.roots
+        .iter()
+        .filter(|x| x.value.im != 0.0)
+        .map(|x| x.value.re)
+        .fold(f64::NEG_INFINITY, f64::max)
+}
+
+/// Where the two real roots of the oscillatory lineage meet, solved by Newton's method on
+/// `p(s; v) = 0, ∂p/∂s(s; v) = 0` from the grid bracket (bounded; `None` if it does not
+/// converge).
+fn bifurcation(
+    model: &Model,
+    grid: &[f64],
+    tracked: &[ModalRoots],
+) -> Result<Option<Bifurcation>, AnalysisError> {
+    for k in 1..grid.len() {
+        let before: Vec<f64> = tracked[k - 1]
+            .of_mode(Mode::OscillatoryReal)
+            .map(|x| x.value.re)
+            .collect();
+        let after = tracked[k].of_mode(Mode::Oscillatory).count();
+        if before.len() != 2 || after != 2 {
+            continue;
+        }
+        let mut v = grid[k - 1];
+        let mut s = 0.5 * (before[0] + before[1]);
+        for _ in 0..60 {
+            let p = model.characteristic(v)?;
+            let pv = model.characteristic_dv(v)?;
+            let ps = p.derivative();
+            let (f1, f2) = (p.eval(s), ps.eval(s));
+            // Jacobian [[p_s, p_v], [p_ss, p_sv]].
+            let (j11, j12) = (ps.eval(s), pv.eval(s));
+            let (j21, j22) = (ps.derivative().eval(s), pv.derivative().eval(s));
+            let det = j11 * j22 - j12 * j21;
+            if det == 0.0 || !det.is_finite() {
+                break;
+            }
+            let ds = (f1 * j22 - j12 * f2) / det;
+            let dv = (j11 * f2 - j21 * f1) / det;
+            s -= ds;
+            v -= dv;
+            if !(v.is_finite() && s.is_finite()) || v <= 0.0 {
+                break;
+            }
+            if dv.abs() <= 4.0 * f64::EPSILON * v.abs()
+                && ds.abs() <= 4.0 * f64::EPSILON * s.abs().max(1e-300)
+            {
+                return Ok(Some(Bifurcation {
+                    speed: v,
+                    double_root: s,
+                }));
+            }
+        }
+        // A converged pair of iterates at the rounding floor also counts.
+        if v.is_finite()
+            && v > grid[k - 1] - (grid[k] - grid[k - 1])
+            && v < grid[k] + (grid[k] - grid[k - 1])
+        {
+            let p = model.characteristic(v)?;
+            let scale = p
+                .coeffs()
+                .iter()
+                .rev()
+                .fold(0.0, |acc: f64, &a| acc * s.abs() + a.abs());
+            if p.eval(s).abs() <= 1e-12 * scale {
+                return Ok(Some(Bifurcation {
+                    speed: v,
+                    double_root: s,
+                }));
+            }
+        }
+        return Ok(None);
+    }
+    Ok(None)
 }
 
 fn max_real_complex(z: &[num_complex::Complex64]) -> f64 {

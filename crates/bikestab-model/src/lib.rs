@@ -35,6 +35,7 @@
 #![allow(clippy::needless_range_loop)]
 #![warn(missing_docs)]
 pub mod calspan;
+mod criteria;
 pub mod gains;
 pub mod indices;
 mod linalg;
@@ -47,3 +48,4 @@ mod testdata;
 #[cfg(test)]
 mod tests;
 pub mod transfer;
+pub mod whipple;

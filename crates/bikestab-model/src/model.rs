@@ -2,6 +2,7 @@
 
 use crate::calspan::{self, CalspanBicycle, CalspanForm};
 use crate::poly::Poly;
+use crate::whipple::{BenchmarkMatrices, WhippleBicycle, WhippleParameterError};
 
 /// Identifies a model in every output.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -10,17 +11,26 @@ pub enum ModelId {
     CalspanReduced,
     /// The exact determinant of the report's 4×4 equations of motion (section 2.1).
     CalspanFull,
+    /// The linearised Carvallo–Whipple benchmark of Meijaard et al. (2007): no tyre slip.
+    Whipple,
 }
 
 impl ModelId {
     /// Every model, in the order the tool lists them.
-    pub const ALL: [ModelId; 2] = [ModelId::CalspanReduced, ModelId::CalspanFull];
+    pub const ALL: [ModelId; 3] = [
+        ModelId::CalspanReduced,
+        ModelId::CalspanFull,
+        ModelId::Whipple,
+    ];
+    /// The two Calspan models.
+    pub const CALSPAN: [ModelId; 2] = [ModelId::CalspanReduced, ModelId::CalspanFull];
 
     /// The model's name on the command line and in JSON.
     pub fn name(self) -> &'static str {
         match self {
             ModelId::CalspanReduced => "calspan-reduced",
             ModelId::CalspanFull => "calspan-full",
+            ModelId::Whipple => "whipple",
         }
     }
 
@@ -33,7 +43,15 @@ impl ModelId {
             ModelId::CalspanFull => {
                 "Calspan 1976 4-DOF equations of motion, exact 4x4 polynomial determinant (section 2.1)"
             }
+            ModelId::Whipple => {
+                "Carvallo-Whipple benchmark, Meijaard et al. 2007 (knife-edge wheels, no tyre slip)"
+            }
         }
+    }
+
+    /// `true` for the two Calspan models.
+    pub fn is_calspan(self) -> bool {
+        matches!(self, ModelId::CalspanReduced | ModelId::CalspanFull)
     }
 
     /// Parses a name given by [`ModelId::name`].
@@ -51,10 +69,14 @@ impl std::fmt::Display for ModelId {
 /// A bicycle together with the model that analyses it.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Model {
-    /// Which model.
-    pub id: ModelId,
-    /// The bicycle, in the Calspan parameterisation.
-    pub bike: CalspanBicycle,
+    id: ModelId,
+    params: Params,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Params {
+    Calspan(CalspanBicycle),
+    Whipple(WhippleBicycle, BenchmarkMatrices),
 }
 
 /// Why an analysis could not be done.
@@ -69,6 +91,9 @@ pub enum AnalysisError {
     /// A bicycle parameter is out of range.
     #[error(transparent)]
     Parameter(#[from] calspan::ParameterError),
+    /// A benchmark parameter is out of range.
+    #[error(transparent)]
+    WhippleParameter(#[from] WhippleParameterError),
     /// The roots could not be found to the required accuracy.
     #[error("at {speed} m/s: {source}")]
     Roots {
@@ -98,25 +123,106 @@ pub enum AnalysisError {
 }
 
 impl Model {
-    /// A validated model.
+    /// A validated Calspan model (`id` must be one of [`ModelId::CALSPAN`]).
     pub fn new(id: ModelId, bike: CalspanBicycle) -> Result<Model, AnalysisError> {
+        if !id.is_calspan() {
+            return Err(AnalysisError::Unsupported(format!(
+                "the {} model needs a bicycle in the benchmark parameterisation (Meijaard et al. 2007); a Calspan bicycle file does not hold its inertia tensors",
+                id.name()
+            )));
+        }
         bike.validate()?;
-        Ok(Model { id, bike })
+        Ok(Model {
+            id,
+            params: Params::Calspan(bike),
+        })
+    }
+
+    /// A validated Whipple (benchmark) model.
+    pub fn whipple(bike: WhippleBicycle) -> Result<Model, AnalysisError> {
+        bike.validate()?;
+        Ok(Model {
+            id: ModelId::Whipple,
+            params: Params::Whipple(bike, BenchmarkMatrices::from_bicycle(&bike)),
+        })
+    }
+
+    /// Which model.
+    pub fn id(&self) -> ModelId {
+        self.id
+    }
+
+    /// The Calspan parameters, for the Calspan models.
+    pub fn calspan_bicycle(&self) -> Option<&CalspanBicycle> {
+        match &self.params {
+            Params::Calspan(b) => Some(b),
+            Params::Whipple(..) => None,
+        }
+    }
+
+    /// The benchmark parameters and matrices, for the Whipple model.
+    pub fn whipple_bicycle(&self) -> Option<(&WhippleBicycle, &BenchmarkMatrices)> {
+        match &self.params {
+            Params::Whipple(b, m) => Some((b, m)),
+            Params::Calspan(_) => None,
+        }
     }
 
     /// Degree of the characteristic polynomial (number of roots).
     pub fn order(&self) -> usize {
-        6
+        match self.params {
+            Params::Calspan(_) => 6,
+            Params::Whipple(..) => 4,
+        }
+    }
+
+    /// Rejects speeds at which this model is undefined: the Calspan models divide by V
+    /// (V > 0); the Whipple model is defined at rest (V ≥ 0).
+    pub fn check_speed(&self, v: f64) -> Result<(), AnalysisError> {
+        match self.params {
+            Params::Calspan(_) => check_speed(v),
+            Params::Whipple(..) if v.is_finite() && v >= 0.0 => Ok(()),
+            Params::Whipple(..) => Err(AnalysisError::InvalidArgument(format!(
+                "speed {v} m/s is not allowed for the whipple model: give a finite speed of zero or more"
+            ))),
+        }
     }
 
     /// The characteristic polynomial at speed `v` (m/s).
     pub fn characteristic(&self, v: f64) -> Result<Poly, AnalysisError> {
-        check_speed(v)?;
-        let p = match self.id {
-            ModelId::CalspanReduced => calspan::characteristic(&self.bike, CalspanForm::Reduced, v),
-            ModelId::CalspanFull => calspan::characteristic(&self.bike, CalspanForm::Full, v),
-        };
-        Ok(p)
+        self.check_speed(v)?;
+        Ok(match (&self.params, self.id) {
+            (Params::Calspan(b), ModelId::CalspanReduced) => {
+                calspan::characteristic(b, CalspanForm::Reduced, v)
+            }
+            (Params::Calspan(b), _) => calspan::characteristic(b, CalspanForm::Full, v),
+            (Params::Whipple(b, m), _) => m.characteristic(b.g, v),
+        })
+    }
+
+    /// ∂/∂v of the characteristic polynomial's coefficients: exact for the Whipple model
+    /// (its coefficients are polynomials in v), a central difference for the Calspan
+    /// models (step 1e-6 v; used only for Newton steps, whose result does not depend on it).
+    pub fn characteristic_dv(&self, v: f64) -> Result<Poly, AnalysisError> {
+        self.check_speed(v)?;
+        match &self.params {
+            Params::Whipple(b, m) => {
+                // a_k(v) = Σ_j α_kj v^j with j ≤ 4: differentiate by sampling the exact
+                // polynomial in v at five points (exact up to rounding for degree ≤ 4).
+                let h = 1e-3 * v.max(1.0);
+                let p = |x: f64| m.characteristic(b.g, x);
+                let (pm2, pm1, pp1, pp2) = (p(v - 2.0 * h), p(v - h), p(v + h), p(v + 2.0 * h));
+                let d = (pm2 - pp2 + (pp1 - pm1).scale(8.0)).scale(1.0 / (12.0 * h));
+                Ok(d)
+            }
+            Params::Calspan(_) => {
+                let h = 1e-6 * v;
+                let lo = self.characteristic((v - h).max(0.5 * v))?;
+                let hi = self.characteristic(v + h)?;
+                let span = v + h - (v - h).max(0.5 * v);
+                Ok((hi - lo).scale(1.0 / span))
+            }
+        }
     }
 
     /// The roots at speed `v` (m/s), unlabelled.

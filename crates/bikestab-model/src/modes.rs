@@ -14,7 +14,7 @@
 //! A pair formed from roots of different lineages takes the lineage that ranks first in
 //! Weave > Steer > Capsize > Castor.
 
-use crate::model::{AnalysisError, Model};
+use crate::model::{AnalysisError, Model, ModelId};
 use crate::roots::Roots;
 use num_complex::Complex64;
 
@@ -58,6 +58,27 @@ impl Mode {
             Mode::Capsize => "capsize",
             Mode::FastReal => "fast-real",
             Mode::SecondOscillatory => "second-oscillatory",
+        }
+    }
+
+    /// Machine-readable name in the vocabulary of a model: the Whipple model's modes are
+    /// the benchmark's weave, capsize and castering.
+    pub fn key_for(self, model: ModelId) -> &'static str {
+        match (model, self) {
+            (ModelId::Whipple, Mode::Oscillatory) => "weave",
+            (ModelId::Whipple, Mode::OscillatoryReal) => "weave-real",
+            (ModelId::Whipple, Mode::FastReal) => "castering",
+            _ => self.key(),
+        }
+    }
+
+    /// Human-readable name in the vocabulary of a model.
+    pub fn label_for(self, model: ModelId) -> &'static str {
+        match (model, self) {
+            (ModelId::Whipple, Mode::Oscillatory) => "weave",
+            (ModelId::Whipple, Mode::OscillatoryReal) => "weave (real, not yet a pair)",
+            (ModelId::Whipple, Mode::FastReal) => "castering",
+            _ => self.label(),
         }
     }
 
@@ -213,7 +234,17 @@ impl Tracker {
     /// Moves to speed `v` (m/s) in steps no larger than [`MAX_STEP_RATIO`], and returns
     /// the labelled roots there.
     pub fn advance_to(&mut self, v: f64) -> Result<ModalRoots, AnalysisError> {
-        crate::model::check_speed(v)?;
+        self.model.check_speed(v)?;
+        if v == 0.0 {
+            // Only the Whipple model is defined at rest: approach it, then take the last
+            // small step in one go (the roots are continuous in v there).
+            self.advance_to(1e-3 * ANCHOR_SPEED)?;
+            self.step(0.0)?;
+            return Ok(self.current());
+        }
+        if self.speed == 0.0 {
+            self.step(1e-3 * ANCHOR_SPEED)?;
+        }
         let ratio = v / self.speed;
         let steps = (ratio.ln().abs() / MAX_STEP_RATIO.ln()).ceil().max(1.0);
         // Bounded: a finite positive v gives a finite number of steps; cap it regardless.

@@ -7,11 +7,16 @@
 //! the poles are the model's roots.
 //!
 //! The reduced model provides only the report's Table 1, `δ/T = N_δ(s) / Δ_T(s)`.
+//!
+//! The Whipple model `A(s) q = (0, T)`, `A(s) = M s² + v C1 s + g K0 + v² K2`, gives
+//! `δ/T = A_φφ(s)/det A`, `φ/T = −A_φδ(s)/det A`, and the yaw rate from the kinematic
+//! relation `ψ̇ = (v δ + c δ̇) cos λ / w` (Meijaard et al. 2007, eq. 5.2).
 
 use crate::calspan::{equations_of_motion, reduced_coefficients, CalspanBicycle};
-use crate::model::{check_speed, AnalysisError, Model, ModelId};
+use crate::model::{AnalysisError, Model, ModelId};
 use crate::poly::Poly;
 use crate::roots::{self, Roots};
+use crate::whipple::{BenchmarkMatrices, WhippleBicycle};
 
 /// A control input.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -155,10 +160,9 @@ pub fn transfer_function(
     input: Input,
     output: Output,
 ) -> Result<TransferFunction, AnalysisError> {
-    check_speed(v)?;
-    let bike = &model.bike;
-    let (numerator, denominator) = match model.id {
-        ModelId::CalspanFull => {
+    model.check_speed(v)?;
+    let (numerator, denominator) = match (model.id(), model.calspan_bicycle(), model.whipple_bicycle()) {
+        (ModelId::CalspanFull, Some(bike), _) => {
             let m = equations_of_motion(bike, v);
             let num = match input {
                 Input::SteerTorque => m.cofactor(3, output.column()).scale(v),
@@ -174,7 +178,7 @@ pub fn transfer_function(
             };
             (num, m.det())
         }
-        ModelId::CalspanReduced => match (input, output) {
+        (ModelId::CalspanReduced, Some(bike), _) => match (input, output) {
             (Input::SteerTorque, Output::Steer) => {
                 (table1_numerator(bike, v), reduced_coefficients(bike, v).poly())
             }
@@ -186,7 +190,10 @@ pub fn transfer_function(
                 )))
             }
         },
+        (_, _, Some((b, mats))) => whipple_transfer(b, mats, v, input, output)?,
+        _ => return Err(AnalysisError::Unsupported("no transfer function for this model".into())),
     };
+
     let poles =
         roots::solve(&denominator).map_err(|source| AnalysisError::Roots { speed: v, source })?;
     let zeros = match numerator.degree() {
@@ -196,7 +203,7 @@ pub fn transfer_function(
         }
     };
     Ok(TransferFunction {
-        model: model.id,
+        model: model.id(),
         speed: v,
         input,
         output,
@@ -205,4 +212,42 @@ pub fn transfer_function(
         poles,
         zeros,
     })
+}
+
+fn whipple_transfer(
+    b: &WhippleBicycle,
+    m: &BenchmarkMatrices,
+    v: f64,
+    input: Input,
+    output: Output,
+) -> Result<(Poly, Poly), AnalysisError> {
+    if input != Input::SteerTorque {
+        return Err(AnalysisError::Unsupported(
+            "the whipple model has no rider-lean input (its rider is rigid); use the steer-torque input".into(),
+        ));
+    }
+    let a = |i: usize, j: usize| {
+        Poly::quadratic(
+            b.g * m.k0[i][j] + v * v * m.k2[i][j],
+            v * m.c1[i][j],
+            m.m[i][j],
+        )
+    };
+    let det = m.characteristic(b.g, v);
+    let num = match output {
+        Output::Steer => a(0, 0),
+        Output::Roll => -a(0, 1),
+        Output::YawRate => {
+            let cl = b.lambda.cos();
+            a(0, 0)
+                .checked_mul(&Poly::quadratic(v * cl / b.w, b.c * cl / b.w, 0.0))
+                .unwrap_or_default()
+        }
+        Output::Sideslip => {
+            return Err(AnalysisError::Unsupported(
+                "the whipple model has no sideslip: its wheels roll without slipping".into(),
+            ))
+        }
+    };
+    Ok((num, det))
 }

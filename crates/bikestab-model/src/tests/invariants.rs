@@ -74,7 +74,7 @@ fn full_model_roots_make_the_equations_of_motion_singular() {
 fn every_root_has_a_small_backward_error_in_both_models() {
     // The solver guarantees 1e-10 on the scaled polynomial; here it is re-checked on the
     // unscaled one for every configuration over the whole speed range.
-    for id in ModelId::ALL {
+    for id in ModelId::CALSPAN {
         for bike in configurations() {
             let m = Model::new(id, bike).unwrap();
             for k in 1..=200 {
@@ -94,7 +94,7 @@ fn every_root_has_a_small_backward_error_in_both_models() {
 fn warm_started_sweep_agrees_with_cold_solves() {
     // Warm starts change the work, never the answer: each root agrees with a cold solve
     // to 1e-9 relative (simple roots; the sweep avoids exact double roots).
-    for id in ModelId::ALL {
+    for id in ModelId::CALSPAN {
         let m = Model::new(id, baseline()).unwrap();
         let mut prev = m.roots(0.3).unwrap();
         for k in 1..2000 {
@@ -320,7 +320,7 @@ fn lean_free_control_speed_printed_form_is_near_the_exact_zero() {
 fn mode_labels_do_not_depend_on_the_sweep_resolution() {
     // Labels come from continuity, not list position: a coarse and a fine sweep label the
     // roots at their common speeds identically.
-    for id in ModelId::ALL {
+    for id in ModelId::CALSPAN {
         for bike in configurations() {
             let m = Model::new(id, bike).unwrap();
             let coarse: Vec<f64> = (1..=20).map(|k| k as f64 * 4.0 * MPH).collect();

@@ -67,7 +67,7 @@ fn random_bicycles_never_panic_and_never_give_nan() {
         let bike = random_bike(&mut r);
         bike.validate()
             .expect("generator stays inside the valid domain");
-        for id in ModelId::ALL {
+        for id in ModelId::CALSPAN {
             let m = Model::new(id, bike).unwrap();
             match stability_indices(&m, &settings) {
                 Ok(ix) => {

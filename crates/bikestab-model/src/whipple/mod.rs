@@ -1,0 +1,418 @@
+//! The linearised Carvallo–Whipple bicycle of Meijaard, Papadopoulos, Ruina and Schwab
+//! (2007), "Linearized dynamics equations for the balance and steer of a bicycle: a
+//! benchmark and review", Proc. R. Soc. A 463:1955–1982 (the *benchmark*).
+//!
+//! Equations (eq. 5.3 of the paper): `M q̈ + v C1 q̇ + (g K0 + v² K2) q = f`, with
+//! `q = (φ, δ)` roll and steer, and M, C1, K0, K2 from the 25 parameters by the closed forms
+//! of its Appendix A ([`BenchmarkMatrices::from_bicycle`]). Axes as in the paper: x forward,
+//! z down (so `z_B = −0.9 m` is 0.9 m above the ground), λ the steer-axis tilt from the
+//! vertical.
+
+mod convert;
+
+pub use convert::{
+    to_calspan, CalspanConversion, ConversionLoss, DEFAULT_NORMALISED_CORNERING_STIFFNESS,
+};
+
+use crate::poly::Poly;
+
+/// The benchmark's 25 parameters plus g, SI (Table 1 of the paper for the benchmark bicycle).
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[allow(missing_docs)]
+pub struct WhippleBicycle {
+    /// Wheelbase w (m).
+    pub w: f64,
+    /// Trail c (m), horizontal, at the ground.
+    pub c: f64,
+    /// Steer-axis tilt λ from the vertical (rad).
+    pub lambda: f64,
+    /// Gravity g (m/s²).
+    pub g: f64,
+    pub r_r: f64,
+    pub m_r: f64,
+    pub i_rxx: f64,
+    pub i_ryy: f64,
+    pub x_b: f64,
+    pub z_b: f64,
+    pub m_b: f64,
+    pub i_bxx: f64,
+    pub i_byy: f64,
+    pub i_bzz: f64,
+    pub i_bxz: f64,
+    pub x_h: f64,
+    pub z_h: f64,
+    pub m_h: f64,
+    pub i_hxx: f64,
+    pub i_hyy: f64,
+    pub i_hzz: f64,
+    pub i_hxz: f64,
+    pub r_f: f64,
+    pub m_f: f64,
+    pub i_fxx: f64,
+    pub i_fyy: f64,
+}
+
+/// A benchmark parameter outside what the model allows.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{field} = {value} is not allowed: {allowed}")]
+pub struct WhippleParameterError {
+    /// The parameter, by its BicycleParameters name (`w`, `lam`, `IBxx`, …).
+    pub field: &'static str,
+    /// The offending value (SI).
+    pub value: f64,
+    /// What is allowed.
+    pub allowed: String,
+}
+
+impl WhippleBicycle {
+    /// Table 1 of the paper: the benchmark bicycle.
+    pub const BENCHMARK: WhippleBicycle = WhippleBicycle {
+        w: 1.02,
+        c: 0.08,
+        lambda: std::f64::consts::PI / 10.0,
+        g: 9.81,
+        r_r: 0.3,
+        m_r: 2.0,
+        i_rxx: 0.0603,
+        i_ryy: 0.12,
+        x_b: 0.3,
+        z_b: -0.9,
+        m_b: 85.0,
+        i_bxx: 9.2,
+        i_byy: 11.0,
+        i_bzz: 2.8,
+        i_bxz: 2.4,
+        x_h: 0.9,
+        z_h: -0.7,
+        m_h: 4.0,
+        i_hxx: 0.05892,
+        i_hyy: 0.06,
+        i_hzz: 0.00708,
+        i_hxz: -0.00756,
+        r_f: 0.35,
+        m_f: 3.0,
+        i_fxx: 0.1405,
+        i_fyy: 0.28,
+    };
+
+    /// The parameters with their BicycleParameters names, in the paper's order.
+    pub fn named(&self) -> [(&'static str, f64); 26] {
+        [
+            ("w", self.w),
+            ("c", self.c),
+            ("lam", self.lambda),
+            ("g", self.g),
+            ("rR", self.r_r),
+            ("mR", self.m_r),
+            ("IRxx", self.i_rxx),
+            ("IRyy", self.i_ryy),
+            ("xB", self.x_b),
+            ("zB", self.z_b),
+            ("mB", self.m_b),
+            ("IBxx", self.i_bxx),
+            ("IByy", self.i_byy),
+            ("IBzz", self.i_bzz),
+            ("IBxz", self.i_bxz),
+            ("xH", self.x_h),
+            ("zH", self.z_h),
+            ("mH", self.m_h),
+            ("IHxx", self.i_hxx),
+            ("IHyy", self.i_hyy),
+            ("IHzz", self.i_hzz),
+            ("IHxz", self.i_hxz),
+            ("rF", self.r_f),
+            ("mF", self.m_f),
+            ("IFxx", self.i_fxx),
+            ("IFyy", self.i_fyy),
+        ]
+    }
+
+    /// Checks the parameters: finite; positive wheelbase, radii, gravity and rear-frame
+    /// mass; non-negative other masses; |λ| < 90°; every inertia tensor positive definite.
+    pub fn validate(&self) -> Result<(), WhippleParameterError> {
+        let err = |field: &'static str, value: f64, allowed: &str| {
+            Err(WhippleParameterError {
+                field,
+                value,
+                allowed: allowed.to_string(),
+            })
+        };
+        for (field, value) in self.named() {
+            if !value.is_finite() {
+                return err(field, value, "a finite number");
+            }
+        }
+        for (field, value) in [
+            ("w", self.w),
+            ("rR", self.r_r),
+            ("rF", self.r_f),
+            ("g", self.g),
+            ("mB", self.m_b),
+        ] {
+            if value <= 0.0 {
+                return err(field, value, "a value greater than zero");
+            }
+        }
+        for (field, value) in [("mR", self.m_r), ("mH", self.m_h), ("mF", self.m_f)] {
+            if value < 0.0 {
+                return err(field, value, "a mass of zero or more");
+            }
+        }
+        if self.m_h + self.m_f <= 0.0 {
+            return err("mH", self.m_h, "a front assembly with mass (mH + mF > 0)");
+        }
+        if self.lambda.abs() >= std::f64::consts::FRAC_PI_2 {
+            return err("lam", self.lambda, "|lam| < pi/2 rad (90 deg)");
+        }
+        for (field, value) in [
+            ("IRxx", self.i_rxx),
+            ("IRyy", self.i_ryy),
+            ("IFxx", self.i_fxx),
+            ("IFyy", self.i_fyy),
+        ] {
+            if value <= 0.0 {
+                return err(
+                    field,
+                    value,
+                    "a wheel moment of inertia greater than zero (positive definite tensor)",
+                );
+            }
+        }
+        for (body, xx, yy, zz, xz) in [
+            ("B", self.i_bxx, self.i_byy, self.i_bzz, self.i_bxz),
+            ("H", self.i_hxx, self.i_hyy, self.i_hzz, self.i_hxz),
+        ] {
+            let (fxx, fyy, fzz, fxz) = match body {
+                "B" => ("IBxx", "IByy", "IBzz", "IBxz"),
+                _ => ("IHxx", "IHyy", "IHzz", "IHxz"),
+            };
+            for (f, v) in [(fxx, xx), (fyy, yy), (fzz, zz)] {
+                if v <= 0.0 {
+                    return err(f, v, &format!("a positive moment of inertia (the tensor of body {body} must be positive definite)"));
+                }
+            }
+            if xx * zz - xz * xz <= 0.0 {
+                return err(
+                    fxz,
+                    xz,
+                    &format!("|{fxz}| < sqrt({fxx} {fzz}) = {:.6} kg*m^2: the inertia tensor of body {body} must be positive definite", (xx * zz).sqrt()),
+                );
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The benchmark's coefficient matrices, indices `[row][col]` over `(φ, δ)`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BenchmarkMatrices {
+    /// Mass matrix M.
+    pub m: [[f64; 2]; 2],
+    /// Velocity-proportional damping-like matrix C1.
+    pub c1: [[f64; 2]; 2],
+    /// Gravity stiffness K0.
+    pub k0: [[f64; 2]; 2],
+    /// Velocity-squared stiffness K2.
+    pub k2: [[f64; 2]; 2],
+}
+
+/// Intermediate quantities of Appendix A, useful for conversions.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[allow(missing_docs)]
+pub struct BenchmarkComposite {
+    pub m_t: f64,
+    pub x_t: f64,
+    pub z_t: f64,
+    pub i_txx: f64,
+    pub i_txz: f64,
+    pub i_tzz: f64,
+    pub m_a: f64,
+    pub x_a: f64,
+    pub z_a: f64,
+    pub i_axx: f64,
+    pub i_axz: f64,
+    pub i_azz: f64,
+    pub u_a: f64,
+    pub i_all: f64,
+    pub i_alx: f64,
+    pub i_alz: f64,
+    pub mu: f64,
+    pub s_r: f64,
+    pub s_f: f64,
+    pub s_t: f64,
+    pub s_a: f64,
+}
+
+impl BenchmarkComposite {
+    /// Appendix A, eqs. (A1)–(A20) of the paper.
+    pub fn from_bicycle(b: &WhippleBicycle) -> BenchmarkComposite {
+        let WhippleBicycle {
+            w,
+            c,
+            lambda,
+            r_r,
+            m_r,
+            i_rxx,
+            i_ryy,
+            x_b,
+            z_b,
+            m_b,
+            i_bxx,
+            i_bzz,
+            i_bxz,
+            x_h,
+            z_h,
+            m_h,
+            i_hxx,
+            i_hzz,
+            i_hxz,
+            r_f,
+            m_f,
+            i_fxx,
+            i_fyy,
+            ..
+        } = *b;
+        let (sl, cl) = lambda.sin_cos();
+        // Whole bicycle (A1–A5); wheels are symmetric: I_Rzz = I_Rxx, I_Fzz = I_Fxx.
+        let m_t = m_r + m_b + m_h + m_f;
+        let x_t = (x_b * m_b + x_h * m_h + w * m_f) / m_t;
+        let z_t = (-r_r * m_r + z_b * m_b + z_h * m_h - r_f * m_f) / m_t;
+        let i_txx = i_rxx
+            + i_bxx
+            + i_hxx
+            + i_fxx
+            + m_r * r_r * r_r
+            + m_b * z_b * z_b
+            + m_h * z_h * z_h
+            + m_f * r_f * r_f;
+        let i_txz = i_bxz + i_hxz - m_b * x_b * z_b - m_h * x_h * z_h + m_f * w * r_f;
+        let i_tzz = i_rxx + i_bzz + i_hzz + i_fxx + m_b * x_b * x_b + m_h * x_h * x_h + m_f * w * w;
+        // Front assembly A = H + F (A6–A11).
+        let m_a = m_h + m_f;
+        let x_a = (x_h * m_h + w * m_f) / m_a;
+        let z_a = (z_h * m_h - r_f * m_f) / m_a;
+        let i_axx = i_hxx + i_fxx + m_h * (z_h - z_a).powi(2) + m_f * (r_f + z_a).powi(2);
+        let i_axz = i_hxz - m_h * (x_h - x_a) * (z_h - z_a) + m_f * (w - x_a) * (r_f + z_a);
+        let i_azz = i_hzz + i_fxx + m_h * (x_h - x_a).powi(2) + m_f * (w - x_a).powi(2);
+        // A's c.o.m. ahead of the steer axis, and its inertias about that axis (A12–A15).
+        let u_a = (x_a - w - c) * cl - z_a * sl;
+        let i_all = m_a * u_a * u_a + i_axx * sl * sl + 2.0 * i_axz * sl * cl + i_azz * cl * cl;
+        let i_alx = -m_a * u_a * z_a + i_axx * sl + i_axz * cl;
+        let i_alz = m_a * u_a * x_a + i_axz * sl + i_azz * cl;
+        // Trail ratio and gyrostatic coefficients (A16–A20).
+        let mu = c / w * cl;
+        let s_r = i_ryy / r_r;
+        let s_f = i_fyy / r_f;
+        let s_t = s_r + s_f;
+        let s_a = m_a * u_a + mu * m_t * x_t;
+        BenchmarkComposite {
+            m_t,
+            x_t,
+            z_t,
+            i_txx,
+            i_txz,
+            i_tzz,
+            m_a,
+            x_a,
+            z_a,
+            i_axx,
+            i_axz,
+            i_azz,
+            u_a,
+            i_all,
+            i_alx,
+            i_alz,
+            mu,
+            s_r,
+            s_f,
+            s_t,
+            s_a,
+        }
+    }
+}
+
+impl BenchmarkMatrices {
+    /// M, C1, K0, K2 from the parameters (Appendix A, eqs. A21–A26).
+    pub fn from_bicycle(b: &WhippleBicycle) -> BenchmarkMatrices {
+        let q = BenchmarkComposite::from_bicycle(b);
+        let (sl, cl) = b.lambda.sin_cos();
+        let w = b.w;
+        let m = [
+            [q.i_txx, q.i_alx + q.mu * q.i_txz],
+            [
+                q.i_alx + q.mu * q.i_txz,
+                q.i_all + 2.0 * q.mu * q.i_alz + q.mu * q.mu * q.i_tzz,
+            ],
+        ];
+        let k0 = [[q.m_t * q.z_t, -q.s_a], [-q.s_a, -q.s_a * sl]];
+        let k2 = [
+            [0.0, (q.s_t - q.m_t * q.z_t) * cl / w],
+            [0.0, (q.s_a + q.s_f * sl) * cl / w],
+        ];
+        let c1 = [
+            [
+                0.0,
+                q.mu * q.s_t + q.s_f * cl + q.i_txz * cl / w - q.mu * q.m_t * q.z_t,
+            ],
+            [
+                -(q.mu * q.s_t + q.s_f * cl),
+                q.i_alz * cl / w + q.mu * (q.s_a + q.i_tzz * cl / w),
+            ],
+        ];
+        BenchmarkMatrices { m, c1, k0, k2 }
+    }
+
+    /// `det(M s² + v C1 s + g K0 + v² K2)`, a quartic in s (ascending coefficients).
+    pub fn characteristic(&self, g: f64, v: f64) -> Poly {
+        let (m, c, k0, k2) = (&self.m, &self.c1, &self.k0, &self.k2);
+        let k = |i: usize, j: usize| g * k0[i][j] + v * v * k2[i][j];
+        let det2 = |a: [[f64; 2]; 2]| a[0][0] * a[1][1] - a[0][1] * a[1][0];
+        // Mixed terms of det(A s² + B s + C): the s^k coefficient pairs entries of degrees
+        // that sum to k.
+        let mix = |a: &dyn Fn(usize, usize) -> f64, b: &dyn Fn(usize, usize) -> f64| {
+            a(0, 0) * b(1, 1) + b(0, 0) * a(1, 1) - a(0, 1) * b(1, 0) - b(0, 1) * a(1, 0)
+        };
+        let mm = |i: usize, j: usize| m[i][j];
+        let cc = |i: usize, j: usize| v * c[i][j];
+        let kk = |i: usize, j: usize| k(i, j);
+        let a4 = det2(*m);
+        let a3 = mix(&mm, &cc);
+        let a2 = mix(&mm, &kk) + (cc(0, 0) * cc(1, 1) - cc(0, 1) * cc(1, 0));
+        let a1 = mix(&cc, &kk);
+        let a0 = k(0, 0) * k(1, 1) - k(0, 1) * k(1, 0);
+        Poly::from_ascending(&[a0, a1, a2, a3, a4]).unwrap_or_default()
+    }
+
+    /// The capsize speed in closed form: where `det(g K0 + v² K2) = 0`, a quadratic in v²
+    /// (linear for every Whipple bicycle, whose K2 has a zero first column). The smallest
+    /// positive root, or `None`.
+    pub fn capsize_speed(&self, g: f64) -> Option<f64> {
+        let (k0, k2) = (&self.k0, &self.k2);
+        // det(g K0 + u K2) = α u² + β u + γ with u = v².
+        let alpha = k2[0][0] * k2[1][1] - k2[0][1] * k2[1][0];
+        let beta = g
+            * (k0[0][0] * k2[1][1] + k2[0][0] * k0[1][1]
+                - k0[0][1] * k2[1][0]
+                - k2[0][1] * k0[1][0]);
+        let gamma = g * g * (k0[0][0] * k0[1][1] - k0[0][1] * k0[1][0]);
+        let mut us = Vec::new();
+        if alpha == 0.0 {
+            if beta != 0.0 {
+                us.push(-gamma / beta);
+            }
+        } else {
+            let disc = beta * beta - 4.0 * alpha * gamma;
+            if disc >= 0.0 {
+                let q = -0.5 * (beta + beta.signum() * disc.sqrt());
+                us.push(q / alpha);
+                if q != 0.0 {
+                    us.push(gamma / q);
+                }
+            }
+        }
+        us.into_iter()
+            .filter(|u| u.is_finite() && *u > 0.0)
+            .map(f64::sqrt)
+            .min_by(f64::total_cmp)
+    }
+}
