@@ -1,13 +1,13 @@
 //! `cargo bench -p bikestab-model --bench sweep`: nanoseconds per root solve over a sweep
-//! of 10⁵ speeds, for both Calspan models, against a cold-start baseline measured in the
-//! same run.
+//! of 10⁵ speeds, for the two Calspan models and the Whipple benchmark bicycle, against a
+//! cold-start baseline measured in the same run.
 //!
 //! A sweep is the inner loop of every later feature (plots, maps, the web page), so this
 //! is the figure the README states. Each measurement is the best of several repetitions
 //! (the minimum is the least noisy estimate of the cost on an otherwise idle core).
 
 use bikestab_model::calspan::{CalspanBicycle, RiderLean, STANDARD_GRAVITY};
-use bikestab_model::model::{Model, ModelId};
+use bikestab_model::model::{Model, ModelId, RootFollower};
 use bikestab_model::roots::{self, Roots};
 use std::hint::black_box;
 use std::time::Instant;
@@ -65,11 +65,13 @@ fn best_ns_per_speed(mut f: impl FnMut() -> f64) -> f64 {
 }
 
 fn warm_sweep(model: &Model, v: &[f64]) -> f64 {
-    let mut prev: Roots = model.roots(v[0]).expect("roots");
+    // What every sweep of the tool does: each solve starts from the extrapolation of the
+    // previous two (RootFollower).
+    let mut follow = RootFollower::new(model);
     let mut acc = 0.0;
     for &s in v {
-        prev = model.roots_near(s, &prev).expect("roots");
-        acc += prev.max_real();
+        let r: Roots = follow.next(s).expect("roots");
+        acc += r.max_real();
     }
     acc
 }
@@ -102,6 +104,22 @@ fn main() {
         println!(
             "{:<18} {:>14.1} {:>14.1} {:>16.1} {:>9.1}x",
             id.name(),
+            poly,
+            cold,
+            warm,
+            cold / warm
+        );
+    }
+    {
+        use bikestab_model::whipple::WhippleBicycle;
+        let model = Model::whipple(WhippleBicycle::BENCHMARK).expect("benchmark is valid");
+        // 0.45 to 17.9 m/s, the same range as the Calspan sweeps.
+        let poly = best_ns_per_speed(|| polynomial_only(&model, &v));
+        let cold = best_ns_per_speed(|| cold_sweep(&model, &v));
+        let warm = best_ns_per_speed(|| warm_sweep(&model, &v));
+        println!(
+            "{:<18} {:>14.1} {:>14.1} {:>16.1} {:>9.1}x",
+            "whipple",
             poly,
             cold,
             warm,

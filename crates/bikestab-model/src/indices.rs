@@ -293,11 +293,16 @@ fn solve_crossing(
                 if mid <= l || mid >= h {
                     break; // adjacent doubles: done
                 }
-                match criterion(model, mid, kind)? {
-                    Some(c) if c == 0.0 => return Ok(mid),
-                    Some(c) if (c < 0.0) == negative_at_lo => l = mid,
-                    Some(_) => h = mid,
-                    None => break,
+                let Some(c) = criterion(model, mid, kind)? else {
+                    break;
+                };
+                if c == 0.0 {
+                    return Ok(mid);
+                }
+                if (c < 0.0) == negative_at_lo {
+                    l = mid;
+                } else {
+                    h = mid;
                 }
             }
             return Ok(0.5 * (l + h));

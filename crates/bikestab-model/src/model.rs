@@ -243,6 +243,63 @@ impl Model {
     }
 }
 
+/// Follows the roots of a model along a sequence of speeds, starting each solve from the
+/// extrapolation of the last three (see [`crate::roots::extrapolate`]). The answer does not
+/// depend on the starting point (every root is residual-checked), only the work does.
+#[derive(Clone, Debug)]
+pub struct RootFollower {
+    model: Model,
+    /// The last three solved speeds, their roots and root structure, in a ring (the
+    /// newest at `head`).
+    ring: [(f64, crate::roots::Roots, u32); 3],
+    head: usize,
+    len: usize,
+}
+
+impl RootFollower {
+    /// A follower with no history.
+    pub fn new(model: &Model) -> RootFollower {
+        RootFollower {
+            model: *model,
+            ring: [(0.0, crate::roots::Roots::default(), 0); 3],
+            head: 0,
+            len: 0,
+        }
+    }
+
+    /// Starts the history at `v` with known roots (e.g. from a cold solve).
+    pub fn with_start(model: &Model, v: f64, roots: crate::roots::Roots) -> RootFollower {
+        let mut f = RootFollower::new(model);
+        f.push(v, roots);
+        f
+    }
+
+    fn push(&mut self, v: f64, roots: crate::roots::Roots) {
+        self.head = (self.head + 1) % 3;
+        self.ring[self.head] = (v, roots, roots.structure());
+        self.len = (self.len + 1).min(3);
+    }
+
+    /// The roots at `v`, in the order of the previous call's roots wherever the warm start
+    /// holds.
+    pub fn next(&mut self, v: f64) -> Result<crate::roots::Roots, AnalysisError> {
+        let roots = if self.len == 0 {
+            self.model.roots(v)?
+        } else {
+            // Oldest first, as `extrapolate` expects.
+            let at = |k: usize| &self.ring[(self.head + 3 - k) % 3];
+            let guess = match self.len {
+                1 => at(0).1,
+                2 => crate::roots::extrapolate(&[at(1), at(0)], v),
+                _ => crate::roots::extrapolate(&[at(2), at(1), at(0)], v),
+            };
+            self.model.roots_near(v, &guess)?
+        };
+        self.push(v, roots);
+        Ok(roots)
+    }
+}
+
 /// Rejects speeds at which the models are undefined.
 pub fn check_speed(v: f64) -> Result<(), AnalysisError> {
     if v.is_finite() && v > 0.0 {

@@ -194,6 +194,7 @@ impl ModalRoots {
 #[derive(Clone, Debug)]
 pub struct Tracker {
     model: Model,
+    follower: crate::model::RootFollower,
     speed: f64,
     roots: Roots,
     lineage: [Lineage; 8],
@@ -219,6 +220,7 @@ impl Tracker {
         }
         Ok(Tracker {
             model: *model,
+            follower: crate::model::RootFollower::with_start(model, ANCHOR_SPEED, roots),
             speed: ANCHOR_SPEED,
             roots,
             lineage,
@@ -262,7 +264,7 @@ impl Tracker {
     }
 
     fn step(&mut self, v: f64) -> Result<(), AnalysisError> {
-        let new = self.model.roots_near(v, &self.roots)?;
+        let new = self.follower.next(v)?;
         let perm = match_roots(self.roots.as_slice(), new.as_slice());
         let mut lineage = [Lineage::Castor; 8];
         let mut track = [0usize; 8];

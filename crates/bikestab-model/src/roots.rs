@@ -136,6 +136,86 @@ pub fn solve_near(p: &Poly, previous: &Roots) -> Result<Roots, RootError> {
     solve_impl(p, Some(previous))
 }
 
+impl Roots {
+    /// A signature of the structure: for each root, whether it is real, the upper or the
+    /// lower member of a pair. Two root sets with equal signatures can be extrapolated
+    /// root by root.
+    pub fn structure(&self) -> u32 {
+        let mut sig = self.n as u32;
+        for z in self.as_slice() {
+            let code = if z.im == 0.0 {
+                0
+            } else if z.im > 0.0 {
+                1
+            } else {
+                2
+            };
+            sig = sig * 3 + code;
+        }
+        sig
+    }
+}
+
+/// Lagrange extrapolation to speed `v` of root sets known at earlier speeds (`history`,
+/// oldest first, each with its [`Roots::structure`]): quadratic through the last three,
+/// linear through the last two, over those that share the most recent set's structure;
+/// with fewer than two, the most recent set itself. The result is only a starting guess
+/// for a warm-started solve.
+pub fn extrapolate(history: &[&(f64, Roots, u32)], v: f64) -> Roots {
+    let Some(&&(v2, last, sig)) = history.last() else {
+        return Roots::new();
+    };
+    let len = history.len();
+    let usable = history
+        .iter()
+        .rev()
+        .take(3)
+        .take_while(|h| h.2 == sig)
+        .count();
+    let out = match usable {
+        3 => {
+            let (v0, r0) = (history[len - 3].0, &history[len - 3].1);
+            let (v1, r1) = (history[len - 2].0, &history[len - 2].1);
+            let (d01, d02, d12) = (v0 - v1, v0 - v2, v1 - v2);
+            if d01 == 0.0 || d02 == 0.0 || d12 == 0.0 {
+                return last;
+            }
+            let w0 = (v - v1) * (v - v2) / (d01 * d02);
+            let w1 = -(v - v0) * (v - v2) / (d01 * d12);
+            let w2 = (v - v0) * (v - v1) / (d02 * d12);
+            if !(w0.is_finite() && w1.is_finite() && w2.is_finite()) {
+                return last;
+            }
+            let mut out = last;
+            for i in 0..last.n {
+                out.z[i] = r0.z[i] * w0 + r1.z[i] * w1 + last.z[i] * w2;
+            }
+            out
+        }
+        2 => {
+            let (v1, r1) = (history[len - 2].0, &history[len - 2].1);
+            if v1 == v2 {
+                return last;
+            }
+            let t = (v - v2) / (v2 - v1);
+            if !t.is_finite() {
+                return last;
+            }
+            let mut out = last;
+            for i in 0..last.n {
+                out.z[i] = last.z[i] + (last.z[i] - r1.z[i]) * t;
+            }
+            out
+        }
+        _ => return last,
+    };
+    // Real weights keep the structure exactly: combinations of exactly real roots stay
+    // exactly real, and of exact conjugate pairs stay exact conjugates, bit for bit.
+    // (Coincident guesses are harmless: the Newton path rejects them and the Aberth path
+    // separates them.)
+    out
+}
+
 /// Backward error of `z` as a root of `p`: `|p(z)| / Σ|a_k||z|^k`.
 pub fn backward_error(p: &Poly, z: Complex64) -> f64 {
     let r = z.norm();
@@ -210,7 +290,36 @@ fn horner(q: &[f64], z: Complex64) -> (Complex64, Complex64, f64) {
     (p, d, b)
 }
 
+/// The warm path for the common case, without the general preamble: the previous roots
+/// have the polynomial's degree (4 or 6), none is zero, and the coefficients are finite
+/// with non-zero ends.
+#[inline]
+fn solve_warm_fast(p: &Poly, prev: &Roots) -> Option<Roots> {
+    let c = p.coeffs();
+    let n = prev.n;
+    if !(n == 4 || n == 6) || c[0] == 0.0 || c[n] == 0.0 {
+        return None;
+    }
+    if !c[..=n].iter().all(|v| v.is_finite()) || c[n + 1..].iter().any(|&v| v != 0.0) {
+        return None;
+    }
+    let mut out = Roots {
+        z: [Roots::EMPTY; 8],
+        n,
+    };
+    let ok = match n {
+        4 => newton_fast::<4>(c, &prev.z[..4], &mut out.z[..4]),
+        _ => newton_fast::<6>(c, &prev.z[..6], &mut out.z[..6]),
+    };
+    ok.then_some(out)
+}
+
 fn solve_impl(p: &Poly, previous: Option<&Roots>) -> Result<Roots, RootError> {
+    if let Some(prev) = previous {
+        if let Some(r) = solve_warm_fast(p, prev) {
+            return Ok(r);
+        }
+    }
     let (degree, zeros) = validate(p)?;
     let mut out = Roots::new();
     for _ in 0..zeros {
@@ -240,7 +349,12 @@ fn solve_impl(p: &Poly, previous: Option<&Roots>) -> Result<Roots, RootError> {
     if warm && n > 2 {
         let q = &p.coeffs()[zeros..=degree];
         let mut z = [Complex64::new(0.0, 0.0); 8];
-        if newton_polish(q, &guess[..n], &mut z[..n]) {
+        let polished = match (zeros, degree) {
+            (0, 4) => newton_fast::<4>(p.coeffs(), &guess[..n], &mut z[..n]),
+            (0, 6) => newton_fast::<6>(p.coeffs(), &guess[..n], &mut z[..n]),
+            _ => newton_polish(q, &guess[..n], &mut z[..n]),
+        };
+        if polished {
             for zi in &z[..n] {
                 out.push(*zi);
             }
@@ -317,12 +431,158 @@ fn small_degree(q: &[f64], z: &mut [Complex64]) {
     }
 }
 
+/// Newton polishing for a polynomial of degree `DEG` with no zero roots, stored unshifted
+/// in `q` (`q[k]` multiplies `s^k`): the same acceptance rules as [`newton_polish`], with
+/// Horner's recurrences unrolled at compile time, one root at a time.
+fn newton_fast<const DEG: usize>(
+    q: &[f64; Poly::CAPACITY],
+    guess: &[Complex64],
+    z: &mut [Complex64],
+) -> bool {
+    const TOL: f64 = 16.0 * f64::EPSILON;
+    const FINAL_STEP: f64 = 1e-8;
+    if guess.len() != DEG || z.len() != DEG || DEG >= Poly::CAPACITY {
+        return false;
+    }
+    let bound = |r: f64| {
+        let mut b = q[DEG].abs();
+        for k in (0..DEG).rev() {
+            b = b * r + q[k].abs();
+        }
+        b
+    };
+    let mut i = 0;
+    while i < DEG {
+        let g = guess[i];
+        if g.im == 0.0 {
+            let x0 = g.re;
+            let b = bound(x0.abs());
+            let mut x = x0;
+            let mut ok = false;
+            for _ in 0..MAX_NEWTON_ITERATIONS {
+                let (mut p, mut d) = (q[DEG], 0.0);
+                for k in (0..DEG).rev() {
+                    d = d * x + p;
+                    p = p * x + q[k];
+                }
+                if p.abs() <= TOL * b {
+                    ok = true;
+                    break;
+                }
+                if d == 0.0 {
+                    break;
+                }
+                let dx = p / d;
+                x -= dx;
+                let within = p.abs() <= BACKWARD_ERROR_TOLERANCE * b;
+                if (within && dx.abs() <= FINAL_STEP * x.abs()) || dx.abs() <= TOL * x.abs() {
+                    ok = within;
+                    break;
+                }
+            }
+            if !ok || !x.is_finite() || (x - x0).abs() > 1e-3 * x0.abs() {
+                return false;
+            }
+            z[i] = Complex64::new(x, 0.0);
+            i += 1;
+        } else {
+            if i + 1 >= DEG || guess[i + 1] != g.conj() {
+                return false;
+            }
+            let w0 = Complex64::new(g.re, g.im.abs());
+            let b = bound(w0.norm_sqr().sqrt());
+            let (mut wr, mut wi) = (w0.re, w0.im);
+            let mut ok = false;
+            for _ in 0..MAX_NEWTON_ITERATIONS {
+                let (mut pr, mut pi, mut dr, mut di) = (q[DEG], 0.0, 0.0, 0.0);
+                for k in (0..DEG).rev() {
+                    let ndr = dr * wr - di * wi + pr;
+                    let ndi = dr * wi + di * wr + pi;
+                    let npr = pr * wr - pi * wi + q[k];
+                    let npi = pr * wi + pi * wr;
+                    dr = ndr;
+                    di = ndi;
+                    pr = npr;
+                    pi = npi;
+                }
+                let v2 = pr * pr + pi * pi;
+                let d2 = dr * dr + di * di;
+                if v2 <= (TOL * b) * (TOL * b) {
+                    ok = true;
+                    break;
+                }
+                if d2 == 0.0 {
+                    break;
+                }
+                // (pr + i pi) / (dr + i di)
+                let sr = (pr * dr + pi * di) / d2;
+                let si = (pi * dr - pr * di) / d2;
+                wr -= sr;
+                wi -= si;
+                let tol = BACKWARD_ERROR_TOLERANCE * b;
+                let within = v2 <= tol * tol;
+                let (step2, size2) = (sr * sr + si * si, wr * wr + wi * wi);
+                if (within && step2 <= FINAL_STEP * FINAL_STEP * size2)
+                    || step2 <= TOL * TOL * size2
+                {
+                    ok = within;
+                    break;
+                }
+            }
+            let w = Complex64::new(wr, wi.abs());
+            if !ok
+                || !w.is_finite()
+                || w.im * w.im <= 1e-12 * w.norm_sqr()
+                || (w - w0).norm_sqr() > 1e-6 * w0.norm_sqr()
+            {
+                return false;
+            }
+            z[i] = w;
+            z[i + 1] = w.conj();
+            i += 2;
+        }
+    }
+    distinct_and_complete(&q[..=DEG], z)
+}
+
+/// The polished roots are distinct, and none is lost: their sum is −q_{n−1}/q_n (Vieta).
+fn distinct_and_complete(q: &[f64], z: &[Complex64]) -> bool {
+    let n = z.len();
+    for a in 0..n {
+        for b in a + 1..n {
+            let scale = z[a].norm_sqr().max(z[b].norm_sqr());
+            if (z[a] - z[b]).norm_sqr() <= 1e-12 * scale {
+                return false;
+            }
+        }
+    }
+    let sum: Complex64 = z.iter().sum();
+    // Σ|z| bounded by the 1-norm (no square roots).
+    let abs_sum: f64 = z.iter().map(|w| w.re.abs() + w.im.abs()).sum();
+    let expected = -q[n - 1] / q[n];
+    (sum.re - expected).abs() <= 1e-9 * abs_sum.max(expected.abs())
+        && sum.im.abs() <= 1e-9 * abs_sum
+}
+
 /// Newton polishing of every previous root; `true` when the result is trustworthy.
+fn newton_polish(q: &[f64], guess: &[Complex64], z: &mut [Complex64]) -> bool {
+    match q.len() - 1 {
+        4 => newton_polish_deg::<4>(q, guess, z),
+        6 => newton_polish_deg::<6>(q, guess, z),
+        _ => newton_polish_deg::<0>(q, guess, z),
+    }
+}
+
+/// [`newton_polish`] for a degree fixed at compile time (or read from `q` when `DEG = 0`).
 ///
 /// All real roots are iterated in lockstep, and so are all pairs (one member each): the
 /// Horner recurrences of different roots are independent, so evaluating them together
 /// lets the processor overlap them instead of waiting on one dependency chain at a time.
-fn newton_polish(q: &[f64], guess: &[Complex64], z: &mut [Complex64]) -> bool {
+fn newton_polish_deg<const DEG: usize>(
+    q: &[f64],
+    guess: &[Complex64],
+    z: &mut [Complex64],
+) -> bool {
     // Converged when the residual is at Horner's rounding bound (2n ulps of Σ|q_k||z|^k),
     // or the step is at the rounding level of the root.
     const TOL: f64 = 16.0 * f64::EPSILON;
@@ -332,7 +592,12 @@ fn newton_polish(q: &[f64], guess: &[Complex64], z: &mut [Complex64]) -> bool {
     // confirming evaluation.
     const FINAL_STEP: f64 = 1e-8;
     let n = guess.len();
-    let deg = q.len() - 1;
+    // DEG is the degree when known at compile time (4: Whipple, 6: Calspan), so that the
+    // Horner loops unroll; 0 means "read it from q".
+    let deg = if DEG == 0 { q.len() - 1 } else { DEG };
+    if deg != q.len() - 1 {
+        return false;
+    }
 
     // Split the previous roots into reals and pair representatives (Im > 0), remembering
     // where each goes in the output (pairs are stored as (z, z̄), adjacent).
@@ -365,23 +630,39 @@ fn newton_polish(q: &[f64], guess: &[Complex64], z: &mut [Complex64]) -> bool {
     let mut w_done = [false; 4];
     let mut x_ok = [false; 8];
     let mut w_ok = [false; 4];
+    // The residual scale Σ|q_k||z|^k at the starting points. The iterates must stay within
+    // 1e-3 (relative) of them (checked below), so the scale stays within ~1 % and need not
+    // be recomputed at every step.
+    let x0 = xs;
+    let w0 = ws;
+    let mut b = [0.0f64; 8];
+    for l in 0..nr {
+        let ax = xs[l].abs();
+        b[l] = q[..=deg]
+            .iter()
+            .rev()
+            .fold(0.0, |acc, c| acc * ax + c.abs());
+    }
+    let mut cb = [0.0f64; 4];
+    for l in 0..np {
+        let aw = ws[l].norm_sqr().sqrt();
+        cb[l] = q[..=deg]
+            .iter()
+            .rev()
+            .fold(0.0, |acc, c| acc * aw + c.abs());
+    }
     for _ in 0..MAX_NEWTON_ITERATIONS {
         // Real roots, all lanes together.
         let mut p = [0.0f64; 8];
         let mut d = [0.0f64; 8];
-        let mut b = [0.0f64; 8];
-        let mut ax = [0.0f64; 8];
         for l in 0..nr {
             p[l] = q[deg];
-            b[l] = q[deg].abs();
-            ax[l] = xs[l].abs();
         }
         for k in (0..deg).rev() {
-            let (c, ac) = (q[k], q[k].abs());
+            let c = q[k];
             for l in 0..nr {
                 d[l] = d[l] * xs[l] + p[l];
                 p[l] = p[l] * xs[l] + c;
-                b[l] = b[l] * ax[l] + ac;
             }
         }
         for l in 0..nr {
@@ -407,19 +688,14 @@ fn newton_polish(q: &[f64], guess: &[Complex64], z: &mut [Complex64]) -> bool {
         // Pairs, all lanes together.
         let mut cp = [Complex64::new(0.0, 0.0); 4];
         let mut cd = [Complex64::new(0.0, 0.0); 4];
-        let mut cb = [0.0f64; 4];
-        let mut aw = [0.0f64; 4];
         for l in 0..np {
             cp[l] = Complex64::new(q[deg], 0.0);
-            cb[l] = q[deg].abs();
-            aw[l] = ws[l].norm_sqr().sqrt();
         }
         for k in (0..deg).rev() {
-            let (c, ac) = (q[k], q[k].abs());
+            let c = q[k];
             for l in 0..np {
                 cd[l] = cd[l] * ws[l] + cp[l];
                 cp[l] = cp[l] * ws[l] + c;
-                cb[l] = cb[l] * aw[l] + ac;
             }
         }
         for l in 0..np {
@@ -451,7 +727,7 @@ fn newton_polish(q: &[f64], guess: &[Complex64], z: &mut [Complex64]) -> bool {
         }
     }
     for l in 0..nr {
-        if !x_ok[l] || !xs[l].is_finite() {
+        if !x_ok[l] || !xs[l].is_finite() || (xs[l] - x0[l]).abs() > 1e-3 * x0[l].abs() {
             return false;
         }
         z[x_at[l]] = Complex64::new(xs[l], 0.0);
@@ -460,7 +736,11 @@ fn newton_polish(q: &[f64], guess: &[Complex64], z: &mut [Complex64]) -> bool {
         let w = ws[l];
         // A pair whose imaginary part collapses is about to split into two real roots:
         // leave that to the simultaneous iteration.
-        if !w_ok[l] || !w.is_finite() || w.im * w.im <= 1e-12 * w.norm_sqr() {
+        if !w_ok[l]
+            || !w.is_finite()
+            || w.im * w.im <= 1e-12 * w.norm_sqr()
+            || (w - w0[l]).norm_sqr() > 1e-6 * w0[l].norm_sqr()
+        {
             return false;
         }
         let w = Complex64::new(w.re, w.im.abs());

@@ -6,6 +6,9 @@
 //! units in 1e-15, so 1e-12 relative is a strict test that still leaves room for the
 //! published rounding.
 
+// The paper's values are quoted digit for digit, as published.
+#![allow(clippy::excessive_precision)]
+
 use crate::indices::{stability_indices, IndexSettings};
 use crate::model::Model;
 use crate::modes::{modal_roots, Mode};
