@@ -1,13 +1,17 @@
 //! # bikestab-input
 //!
 //! The edge between users and the SI model: quantities with units ([`units`]), Calspan
-//! bicycle files in TOML ([`bicycle`]), and the built-in presets ([`presets`]).
+//! bicycle files in TOML ([`bicycle`]), bicycles in the benchmark parameterisation of
+//! Meijaard et al. 2007 and BicycleParameters' files ([`benchmark`]), and the built-in
+//! presets ([`presets`]).
 //! Converting units happens here and nowhere else.
 #![warn(missing_docs)]
 
+pub mod benchmark;
 pub mod bicycle;
 pub mod presets;
 pub mod units;
 
+pub use benchmark::{benchmark_to_toml, BenchmarkFormat, LoadedBenchmark};
 pub use bicycle::{load_file, parse_bicycle, to_toml, InputError, LoadedBicycle, UnitSystem};
-pub use presets::{load_bicycle, Preset, PRESETS};
+pub use presets::{load_any, load_bicycle, parse_any, AnyBicycle, Preset, PRESETS};

@@ -121,3 +121,96 @@ pub fn load_bicycle(spec: &str) -> Result<LoadedBicycle, InputError> {
         presets: names(),
     })
 }
+
+/// The benchmark bicycle of Meijaard et al. (2007), Table 1.
+pub const BENCHMARK_PRESET: &str = include_str!("../presets/benchmark.toml");
+
+/// A bicycle in either parameterisation.
+#[derive(Clone, Debug, PartialEq)]
+pub enum AnyBicycle {
+    /// The Calspan parameterisation.
+    Calspan(LoadedBicycle),
+    /// The benchmark parameterisation (Meijaard et al. 2007).
+    Benchmark(crate::benchmark::LoadedBenchmark),
+}
+
+impl AnyBicycle {
+    /// Its name.
+    pub fn name(&self) -> &str {
+        match self {
+            AnyBicycle::Calspan(b) => &b.name,
+            AnyBicycle::Benchmark(b) => &b.name,
+        }
+    }
+    /// Where it came from.
+    pub fn origin(&self) -> &str {
+        match self {
+            AnyBicycle::Calspan(b) => &b.origin,
+            AnyBicycle::Benchmark(b) => &b.origin,
+        }
+    }
+    /// Its notes.
+    pub fn notes(&self) -> Option<&str> {
+        match self {
+            AnyBicycle::Calspan(b) => b.notes.as_deref(),
+            AnyBicycle::Benchmark(b) => b.notes.as_deref(),
+        }
+    }
+}
+
+/// `true` when a TOML text is in the benchmark parameterisation.
+fn is_benchmark_toml(text: &str) -> bool {
+    text.parse::<toml::Table>()
+        .map(|t| t.contains_key("parameterization") || t.contains_key("w"))
+        .unwrap_or(false)
+}
+
+/// Parses text of any supported format; `origin` is its name in messages and decides the
+/// format by extension (`.txt`: BicycleParameters text, `.yml`/`.yaml`: BicycleParameters
+/// YAML, anything else TOML, benchmark when it has `parameterization` or `w`).
+pub fn parse_any(text: &str, origin: &str) -> Result<AnyBicycle, InputError> {
+    let lower = origin.to_ascii_lowercase();
+    if lower.ends_with(".txt") {
+        return Ok(AnyBicycle::Benchmark(
+            crate::benchmark::parse_bicycleparameters_text(text, origin)?,
+        ));
+    }
+    if lower.ends_with(".yml") || lower.ends_with(".yaml") {
+        return Ok(AnyBicycle::Benchmark(
+            crate::benchmark::parse_bicycleparameters_yaml(text, origin)?,
+        ));
+    }
+    if is_benchmark_toml(text) {
+        return Ok(AnyBicycle::Benchmark(
+            crate::benchmark::parse_benchmark_toml(text, origin)?,
+        ));
+    }
+    Ok(AnyBicycle::Calspan(parse_bicycle(text, origin)?))
+}
+
+/// Loads `spec`, a path to a file of any supported format or a preset name (the Calspan
+/// presets and `benchmark`). A path that exists wins over a preset of the same name.
+pub fn load_any(spec: &str) -> Result<AnyBicycle, InputError> {
+    let path = std::path::Path::new(spec);
+    if path.exists() {
+        let text = std::fs::read_to_string(path).map_err(|source| InputError::Read {
+            path: spec.to_string(),
+            source,
+        })?;
+        return parse_any(&text, spec);
+    }
+    if spec == "benchmark" || spec == "meijaard2007" {
+        return Ok(AnyBicycle::Benchmark(
+            crate::benchmark::parse_benchmark_toml(BENCHMARK_PRESET, "preset:benchmark")?,
+        ));
+    }
+    match load_bicycle(spec) {
+        Ok(b) => Ok(AnyBicycle::Calspan(b)),
+        Err(InputError::NotFound { name, why, presets }) => Err(InputError::NotFound {
+            name,
+            why,
+            presets: format!("{presets}, benchmark"),
+        }),
+        Err(e) => Err(e),
+    }
+}

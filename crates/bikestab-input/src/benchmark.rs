@@ -1,0 +1,449 @@
+//! Bicycles in the benchmark parameterisation of Meijaard et al. (2007), in three formats:
+//!
+//! * a bikestab TOML file (`parameterization = "benchmark"`, every value a string with its
+//!   unit, BicycleParameters' key names);
+//! * BicycleParameters' `*Benchmark.txt` files, one `name = value+/-uncertainty` per line, SI;
+//! * BicycleParameters' YAML parameter sets (`parameterization`, `values`, …), SI; a `v`
+//!   entry there is a speed, not a parameter, and is ignored.
+//!
+//! Every one of the 26 parameters must be given, each once; unknown names are errors.
+//! Uncertainties are kept for display and never change the nominal values.
+
+use crate::bicycle::InputError;
+use crate::units::{parse_quantity, Kind};
+use bikestab_model::whipple::WhippleBicycle;
+
+/// The file formats.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum BenchmarkFormat {
+    /// bikestab TOML with units.
+    Toml,
+    /// BicycleParameters `name = value+/-uncertainty` text.
+    BicycleParametersText,
+    /// BicycleParameters YAML parameter set.
+    BicycleParametersYaml,
+}
+
+/// A bicycle read in the benchmark parameterisation.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LoadedBenchmark {
+    /// Its name.
+    pub name: String,
+    /// Free-text notes.
+    pub notes: Option<String>,
+    /// The 26 parameters, SI.
+    pub bike: WhippleBicycle,
+    /// One-sigma uncertainties by parameter name, where the file gives them (SI).
+    pub uncertainties: Vec<(&'static str, f64)>,
+    /// Tyre cornering stiffnesses for the Calspan models (N/rad), when the file gives them.
+    pub cornering_stiffness: Option<(f64, f64)>,
+    /// Where it came from.
+    pub origin: String,
+    /// Which format.
+    pub format: BenchmarkFormat,
+}
+
+/// The 26 names, in the paper's order, with what each is.
+pub const BENCHMARK_KEYS: [(&str, Kind, &str); 26] = [
+    ("w", Kind::Length, "wheelbase"),
+    ("c", Kind::Length, "trail"),
+    ("lam", Kind::Angle, "steer-axis tilt from vertical"),
+    ("g", Kind::Acceleration, "gravity"),
+    ("rR", Kind::Length, "rear wheel radius"),
+    ("mR", Kind::Mass, "rear wheel mass"),
+    (
+        "IRxx",
+        Kind::Inertia,
+        "rear wheel inertia about its diameter",
+    ),
+    ("IRyy", Kind::Inertia, "rear wheel spin inertia"),
+    (
+        "xB",
+        Kind::Length,
+        "rear frame c.o.m., forward of the rear contact",
+    ),
+    (
+        "zB",
+        Kind::Length,
+        "rear frame c.o.m., z down (negative: above ground)",
+    ),
+    ("mB", Kind::Mass, "rear frame (and rider) mass"),
+    ("IBxx", Kind::Inertia, "rear frame inertia"),
+    ("IByy", Kind::Inertia, "rear frame inertia"),
+    ("IBzz", Kind::Inertia, "rear frame inertia"),
+    ("IBxz", Kind::Inertia, "rear frame product of inertia"),
+    ("xH", Kind::Length, "front frame c.o.m., forward"),
+    ("zH", Kind::Length, "front frame c.o.m., z down"),
+    ("mH", Kind::Mass, "front frame (fork, handlebar) mass"),
+    ("IHxx", Kind::Inertia, "front frame inertia"),
+    ("IHyy", Kind::Inertia, "front frame inertia"),
+    ("IHzz", Kind::Inertia, "front frame inertia"),
+    ("IHxz", Kind::Inertia, "front frame product of inertia"),
+    ("rF", Kind::Length, "front wheel radius"),
+    ("mF", Kind::Mass, "front wheel mass"),
+    (
+        "IFxx",
+        Kind::Inertia,
+        "front wheel inertia about its diameter",
+    ),
+    ("IFyy", Kind::Inertia, "front wheel spin inertia"),
+];
+
+fn key_index(name: &str) -> Option<usize> {
+    BENCHMARK_KEYS.iter().position(|(k, _, _)| *k == name)
+}
+
+fn assemble(values: &[Option<f64>; 26], origin: &str) -> Result<WhippleBicycle, InputError> {
+    let missing: Vec<&str> = BENCHMARK_KEYS
+        .iter()
+        .zip(values.iter())
+        .filter(|(_, v)| v.is_none())
+        .map(|((k, _, _), _)| *k)
+        .collect();
+    if !missing.is_empty() {
+        return Err(InputError::MissingKey {
+            origin: origin.to_string(),
+            key: missing.join("`, `"),
+            meaning: "benchmark parameters (Meijaard et al. 2007, Table 1)",
+            expected: "every one of the 26 benchmark parameters",
+        });
+    }
+    let v = |k: &str| key_index(k).and_then(|i| values[i]).unwrap_or(0.0);
+    let b = WhippleBicycle {
+        w: v("w"),
+        c: v("c"),
+        lambda: v("lam"),
+        g: v("g"),
+        r_r: v("rR"),
+        m_r: v("mR"),
+        i_rxx: v("IRxx"),
+        i_ryy: v("IRyy"),
+        x_b: v("xB"),
+        z_b: v("zB"),
+        m_b: v("mB"),
+        i_bxx: v("IBxx"),
+        i_byy: v("IByy"),
+        i_bzz: v("IBzz"),
+        i_bxz: v("IBxz"),
+        x_h: v("xH"),
+        z_h: v("zH"),
+        m_h: v("mH"),
+        i_hxx: v("IHxx"),
+        i_hyy: v("IHyy"),
+        i_hzz: v("IHzz"),
+        i_hxz: v("IHxz"),
+        r_f: v("rF"),
+        m_f: v("mF"),
+        i_fxx: v("IFxx"),
+        i_fyy: v("IFyy"),
+    };
+    b.validate().map_err(|e| {
+        let unit = match key_index(e.field).map(|i| BENCHMARK_KEYS[i].1) {
+            Some(Kind::Length) => "m",
+            Some(Kind::Angle) => "rad",
+            Some(Kind::Mass) => "kg",
+            Some(Kind::Inertia) => "kg*m^2",
+            Some(Kind::Acceleration) => "m/s^2",
+            _ => "",
+        };
+        InputError::Parameter {
+            origin: origin.to_string(),
+            key: e.field.to_string(),
+            raw: format!("{}", e.value),
+            si: format!("{} {unit}", e.value),
+            allowed: e.allowed,
+        }
+    })?;
+    Ok(b)
+}
+
+fn unknown(origin: &str, key: &str) -> InputError {
+    let known: Vec<&str> = BENCHMARK_KEYS.iter().map(|(k, _, _)| *k).collect();
+    let suggestion = known
+        .iter()
+        .find(|k| k.eq_ignore_ascii_case(key))
+        .map(|k| format!(" (did you mean `{k}`? names are case-sensitive)"))
+        .unwrap_or_default();
+    InputError::UnknownKey {
+        origin: origin.to_string(),
+        key: key.to_string(),
+        suggestion,
+        known: known.join(", "),
+    }
+}
+
+fn duplicate(origin: &str, key: &str) -> InputError {
+    InputError::Toml {
+        origin: origin.to_string(),
+        message: format!("`{key}` is given twice"),
+    }
+}
+
+/// Parses a bikestab benchmark TOML file.
+pub fn parse_benchmark_toml(text: &str, origin: &str) -> Result<LoadedBenchmark, InputError> {
+    let table: toml::Table = text
+        .parse()
+        .map_err(|e: toml::de::Error| InputError::Toml {
+            origin: origin.to_string(),
+            message: e.to_string().trim().replace('\n', " "),
+        })?;
+    let mut values = [None; 26];
+    let mut name = None;
+    let mut notes = None;
+    let (mut c_f, mut c_r) = (None, None);
+    for (key, value) in &table {
+        let as_text = || match value {
+            toml::Value::String(s) => Ok(s.clone()),
+            other => Err(InputError::NotAString {
+                origin: origin.to_string(),
+                key: key.clone(),
+                value: other.to_string(),
+                example: format!("{other} m"),
+            }),
+        };
+        match key.as_str() {
+            "parameterization" => {
+                let p = as_text()?;
+                if p != "benchmark" {
+                    return Err(InputError::Toml {
+                        origin: origin.to_string(),
+                        message: format!(
+                            "parameterization = \"{p}\": only \"benchmark\" is read here"
+                        ),
+                    });
+                }
+            }
+            "name" => name = Some(as_text()?),
+            "notes" => notes = Some(as_text()?),
+            "front_cornering_stiffness" | "rear_cornering_stiffness" => {
+                let t = as_text()?;
+                let v = parse_quantity(&t, Kind::CorneringStiffness).map_err(|source| {
+                    InputError::Quantity {
+                        origin: origin.to_string(),
+                        key: key.clone(),
+                        source,
+                    }
+                })?;
+                if key.starts_with("front") {
+                    c_f = Some(v);
+                } else {
+                    c_r = Some(v);
+                }
+            }
+            k => {
+                let i = key_index(k).ok_or_else(|| unknown(origin, k))?;
+                let t = as_text()?;
+                let v = parse_quantity(&t, BENCHMARK_KEYS[i].1).map_err(|source| {
+                    InputError::Quantity {
+                        origin: origin.to_string(),
+                        key: key.clone(),
+                        source,
+                    }
+                })?;
+                values[i] = Some(v);
+            }
+        }
+    }
+    let cornering_stiffness = match (c_f, c_r) {
+        (Some(f), Some(r)) => Some((f, r)),
+        (None, None) => None,
+        _ => {
+            return Err(InputError::RiderIncomplete {
+                origin: origin.to_string(),
+                given: if c_f.is_some() {
+                    "front_cornering_stiffness"
+                } else {
+                    "rear_cornering_stiffness"
+                },
+                missing: if c_f.is_some() {
+                    "rear_cornering_stiffness"
+                } else {
+                    "front_cornering_stiffness"
+                },
+            })
+        }
+    };
+    if let Some((f, r)) = cornering_stiffness {
+        for (key, v) in [
+            ("front_cornering_stiffness", f),
+            ("rear_cornering_stiffness", r),
+        ] {
+            if v >= 0.0 {
+                return Err(InputError::Parameter {
+                    origin: origin.to_string(),
+                    key: key.into(),
+                    raw: format!("{v}"),
+                    si: format!("{v} N/rad"),
+                    allowed:
+                        "a negative value (SAE sign convention, report Appendix A: C_alpha < 0)"
+                            .into(),
+                });
+            }
+        }
+    }
+    let bike = assemble(&values, origin)?;
+    Ok(LoadedBenchmark {
+        name: name.unwrap_or_else(|| stem(origin)),
+        notes,
+        bike,
+        uncertainties: Vec::new(),
+        cornering_stiffness,
+        origin: origin.to_string(),
+        format: BenchmarkFormat::Toml,
+    })
+}
+
+fn stem(origin: &str) -> String {
+    std::path::Path::new(origin)
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| origin.to_string())
+}
+
+fn number(origin: &str, key: &str, text: &str, line: usize) -> Result<f64, InputError> {
+    let t = text.trim();
+    t.parse::<f64>()
+        .ok()
+        .filter(|v| v.is_finite())
+        .ok_or_else(|| InputError::Toml {
+            origin: origin.to_string(),
+            message: format!("line {line}: `{key}` = \"{t}\" is not a finite number (SI units)"),
+        })
+}
+
+/// Parses a BicycleParameters `*Benchmark.txt` file (`name = value+/-uncertainty`, SI).
+pub fn parse_bicycleparameters_text(
+    text: &str,
+    origin: &str,
+) -> Result<LoadedBenchmark, InputError> {
+    let mut values = [None; 26];
+    let mut uncertainties = Vec::new();
+    for (n, raw) in text.lines().enumerate() {
+        let line = raw.trim();
+        if line.is_empty() || line.starts_with('#') {
+            continue;
+        }
+        let Some((key, rest)) = line.split_once('=') else {
+            return Err(InputError::Toml {
+                origin: origin.to_string(),
+                message: format!(
+                    "line {}: expected `name = value+/-uncertainty`, found \"{line}\"",
+                    n + 1
+                ),
+            });
+        };
+        let key = key.trim();
+        let i = key_index(key).ok_or_else(|| unknown(origin, key))?;
+        if values[i].is_some() {
+            return Err(duplicate(origin, key));
+        }
+        let (value, sigma) = match rest.split_once("+/-") {
+            Some((v, s)) => (v, Some(s)),
+            None => (rest, None),
+        };
+        values[i] = Some(number(origin, key, value, n + 1)?);
+        if let Some(s) = sigma {
+            let s = number(origin, key, s, n + 1)?;
+            if s != 0.0 {
+                uncertainties.push((BENCHMARK_KEYS[i].0, s));
+            }
+        }
+    }
+    let bike = assemble(&values, origin)?;
+    Ok(LoadedBenchmark {
+        name: stem(origin),
+        notes: Some(
+            "BicycleParameters benchmark file (SI); uncertainties are shown, never used".into(),
+        ),
+        bike,
+        uncertainties,
+        cornering_stiffness: None,
+        origin: origin.to_string(),
+        format: BenchmarkFormat::BicycleParametersText,
+    })
+}
+
+/// Parses a BicycleParameters YAML parameter set.
+pub fn parse_bicycleparameters_yaml(
+    text: &str,
+    origin: &str,
+) -> Result<LoadedBenchmark, InputError> {
+    use yaml_rust2::{Yaml, YamlLoader};
+    let bad = |message: String| InputError::Toml {
+        origin: origin.to_string(),
+        message,
+    };
+    let docs = YamlLoader::load_from_str(text).map_err(|e| bad(format!("not valid YAML: {e}")))?;
+    let doc = docs.first().ok_or_else(|| bad("empty YAML file".into()))?;
+    let map = doc
+        .as_hash()
+        .ok_or_else(|| bad("expected a mapping with `parameterization` and `values`".into()))?;
+    let get = |k: &str| map.get(&Yaml::String(k.to_string()));
+    if let Some(p) = get("parameterization") {
+        let p = p.as_str().unwrap_or("");
+        if p != "benchmark" {
+            return Err(bad(format!(
+                "parameterization: {p}: only `benchmark` is read here"
+            )));
+        }
+    }
+    let values_map = get("values")
+        .and_then(|v| v.as_hash())
+        .ok_or_else(|| bad("no `values:` mapping".into()))?;
+    let mut values = [None; 26];
+    for (k, v) in values_map {
+        let key = k
+            .as_str()
+            .ok_or_else(|| bad(format!("a key of `values` is not a name: {k:?}")))?;
+        if key == "v" {
+            continue; // a speed, not a design parameter
+        }
+        let i = key_index(key).ok_or_else(|| unknown(origin, key))?;
+        let x = match v {
+            Yaml::Real(s) => s.parse::<f64>().ok(),
+            Yaml::Integer(n) => Some(*n as f64),
+            _ => None,
+        }
+        .filter(|x| x.is_finite())
+        .ok_or_else(|| bad(format!("`{key}`: {v:?} is not a finite number (SI units)")))?;
+        values[i] = Some(x);
+    }
+    let description = get("description")
+        .and_then(|d| d.as_str())
+        .map(|s| s.trim().to_string());
+    let bike = assemble(&values, origin)?;
+    Ok(LoadedBenchmark {
+        name: stem(origin),
+        notes: description,
+        bike,
+        uncertainties: Vec::new(),
+        cornering_stiffness: None,
+        origin: origin.to_string(),
+        format: BenchmarkFormat::BicycleParametersYaml,
+    })
+}
+
+/// Writes a benchmark bicycle as a bikestab TOML file (SI, every value with its unit, in
+/// the shortest form that reads back to the same double: the round trip is exact).
+pub fn benchmark_to_toml(b: &LoadedBenchmark) -> String {
+    let unit = |k: Kind| match k {
+        Kind::Length => "m",
+        Kind::Angle => "rad",
+        Kind::Mass => "kg",
+        Kind::Inertia => "kg*m^2",
+        Kind::Acceleration => "m/s^2",
+        _ => "",
+    };
+    let mut s = String::from("parameterization = \"benchmark\"\n");
+    s += &format!("name = {}\n", toml::Value::String(b.name.clone()));
+    if let Some(n) = &b.notes {
+        s += &format!("notes = {}\n", toml::Value::String(n.clone()));
+    }
+    for ((key, kind, _), (_, value)) in BENCHMARK_KEYS.iter().zip(b.bike.named()) {
+        s += &format!("{key} = \"{value:e} {}\"\n", unit(*kind));
+    }
+    if let Some((f, r)) = b.cornering_stiffness {
+        s += &format!("front_cornering_stiffness = \"{f:e} N/rad\"\nrear_cornering_stiffness = \"{r:e} N/rad\"\n");
+    }
+    s
+}

@@ -1,0 +1,140 @@
+//! Benchmark-parameterisation files: the preset, BicycleParameters' text and YAML formats,
+//! the TOML round trip, and what is refused.
+
+use bikestab_input::benchmark::{
+    parse_benchmark_toml, parse_bicycleparameters_text, parse_bicycleparameters_yaml,
+};
+use bikestab_input::{benchmark_to_toml, load_any, parse_any, AnyBicycle};
+use bikestab_model::indices::{stability_indices, IndexSettings};
+use bikestab_model::model::Model;
+use bikestab_model::whipple::WhippleBicycle;
+
+fn data(name: &str) -> (String, String) {
+    let path = format!(
+        "{}/tests/data/bicycleparameters/{name}",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    (std::fs::read_to_string(&path).unwrap(), path)
+}
+
+fn benchmark(b: AnyBicycle) -> bikestab_input::LoadedBenchmark {
+    match b {
+        AnyBicycle::Benchmark(b) => b,
+        AnyBicycle::Calspan(_) => panic!("expected a benchmark bicycle"),
+    }
+}
+
+fn same_within_ulps(a: &WhippleBicycle, b: &WhippleBicycle, ulps: f64) {
+    for ((k, x), (_, y)) in a.named().iter().zip(b.named().iter()) {
+        assert!(
+            (x - y).abs() <= ulps * f64::EPSILON * x.abs().max(y.abs()),
+            "{k}: {x} vs {y}"
+        );
+    }
+}
+
+#[test]
+fn the_preset_and_the_yaml_set_are_table_1() {
+    // Decimal text to double: exact for every value but λ, whose 21-digit decimal and
+    // π/10 computed in double may differ by one ulp.
+    let p = benchmark(load_any("benchmark").unwrap());
+    same_within_ulps(&p.bike, &WhippleBicycle::BENCHMARK, 1.0);
+    let (text, path) = data("benchmark-benchmark.yml");
+    let y = parse_bicycleparameters_yaml(&text, &path).unwrap();
+    same_within_ulps(&y.bike, &WhippleBicycle::BENCHMARK, 1.0);
+    assert!(y.notes.unwrap().contains("benchmark numerical parameters"));
+}
+
+#[test]
+fn bicycleparameters_text_files_load_with_uncertainties_kept_aside() {
+    let (text, path) = data("BrowserBenchmark.txt");
+    let b = parse_bicycleparameters_text(&text, &path).unwrap();
+    assert_eq!(b.bike.m_b, 9.86);
+    assert_eq!(b.bike.w, 1.121);
+    assert_eq!(b.uncertainties.len(), 26);
+    assert!(b.uncertainties.contains(&("w", 0.002)));
+    let (text, path) = data("BenchmarkBenchmark.txt");
+    let bb = parse_bicycleparameters_text(&text, &path).unwrap();
+    assert!(bb.uncertainties.is_empty(), "+/-0.0 is no uncertainty");
+    assert_eq!(bb.bike.i_hxx, 0.0589);
+    // Detected by extension.
+    assert!(matches!(
+        parse_any(&text, "x/BenchmarkBenchmark.txt").unwrap(),
+        AnyBicycle::Benchmark(_)
+    ));
+}
+
+#[test]
+fn a_bicycleparameters_file_and_its_toml_give_identical_results() {
+    let (text, path) = data("BrowserBenchmark.txt");
+    let from_text = parse_bicycleparameters_text(&text, &path).unwrap();
+    let toml = benchmark_to_toml(&from_text);
+    let from_toml = parse_benchmark_toml(&toml, "browser.toml").unwrap();
+    // The writer uses the shortest exact form: the parameters are bit-identical.
+    assert_eq!(from_text.bike, from_toml.bike);
+    let settings = IndexSettings {
+        max_speed: 15.0,
+        ..IndexSettings::default()
+    };
+    let a = stability_indices(&Model::whipple(from_text.bike).unwrap(), &settings).unwrap();
+    let b = stability_indices(&Model::whipple(from_toml.bike).unwrap(), &settings).unwrap();
+    assert_eq!(a, b);
+    // Uncertainties do not change the nominal results: the same bicycle without them.
+    let stripped: String = text
+        .lines()
+        .map(|l| format!("{}\n", l.split("+/-").next().unwrap()))
+        .collect();
+    let nominal = parse_bicycleparameters_text(&stripped, "nominal.txt").unwrap();
+    assert_eq!(nominal.bike, from_text.bike);
+}
+
+fn err_text(text: &str, origin: &str) -> String {
+    parse_any(text, origin).unwrap_err().to_string()
+}
+
+#[test]
+fn unknown_missing_and_bad_parameters_are_named() {
+    let (text, _) = data("BenchmarkBenchmark.txt");
+    let m = err_text(&format!("{text}\nfoo = 1.0+/-0.0\n"), "a.txt");
+    assert!(m.contains("unknown key `foo`"), "{m}");
+    let m = err_text(&format!("{text}\nibxx = 1.0+/-0.0\n"), "a.txt");
+    assert!(m.contains("did you mean `IBxx`"), "{m}");
+    let m = err_text(&text.replace("mF = 3.0+/-0.0\n", ""), "a.txt");
+    assert!(m.contains("missing key `mF`"), "{m}");
+    let m = err_text(&format!("{text}w = 1.0+/-0.0\n"), "a.txt");
+    assert!(m.contains("`w` is given twice"), "{m}");
+    let m = err_text(&text.replace("mB = 85.0", "mB = -85.0"), "a.txt");
+    assert!(m.contains("`mB`") && m.contains("greater than zero"), "{m}");
+    let m = err_text(&text.replace("IBxz = 2.4", "IBxz = 6.0"), "a.txt");
+    assert!(
+        m.contains("`IBxz`") && m.contains("positive definite"),
+        "{m}"
+    );
+    let m = err_text(&text.replace("rF = 0.35", "rF = 0.0"), "a.txt");
+    assert!(m.contains("`rF`"), "{m}");
+    let m = err_text(
+        &text.replace("lam = 0.314159265358979323846", "lam = 1.6"),
+        "a.txt",
+    );
+    assert!(m.contains("`lam`") && m.contains("90 deg"), "{m}");
+    let m = err_text(&text.replace("c = 0.08", "c = abc"), "a.txt");
+    assert!(
+        m.contains("line 2") && m.contains("not a finite number"),
+        "{m}"
+    );
+    // TOML: units required, unknown keys refused.
+    let preset = bikestab_input::presets::BENCHMARK_PRESET;
+    let m = err_text(&preset.replace("w = \"1.02 m\"", "w = 1.02"), "b.toml");
+    assert!(m.contains("must be a string with its unit"), "{m}");
+    let m = err_text(&format!("{preset}\nspeed = \"5 m/s\"\n"), "b.toml");
+    assert!(m.contains("unknown key `speed`"), "{m}");
+    let m = err_text(&preset.replace("mH = \"4 kg\"", "mH = \"4 m\""), "b.toml");
+    assert!(m.contains("`mH`") && m.contains("expected a mass"), "{m}");
+    // YAML: a non-benchmark parameterisation is refused.
+    let (y, _) = data("benchmark-benchmark.yml");
+    let m = err_text(
+        &y.replace("parameterization: benchmark", "parameterization: principal"),
+        "c.yml",
+    );
+    assert!(m.contains("only `benchmark`"), "{m}");
+}
