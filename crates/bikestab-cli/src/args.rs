@@ -6,8 +6,10 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 /// leaning, at which speeds? The analysis of the Calspan report "Bicycle Dynamics —
 /// Simplified Dynamic Stability Analyses" (1976).
 ///
-/// BIKE is a bicycle file (TOML, every value a string with its unit) or a preset name
-/// (`bikestab presets`). Speeds carry a unit: "12 mph", "19 km/h", "5.4 m/s".
+/// BIKE is a bicycle file or a preset name (`bikestab presets`): a Calspan file (TOML, every
+/// value a string with its unit), a benchmark-parameterisation file (TOML with
+/// `parameterization = "benchmark"`), or a BicycleParameters file (`*Benchmark.txt`, `.yml`).
+/// Speeds carry a unit: "12 mph", "19 km/h", "5.4 m/s".
 #[derive(Debug, Parser)]
 #[command(
     name = "bikestab",
@@ -39,8 +41,12 @@ pub enum Command {
     Gains(GainsArgs),
     /// A transfer function: coefficients, poles, zeros (and the report's Table 1 numerator).
     Tf(TfArgs),
-    /// The report's Table 7 for any set of bicycles, with differences from the first.
+    /// The report's Table 7 for any set of bicycles and models, with differences from the
+    /// first column.
     Compare(CompareArgs),
+    /// Convert a bicycle to another parameterisation (benchmark → Calspan, or a
+    /// BicycleParameters file → a benchmark TOML file), saying what is lost.
+    Convert(ConvertArgs),
 }
 
 #[derive(Debug, Clone, Copy, ValueEnum, PartialEq, Eq)]
@@ -61,6 +67,8 @@ pub enum ModelArg {
     CalspanReduced,
     /// The exact determinant of the 4-DOF equations of motion (section 2.1).
     CalspanFull,
+    /// The Carvallo-Whipple benchmark of Meijaard et al. 2007 (benchmark bicycles only).
+    Whipple,
 }
 
 #[derive(Debug, Clone, Copy, ValueEnum, PartialEq, Eq)]
@@ -115,9 +123,10 @@ pub struct FormatOnly {
 
 #[derive(Debug, Args)]
 pub struct Common {
-    /// Which model computes the roots.
-    #[arg(long, value_enum, default_value_t = ModelArg::CalspanReduced)]
-    pub model: ModelArg,
+    /// Which model computes the roots (default: calspan-reduced for Calspan bicycles,
+    /// whipple for benchmark ones; a benchmark bicycle is converted for the Calspan models).
+    #[arg(long, value_enum)]
+    pub model: Option<ModelArg>,
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Table)]
     pub format: Format,
@@ -228,6 +237,47 @@ pub struct CompareArgs {
     pub bikes: Vec<String>,
     #[command(flatten)]
     pub index: IndexOptions,
-    #[command(flatten)]
-    pub common: Common,
+    /// Models, comma-separated (e.g. whipple,calspan-full,calspan-reduced): one column for
+    /// every bicycle in every model. Default: each bicycle's own default model.
+    #[arg(long, value_enum, value_delimiter = ',')]
+    pub model: Vec<ModelArg>,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = Format::Table)]
+    pub format: Format,
+    /// Speed unit of tables.
+    #[arg(long, value_enum)]
+    pub speed_unit: Option<SpeedUnitArg>,
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum, PartialEq, Eq)]
+pub enum ConvertTo {
+    /// The Calspan parameterisation (needs tyre cornering stiffnesses; default given).
+    Calspan,
+    /// The benchmark parameterisation as a bikestab TOML file.
+    Benchmark,
+}
+
+#[derive(Debug, Args)]
+pub struct ConvertArgs {
+    /// Bicycle file or preset.
+    pub bike: String,
+    /// Target parameterisation.
+    #[arg(long, value_enum)]
+    pub to: ConvertTo,
+    /// Front tyre cornering stiffness for the Calspan model (negative, e.g. "-14 lbf/deg");
+    /// default: the file's own, else -10 x the static front wheel load per rad.
+    #[arg(long, allow_hyphen_values = true)]
+    pub front_cornering_stiffness: Option<String>,
+    /// Rear tyre cornering stiffness (as above).
+    #[arg(long, allow_hyphen_values = true)]
+    pub rear_cornering_stiffness: Option<String>,
+    /// Unit system of a Calspan file (default metric).
+    #[arg(long, value_enum)]
+    pub units: Option<UnitsArg>,
+    /// Write to this file instead of standard output (not overwritten unless --force).
+    #[arg(short, long)]
+    pub output: Option<std::path::PathBuf>,
+    /// Overwrite the output file.
+    #[arg(long)]
+    pub force: bool,
 }

@@ -3,9 +3,10 @@
 
 use crate::args::*;
 use crate::display::{self, csv_field, jnum, opt, sig, table, SpeedUnit};
+use crate::subject::{model_id, Subject};
 use anyhow::{bail, Context, Result};
-use bikestab_input::units::{factor, parse_speed};
-use bikestab_input::{load_bicycle, presets, to_toml, LoadedBicycle, UnitSystem};
+use bikestab_input::units::{factor, parse_quantity, parse_speed, Kind};
+use bikestab_input::{benchmark_to_toml, presets, to_toml, AnyBicycle, LoadedBicycle, UnitSystem};
 use bikestab_model::gains::{steady_state_gains, torque_per_lean_equivalent, Gain};
 use bikestab_model::indices::{
     stability_indices, IndexSettings, Limit, SpeedInterval, StabilityIndices,
@@ -17,39 +18,28 @@ use serde_json::{json, Value};
 
 const RAD2DEG: f64 = 180.0 / std::f64::consts::PI;
 
-fn model_id(m: ModelArg) -> ModelId {
-    match m {
-        ModelArg::CalspanReduced => ModelId::CalspanReduced,
-        ModelArg::CalspanFull => ModelId::CalspanFull,
-    }
-}
-
-fn load(spec: &str) -> Result<LoadedBicycle> {
-    Ok(load_bicycle(spec)?)
-}
-
-/// A speed argument: with a unit, finite, greater than zero.
+/// A speed argument: with a unit, finite, not negative. (Zero is refused by the Calspan
+/// models, which are singular at rest, and accepted by the Whipple model.)
 fn speed_arg(flag: &str, text: &str) -> Result<f64> {
     let v = parse_speed(text).with_context(|| format!("{flag} \"{text}\""))?;
-    if v <= 0.0 {
-        bail!(
-            "{flag} \"{text}\": the speed must be greater than zero (the models are singular at zero speed)"
-        );
+    if v < 0.0 {
+        bail!("{flag} \"{text}\": the speed must be zero or more (and greater than zero for the Calspan models, which are singular at rest)");
     }
     Ok(v)
 }
 
-fn model_for(loaded: &LoadedBicycle, m: ModelArg) -> Result<Model> {
-    Model::new(model_id(m), loaded.bike).with_context(|| format!("bicycle {}", loaded.origin))
-}
-
-fn heading(loaded: &LoadedBicycle, model: ModelId, extra: &str) -> String {
-    let mut s = format!("{} — model {}", loaded.name, model.name());
+fn heading(subject: &Subject, model: ModelId, extra: &str) -> String {
+    let mut s = format!("{} — model {}", subject.name(), model.name());
     if !extra.is_empty() {
         s += " — ";
         s += extra;
     }
     s
+}
+
+/// Notes about a model built from converted parameters, one per line.
+fn notes_text(notes: &[String]) -> String {
+    notes.iter().map(|n| format!("note: {n}\n")).collect()
 }
 
 // ---------------------------------------------------------------- presets, show
@@ -62,13 +52,17 @@ pub fn presets(args: &FormatOnly) -> Result<String> {
     }
     match args.format {
         Format::Json => {
-            let v: Vec<Value> = rows
+            let mut v: Vec<Value> = rows
                 .iter()
                 .map(|(p, b)| {
                     json!({"preset": p.name, "aliases": p.aliases, "table7_configuration": p.configuration,
-                           "summary": p.summary, "name": b.name, "notes": b.notes})
+                           "parameterization": "calspan", "summary": p.summary, "name": b.name, "notes": b.notes})
                 })
                 .collect();
+            let bm = Subject::load("benchmark")?;
+            v.push(json!({"preset": "benchmark", "aliases": ["meijaard2007"], "table7_configuration": null,
+                          "parameterization": "benchmark", "summary": "Meijaard et al. 2007, Table 1",
+                          "name": bm.name(), "notes": bm.any.notes()}));
             Ok(serde_json::to_string_pretty(&v)? + "\n")
         }
         Format::Table => {
@@ -131,7 +125,87 @@ fn parameter_json(loaded: &LoadedBicycle) -> Value {
 }
 
 pub fn show(args: &ShowArgs) -> Result<String> {
-    let loaded = load(&args.bike)?;
+    let subject = Subject::load(&args.bike)?;
+    match &subject.any {
+        AnyBicycle::Calspan(loaded) => show_calspan(args, loaded),
+        AnyBicycle::Benchmark(b) => show_benchmark(args, b),
+    }
+}
+
+fn show_benchmark(args: &ShowArgs, b: &bikestab_input::LoadedBenchmark) -> Result<String> {
+    use bikestab_input::benchmark::BENCHMARK_KEYS;
+    match args.format {
+        Format::Toml => Ok(match args.bike.as_str() {
+            "benchmark" | "meijaard2007" if !std::path::Path::new(&args.bike).exists() => {
+                presets::BENCHMARK_PRESET.to_string()
+            }
+            _ => benchmark_to_toml(b),
+        }),
+        Format::Json => {
+            let mut m = serde_json::Map::new();
+            m.insert("name".into(), json!(b.name));
+            m.insert("parameterization".into(), json!("benchmark"));
+            m.insert("origin".into(), json!(b.origin));
+            m.insert("notes".into(), json!(b.notes));
+            let mut values = serde_json::Map::new();
+            for (k, v) in b.bike.named() {
+                values.insert(k.into(), json!(v));
+            }
+            m.insert("values_si".into(), Value::Object(values));
+            let unc: serde_json::Map<String, Value> = b
+                .uncertainties
+                .iter()
+                .map(|(k, s)| ((*k).into(), json!(s)))
+                .collect();
+            m.insert("uncertainties_si".into(), Value::Object(unc));
+            Ok(serde_json::to_string_pretty(&Value::Object(m))? + "\n")
+        }
+        Format::Table => {
+            let mut t = table(vec![
+                "key".into(),
+                "value (SI)".into(),
+                "±".into(),
+                "meaning".into(),
+            ]);
+            for ((k, kind, meaning), (_, v)) in BENCHMARK_KEYS.iter().zip(b.bike.named()) {
+                let unit = match kind {
+                    Kind::Length => "m",
+                    Kind::Angle => "rad",
+                    Kind::Mass => "kg",
+                    Kind::Inertia => "kg*m^2",
+                    Kind::Acceleration => "m/s^2",
+                    _ => "",
+                };
+                let sigma = b
+                    .uncertainties
+                    .iter()
+                    .find(|(n, _)| n == k)
+                    .map(|(_, s)| sig(*s, 3))
+                    .unwrap_or_default();
+                t.add_row(vec![
+                    k.to_string(),
+                    format!("{} {unit}", sig(v, 8)),
+                    sigma,
+                    meaning.to_string(),
+                ]);
+            }
+            let mut out = format!(
+                "{} (benchmark parameterisation, Meijaard et al. 2007)\n{t}\n",
+                b.name
+            );
+            if let Some(n) = &b.notes {
+                out += &format!("notes: {n}\n");
+            }
+            if !b.uncertainties.is_empty() {
+                out += "Uncertainties are shown as given; every result uses the nominal values.\n";
+            }
+            Ok(out)
+        }
+        Format::Csv => bail!("--format csv is not available for `show` (use table, json or toml)"),
+    }
+}
+
+fn show_calspan(args: &ShowArgs, loaded: &LoadedBicycle) -> Result<String> {
     let system = display::units_system(args.units, loaded.units);
     match args.format {
         Format::Toml => Ok(match presets::find(&args.bike) {
@@ -139,11 +213,11 @@ pub fn show(args: &ShowArgs) -> Result<String> {
             Some(p) if args.units.is_none() && !std::path::Path::new(&args.bike).exists() => {
                 p.text.to_string()
             }
-            _ => to_toml(&loaded, system),
+            _ => to_toml(loaded, system),
         }),
-        Format::Json => Ok(serde_json::to_string_pretty(&parameter_json(&loaded))? + "\n"),
+        Format::Json => Ok(serde_json::to_string_pretty(&parameter_json(loaded))? + "\n"),
         Format::Table => {
-            let file = to_toml(&loaded, system);
+            let file = to_toml(loaded, system);
             let mut t = table(vec![
                 "key".into(),
                 "value".into(),
@@ -201,11 +275,11 @@ fn stability_word(r: &ModalRoot) -> &'static str {
     }
 }
 
-fn root_json(r: &ModalRoot) -> Value {
+fn root_json(r: &ModalRoot, model: ModelId) -> Value {
     json!({
         "re": r.value.re,
         "im": r.value.im,
-        "mode": r.mode.key(),
+        "mode": r.mode.key_for(model),
         "track": r.track,
         "natural_frequency_hz": jnum(r.natural_frequency_hz()),
         "damped_frequency_hz": jnum(r.damped_frequency_hz()),
@@ -215,25 +289,28 @@ fn root_json(r: &ModalRoot) -> Value {
     })
 }
 
-fn roots_json(loaded: &LoadedBicycle, model: ModelId, r: &ModalRoots) -> Value {
+fn roots_json(subject: &Subject, model: ModelId, r: &ModalRoots, notes: &[String]) -> Value {
     json!({
-        "bicycle": loaded.name,
+        "bicycle": subject.name(),
         "model": model.name(),
         "speed_m_per_s": r.speed,
         "stable": r.is_stable(),
-        "roots": r.roots.iter().map(root_json).collect::<Vec<_>>(),
+        "roots": r.roots.iter().map(|x| root_json(x, model)).collect::<Vec<_>>(),
+        "notes": notes,
     })
 }
 
 pub fn roots(args: &RootsArgs) -> Result<String> {
-    let loaded = load(&args.bike)?;
-    let model = model_for(&loaded, args.common.model)?;
+    let subject = Subject::load(&args.bike)?;
+    let built = subject.build(subject.model_or_default(args.common.model))?;
+    let model = &built.model;
+    let id = model.id();
     let v = speed_arg("--speed", &args.speed)?;
-    let unit = SpeedUnit::choose(args.common.speed_unit, loaded.units);
-    let r = bikestab_model::modes::modal_roots(&model, v)?;
+    let unit = subject.speed_unit(args.common.speed_unit);
+    let r = bikestab_model::modes::modal_roots(model, v)?;
     match args.common.format {
         Format::Json => {
-            Ok(serde_json::to_string_pretty(&roots_json(&loaded, model.id, &r))? + "\n")
+            Ok(serde_json::to_string_pretty(&roots_json(&subject, id, &r, &built.notes))? + "\n")
         }
         Format::Table => {
             let mut t = table(
@@ -251,7 +328,7 @@ pub fn roots(args: &RootsArgs) -> Result<String> {
             );
             for root in &r.roots {
                 t.add_row(vec![
-                    root.mode.label().to_string(),
+                    root.mode.label_for(id).to_string(),
                     sig(root.value.re, 6),
                     sig(root.value.im, 6),
                     opt(root.natural_frequency_hz(), |f| sig(f, 4)),
@@ -267,8 +344,9 @@ pub fn roots(args: &RootsArgs) -> Result<String> {
                 format!("not stable: {n} root(s) with Re λ ≥ 0")
             };
             Ok(format!(
-                "{}\n{t}\n{verdict}. Time constants are 1/|λ| (decay when stable, growth when unstable).\n",
-                heading(&loaded, model.id, &format!("{} ({:.4} m/s)", unit.fmt(v), v))
+                "{}\n{t}\n{verdict}. Time constants are 1/|λ| (decay when stable, growth when unstable).\n{}",
+                heading(&subject, id, &format!("{} ({:.4} m/s)", unit.fmt(v), v)),
+                notes_text(&built.notes)
             ))
         }
         Format::Csv => {
@@ -276,7 +354,7 @@ pub fn roots(args: &RootsArgs) -> Result<String> {
             for root in &r.roots {
                 s += &format!(
                     "{},{},{},{},{},{},{}\n",
-                    root.mode.key(),
+                    root.mode.key_for(id),
                     root.value.re,
                     root.value.im,
                     opt_csv(root.natural_frequency_hz()),
@@ -340,11 +418,13 @@ fn oscillatory(r: &ModalRoots) -> Option<&ModalRoot> {
 }
 
 pub fn sweep_cmd(args: &SweepArgs) -> Result<String> {
-    let loaded = load(&args.bike)?;
-    let model = model_for(&loaded, args.common.model)?;
+    let subject = Subject::load(&args.bike)?;
+    let built = subject.build(subject.model_or_default(args.common.model))?;
+    let model = &built.model;
+    let id = model.id();
     let from = speed_arg("--from", &args.from)?;
     let to = speed_arg("--to", &args.to)?;
-    let unit = SpeedUnit::choose(args.common.speed_unit, loaded.units);
+    let unit = subject.speed_unit(args.common.speed_unit);
     if args.common.format == Format::Table && args.points > MAX_TABLE_POINTS {
         bail!(
             "--points {} is too many rows for a table (at most {MAX_TABLE_POINTS}); use --format csv for up to {MAX_SWEEP_POINTS}",
@@ -352,7 +432,7 @@ pub fn sweep_cmd(args: &SweepArgs) -> Result<String> {
         );
     }
     let speeds = sweep_speeds(from, to, args.points, &unit, &args.from, &args.to)?;
-    let rows = sweep(&model, &speeds)?;
+    let rows = sweep(model, &speeds)?;
     match args.common.format {
         Format::Csv => {
             let n = rows.first().map(|r| r.roots.len()).unwrap_or(0);
@@ -366,14 +446,14 @@ pub fn sweep_cmd(args: &SweepArgs) -> Result<String> {
                     "{},{},{},{},{}",
                     r.speed,
                     r.speed / unit.factor,
-                    model.id.name(),
+                    id.name(),
                     r.is_stable(),
                     r.max_real()
                 );
                 let mut by_track: Vec<&ModalRoot> = r.roots.iter().collect();
                 by_track.sort_by_key(|x| x.track);
                 for x in by_track {
-                    s += &format!(",{},{},{}", x.mode.key(), x.value.re, x.value.im);
+                    s += &format!(",{},{},{}", x.mode.key_for(id), x.value.re, x.value.im);
                 }
                 s += "\n";
             }
@@ -382,7 +462,7 @@ pub fn sweep_cmd(args: &SweepArgs) -> Result<String> {
         Format::Json => {
             let v: Vec<Value> = rows
                 .iter()
-                .map(|r| roots_json(&loaded, model.id, r))
+                .map(|r| roots_json(&subject, id, r, &built.notes))
                 .collect();
             Ok(serde_json::to_string_pretty(&v)? + "\n")
         }
@@ -391,8 +471,8 @@ pub fn sweep_cmd(args: &SweepArgs) -> Result<String> {
                 [
                     format!("speed ({})", unit.label),
                     "stable".into(),
-                    "oscillatory f (Hz)".into(),
-                    "oscillatory ζ".into(),
+                    format!("{} f (Hz)", Mode::Oscillatory.label_for(id)),
+                    format!("{} ζ", Mode::Oscillatory.label_for(id)),
                     "capsize λ (1/s)".into(),
                     "max Re λ (1/s)".into(),
                     "other roots".into(),
@@ -431,8 +511,9 @@ pub fn sweep_cmd(args: &SweepArgs) -> Result<String> {
                 ]);
             }
             Ok(format!(
-                "{}\n{t}\nModes are followed by continuity in speed; `--format csv` gives every root.\n",
-                heading(&loaded, model.id, &format!("{} to {}", unit.fmt(from), unit.fmt(to)))
+                "{}\n{t}\nModes are followed by continuity in speed; `--format csv` gives every root.\n{}",
+                heading(&subject, id, &format!("{} to {}", unit.fmt(from), unit.fmt(to))),
+                notes_text(&built.notes)
             ))
         }
         Format::Toml => bail!("--format toml is only for `show`"),
@@ -477,30 +558,36 @@ fn limit_kind(l: Limit) -> &'static str {
     }
 }
 
-fn indices_json(loaded: &LoadedBicycle, ix: &StabilityIndices) -> Value {
-    let fc = &ix.free_control;
+fn indices_json(subject: &Subject, ix: &StabilityIndices, notes: &[String]) -> Value {
+    let fc = ix.free_control.as_ref();
+    let id = ix.model;
     json!({
-        "bicycle": loaded.name,
-        "model": ix.model.name(),
+        "bicycle": subject.name(),
+        "model": id.name(),
         "stable_speed_range_m_per_s": ix.stable_range.as_ref().map(interval_json),
         "stable_speed_range_limits": ix.stable_range.map(|r| [limit_kind(r.lo), limit_kind(r.hi)]),
         "stable_intervals_m_per_s": ix.stable_intervals.iter().map(interval_json).collect::<Vec<_>>(),
+        "weave_speed_m_per_s": jnum(ix.weave_speed),
+        "capsize_speed_m_per_s": jnum(ix.capsize_speed),
+        "capsize_speed_mode": ix.capsize_crossing_mode.map(|m| m.key_for(id)),
+        "oscillatory_bifurcation_speed_m_per_s": jnum(ix.oscillatory_bifurcation.map(|b| b.speed)),
+        "oscillatory_bifurcation_double_root_per_s": jnum(ix.oscillatory_bifurcation.map(|b| b.double_root)),
         "inversion_speed_m_per_s": jnum(ix.inversion_speed),
         "vg_speed_m_per_s": jnum(ix.vg_speed),
         "oscillatory_onset_speed_m_per_s": jnum(ix.oscillatory_onset.map(|o| o.speed)),
         "oscillatory_frequency_at_onset_hz": jnum(ix.oscillatory_onset.map(|o| o.frequency_hz)),
-        "oscillatory_onset_mode": ix.oscillatory_onset.map(|o| o.mode.key()),
+        "oscillatory_onset_mode": ix.oscillatory_onset.map(|o| o.mode.key_for(id)),
         "eval_speed_m_per_s": ix.settings.eval_speed,
         "oscillatory_natural_frequency_hz": jnum(ix.oscillatory_at_eval.map(|o| o.natural_frequency_hz)),
         "oscillatory_damping_ratio": jnum(ix.oscillatory_at_eval.map(|o| o.damping_ratio)),
-        "capsize_speed_m_per_s": ix.settings.capsize_speed,
+        "capsize_eval_speed_m_per_s": ix.settings.capsize_speed,
         "capsize_time_constant_s": jnum(ix.capsize_time_constant),
-        "min_free_control_speed_torque_m_per_s": jnum(fc.torque_closed_form),
-        "min_free_control_speed_torque_exact_m_per_s": jnum(fc.torque_exact),
-        "min_free_control_speed_lean_table3_m_per_s": jnum(fc.lean_table3),
-        "min_free_control_speed_lean_exact_m_per_s": jnum(fc.lean_exact),
+        "min_free_control_speed_torque_m_per_s": jnum(fc.and_then(|f| f.torque_closed_form)),
+        "min_free_control_speed_torque_exact_m_per_s": jnum(fc.and_then(|f| f.torque_exact)),
+        "min_free_control_speed_lean_table3_m_per_s": jnum(fc.and_then(|f| f.lean_table3)),
+        "min_free_control_speed_lean_exact_m_per_s": jnum(fc.and_then(|f| f.lean_exact)),
         "search_m_per_s": [ix.settings.min_speed, ix.settings.max_speed],
-        "crossing_tolerance_m_per_s": ix.settings.tolerance,
+        "notes": notes,
     })
 }
 
@@ -521,8 +608,8 @@ fn range_text(r: Option<SpeedInterval>, unit: &SpeedUnit) -> String {
     }
 }
 
-/// The rows of Table 7 (and the extra indices) for one bicycle, as text and as numbers
-/// (for differences).
+/// One row of the index table (Table 7 and the rest), as text and as a number (for
+/// differences).
 struct IndexRow {
     label: String,
     text: String,
@@ -530,12 +617,29 @@ struct IndexRow {
     digits: usize,
 }
 
+fn row(label: String, value: Option<f64>, digits: usize) -> IndexRow {
+    IndexRow {
+        label,
+        text: opt(value, |v| format!("{v:.digits$}")),
+        value,
+        digits,
+    }
+}
+
 fn index_rows(ix: &StabilityIndices, unit: &SpeedUnit) -> Vec<IndexRow> {
     let u = unit.label;
-    let ev = unit.num(ix.settings.eval_speed, 0);
-    let cs = unit.num(ix.settings.capsize_speed, 0);
+    let ev = unit.short(ix.settings.eval_speed);
+    let cs = unit.short(ix.settings.capsize_speed);
     let sp = |v: Option<f64>| v.map(|x| x / unit.factor);
-    let fc = &ix.free_control;
+    let fc = ix.free_control.as_ref();
+    let both = |a: Option<f64>, b: Option<f64>| {
+        format!(
+            "{} / {}",
+            opt(a, |v| format!("{v:.2}")),
+            opt(b, |v| format!("{v:.2}"))
+        )
+    };
+    let osc = Mode::Oscillatory.label_for(ix.model);
     let mut rows = vec![
         IndexRow {
             label: format!("speed range for unconditional stability ({u})"),
@@ -543,75 +647,72 @@ fn index_rows(ix: &StabilityIndices, unit: &SpeedUnit) -> Vec<IndexRow> {
             value: ix.stable_range.map(|r| r.width() / unit.factor),
             digits: 2,
         },
-        IndexRow {
-            label: format!("speed for onset of oscillatory instability ({u})"),
-            text: opt(sp(ix.oscillatory_onset.map(|o| o.speed)), |v| {
-                format!("{v:.2}")
-            }),
-            value: sp(ix.oscillatory_onset.map(|o| o.speed)),
-            digits: 2,
-        },
-        IndexRow {
-            label: format!("oscillatory mode frequency at {ev} {u} (Hz)"),
-            text: opt(
-                ix.oscillatory_at_eval.map(|o| o.natural_frequency_hz),
-                |v| format!("{v:.3}"),
-            ),
-            value: ix.oscillatory_at_eval.map(|o| o.natural_frequency_hz),
-            digits: 3,
-        },
-        IndexRow {
-            label: format!("oscillatory mode damping ratio at {ev} {u}"),
-            text: opt(ix.oscillatory_at_eval.map(|o| o.damping_ratio), |v| {
-                format!("{v:.3}")
-            }),
-            value: ix.oscillatory_at_eval.map(|o| o.damping_ratio),
-            digits: 3,
-        },
-        IndexRow {
-            label: format!("capsize mode time constant at {cs} {u} (s)"),
-            text: opt(ix.capsize_time_constant, |v| format!("{v:.2}")),
-            value: ix.capsize_time_constant,
-            digits: 2,
-        },
-        IndexRow {
-            label: "frequency of oscillatory mode at zero damping (Hz)".into(),
-            text: opt(ix.oscillatory_onset.map(|o| o.frequency_hz), |v| {
-                format!("{v:.2}")
-            }),
-            value: ix.oscillatory_onset.map(|o| o.frequency_hz),
-            digits: 2,
-        },
-        IndexRow {
-            label: format!("inversion speed V_i ({u})"),
-            text: opt(sp(ix.inversion_speed), |v| format!("{v:.2}")),
-            value: sp(ix.inversion_speed),
-            digits: 2,
-        },
-        IndexRow {
-            label: format!("V_G, gyroscopic-torque index ({u})"),
-            text: opt(sp(ix.vg_speed), |v| format!("{v:.2}")),
-            value: sp(ix.vg_speed),
-            digits: 2,
-        },
+        row(
+            format!("speed for onset of oscillatory instability ({u})"),
+            sp(ix.oscillatory_onset.map(|o| o.speed)),
+            2,
+        ),
+        row(
+            format!("{osc} mode frequency at {ev} {u} (Hz)"),
+            ix.oscillatory_at_eval.map(|o| o.natural_frequency_hz),
+            3,
+        ),
+        row(
+            format!("{osc} mode damping ratio at {ev} {u}"),
+            ix.oscillatory_at_eval.map(|o| o.damping_ratio),
+            3,
+        ),
+        row(
+            format!("capsize mode time constant at {cs} {u} (s)"),
+            ix.capsize_time_constant,
+            2,
+        ),
+        row(
+            "frequency of oscillatory mode at zero damping (Hz)".into(),
+            ix.oscillatory_onset.map(|o| o.frequency_hz),
+            2,
+        ),
+        row(
+            format!("weave speed: {osc} pair becomes stable ({u})"),
+            sp(ix.weave_speed),
+            3,
+        ),
+        row(
+            format!("capsize speed: a real root becomes unstable ({u})"),
+            sp(ix.capsize_speed),
+            3,
+        ),
+        row(
+            format!("{osc} bifurcation: two real roots meet ({u})"),
+            sp(ix.oscillatory_bifurcation.map(|b| b.speed)),
+            3,
+        ),
+        row(
+            format!("inversion speed V_i ({u})"),
+            sp(ix.inversion_speed),
+            2,
+        ),
+        row(
+            format!("V_G, gyroscopic-torque index ({u})"),
+            sp(ix.vg_speed),
+            2,
+        ),
         IndexRow {
             label: format!("min free-control speed, steer torque: V_Φ closed form / exact ({u})"),
-            text: format!(
-                "{} / {}",
-                opt(sp(fc.torque_closed_form), |v| format!("{v:.2}")),
-                opt(sp(fc.torque_exact), |v| format!("{v:.2}"))
+            text: both(
+                sp(fc.and_then(|f| f.torque_closed_form)),
+                sp(fc.and_then(|f| f.torque_exact)),
             ),
-            value: sp(fc.torque_closed_form),
+            value: sp(fc.and_then(|f| f.torque_closed_form)),
             digits: 2,
         },
         IndexRow {
             label: format!("min free-control speed, rider lean: Table 3 / exact ({u})"),
-            text: format!(
-                "{} / {}",
-                opt(sp(fc.lean_table3), |v| format!("{v:.2}")),
-                opt(sp(fc.lean_exact), |v| format!("{v:.2}"))
+            text: both(
+                sp(fc.and_then(|f| f.lean_table3)),
+                sp(fc.and_then(|f| f.lean_exact)),
             ),
-            value: sp(fc.lean_table3),
+            value: sp(fc.and_then(|f| f.lean_table3)),
             digits: 2,
         },
     ];
@@ -635,16 +736,18 @@ fn index_rows(ix: &StabilityIndices, unit: &SpeedUnit) -> Vec<IndexRow> {
 }
 
 const INDEX_NOTES: &str = "Frequencies are natural frequencies |λ|/2π; the damping ratio is −Re λ/|λ| (Table 7's \"% of critical\" column holds this ratio).\n\
-Crossing speeds are bisected to 1e-7 mph. The minimum free-control speeds come from the report's earlier steady-state study (its Reference 2): the speed where the steady-state roll response to the control changes sign.";
+Crossing speeds are solved on their polynomial criterion (constant coefficient or Hurwitz determinant) to machine precision. The minimum free-control speeds come from the report's earlier steady-state study (its Reference 2): the speed where the steady-state roll response to the control changes sign.";
 
 pub fn indices(args: &IndicesArgs) -> Result<String> {
-    let loaded = load(&args.bike)?;
-    let model = model_for(&loaded, args.common.model)?;
+    let subject = Subject::load(&args.bike)?;
+    let built = subject.build(subject.model_or_default(args.common.model))?;
     let s = settings(&args.index)?;
-    let unit = SpeedUnit::choose(args.common.speed_unit, loaded.units);
-    let ix = stability_indices(&model, &s)?;
+    let unit = subject.speed_unit(args.common.speed_unit);
+    let ix = stability_indices(&built.model, &s)?;
     match args.common.format {
-        Format::Json => Ok(serde_json::to_string_pretty(&indices_json(&loaded, &ix))? + "\n"),
+        Format::Json => {
+            Ok(serde_json::to_string_pretty(&indices_json(&subject, &ix, &built.notes))? + "\n")
+        }
         Format::Table => {
             let mut t = table(vec!["index".into(), "value".into()]);
             for r in index_rows(&ix, &unit) {
@@ -654,25 +757,36 @@ pub fn indices(args: &IndicesArgs) -> Result<String> {
             if let Some(o) = ix.oscillatory_onset {
                 notes += &format!(
                     "\nThe pair that loses damping at the onset is the {} mode (by continuity).",
-                    o.mode.label()
+                    o.mode.label_for(ix.model)
+                );
+            }
+            if let Some(m) = ix.capsize_crossing_mode.filter(|m| *m != Mode::Capsize) {
+                notes += &format!(
+                    "\nThe real root that crosses at the capsize speed is, by continuity, from the {} mode, not the capsize root.",
+                    m.label_for(ix.model)
                 );
             }
             Ok(format!(
-                "{}\n{t}\n{notes}\n",
+                "{}\n{t}\n{notes}\n{}",
                 heading(
-                    &loaded,
-                    model.id,
+                    &subject,
+                    ix.model,
                     &format!(
                         "searched {} to {}",
                         unit.fmt(s.min_speed),
                         unit.fmt(s.max_speed)
                     )
-                )
+                ),
+                notes_text(&built.notes)
             ))
         }
         Format::Csv => {
             let mut out = String::from("index,value\n");
-            for (k, v) in indices_json(&loaded, &ix).as_object().into_iter().flatten() {
+            for (k, v) in indices_json(&subject, &ix, &built.notes)
+                .as_object()
+                .into_iter()
+                .flatten()
+            {
                 out += &format!("{},{}\n", csv_field(k), csv_field(&v.to_string()));
             }
             Ok(out)
@@ -681,64 +795,105 @@ pub fn indices(args: &IndicesArgs) -> Result<String> {
     }
 }
 
-fn short_label(spec: &str, loaded: &LoadedBicycle) -> String {
-    if presets::find(spec).is_some() && !std::path::Path::new(spec).exists() {
+fn short_label(subject: &Subject) -> String {
+    let spec = &subject.spec;
+    if !std::path::Path::new(spec).exists() {
         spec.to_string()
     } else {
         std::path::Path::new(spec)
             .file_stem()
             .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or_else(|| loaded.name.clone())
+            .unwrap_or_else(|| subject.name().to_string())
     }
 }
 
 pub fn compare(args: &CompareArgs) -> Result<String> {
     let s = settings(&args.index)?;
-    let mut all = Vec::new();
-    for spec in &args.bikes {
-        let loaded = load(spec)?;
-        let model = model_for(&loaded, args.common.model)?;
-        let ix = stability_indices(&model, &s).with_context(|| format!("bicycle {spec}"))?;
-        all.push((spec.clone(), loaded, ix));
+    let subjects: Vec<Subject> = args
+        .bikes
+        .iter()
+        .map(|b| Subject::load(b))
+        .collect::<Result<_>>()?;
+    // One column per (bicycle, model).
+    struct Column<'a> {
+        subject: &'a Subject,
+        ix: StabilityIndices,
+        notes: Vec<String>,
     }
-    let first_units = all
-        .first()
-        .map(|(_, l, _)| l.units)
-        .unwrap_or(UnitSystem::Imperial);
-    let unit = SpeedUnit::choose(args.common.speed_unit, first_units);
-    let id = model_id(args.common.model);
-    match args.common.format {
+    let mut columns = Vec::new();
+    for subject in &subjects {
+        let ids: Vec<ModelId> = if args.model.is_empty() {
+            vec![subject.default_model()]
+        } else {
+            args.model.iter().map(|m| model_id(*m)).collect()
+        };
+        for id in ids {
+            let built = subject.build(id)?;
+            let ix = stability_indices(&built.model, &s)
+                .with_context(|| format!("bicycle {}, model {}", subject.spec, id.name()))?;
+            columns.push(Column {
+                subject,
+                ix,
+                notes: built.notes,
+            });
+        }
+    }
+    let unit = subjects[0].speed_unit(args.speed_unit);
+    match args.format {
         Format::Json => {
-            let v: Vec<Value> = all.iter().map(|(_, l, ix)| indices_json(l, ix)).collect();
+            let v: Vec<Value> = columns
+                .iter()
+                .map(|c| indices_json(c.subject, &c.ix, &c.notes))
+                .collect();
             Ok(serde_json::to_string_pretty(&v)? + "\n")
         }
         Format::Table | Format::Csv => {
             let rows: Vec<Vec<IndexRow>> =
-                all.iter().map(|(_, _, ix)| index_rows(ix, &unit)).collect();
-            let labels: Vec<String> = all
+                columns.iter().map(|c| index_rows(&c.ix, &unit)).collect();
+            let several_models = columns.iter().any(|c| c.ix.model != columns[0].ix.model);
+            let labels: Vec<String> = columns
                 .iter()
-                .map(|(spec, l, _)| short_label(spec, l))
+                .map(|c| {
+                    if several_models {
+                        format!("{} [{}]", short_label(c.subject), c.ix.model.name())
+                    } else {
+                        short_label(c.subject)
+                    }
+                })
                 .collect();
-            // Rows present for every bicycle (the "all intervals" row appears only for some).
-            let base_labels: Vec<String> = index_rows(&all[0].2, &unit)
-                .into_iter()
-                .map(|r| r.label)
-                .filter(|l| !l.starts_with("all stable intervals"))
+            // Rows are matched by position: every column has the same rows, except the
+            // "all stable intervals" row, which appears only where there are several.
+            let base: Vec<Vec<&IndexRow>> = rows
+                .iter()
+                .map(|r| {
+                    r.iter()
+                        .filter(|x| !x.label.starts_with("all stable intervals"))
+                        .collect()
+                })
                 .collect();
-            let find = |k: usize, label: &str| rows[k].iter().find(|r| r.label == label);
-            if args.common.format == Format::Csv {
+            let nrows = base[0].len();
+            let generic_label = |k: usize| -> String {
+                // Model-neutral label: the first column's, with the oscillatory mode named
+                // generically when models differ.
+                let l = base[0][k].label.clone();
+                if several_models {
+                    l.replace("weave mode", "oscillatory (weave) mode")
+                        .replace("weave pair", "oscillatory (weave) pair")
+                        .replace("weave bifurcation", "oscillatory (weave) bifurcation")
+                } else {
+                    l
+                }
+            };
+            if args.format == Format::Csv {
                 let mut out = String::from("index");
                 for l in &labels {
                     out += &format!(",{}", csv_field(l));
                 }
                 out += "\n";
-                for label in &base_labels {
-                    out += &csv_field(label);
-                    for k in 0..all.len() {
-                        out += &format!(
-                            ",{}",
-                            csv_field(&find(k, label).map(|r| r.text.clone()).unwrap_or_default())
-                        );
+                for k in 0..nrows {
+                    out += &csv_field(&generic_label(k));
+                    for col in &base {
+                        out += &format!(",{}", csv_field(&col[k].text));
                     }
                     out += "\n";
                 }
@@ -752,44 +907,55 @@ pub fn compare(args: &CompareArgs) -> Result<String> {
                     .map(|(k, l)| format!("{} {l}", k + 1)),
             );
             let mut t = table(header);
-            for label in &base_labels {
-                let mut row = vec![label.clone()];
-                let reference = find(0, label).and_then(|r| r.value);
-                for k in 0..all.len() {
-                    let Some(r) = find(k, label) else {
-                        row.push("—".into());
-                        continue;
-                    };
+            for k in 0..nrows {
+                let mut cells = vec![generic_label(k)];
+                let reference = base[0][k].value;
+                for (c, col) in base.iter().enumerate() {
+                    let r = col[k];
                     let mut cell = r.text.clone();
-                    if k > 0 {
+                    if c > 0 {
                         if let (Some(v), Some(v0)) = (r.value, reference) {
-                            let d = v - v0;
-                            let what = if label.starts_with("speed range") {
+                            let what = if r.label.starts_with("speed range") {
                                 "width "
                             } else {
                                 ""
                             };
-                            cell += &format!("\n({what}{d:+.*})", r.digits);
+                            cell += &format!("\n({what}{:+.*})", r.digits, v - v0);
                         }
                     }
-                    row.push(cell);
+                    cells.push(cell);
                 }
-                t.add_row(row);
+                t.add_row(cells);
             }
             let mut legend = String::new();
-            for (k, (spec, l, _)) in all.iter().enumerate() {
+            for (k, c) in columns.iter().enumerate() {
                 legend += &format!(
-                    "{} {}: {} ({})\n",
+                    "{} {}: {} ({}), model {}\n",
                     k + 1,
-                    short_label(spec, l),
-                    l.name,
-                    l.origin
+                    short_label(c.subject),
+                    c.subject.name(),
+                    c.subject.any.origin(),
+                    c.ix.model.name()
                 );
             }
-            Ok(format!(
-                "Comparison (the report's Table 7) — model {} — differences from 1 in brackets\n{t}\n{legend}{INDEX_NOTES}\n",
-                id.name()
-            ))
+            let mut notes = String::new();
+            let mut seen = std::collections::BTreeSet::new();
+            for c in &columns {
+                for n in &c.notes {
+                    if seen.insert((c.subject.spec.clone(), n.clone())) {
+                        notes += &format!("note ({}): {n}\n", short_label(c.subject));
+                    }
+                }
+            }
+            let title = if several_models {
+                "Comparison of bicycles and models (the report's Table 7 and more) — differences from column 1 in brackets".to_string()
+            } else {
+                format!(
+                    "Comparison (the report's Table 7) — model {} — differences from 1 in brackets",
+                    columns[0].ix.model.name()
+                )
+            };
+            Ok(format!("{title}\n{t}\n{legend}{INDEX_NOTES}\n{notes}"))
         }
         Format::Toml => bail!("--format toml is only for `show`"),
     }
@@ -819,12 +985,17 @@ const CRITERION_RANGE: (f64, f64) = (0.5, 1.0);
 const CRITERION_UP_TO: f64 = 10.0 * factor::MPH;
 
 pub fn gains(args: &GainsArgs) -> Result<String> {
-    let loaded = load(&args.bike)?;
+    let subject = Subject::load(&args.bike)?;
     let v = speed_arg("--speed", &args.speed)?;
-    Model::new(ModelId::CalspanFull, loaded.bike)
-        .with_context(|| format!("bicycle {}", loaded.origin))?;
-    let g = steady_state_gains(&loaded.bike, v)?;
-    let unit = SpeedUnit::choose(args.speed_unit, loaded.units);
+    let (bike, conversion_notes) = subject.calspan()?;
+    Model::new(ModelId::CalspanFull, bike)
+        .with_context(|| format!("bicycle {}", subject.any.origin()))?;
+    let g = steady_state_gains(&bike, v)?;
+    let unit = subject.speed_unit(args.speed_unit);
+    let system = match &subject.any {
+        AnyBicycle::Calspan(b) => b.units,
+        AnyBicycle::Benchmark(_) => UnitSystem::Metric,
+    };
     let per_ft_lb = RAD2DEG * factor::POUND_FORCE * factor::FOOT;
     let crit_exact = g.yaw_rate_per_torque.exact.map(|x| x * per_ft_lb);
     let crit_reduced = g.yaw_rate_per_torque.reduced.map(|x| x * per_ft_lb);
@@ -884,7 +1055,8 @@ pub fn gains(args: &GainsArgs) -> Result<String> {
     match args.format {
         Format::Json => {
             let mut m = serde_json::Map::new();
-            m.insert("bicycle".into(), json!(loaded.name));
+            m.insert("bicycle".into(), json!(subject.name()));
+            m.insert("notes".into(), json!(conversion_notes));
             m.insert("speed_m_per_s".into(), json!(v));
             m.insert("exact_model".into(), json!("calspan-full, s -> 0 limit"));
             m.insert(
@@ -902,7 +1074,7 @@ pub fn gains(args: &GainsArgs) -> Result<String> {
             }
             m.insert(
                 "torque_per_lean_equivalent_n_m_per_rad".into(),
-                jnum(torque_per_lean_equivalent(&loaded.bike)),
+                jnum(torque_per_lean_equivalent(&bike)),
             );
             m.insert(
                 "yaw_rate_per_torque_criterion".into(),
@@ -941,7 +1113,7 @@ pub fn gains(args: &GainsArgs) -> Result<String> {
                 "unit".into(),
             ]);
             for (_, label, gain, kind) in &rows {
-                let (ulabel, f) = gain_display(kind, loaded.units);
+                let (ulabel, f) = gain_display(kind, system);
                 match gain {
                     Some(g) => t.add_row(vec![
                         label.to_string(),
@@ -970,18 +1142,15 @@ pub fn gains(args: &GainsArgs) -> Result<String> {
                 opt(crit_reduced.map(f64::abs), |x| sig(x, 3)),
                 verdict(crit_reduced),
             );
-            let mut notes = String::new();
-            if loaded
-                .notes
-                .as_deref()
-                .is_some_and(|n| n.contains("ASSUMED"))
+            let mut notes = notes_text(&conversion_notes);
+            if subject.any.notes().is_some_and(|n| n.contains("ASSUMED"))
                 && g.delta_per_lean.is_some()
             {
                 notes += "The rider-lean parameters of this bicycle are assumed (see its notes); the lean gains depend on them.\n";
             }
             Ok(format!(
                 "{}\n{t}\n{crit}\nSigns: SAE axes; a positive steer torque below the inversion speed gives a negative steady steer angle.\n{notes}",
-                heading(&loaded, ModelId::CalspanFull, &format!("steady state at {}", unit.fmt(v)))
+                heading(&subject, ModelId::CalspanFull, &format!("steady state at {}", unit.fmt(v)))
             ))
         }
         Format::Toml => bail!("--format toml is only for `show`"),
@@ -1040,10 +1209,11 @@ fn roots_text(z: &[num_complex::Complex64]) -> String {
 }
 
 pub fn tf(args: &TfArgs) -> Result<String> {
-    let loaded = load(&args.bike)?;
-    let model = model_for(&loaded, args.common.model)?;
+    let subject = Subject::load(&args.bike)?;
+    let built = subject.build(subject.model_or_default(args.common.model))?;
+    let model = &built.model;
     let v = speed_arg("--speed", &args.speed)?;
-    let unit = SpeedUnit::choose(args.common.speed_unit, loaded.units);
+    let unit = subject.speed_unit(args.common.speed_unit);
     let input = match args.input {
         InputArg::Torque => Input::SteerTorque,
         InputArg::Lean => Input::RiderLean,
@@ -1054,20 +1224,23 @@ pub fn tf(args: &TfArgs) -> Result<String> {
         OutputArg::Yaw => Output::YawRate,
         OutputArg::Sideslip => Output::Sideslip,
     };
-    let h = transfer_function(&model, v, input, output)?;
+    let h = transfer_function(model, v, input, output)?;
     let (num, den) = descending_monic(h.numerator.trimmed(), h.denominator.trimmed());
-    let table1 = (input == Input::SteerTorque && output == Output::Steer).then(|| {
-        let n1 = table1_numerator(&model.bike, v);
-        let d1 = bikestab_model::calspan::reduced_coefficients(&model.bike, v).poly();
-        let zeros = bikestab_model::roots::solve(&n1).ok();
-        (descending_monic(n1.trimmed(), d1.trimmed()), zeros)
-    });
+    let table1 = model
+        .calspan_bicycle()
+        .filter(|_| input == Input::SteerTorque && output == Output::Steer)
+        .map(|bike| {
+            let n1 = table1_numerator(bike, v);
+            let d1 = bikestab_model::calspan::reduced_coefficients(bike, v).poly();
+            let zeros = bikestab_model::roots::solve(&n1).ok();
+            (descending_monic(n1.trimmed(), d1.trimmed()), zeros)
+        });
     let unit_si = format!("{}/{}", output.unit(), input.unit());
     match args.common.format {
         Format::Json => {
             let v = json!({
-                "bicycle": loaded.name,
-                "model": model.id.name(),
+                "bicycle": subject.name(),
+                "model": model.id().name(),
                 "speed_m_per_s": v,
                 "input": input.key(),
                 "output": output.key(),
@@ -1095,7 +1268,7 @@ pub fn tf(args: &TfArgs) -> Result<String> {
                 opt(h.dc_gain(), |g| sig(g, 6)),
             ]);
             if let Some(((n1, d1), z1)) = &table1 {
-                if model.id == ModelId::CalspanFull {
+                if model.id() == ModelId::CalspanFull {
                     t.add_row(vec!["Table 1 numerator (over Δ_T)".into(), poly_text(n1)]);
                     t.add_row(vec!["Δ_T (reduced, monic)".into(), poly_text(d1)]);
                     t.add_row(vec![
@@ -1107,13 +1280,15 @@ pub fn tf(args: &TfArgs) -> Result<String> {
                 }
             }
             let what = format!("{} / {} at {}", output.key(), input.key(), unit.fmt(v));
-            let note = match model.id {
+            let note = match model.id() {
                 ModelId::CalspanFull => "Cramer's rule on the 4x4 equations of motion; coefficients divided by the denominator's leading one.",
                 ModelId::CalspanReduced => "The report's Table 1 numerator over the reduced Δ_T (its D_δ read with M h g, the dimensionally consistent reading); coefficients divided by Δ_T's leading one.",
+                ModelId::Whipple => "Cramer's rule on M s² + v C1 s + g K0 + v² K2 (Meijaard et al. 2007); the yaw rate from ψ̇ = (v δ + c δ̇) cos λ / w. Coefficients divided by the denominator's leading one.",
             };
             Ok(format!(
-                "{}\n{t}\n{note}\n",
-                heading(&loaded, model.id, &what)
+                "{}\n{t}\n{note}\n{}",
+                heading(&subject, model.id(), &what),
+                notes_text(&built.notes)
             ))
         }
         Format::Csv => {
@@ -1126,5 +1301,92 @@ pub fn tf(args: &TfArgs) -> Result<String> {
             Ok(out)
         }
         Format::Toml => bail!("--format toml is only for `show`"),
+    }
+}
+
+// ---------------------------------------------------------------- convert
+
+fn stiffness_arg(flag: &str, text: &Option<String>) -> Result<Option<f64>> {
+    match text {
+        None => Ok(None),
+        Some(t) => {
+            let v = parse_quantity(t, Kind::CorneringStiffness)
+                .with_context(|| format!("{flag} \"{t}\""))?;
+            if v >= 0.0 {
+                bail!("{flag} \"{t}\": a cornering stiffness is negative (SAE sign convention, the report's Appendix A)");
+            }
+            Ok(Some(v))
+        }
+    }
+}
+
+pub fn convert(args: &ConvertArgs) -> Result<String> {
+    let subject = Subject::load(&args.bike)?;
+    let front = stiffness_arg(
+        "--front-cornering-stiffness",
+        &args.front_cornering_stiffness,
+    )?;
+    let rear = stiffness_arg("--rear-cornering-stiffness", &args.rear_cornering_stiffness)?;
+    let text = match (&subject.any, args.to) {
+        (AnyBicycle::Benchmark(b), ConvertTo::Calspan) => {
+            let (f, r) = match (front, rear, b.cornering_stiffness) {
+                (Some(f), Some(r), _) => (Some(f), Some(r)),
+                (None, None, Some((f, r))) => (Some(f), Some(r)),
+                (None, None, None) => (None, None),
+                _ => bail!("give both --front-cornering-stiffness and --rear-cornering-stiffness, or neither"),
+            };
+            let c = bikestab_model::whipple::to_calspan(&b.bike, f, r);
+            let mut notes = format!("Converted by bikestab from the benchmark parameterisation ({}).", b.origin);
+            for l in &c.losses {
+                notes += &format!(" Note: {l}.");
+            }
+            let loaded = LoadedBicycle {
+                name: format!("{} (as Calspan parameters)", b.name),
+                notes: Some(notes),
+                bike: c.bike,
+                units: display::units_system(args.units, UnitSystem::Metric),
+                origin: b.origin.clone(),
+            };
+            let mut out = String::from("# bikestab bicycle file (Calspan parameterisation), converted from a benchmark bicycle.\n");
+            for l in &c.losses {
+                out += &format!("# NOTE: {l}\n");
+            }
+            out + &to_toml(&loaded, loaded.units)
+        }
+        (AnyBicycle::Benchmark(b), ConvertTo::Benchmark) => {
+            if front.is_some() || rear.is_some() {
+                let mut b = b.clone();
+                if let (Some(f), Some(r)) = (front, rear) {
+                    b.cornering_stiffness = Some((f, r));
+                } else {
+                    bail!("give both --front-cornering-stiffness and --rear-cornering-stiffness, or neither");
+                }
+                benchmark_to_toml(&b)
+            } else {
+                benchmark_to_toml(b)
+            }
+        }
+        (AnyBicycle::Calspan(_), ConvertTo::Benchmark) => bail!(
+            "{}: a Calspan bicycle cannot be converted to the benchmark parameterisation: it lacks the separate frame and wheel masses, positions and inertia tensors the Whipple model needs",
+            subject.any.origin()
+        ),
+        (AnyBicycle::Calspan(b), ConvertTo::Calspan) => to_toml(b, display::units_system(args.units, b.units)),
+    };
+    match &args.output {
+        None => Ok(text),
+        Some(path) => {
+            if path.exists() && !args.force {
+                bail!("{} exists; use --force to overwrite it", path.display());
+            }
+            // Write to a temporary file beside the target, then rename: no half-written file.
+            let tmp = path.with_extension("bikestab-tmp");
+            std::fs::write(&tmp, &text)
+                .with_context(|| format!("cannot write {}", tmp.display()))?;
+            std::fs::rename(&tmp, path).map_err(|e| {
+                let _ = std::fs::remove_file(&tmp);
+                anyhow::anyhow!("cannot write {}: {e}", path.display())
+            })?;
+            Ok(format!("wrote {}\n", path.display()))
+        }
     }
 }

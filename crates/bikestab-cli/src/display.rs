@@ -53,6 +53,11 @@ impl SpeedUnit {
     pub fn fmt(&self, v: f64) -> String {
         format!("{:.2} {}", v / self.factor, self.label)
     }
+    /// The number only, to at most two decimals without trailing zeros ("12", "5.36").
+    pub fn short(&self, v: f64) -> String {
+        let s = format!("{:.2}", v / self.factor);
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    }
     /// The number only, to the given decimals.
     pub fn num(&self, v: f64, decimals: usize) -> String {
         format!("{:.*}", decimals, v / self.factor)

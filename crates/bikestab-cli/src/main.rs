@@ -3,6 +3,7 @@
 mod args;
 mod commands;
 mod display;
+mod subject;
 
 use clap::Parser;
 use std::io::Write;
@@ -18,6 +19,7 @@ fn run(cli: &args::Cli) -> anyhow::Result<String> {
         Gains(a) => commands::gains(a),
         Tf(a) => commands::tf(a),
         Compare(a) => commands::compare(a),
+        Convert(a) => commands::convert(a),
     }
 }
 

@@ -307,13 +307,9 @@ fn show_toml_round_trips_and_presets_list() {
     for p in PRESETS {
         assert!(list.contains(p));
     }
-    assert_eq!(
-        json(&["presets", "--format", "json"])
-            .as_array()
-            .unwrap()
-            .len(),
-        8
-    );
+    let presets = json(&["presets", "--format", "json"]);
+    assert_eq!(presets.as_array().unwrap().len(), 9);
+    assert_eq!(presets[8]["preset"], "benchmark");
 }
 
 #[test]
@@ -416,4 +412,255 @@ fn bad_input_exits_nonzero_with_one_clear_message() {
         let err = fails(&["indices", p.to_str().unwrap()]);
         assert!(err.contains(needle), "{name}: {err}");
     }
+}
+
+fn bp_file(name: &str) -> String {
+    format!(
+        "{}/../bikestab-input/tests/data/bicycleparameters/{name}",
+        env!("CARGO_MANIFEST_DIR")
+    )
+}
+
+#[test]
+fn bicycleparameters_files_simply_work_with_the_whipple_model() {
+    let browser = bp_file("BrowserBenchmark.txt");
+    let v = json(&[
+        "roots", &browser, "--model", "whipple", "--speed", "5 m/s", "--format", "json",
+    ]);
+    assert_eq!(v["model"], "whipple");
+    let roots = v["roots"].as_array().unwrap();
+    assert_eq!(roots.len(), 4);
+    let modes: Vec<&str> = roots.iter().map(|r| r["mode"].as_str().unwrap()).collect();
+    assert!(
+        modes.contains(&"weave") && modes.contains(&"capsize") && modes.contains(&"castering"),
+        "{modes:?}"
+    );
+    // The default model of a benchmark bicycle is whipple; tables default to m/s.
+    let t = ok(&[
+        "roots",
+        &bp_file("benchmark-benchmark.yml"),
+        "--speed",
+        "5 m/s",
+    ]);
+    assert!(t.contains("model whipple") && t.contains("5.00 m/s"), "{t}");
+    // At rest (Table 2: ±3.1316, ±5.5309).
+    let r0 = json(&["roots", "benchmark", "--speed", "0 m/s", "--format", "json"]);
+    let mut re: Vec<f64> = r0["roots"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| r["re"].as_f64().unwrap())
+        .collect();
+    re.sort_by(f64::total_cmp);
+    for (got, want) in re.iter().zip([
+        -5.53094371765393,
+        -3.13164324790656,
+        3.13164324790656,
+        5.53094371765393,
+    ]) {
+        assert!((got - want).abs() <= 1e-12 * want.abs(), "{got} vs {want}");
+    }
+}
+
+#[test]
+fn whipple_indices_json_reproduce_the_benchmark_speeds() {
+    let v = json(&[
+        "indices",
+        "benchmark",
+        "--format",
+        "json",
+        "--max-speed",
+        "20 m/s",
+    ]);
+    let rel = |key: &str, want: f64| {
+        let got = v[key].as_f64().unwrap();
+        assert!(
+            ((got - want) / want).abs() <= 1e-12,
+            "{key}: {got} vs {want}"
+        );
+    };
+    rel("weave_speed_m_per_s", 4.29238253634111);
+    rel("capsize_speed_m_per_s", 6.02426201538837);
+    rel("oscillatory_bifurcation_speed_m_per_s", 0.68428307889246);
+    let r = v["stable_speed_range_m_per_s"].as_array().unwrap();
+    assert!((r[0].as_f64().unwrap() - 4.29238253634111).abs() <= 1e-12 * 4.3);
+    assert!((r[1].as_f64().unwrap() - 6.02426201538837).abs() <= 1e-12 * 6.1);
+    assert!(v["inversion_speed_m_per_s"].is_null());
+}
+
+#[test]
+fn one_bicycle_in_three_models_side_by_side() {
+    let v = json(&[
+        "compare",
+        "benchmark",
+        "--model",
+        "whipple,calspan-full,calspan-reduced",
+        "--format",
+        "json",
+    ]);
+    let arr = v.as_array().unwrap();
+    assert_eq!(arr.len(), 3);
+    let models: Vec<&str> = arr.iter().map(|x| x["model"].as_str().unwrap()).collect();
+    assert_eq!(models, ["whipple", "calspan-full", "calspan-reduced"]);
+    // The conversion is stated on the Calspan columns.
+    assert!(arr[1]["notes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .any(|n| n.as_str().unwrap().contains("products of inertia")));
+    let t = ok(&[
+        "compare",
+        "benchmark",
+        "--model",
+        "whipple,calspan-full,calspan-reduced",
+    ]);
+    assert!(t.contains("[whipple]") && t.contains("[calspan-full]") && t.contains("weave speed"));
+}
+
+#[test]
+fn convert_writes_files_that_load_and_agree() {
+    let dir = tempdir();
+    // Benchmark → Calspan: the written file gives the same indices as the in-memory
+    // conversion that `compare --model calspan-full` uses (12 significant digits in the
+    // file: 1e-9 relative).
+    let cal = dir.join("benchmark-calspan.toml");
+    let msg = ok(&[
+        "convert",
+        "benchmark",
+        "--to",
+        "calspan",
+        "-o",
+        cal.to_str().unwrap(),
+    ]);
+    assert!(msg.contains("wrote"));
+    let text = std::fs::read_to_string(&cal).unwrap();
+    assert!(
+        text.contains("# NOTE: the wheels differ") && text.contains("wheelbase = \"1020 mm\""),
+        "{text}"
+    );
+    let a = json(&[
+        "indices",
+        cal.to_str().unwrap(),
+        "--model",
+        "calspan-full",
+        "--format",
+        "json",
+    ]);
+    let b = json(&[
+        "indices",
+        "benchmark",
+        "--model",
+        "calspan-full",
+        "--format",
+        "json",
+    ]);
+    for key in [
+        "weave_speed_m_per_s",
+        "capsize_speed_m_per_s",
+        "oscillatory_damping_ratio",
+    ] {
+        let (x, y) = (a[key].as_f64().unwrap(), b[key].as_f64().unwrap());
+        assert!((x - y).abs() <= 1e-9 * x.abs(), "{key}: {x} vs {y}");
+    }
+    // Refuses to overwrite.
+    let err = fails(&[
+        "convert",
+        "benchmark",
+        "--to",
+        "calspan",
+        "-o",
+        cal.to_str().unwrap(),
+    ]);
+    assert!(err.contains("--force"), "{err}");
+    // A BicycleParameters file and its TOML give identical results.
+    let toml = dir.join("browser.toml");
+    ok(&[
+        "convert",
+        &bp_file("BrowserBenchmark.txt"),
+        "--to",
+        "benchmark",
+        "-o",
+        toml.to_str().unwrap(),
+    ]);
+    let x = json(&[
+        "indices",
+        &bp_file("BrowserBenchmark.txt"),
+        "--format",
+        "json",
+    ]);
+    let y = json(&["indices", toml.to_str().unwrap(), "--format", "json"]);
+    for key in [
+        "weave_speed_m_per_s",
+        "capsize_speed_m_per_s",
+        "stable_speed_range_m_per_s",
+        "oscillatory_damping_ratio",
+    ] {
+        assert_eq!(x[key], y[key], "{key}");
+    }
+    // Custom tyres.
+    let t = ok(&[
+        "convert",
+        "benchmark",
+        "--to",
+        "calspan",
+        "--front-cornering-stiffness",
+        "-5000 N/rad",
+        "--rear-cornering-stiffness",
+        "-7000 N/rad",
+    ]);
+    assert!(
+        t.contains("front_cornering_stiffness = \"-87.2664625997 N/deg\""),
+        "{t}"
+    );
+}
+
+#[test]
+fn models_refuse_bicycles_they_cannot_represent() {
+    let err = fails(&[
+        "roots", "baseline", "--model", "whipple", "--speed", "5 m/s",
+    ]);
+    assert!(err.contains("benchmark parameterisation"), "{err}");
+    let err = fails(&["convert", "baseline", "--to", "benchmark"]);
+    assert!(err.contains("cannot be converted"), "{err}");
+    let err = fails(&["roots", "baseline", "--speed", "0 mph"]);
+    assert!(err.contains("greater than zero"), "{err}");
+    let err = fails(&[
+        "tf",
+        "benchmark",
+        "--speed",
+        "5 m/s",
+        "--output",
+        "sideslip",
+    ]);
+    assert!(err.contains("no sideslip"), "{err}");
+    let err = fails(&[
+        "convert",
+        "benchmark",
+        "--to",
+        "calspan",
+        "--front-cornering-stiffness",
+        "5000 N/rad",
+    ]);
+    assert!(err.contains("negative"), "{err}");
+}
+
+#[test]
+fn gains_and_tf_of_a_benchmark_bicycle() {
+    let t = ok(&["gains", "benchmark", "--speed", "5 m/s"]);
+    assert!(
+        t.contains("converted from the benchmark parameterisation"),
+        "{t}"
+    );
+    let v = json(&[
+        "tf",
+        "benchmark",
+        "--speed",
+        "5 m/s",
+        "--format",
+        "json",
+        "--output",
+        "roll",
+    ]);
+    assert_eq!(v["model"], "whipple");
+    assert_eq!(v["poles"].as_array().unwrap().len(), 4);
 }

@@ -186,9 +186,12 @@ pub struct StabilityIndices {
     /// Weave speed (m/s): the lowest speed at which the oscillatory (weave) pair becomes
     /// stable. Meijaard et al.'s v_w for the Whipple model.
     pub weave_speed: Option<f64>,
-    /// Capsize speed (m/s): the lowest speed at which the capsize root becomes unstable.
-    /// Meijaard et al.'s v_c for the Whipple model.
+    /// Capsize speed (m/s): the lowest speed at which a real root becomes unstable (the
+    /// divergent capsize instability). Meijaard et al.'s v_c for the Whipple model.
     pub capsize_speed: Option<f64>,
+    /// The mode, by continuity, of the root that crosses at the capsize speed (normally
+    /// [`Mode::Capsize`]).
+    pub capsize_crossing_mode: Option<Mode>,
     /// Where the two real roots that form the oscillatory pair meet (Meijaard et al.'s v_d).
     pub oscillatory_bifurcation: Option<Bifurcation>,
     /// `V_i = √(A l R / (i_F cos σ))` (m/s), where G_Δ changes sign (Calspan models).
@@ -317,48 +320,39 @@ fn by_track(r: &ModalRoots, track: usize) -> Option<Complex64> {
     r.roots.iter().find(|x| x.track == track).map(|x| x.value)
 }
 
-/// The first speed (after `after`) where the tracked roots of `mode` change the sign of
-/// their real part in the direction `to_unstable`, with the crossing's kind.
-fn first_mode_crossing(
-    grid: &[f64],
+/// The first grid interval where a tracked root accepted by `which` changes the sign of
+/// its real part in the direction `to_unstable`, with the crossing's kind and the root's
+/// mode.
+fn first_crossing(
     tracked: &[ModalRoots],
-    mode: Mode,
+    which: impl Fn(&crate::modes::ModalRoot) -> bool,
     to_unstable: bool,
-    after: f64,
-) -> Option<(usize, Crossing)> {
-    for k in 1..grid.len() {
-        if grid[k - 1] < after {
-            continue;
-        }
+) -> Option<(usize, Crossing, Mode)> {
+    for k in 1..tracked.len() {
         for r0 in tracked[k - 1]
             .roots
             .iter()
-            .filter(|x| x.mode == mode && x.value.im >= 0.0)
+            .filter(|x| which(x) && x.value.im >= 0.0)
         {
-            let Some(z1) = by_track(&tracked[k], r0.track) else {
+            let Some(r1) = tracked[k].roots.iter().find(|x| x.track == r0.track) else {
                 continue;
             };
-            let m1 = tracked[k]
-                .roots
-                .iter()
-                .find(|x| x.track == r0.track)
-                .map(|x| x.mode);
-            if m1 != Some(mode) {
+            if !which(r1) {
                 continue;
             }
-            let (a, b) = (r0.value.re, z1.re);
+            let (a, b) = (r0.value.re, r1.value.re);
             let crossed = if to_unstable {
                 a < 0.0 && b >= 0.0
             } else {
                 a >= 0.0 && b < 0.0
             };
             if crossed {
-                let kind = if r0.value.im != 0.0 && z1.im != 0.0 {
+                let kind = if r0.value.im != 0.0 && r1.value.im != 0.0 {
                     Crossing::Complex
                 } else {
                     Crossing::Real
                 };
-                return Some((k, kind));
+                return Some((k, kind, r1.mode));
             }
         }
     }
@@ -429,9 +423,13 @@ pub fn stability_indices(
         .copied()
         .max_by(|a, b| a.width().total_cmp(&b.width()));
 
-    // Weave and capsize speeds, by mode.
-    let weave_speed = match first_mode_crossing(&grid, &tracked, Mode::Oscillatory, false, 0.0) {
-        Some((k, kind)) => {
+    // Weave speed: the oscillatory pair becomes stable. Capsize speed: a real root becomes
+    // unstable (the report's divergent capsize instability). Usually that root is the
+    // capsize root; where the oscillatory pair has split into two real roots, one of those
+    // can be the one that crosses (configuration 6), so the crossing is found on every real
+    // root and its mode reported.
+    let weave_speed = match first_crossing(&tracked, |x| x.mode == Mode::Oscillatory, false) {
+        Some((k, kind, _)) => {
             let osc_unstable = |v: f64| -> Result<bool, AnalysisError> {
                 let r = modal_roots(model, v)?;
                 let unstable = r.of_mode(Mode::Oscillatory).any(|x| x.value.re >= 0.0);
@@ -448,24 +446,28 @@ pub fn stability_indices(
         }
         None => None,
     };
-    let capsize_speed = match first_mode_crossing(&grid, &tracked, Mode::Capsize, true, 0.0) {
-        Some((k, kind)) => {
-            let cap_unstable = |v: f64| -> Result<bool, AnalysisError> {
-                let r = modal_roots(model, v)?;
-                let unstable = r.of_mode(Mode::Capsize).any(|x| x.value.re >= 0.0);
-                Ok(unstable)
-            };
-            Some(solve_crossing(
-                model,
-                grid[k - 1],
-                grid[k],
-                kind,
-                tol,
-                cap_unstable,
-            )?)
-        }
-        None => None,
-    };
+    let (capsize_speed, capsize_crossing_mode) =
+        match first_crossing(&tracked, |x| x.value.im == 0.0, true) {
+            Some((k, _, mode)) => {
+                let real_unstable = |v: f64| -> Result<bool, AnalysisError> {
+                    Ok(model
+                        .roots(v)?
+                        .as_slice()
+                        .iter()
+                        .any(|z| z.im == 0.0 && z.re >= 0.0))
+                };
+                let v = solve_crossing(
+                    model,
+                    grid[k - 1],
+                    grid[k],
+                    Crossing::Real,
+                    tol,
+                    real_unstable,
+                )?;
+                (Some(v), Some(mode))
+            }
+            None => (None, None),
+        };
     let oscillatory_bifurcation = bifurcation(model, &grid, &tracked)?;
 
     // Oscillatory onset: first upward crossing of a complex pair above the lower limit.
@@ -546,6 +548,7 @@ pub fn stability_indices(
         stable_range,
         weave_speed,
         capsize_speed,
+        capsize_crossing_mode,
         oscillatory_bifurcation,
         inversion_speed: calspan.and_then(inversion_speed),
         vg_speed: calspan.and_then(vg_speed),

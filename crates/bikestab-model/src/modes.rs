@@ -76,7 +76,7 @@ impl Mode {
     pub fn label_for(self, model: ModelId) -> &'static str {
         match (model, self) {
             (ModelId::Whipple, Mode::Oscillatory) => "weave",
-            (ModelId::Whipple, Mode::OscillatoryReal) => "weave (real, not yet a pair)",
+            (ModelId::Whipple, Mode::OscillatoryReal) => "weave (as two real roots)",
             (ModelId::Whipple, Mode::FastReal) => "castering",
             _ => self.label(),
         }
@@ -86,7 +86,7 @@ impl Mode {
     pub fn label(self) -> &'static str {
         match self {
             Mode::Oscillatory => "oscillatory",
-            Mode::OscillatoryReal => "oscillatory (real, not yet a pair)",
+            Mode::OscillatoryReal => "oscillatory (as two real roots)",
             Mode::Capsize => "capsize",
             Mode::FastReal => "fast real",
             Mode::SecondOscillatory => "second oscillatory",
