@@ -98,3 +98,49 @@ fn conversion_reports_what_it_loses() {
     assert!((b.total_mass - 94.0).abs() < 1e-12);
     b.validate().unwrap();
 }
+
+#[test]
+fn capsize_speeds_across_the_models() {
+    // Findings documented in the README, kept true by this test:
+    // (1) with neutral-steer tyres (C_α proportional to the static wheel load, so that
+    //     a C_αF = b C_αR) the full Calspan model's capsize speed *is* the Whipple model's,
+    //     at any tyre stiffness: agreement to rounding (1e-11 relative);
+    // (2) with other tyres it approaches it as 1/C;
+    // (3) the reduced expression's inversion speed V_i (G_Δ = 0) is the Whipple capsize
+    //     speed without the rear wheel's spin inertia: G_Δ keeps only i_F.
+    let settings = crate::indices::IndexSettings {
+        max_speed: 12.0,
+        ..Default::default()
+    };
+    let capsize = |m: &Model| {
+        crate::indices::stability_indices(m, &settings)
+            .unwrap()
+            .capsize_speed
+            .unwrap()
+    };
+    let wb = WhippleBicycle::BENCHMARK;
+    let vw = capsize(&Model::whipple(wb).unwrap());
+    let neutral = to_calspan(&wb, None, None).bike;
+    for k in [0.1, 1.0, 10.0] {
+        let b = CalspanBicycle {
+            front_cornering_stiffness: neutral.front_cornering_stiffness * k,
+            rear_cornering_stiffness: neutral.rear_cornering_stiffness * k,
+            ..neutral
+        };
+        let v = capsize(&Model::new(ModelId::CalspanFull, b).unwrap());
+        assert!((v - vw).abs() <= 1e-11 * vw, "k = {k}: {v} vs {vw}");
+    }
+    // Equal front and rear stiffness is not neutral steer: the error falls as 1/C
+    // (3.3e-5 m/s at 1e8 N/rad, 3.3e-7 m/s at 1e10 N/rad).
+    let e8 = (capsize(&Model::new(ModelId::CalspanFull, stiff(&wb, 1e8)).unwrap()) - vw).abs();
+    let e10 = (capsize(&Model::new(ModelId::CalspanFull, stiff(&wb, 1e10)).unwrap()) - vw).abs();
+    assert!(e10 < 2e-2 * e8 && e10 <= 1e-7 * vw, "{e8} {e10}");
+
+    let no_rear_spin = WhippleBicycle { i_ryy: 1e-15, ..wb };
+    let v0 = capsize(&Model::whipple(no_rear_spin).unwrap());
+    let vi = crate::indices::inversion_speed(&to_calspan(&no_rear_spin, None, None).bike).unwrap();
+    assert!((v0 - vi).abs() <= 1e-9 * vi, "{v0} vs {vi}");
+    // …and with the rear wheel's spin restored the two differ by about 3 %.
+    let vi_real = crate::indices::inversion_speed(&neutral).unwrap();
+    assert!((vw - vi_real) / vw > 0.02, "{vw} vs {vi_real}");
+}
