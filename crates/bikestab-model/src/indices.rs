@@ -315,11 +315,6 @@ fn solve_crossing(
     Ok(0.5 * (l + h))
 }
 
-/// Root of a tracked mode by track id.
-fn by_track(r: &ModalRoots, track: usize) -> Option<Complex64> {
-    r.roots.iter().find(|x| x.track == track).map(|x| x.value)
-}
-
 /// The first grid interval where a tracked root accepted by `which` changes the sign of
 /// its real part in the direction `to_unstable`, with the crossing's kind and the root's
 /// mode.
@@ -374,50 +369,9 @@ pub fn stability_indices(
         .iter()
         .map(|&v| tracker.advance_to(v))
         .collect::<Result<_, _>>()?;
-    let max_re: Vec<f64> = tracked.iter().map(|r| r.max_real()).collect();
 
-    // The kind of the crossing between grid points k−1 and k: the root whose real part
-    // changed sign.
-    let kind_at = |k: usize| -> Crossing {
-        for r0 in &tracked[k - 1].roots {
-            if let Some(z1) = by_track(&tracked[k], r0.track) {
-                if (r0.value.re < 0.0) != (z1.re < 0.0) {
-                    return if r0.value.im != 0.0 && z1.im != 0.0 {
-                        Crossing::Complex
-                    } else {
-                        Crossing::Real
-                    };
-                }
-            }
-        }
-        Crossing::Real
-    };
-
-    // Stable intervals.
-    let unstable =
-        |v: f64| -> Result<bool, AnalysisError> { Ok(model.roots(v)?.max_real() >= 0.0) };
-    let mut stable_intervals = Vec::new();
-    let mut start: Option<Limit> = (max_re[0] < 0.0).then_some(Limit::SearchBound(grid[0]));
-    for k in 1..grid.len() {
-        let (was, is) = (max_re[k - 1] < 0.0, max_re[k] < 0.0);
-        if was != is {
-            let v = solve_crossing(model, grid[k - 1], grid[k], kind_at(k), tol, unstable)?;
-            if is {
-                start = Some(Limit::Crossing(v));
-            } else if let Some(s) = start.take() {
-                stable_intervals.push(SpeedInterval {
-                    lo: s,
-                    hi: Limit::Crossing(v),
-                });
-            }
-        }
-    }
-    if let Some(s) = start {
-        stable_intervals.push(SpeedInterval {
-            lo: s,
-            hi: Limit::SearchBound(settings.max_speed),
-        });
-    }
+    // Stable intervals (the fast path, shared with design-space maps).
+    let stable_intervals = stable_intervals_on(model, &grid, settings)?;
     let stable_range = stable_intervals
         .iter()
         .copied()
@@ -692,4 +646,197 @@ pub fn free_control_speeds(
             .and_then(|_| gains::lean_free_control_speed_table3(bike)),
         lean_exact,
     })
+}
+
+/// The speed intervals in which every root has a negative real part, found on `grid` with
+/// warm-started roots (no mode labels: the fast path, also used for design-space maps) and
+/// each end solved on its polynomial criterion. A crossing is a real root's when the number
+/// of real roots with Re λ ≥ 0 changes across the bracket, a pair's otherwise.
+pub fn stable_intervals_on(
+    model: &Model,
+    grid: &[f64],
+    settings: &IndexSettings,
+) -> Result<Vec<SpeedInterval>, AnalysisError> {
+    if grid.is_empty() {
+        return Ok(Vec::new());
+    }
+    let mut follow = crate::model::RootFollower::new(model);
+    let mut roots = Vec::with_capacity(grid.len());
+    for &v in grid {
+        roots.push(follow.next(v)?);
+    }
+    let unstable_reals = |r: &crate::roots::Roots| {
+        r.as_slice()
+            .iter()
+            .filter(|z| z.im == 0.0 && z.re >= 0.0)
+            .count()
+    };
+    let unstable =
+        |v: f64| -> Result<bool, AnalysisError> { Ok(model.roots(v)?.max_real() >= 0.0) };
+    let mut out = Vec::new();
+    let mut start: Option<Limit> =
+        (roots[0].max_real() < 0.0).then_some(Limit::SearchBound(grid[0]));
+    for k in 1..grid.len() {
+        let (was, is) = (roots[k - 1].max_real() < 0.0, roots[k].max_real() < 0.0);
+        if was != is {
+            let kind = if unstable_reals(&roots[k - 1]) != unstable_reals(&roots[k]) {
+                Crossing::Real
+            } else {
+                Crossing::Complex
+            };
+            let v = solve_crossing(
+                model,
+                grid[k - 1],
+                grid[k],
+                kind,
+                settings.tolerance,
+                unstable,
+            )?;
+            if is {
+                start = Some(Limit::Crossing(v));
+            } else if let Some(s) = start.take() {
+                out.push(SpeedInterval {
+                    lo: s,
+                    hi: Limit::Crossing(v),
+                });
+            }
+        }
+    }
+    if let Some(s) = start {
+        out.push(SpeedInterval {
+            lo: s,
+            hi: Limit::SearchBound(settings.max_speed),
+        });
+    }
+    Ok(out)
+}
+
+/// The widest stable interval on the settings' grid (the fast path of
+/// [`stability_indices`]'s `stable_range`: the same grid gives the same value).
+pub fn stable_range(
+    model: &Model,
+    settings: &IndexSettings,
+) -> Result<Option<SpeedInterval>, AnalysisError> {
+    settings.validate()?;
+    let grid = settings.grid();
+    Ok(stable_intervals_on(model, &grid, settings)?
+        .into_iter()
+        .max_by(|a, b| a.width().total_cmp(&b.width())))
+}
+
+/// An index a design-space map can show.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum IndexKind {
+    /// Width of the stable speed range (m/s); 0 when there is none.
+    StableRangeWidth,
+    /// Its lower limit (m/s).
+    StableRangeLow,
+    /// Its upper limit (m/s).
+    StableRangeHigh,
+    /// The weave speed (m/s).
+    WeaveSpeed,
+    /// The capsize speed (m/s).
+    CapsizeSpeed,
+    /// The inversion speed (m/s).
+    InversionSpeed,
+    /// V_G (m/s).
+    VgSpeed,
+    /// Onset of oscillatory instability (m/s).
+    OnsetSpeed,
+    /// Frequency at the onset (Hz).
+    OnsetFrequency,
+    /// Oscillatory natural frequency at the evaluation speed (Hz).
+    OscillatoryFrequency,
+    /// Oscillatory damping ratio at the evaluation speed.
+    OscillatoryDamping,
+    /// Capsize time constant at its evaluation speed (s).
+    CapsizeTimeConstant,
+}
+
+impl IndexKind {
+    /// Every kind.
+    pub const ALL: [IndexKind; 12] = [
+        IndexKind::StableRangeWidth,
+        IndexKind::StableRangeLow,
+        IndexKind::StableRangeHigh,
+        IndexKind::WeaveSpeed,
+        IndexKind::CapsizeSpeed,
+        IndexKind::InversionSpeed,
+        IndexKind::VgSpeed,
+        IndexKind::OnsetSpeed,
+        IndexKind::OnsetFrequency,
+        IndexKind::OscillatoryFrequency,
+        IndexKind::OscillatoryDamping,
+        IndexKind::CapsizeTimeConstant,
+    ];
+
+    /// Name on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            IndexKind::StableRangeWidth => "stable-range-width",
+            IndexKind::StableRangeLow => "stable-range-low",
+            IndexKind::StableRangeHigh => "stable-range-high",
+            IndexKind::WeaveSpeed => "weave-speed",
+            IndexKind::CapsizeSpeed => "capsize-speed",
+            IndexKind::InversionSpeed => "inversion-speed",
+            IndexKind::VgSpeed => "vg-speed",
+            IndexKind::OnsetSpeed => "onset-speed",
+            IndexKind::OnsetFrequency => "onset-frequency",
+            IndexKind::OscillatoryFrequency => "oscillatory-frequency",
+            IndexKind::OscillatoryDamping => "oscillatory-damping",
+            IndexKind::CapsizeTimeConstant => "capsize-time-constant",
+        }
+    }
+
+    /// `true` for the kinds that are speeds (m/s).
+    pub fn is_speed(self) -> bool {
+        !matches!(
+            self,
+            IndexKind::OnsetFrequency
+                | IndexKind::OscillatoryFrequency
+                | IndexKind::OscillatoryDamping
+                | IndexKind::CapsizeTimeConstant
+        )
+    }
+
+    /// The index's value in a full set of indices.
+    pub fn of(self, ix: &StabilityIndices) -> Option<f64> {
+        match self {
+            IndexKind::StableRangeWidth => Some(ix.stable_range.map(|r| r.width()).unwrap_or(0.0)),
+            IndexKind::StableRangeLow => ix.stable_range.map(|r| r.lo.speed()),
+            IndexKind::StableRangeHigh => ix.stable_range.map(|r| r.hi.speed()),
+            IndexKind::WeaveSpeed => ix.weave_speed,
+            IndexKind::CapsizeSpeed => ix.capsize_speed,
+            IndexKind::InversionSpeed => ix.inversion_speed,
+            IndexKind::VgSpeed => ix.vg_speed,
+            IndexKind::OnsetSpeed => ix.oscillatory_onset.map(|o| o.speed),
+            IndexKind::OnsetFrequency => ix.oscillatory_onset.map(|o| o.frequency_hz),
+            IndexKind::OscillatoryFrequency => {
+                ix.oscillatory_at_eval.map(|o| o.natural_frequency_hz)
+            }
+            IndexKind::OscillatoryDamping => ix.oscillatory_at_eval.map(|o| o.damping_ratio),
+            IndexKind::CapsizeTimeConstant => ix.capsize_time_constant,
+        }
+    }
+}
+
+/// One index for one model, by the cheapest route that gives the same value as
+/// [`stability_indices`]: closed forms, the fast stable-range search, or the full set.
+pub fn index_value(
+    model: &Model,
+    kind: IndexKind,
+    settings: &IndexSettings,
+) -> Result<Option<f64>, AnalysisError> {
+    match kind {
+        IndexKind::InversionSpeed => Ok(model.calspan_bicycle().and_then(inversion_speed)),
+        IndexKind::VgSpeed => Ok(model.calspan_bicycle().and_then(vg_speed)),
+        IndexKind::StableRangeWidth => Ok(Some(
+            stable_range(model, settings)?
+                .map(|r| r.width())
+                .unwrap_or(0.0),
+        )),
+        IndexKind::StableRangeLow => Ok(stable_range(model, settings)?.map(|r| r.lo.speed())),
+        IndexKind::StableRangeHigh => Ok(stable_range(model, settings)?.map(|r| r.hi.speed())),
+        _ => Ok(kind.of(&stability_indices(model, settings)?)),
+    }
 }

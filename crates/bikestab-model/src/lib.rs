@@ -42,6 +42,7 @@ mod linalg;
 pub mod model;
 pub mod modes;
 pub mod poly;
+pub mod response;
 pub mod roots;
 #[cfg(test)]
 mod testdata;

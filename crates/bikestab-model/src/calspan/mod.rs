@@ -14,7 +14,10 @@ mod params;
 mod reduced;
 
 pub use full::equations_of_motion;
-pub use params::{CalspanBicycle, ParameterError, RiderLean, STANDARD_GRAVITY};
+pub use params::{
+    CalspanBicycle, CalspanParameter, ParameterDimension, ParameterError, RiderLean,
+    STANDARD_GRAVITY,
+};
 pub use reduced::{reduced_coefficients, ReducedCoefficients};
 
 use crate::poly::Poly;

@@ -241,3 +241,204 @@ impl CalspanBicycle {
         Ok(())
     }
 }
+
+/// A parameter of the Calspan bicycle that a design-space map can vary.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum CalspanParameter {
+    /// l.
+    Wheelbase,
+    /// σ.
+    SteerAxisTilt,
+    /// 90° − σ.
+    HeadAngle,
+    /// t.
+    Trail,
+    /// f.
+    ForkCgOffset,
+    /// h.
+    CgHeight,
+    /// b.
+    CgAheadOfRearAxle,
+    /// R.
+    WheelRadius,
+    /// C_αF.
+    FrontCorneringStiffness,
+    /// C_αR.
+    RearCorneringStiffness,
+    /// Both cornering stiffnesses, as a multiple of the bicycle's own (dimensionless).
+    CorneringStiffnessScale,
+    /// M.
+    TotalMass,
+    /// M_F.
+    ForkMass,
+    /// I_x.
+    RollInertia,
+    /// I_z.
+    YawInertia,
+    /// I_3.
+    SteerInertia,
+    /// i_F.
+    FrontSpinInertia,
+    /// i_R.
+    RearSpinInertia,
+    /// Both spin inertias, set equal.
+    SpinInertia,
+    /// K.
+    SteerDamping,
+}
+
+/// The physical dimension of a [`CalspanParameter`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ParameterDimension {
+    /// m.
+    Length,
+    /// rad.
+    Angle,
+    /// kg.
+    Mass,
+    /// N/rad.
+    CorneringStiffness,
+    /// kg·m².
+    Inertia,
+    /// N·m·s.
+    Damping,
+    /// A pure number.
+    Ratio,
+}
+
+impl CalspanParameter {
+    /// Every parameter.
+    pub const ALL: [CalspanParameter; 20] = [
+        CalspanParameter::Wheelbase,
+        CalspanParameter::SteerAxisTilt,
+        CalspanParameter::HeadAngle,
+        CalspanParameter::Trail,
+        CalspanParameter::ForkCgOffset,
+        CalspanParameter::CgHeight,
+        CalspanParameter::CgAheadOfRearAxle,
+        CalspanParameter::WheelRadius,
+        CalspanParameter::FrontCorneringStiffness,
+        CalspanParameter::RearCorneringStiffness,
+        CalspanParameter::CorneringStiffnessScale,
+        CalspanParameter::TotalMass,
+        CalspanParameter::ForkMass,
+        CalspanParameter::RollInertia,
+        CalspanParameter::YawInertia,
+        CalspanParameter::SteerInertia,
+        CalspanParameter::FrontSpinInertia,
+        CalspanParameter::RearSpinInertia,
+        CalspanParameter::SpinInertia,
+        CalspanParameter::SteerDamping,
+    ];
+
+    /// The key (as in a bicycle file, plus `head_angle`, `spin_inertia`,
+    /// `cornering_stiffness_scale`).
+    pub fn name(self) -> &'static str {
+        use CalspanParameter::*;
+        match self {
+            Wheelbase => "wheelbase",
+            SteerAxisTilt => "steer_axis_tilt",
+            HeadAngle => "head_angle",
+            Trail => "trail",
+            ForkCgOffset => "fork_cg_offset",
+            CgHeight => "cg_height",
+            CgAheadOfRearAxle => "cg_ahead_of_rear_axle",
+            WheelRadius => "wheel_radius",
+            FrontCorneringStiffness => "front_cornering_stiffness",
+            RearCorneringStiffness => "rear_cornering_stiffness",
+            CorneringStiffnessScale => "cornering_stiffness_scale",
+            TotalMass => "total_mass",
+            ForkMass => "fork_mass",
+            RollInertia => "roll_inertia",
+            YawInertia => "yaw_inertia",
+            SteerInertia => "steer_inertia",
+            FrontSpinInertia => "front_spin_inertia",
+            RearSpinInertia => "rear_spin_inertia",
+            SpinInertia => "spin_inertia",
+            SteerDamping => "steer_damping",
+        }
+    }
+
+    /// The parameter of a name.
+    pub fn from_name(name: &str) -> Option<CalspanParameter> {
+        Self::ALL.into_iter().find(|p| p.name() == name)
+    }
+
+    /// Its dimension.
+    pub fn dimension(self) -> ParameterDimension {
+        use CalspanParameter::*;
+        match self {
+            SteerAxisTilt | HeadAngle => ParameterDimension::Angle,
+            FrontCorneringStiffness | RearCorneringStiffness => {
+                ParameterDimension::CorneringStiffness
+            }
+            CorneringStiffnessScale => ParameterDimension::Ratio,
+            TotalMass | ForkMass => ParameterDimension::Mass,
+            RollInertia | YawInertia | SteerInertia | FrontSpinInertia | RearSpinInertia
+            | SpinInertia => ParameterDimension::Inertia,
+            SteerDamping => ParameterDimension::Damping,
+            _ => ParameterDimension::Length,
+        }
+    }
+
+    /// Its value (SI) in `b` (the scale is 1).
+    pub fn get(self, b: &CalspanBicycle) -> f64 {
+        use CalspanParameter::*;
+        match self {
+            Wheelbase => b.wheelbase,
+            SteerAxisTilt => b.steer_axis_tilt,
+            HeadAngle => b.head_angle(),
+            Trail => b.trail,
+            ForkCgOffset => b.fork_cg_offset,
+            CgHeight => b.cg_height,
+            CgAheadOfRearAxle => b.cg_ahead_of_rear_axle,
+            WheelRadius => b.wheel_radius,
+            FrontCorneringStiffness => b.front_cornering_stiffness,
+            RearCorneringStiffness => b.rear_cornering_stiffness,
+            CorneringStiffnessScale => 1.0,
+            TotalMass => b.total_mass,
+            ForkMass => b.fork_mass,
+            RollInertia => b.roll_inertia,
+            YawInertia => b.yaw_inertia,
+            SteerInertia => b.steer_inertia,
+            FrontSpinInertia | SpinInertia => b.front_spin_inertia,
+            RearSpinInertia => b.rear_spin_inertia,
+            SteerDamping => b.steer_damping,
+        }
+    }
+
+    /// `b` with this parameter set to `v` (SI), not yet validated.
+    pub fn set(self, b: &CalspanBicycle, v: f64) -> CalspanBicycle {
+        use CalspanParameter::*;
+        let mut o = *b;
+        match self {
+            Wheelbase => o.wheelbase = v,
+            SteerAxisTilt => o.steer_axis_tilt = v,
+            HeadAngle => o.steer_axis_tilt = std::f64::consts::FRAC_PI_2 - v,
+            Trail => o.trail = v,
+            ForkCgOffset => o.fork_cg_offset = v,
+            CgHeight => o.cg_height = v,
+            CgAheadOfRearAxle => o.cg_ahead_of_rear_axle = v,
+            WheelRadius => o.wheel_radius = v,
+            FrontCorneringStiffness => o.front_cornering_stiffness = v,
+            RearCorneringStiffness => o.rear_cornering_stiffness = v,
+            CorneringStiffnessScale => {
+                o.front_cornering_stiffness *= v;
+                o.rear_cornering_stiffness *= v;
+            }
+            TotalMass => o.total_mass = v,
+            ForkMass => o.fork_mass = v,
+            RollInertia => o.roll_inertia = v,
+            YawInertia => o.yaw_inertia = v,
+            SteerInertia => o.steer_inertia = v,
+            FrontSpinInertia => o.front_spin_inertia = v,
+            RearSpinInertia => o.rear_spin_inertia = v,
+            SpinInertia => {
+                o.front_spin_inertia = v;
+                o.rear_spin_inertia = v;
+            }
+            SteerDamping => o.steer_damping = v,
+        }
+        o
+    }
+}

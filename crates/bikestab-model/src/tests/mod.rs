@@ -3,5 +3,6 @@
 mod convert_check;
 mod invariants;
 mod reference;
+mod responses;
 mod robustness;
 mod whipple;
