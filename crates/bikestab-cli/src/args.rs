@@ -47,6 +47,210 @@ pub enum Command {
     /// Convert a bicycle to another parameterisation (benchmark → Calspan, or a
     /// BicycleParameters file → a benchmark TOML file), saying what is lost.
     Convert(ConvertArgs),
+    /// Draw a picture: root-locus, eigenvalues, bode, response, design-chart or map; SVG or
+    /// PNG by the output's extension.
+    Plot(Box<PlotArgs>),
+    /// The exact time response to a steer-torque or rider-lean input, as CSV (or JSON).
+    Simulate(SimulateArgs),
+    /// The whole evaluation of one or more bicycles as one self-contained HTML file.
+    Report(ReportArgs),
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum, PartialEq, Eq)]
+pub enum PlotKind {
+    /// Roots in the complex plane as speed rises (the report's Figure B-1).
+    RootLocus,
+    /// Real parts and frequencies against speed.
+    Eigenvalues,
+    /// Magnitude and phase against frequency.
+    Bode,
+    /// Time response to a steer-torque or rider-lean input.
+    Response,
+    /// Head angle × trail with the design rule (the report's Figure 4).
+    DesignChart,
+    /// A design-space map: an index over two parameters.
+    Map,
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum, PartialEq, Eq)]
+pub enum ExcitationArg {
+    /// A step.
+    Step,
+    /// A pulse of --pulse-length.
+    Pulse,
+    /// An impulse (unit area; the --amplitude is its area per second).
+    Impulse,
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum, PartialEq, Eq)]
+pub enum TrailArg {
+    /// Normal to the steer axis (the report's t).
+    Mechanical,
+    /// Along the ground (t / cos σ).
+    Ground,
+}
+
+#[derive(Debug, Args, Clone)]
+pub struct SpeedRange {
+    /// Lowest speed of the sweep.
+    #[arg(long, default_value = "0.5 mph", allow_hyphen_values = true)]
+    pub from: String,
+    /// Highest speed of the sweep.
+    #[arg(long, default_value = "40 mph", allow_hyphen_values = true)]
+    pub to: String,
+    /// Number of speeds.
+    #[arg(long, default_value_t = 400)]
+    pub points: u64,
+}
+
+#[derive(Debug, Args, Clone)]
+pub struct ResponseOptions {
+    /// Input.
+    #[arg(long, value_enum, default_value_t = InputArg::Torque)]
+    pub input: InputArg,
+    /// Input history.
+    #[arg(long, value_enum, default_value_t = ExcitationArg::Step)]
+    pub excitation: ExcitationArg,
+    /// Input size: a torque ("1 N*m", "1 lbf*ft") or a lean angle ("1 deg"); default 1 N*m or 1 deg.
+    #[arg(long, allow_hyphen_values = true)]
+    pub amplitude: Option<String>,
+    /// Length of a pulse.
+    #[arg(long, default_value = "0.5 s", allow_hyphen_values = true)]
+    pub pulse_length: String,
+    /// Time span.
+    #[arg(long, default_value = "10 s", allow_hyphen_values = true)]
+    pub duration: String,
+    /// Number of time points.
+    #[arg(long, default_value_t = 1001)]
+    pub samples: usize,
+}
+
+#[derive(Debug, Args)]
+pub struct PlotArgs {
+    /// What to draw.
+    #[arg(value_enum)]
+    pub kind: PlotKind,
+    /// Bicycle files or presets (root-locus and design-chart take several; the others use the first, except map, which places them all).
+    #[arg(required = true, num_args = 1..)]
+    pub bikes: Vec<String>,
+    /// Output file: .svg or .png.
+    #[arg(short, long)]
+    pub output: std::path::PathBuf,
+    /// Width (px).
+    #[arg(long, default_value_t = 1000)]
+    pub width: u32,
+    /// Height (px).
+    #[arg(long, default_value_t = 700)]
+    pub height: u32,
+    /// Model (default: each bicycle's own).
+    #[arg(long, value_enum)]
+    pub model: Option<ModelArg>,
+    /// Speed unit of axes and labels.
+    #[arg(long, value_enum)]
+    pub speed_unit: Option<SpeedUnitArg>,
+    #[command(flatten)]
+    pub range: SpeedRange,
+    /// Root locus: speeds to mark, comma-separated.
+    #[arg(long, value_delimiter = ',', default_value = "10 mph,20 mph,30 mph")]
+    pub marks: Vec<String>,
+    /// Root locus: real-axis view "lo,hi" (1/s).
+    #[arg(long, allow_hyphen_values = true)]
+    pub xlim: Option<String>,
+    /// Root locus: imaginary-axis view "lo,hi" (1/s).
+    #[arg(long, allow_hyphen_values = true)]
+    pub ylim: Option<String>,
+    /// Bode and response: speed(s), comma-separated (Bode overlays several).
+    #[arg(long, value_delimiter = ',', default_value = "8 mph,12 mph,16 mph")]
+    pub speed: Vec<String>,
+    /// Bode: output.
+    #[arg(long, value_enum, default_value_t = OutputArg::Steer)]
+    pub output_variable: OutputArg,
+    /// Bode: lowest frequency.
+    #[arg(long, default_value = "0.01 Hz")]
+    pub fmin: String,
+    /// Bode: highest frequency.
+    #[arg(long, default_value = "100 Hz")]
+    pub fmax: String,
+    #[command(flatten)]
+    pub response: ResponseOptions,
+    /// Design chart: a rule file (TOML polygon) instead of ISO 4210-2 Annex A.
+    #[arg(long)]
+    pub rule: Option<std::path::PathBuf>,
+    /// Design chart: which trail the axis shows.
+    #[arg(long, value_enum, default_value_t = TrailArg::Mechanical)]
+    pub trail: TrailArg,
+    #[command(flatten)]
+    pub map: MapOptions,
+}
+
+#[derive(Debug, Args, Clone)]
+pub struct MapOptions {
+    /// Map: x parameter (a bicycle-file key, or head_angle, spin_inertia, cornering_stiffness_scale).
+    #[arg(long, default_value = "trail")]
+    pub x: String,
+    /// Map: x range "lo..hi" with units.
+    #[arg(long, default_value = "0.5 in..5 in", allow_hyphen_values = true)]
+    pub x_range: String,
+    /// Map: x steps.
+    #[arg(long, default_value_t = 40)]
+    pub x_steps: usize,
+    /// Map: y parameter.
+    #[arg(long, default_value = "head_angle")]
+    pub y: String,
+    /// Map: y range.
+    #[arg(long, default_value = "60 deg..80 deg", allow_hyphen_values = true)]
+    pub y_range: String,
+    /// Map: y steps.
+    #[arg(long, default_value_t = 40)]
+    pub y_steps: usize,
+    /// Map: the index shown as colour.
+    #[arg(long, default_value = "stable-range-width")]
+    pub index: String,
+    /// Map: also write the grid as CSV here.
+    #[arg(long)]
+    pub csv: Option<std::path::PathBuf>,
+    /// Map: number of contour lines.
+    #[arg(long, default_value_t = 6)]
+    pub contours: usize,
+    /// Map: highest speed searched for crossings.
+    #[arg(long, default_value = "60 mph")]
+    pub map_max_speed: String,
+}
+
+#[derive(Debug, Args)]
+pub struct SimulateArgs {
+    /// Bicycle file or preset.
+    pub bike: String,
+    /// Forward speed.
+    #[arg(long, allow_hyphen_values = true)]
+    pub speed: String,
+    #[command(flatten)]
+    pub response: ResponseOptions,
+    /// Model (default: the bicycle's own; calspan-reduced gives only the steer angle).
+    #[arg(long, value_enum)]
+    pub model: Option<ModelArg>,
+    /// Output format: csv (default) or json.
+    #[arg(long, value_enum, default_value_t = Format::Csv)]
+    pub format: Format,
+}
+
+#[derive(Debug, Args)]
+pub struct ReportArgs {
+    /// Bicycle files or presets; the first is the subject, the rest are compared with it.
+    #[arg(required = true, num_args = 1..)]
+    pub bikes: Vec<String>,
+    /// Output HTML file.
+    #[arg(short, long)]
+    pub output: std::path::PathBuf,
+    /// Model of the main analysis (default: the first bicycle's own).
+    #[arg(long, value_enum)]
+    pub model: Option<ModelArg>,
+    /// Speed unit.
+    #[arg(long, value_enum)]
+    pub speed_unit: Option<SpeedUnitArg>,
+    /// Overwrite the output file.
+    #[arg(long)]
+    pub force: bool,
 }
 
 #[derive(Debug, Clone, Copy, ValueEnum, PartialEq, Eq)]

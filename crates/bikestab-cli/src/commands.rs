@@ -20,7 +20,7 @@ const RAD2DEG: f64 = 180.0 / std::f64::consts::PI;
 
 /// A speed argument: with a unit, finite, not negative. (Zero is refused by the Calspan
 /// models, which are singular at rest, and accepted by the Whipple model.)
-fn speed_arg(flag: &str, text: &str) -> Result<f64> {
+pub fn speed_arg(flag: &str, text: &str) -> Result<f64> {
     let v = parse_speed(text).with_context(|| format!("{flag} \"{text}\""))?;
     if v < 0.0 {
         bail!("{flag} \"{text}\": the speed must be zero or more (and greater than zero for the Calspan models, which are singular at rest)");
@@ -610,11 +610,11 @@ fn range_text(r: Option<SpeedInterval>, unit: &SpeedUnit) -> String {
 
 /// One row of the index table (Table 7 and the rest), as text and as a number (for
 /// differences).
-struct IndexRow {
-    label: String,
-    text: String,
-    value: Option<f64>,
-    digits: usize,
+pub(crate) struct IndexRow {
+    pub(crate) label: String,
+    pub(crate) text: String,
+    pub(crate) value: Option<f64>,
+    pub(crate) digits: usize,
 }
 
 fn row(label: String, value: Option<f64>, digits: usize) -> IndexRow {
@@ -626,7 +626,7 @@ fn row(label: String, value: Option<f64>, digits: usize) -> IndexRow {
     }
 }
 
-fn index_rows(ix: &StabilityIndices, unit: &SpeedUnit) -> Vec<IndexRow> {
+pub(crate) fn index_rows(ix: &StabilityIndices, unit: &SpeedUnit) -> Vec<IndexRow> {
     let u = unit.label;
     let ev = unit.short(ix.settings.eval_speed);
     let cs = unit.short(ix.settings.capsize_speed);
@@ -735,7 +735,7 @@ fn index_rows(ix: &StabilityIndices, unit: &SpeedUnit) -> Vec<IndexRow> {
     rows
 }
 
-const INDEX_NOTES: &str = "Frequencies are natural frequencies |λ|/2π; the damping ratio is −Re λ/|λ| (Table 7's \"% of critical\" column holds this ratio).\n\
+pub(crate) const INDEX_NOTES: &str = "Frequencies are natural frequencies |λ|/2π; the damping ratio is −Re λ/|λ| (Table 7's \"% of critical\" column holds this ratio).\n\
 Crossing speeds are solved on their polynomial criterion (constant coefficient or Hurwitz determinant) to machine precision. The minimum free-control speeds come from the report's earlier steady-state study (its Reference 2): the speed where the steady-state roll response to the control changes sign.";
 
 pub fn indices(args: &IndicesArgs) -> Result<String> {
@@ -1388,5 +1388,242 @@ pub fn convert(args: &ConvertArgs) -> Result<String> {
             })?;
             Ok(format!("wrote {}\n", path.display()))
         }
+    }
+}
+
+// ---------------------------------------------------------------- plot, simulate
+
+fn built_subjects(
+    specs: &[String],
+    model: Option<ModelArg>,
+) -> Result<Vec<(Subject, crate::subject::Built)>> {
+    specs
+        .iter()
+        .map(|s| {
+            let subject = Subject::load(s)?;
+            let built = subject.build(subject.model_or_default(model))?;
+            Ok((subject, built))
+        })
+        .collect()
+}
+
+/// Refuses to overwrite nothing but checks the output folder and extension before any work.
+fn check_output(path: &std::path::Path) -> Result<()> {
+    bikestab_plot::ImageFormat::of_path(path)?;
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => std::path::Path::new("."),
+    };
+    if !dir.is_dir() {
+        bail!(
+            "cannot write {}: the folder {} does not exist",
+            path.display(),
+            dir.display()
+        );
+    }
+    Ok(())
+}
+
+pub fn plot(args: &PlotArgs) -> Result<String> {
+    use crate::figures;
+    check_output(&args.output)?;
+    if !(200..=8000).contains(&args.width) || !(200..=8000).contains(&args.height) {
+        bail!(
+            "--width {} --height {}: each must be from 200 to 8000 px",
+            args.width,
+            args.height
+        );
+    }
+    let subjects = built_subjects(&args.bikes, args.model)?;
+    let unit = subjects[0].0.speed_unit(args.speed_unit);
+    let one = |what: &str| -> Result<()> {
+        if subjects.len() > 1 {
+            bail!("`plot {what}` draws one bicycle; give one (root-locus, design-chart and map take several)");
+        }
+        Ok(())
+    };
+    let first_speed = || -> Result<f64> {
+        let s = args.speed.first().context("--speed: give a speed")?;
+        speed_arg("--speed", s)
+    };
+    let mut extra = String::new();
+    let fig = match args.kind {
+        PlotKind::RootLocus => {
+            let marks = args
+                .marks
+                .iter()
+                .map(|m| speed_arg("--marks", m))
+                .collect::<Result<Vec<_>>>()?;
+            figures::root_locus(&figures::LocusInput {
+                subjects: &subjects,
+                speeds: figures::speeds(&args.range, &unit)?,
+                marks,
+                unit,
+                xlim: lim_arg(&args.xlim, "--xlim")?,
+                ylim: lim_arg(&args.ylim, "--ylim")?,
+            })?
+        }
+        PlotKind::Eigenvalues => {
+            one("eigenvalues")?;
+            figures::eigenvalues(
+                &subjects[0].0,
+                &subjects[0].1,
+                &figures::speeds(&args.range, &unit)?,
+                &unit,
+            )?
+        }
+        PlotKind::Bode => {
+            one("bode")?;
+            let speeds = args
+                .speed
+                .iter()
+                .map(|s| speed_arg("--speed", s))
+                .collect::<Result<Vec<_>>>()?;
+            let f0 = parse_quantity(&args.fmin, Kind::Frequency).context("--fmin")?;
+            let f1 = parse_quantity(&args.fmax, Kind::Frequency).context("--fmax")?;
+            figures::bode(
+                &subjects[0].0,
+                &subjects[0].1,
+                &speeds,
+                args.response.input,
+                args.output_variable,
+                (f0, f1),
+                &unit,
+            )?
+        }
+        PlotKind::Response => {
+            one("response")?;
+            figures::response(
+                &subjects[0].0,
+                &subjects[0].1,
+                first_speed()?,
+                &unit,
+                &args.response,
+            )?
+        }
+        PlotKind::DesignChart => {
+            let rule = match &args.rule {
+                Some(p) => figures::read_rule(p)?,
+                None => bikestab_model::rules::DesignRule::Iso4210Annex,
+            };
+            let system = match &subjects[0].0.any {
+                AnyBicycle::Calspan(b) => b.units,
+                AnyBicycle::Benchmark(_) => UnitSystem::Metric,
+            };
+            for (s, _) in &subjects {
+                let (b, _) = s.calspan()?;
+                let c = rule.check(&b);
+                extra += &format!(
+                    "{}: {}{}\n",
+                    figures::label_of(s),
+                    if c.pass { "passes" } else { "fails" },
+                    if c.reasons.is_empty() {
+                        String::new()
+                    } else {
+                        format!(" ({})", c.reasons.join("; "))
+                    }
+                );
+            }
+            figures::design_chart(&subjects, &rule, args.trail, system)?
+        }
+        PlotKind::Map => {
+            if let Some(csv) = &args.map.csv {
+                if let Some(d) = csv.parent().filter(|d| !d.as_os_str().is_empty()) {
+                    if !d.is_dir() {
+                        bail!(
+                            "--csv {}: the folder {} does not exist",
+                            csv.display(),
+                            d.display()
+                        );
+                    }
+                }
+            }
+            let progress = std::io::IsTerminal::is_terminal(&std::io::stderr());
+            let r = figures::map(&subjects, &args.map, &unit, progress)?;
+            if let Some(csv) = &args.map.csv {
+                write_whole(csv, &r.csv)?;
+                extra += &format!("wrote {}\n", csv.display());
+            }
+            r.figure
+        }
+    };
+    bikestab_plot::render_file(&fig, args.width, args.height, &args.output)?;
+    Ok(format!("{extra}wrote {}\n", args.output.display()))
+}
+
+fn lim_arg(text: &Option<String>, flag: &str) -> Result<Option<(f64, f64)>> {
+    let Some(t) = text else { return Ok(None) };
+    let parsed: Option<Vec<f64>> = t
+        .split(',')
+        .map(|p| p.trim().parse::<f64>().ok().filter(|v| v.is_finite()))
+        .collect();
+    match parsed.as_deref() {
+        Some([a, b]) if b > a => Ok(Some((*a, *b))),
+        _ => bail!("{flag} \"{t}\": give two increasing numbers in 1/s, e.g. {flag} \"-15,5\""),
+    }
+}
+
+/// Writes a file whole: to a temporary file beside it, renamed when complete.
+pub fn write_whole(path: &std::path::Path, text: &str) -> Result<()> {
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let tmp = path.with_file_name(format!(".{name}.{}.tmp", std::process::id()));
+    std::fs::write(&tmp, text).with_context(|| format!("cannot write {}", path.display()))?;
+    std::fs::rename(&tmp, path).map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        anyhow::anyhow!("cannot write {}: {e}", path.display())
+    })
+}
+
+pub fn simulate(args: &SimulateArgs) -> Result<String> {
+    let subject = Subject::load(&args.bike)?;
+    let built = subject.build(subject.model_or_default(args.model))?;
+    let v = speed_arg("--speed", &args.speed)?;
+    let d = crate::figures::response_data(&built, v, &args.response)?;
+    let key = |o: Output| match o {
+        Output::Steer => "steer_deg",
+        Output::Roll => "roll_deg",
+        Output::YawRate => "yaw_rate_deg_per_s",
+        Output::Sideslip => "sideslip_deg",
+    };
+    match args.format {
+        Format::Csv => {
+            let mut out = format!(
+                "# {} — {} at {v} m/s — model {} — {}\ntime_s",
+                subject.name(),
+                d.input_text,
+                built.model.id().name(),
+                d.notes.join(" ")
+            );
+            for (o, _, _) in &d.outputs {
+                out += &format!(",{}", key(*o));
+            }
+            out += "\n";
+            for (k, t) in d.times.iter().enumerate() {
+                out += &t.to_string();
+                for (_, y, _) in &d.outputs {
+                    out += &format!(",{}", y[k]);
+                }
+                out += "\n";
+            }
+            Ok(out)
+        }
+        Format::Json => {
+            let mut m = serde_json::Map::new();
+            m.insert("bicycle".into(), json!(subject.name()));
+            m.insert("model".into(), json!(built.model.id().name()));
+            m.insert("speed_m_per_s".into(), json!(v));
+            m.insert("input".into(), json!(d.input_text));
+            m.insert("time_s".into(), json!(d.times));
+            for (o, y, s) in &d.outputs {
+                m.insert(key(*o).into(), json!(y));
+                m.insert(format!("{}_steady_state", key(*o)), jnum(*s));
+            }
+            m.insert("notes".into(), json!(d.notes));
+            Ok(serde_json::to_string_pretty(&Value::Object(m))? + "\n")
+        }
+        f => bail!("--format {f:?} is not available for `simulate` (use csv or json)"),
     }
 }

@@ -3,6 +3,8 @@
 mod args;
 mod commands;
 mod display;
+mod figures;
+mod report;
 mod subject;
 
 use clap::Parser;
@@ -20,6 +22,9 @@ fn run(cli: &args::Cli) -> anyhow::Result<String> {
         Tf(a) => commands::tf(a),
         Compare(a) => commands::compare(a),
         Convert(a) => commands::convert(a),
+        Plot(a) => commands::plot(a),
+        Simulate(a) => commands::simulate(a),
+        Report(a) => report::report(a),
     }
 }
 

@@ -664,3 +664,345 @@ fn gains_and_tf_of_a_benchmark_bicycle() {
     assert_eq!(v["model"], "whipple");
     assert_eq!(v["poles"].as_array().unwrap().len(), 4);
 }
+
+fn png_size(path: &std::path::Path) -> (u32, u32) {
+    let b = std::fs::read(path).unwrap();
+    assert_eq!(&b[..8], b"\x89PNG\r\n\x1a\n");
+    (
+        u32::from_be_bytes(b[16..20].try_into().unwrap()),
+        u32::from_be_bytes(b[20..24].try_into().unwrap()),
+    )
+}
+
+#[test]
+fn every_plot_kind_renders_from_the_command_line() {
+    let dir = tempdir();
+    let cases: &[(&[&str], &str)] = &[
+        (
+            &["plot", "root-locus", "baseline", "short-trail"],
+            "Root locus",
+        ),
+        (
+            &["plot", "eigenvalues", "baseline", "--model", "calspan-full"],
+            "Eigenvalues against speed",
+        ),
+        (
+            &[
+                "plot",
+                "bode",
+                "baseline",
+                "--model",
+                "calspan-full",
+                "--speed",
+                "10 mph,15 mph",
+            ],
+            "frequency (Hz)",
+        ),
+        (
+            &[
+                "plot",
+                "response",
+                "baseline",
+                "--model",
+                "calspan-full",
+                "--speed",
+                "14 mph",
+            ],
+            "steady state",
+        ),
+        (
+            &[
+                "plot",
+                "design-chart",
+                "baseline",
+                "short-trail",
+                "long-trail",
+            ],
+            "passes the rule",
+        ),
+        (
+            &[
+                "plot",
+                "map",
+                "baseline",
+                "--x-steps",
+                "6",
+                "--y-steps",
+                "5",
+            ],
+            "stable-range-width",
+        ),
+        (&["plot", "root-locus", "benchmark"], "whipple"),
+    ];
+    for (k, (args, label)) in cases.iter().enumerate() {
+        let svg = dir.join(format!("p{k}.svg"));
+        let mut a: Vec<&str> = args.to_vec();
+        let s = svg.to_str().unwrap().to_string();
+        a.extend(["-o", &s, "--width", "900", "--height", "600"]);
+        ok(&a);
+        let text = std::fs::read_to_string(&svg).unwrap();
+        assert!(
+            text.contains("width=\"900\"") && text.contains(label),
+            "{args:?}"
+        );
+        let png = dir.join(format!("p{k}.png"));
+        let p = png.to_str().unwrap().to_string();
+        let mut a: Vec<&str> = args.to_vec();
+        a.extend(["-o", &p, "--width", "640", "--height", "480"]);
+        ok(&a);
+        assert_eq!(png_size(&png), (640, 480), "{args:?}");
+    }
+}
+
+#[test]
+fn map_values_equal_indices_at_sampled_grid_points() {
+    let dir = tempdir();
+    let csv = dir.join("map.csv");
+    let svg = dir.join("map.svg");
+    ok(&[
+        "plot",
+        "map",
+        "baseline",
+        "--x",
+        "trail",
+        "--x-range",
+        "1 in..4 in",
+        "--x-steps",
+        "4",
+        "--y",
+        "head_angle",
+        "--y-range",
+        "64 deg..74 deg",
+        "--y-steps",
+        "3",
+        "--index",
+        "stable-range-width",
+        "--csv",
+        csv.to_str().unwrap(),
+        "-o",
+        svg.to_str().unwrap(),
+    ]);
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let rows: Vec<Vec<f64>> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len(), 12);
+    let base = ok(&["show", "baseline", "--format", "toml"]);
+    for row in [&rows[0], &rows[5], &rows[11]] {
+        let (trail, head, width) = (row[0], row[1], row[2]);
+        let file = dir.join(format!("cell-{trail}-{head}.toml"));
+        let t = base
+            .replace("trail = \"3.0 in\"", &format!("trail = \"{trail:e} m\""))
+            .replace(
+                "steer_axis_tilt = \"21 deg\"",
+                &format!("head_angle = \"{head:e} rad\""),
+            );
+        std::fs::write(&file, t).unwrap();
+        let v = json(&[
+            "indices",
+            file.to_str().unwrap(),
+            "--format",
+            "json",
+            "--max-speed",
+            "60 mph",
+        ]);
+        let r = v["stable_speed_range_m_per_s"].as_array().unwrap();
+        let w = r[1].as_f64().unwrap() - r[0].as_f64().unwrap();
+        // Same crossings solved to machine precision by both routes: 1e-9 relative.
+        assert!(
+            (w - width).abs() <= 1e-9 * w.abs(),
+            "{trail} {head}: {w} vs {width}"
+        );
+    }
+}
+
+#[test]
+fn simulate_starts_at_zero_and_settles_at_the_steady_state() {
+    // 14 mph lies in the full model's stable range; after 200 s the slowest mode is gone.
+    let csv = ok(&[
+        "simulate",
+        "baseline",
+        "--model",
+        "calspan-full",
+        "--speed",
+        "14 mph",
+        "--duration",
+        "200 s",
+        "--samples",
+        "2001",
+    ]);
+    let lines: Vec<&str> = csv.lines().filter(|l| !l.starts_with('#')).collect();
+    assert_eq!(
+        lines[0],
+        "time_s,steer_deg,roll_deg,yaw_rate_deg_per_s,sideslip_deg"
+    );
+    let first: Vec<f64> = lines[1].split(',').map(|v| v.parse().unwrap()).collect();
+    let last: Vec<f64> = lines[lines.len() - 1]
+        .split(',')
+        .map(|v| v.parse().unwrap())
+        .collect();
+    let g = json(&["gains", "baseline", "--speed", "14 mph", "--format", "json"]);
+    let deg = 180.0 / std::f64::consts::PI;
+    let want = [
+        g["delta_per_torque"]["exact"].as_f64().unwrap() * deg,
+        g["roll_per_torque"]["exact"].as_f64().unwrap() * deg,
+        g["yaw_rate_per_torque"]["exact"].as_f64().unwrap() * deg,
+    ];
+    for k in 1..4 {
+        assert!(
+            first[k].abs() <= 1e-9 * want[k - 1].abs(),
+            "starts at zero: {}",
+            first[k]
+        );
+        assert!(
+            (last[k] - want[k - 1]).abs() <= 1e-8 * want[k - 1].abs(),
+            "settles: {} vs {}",
+            last[k],
+            want[k - 1]
+        );
+    }
+}
+
+#[test]
+fn the_report_has_every_section_and_no_external_resources() {
+    let dir = tempdir();
+    let out = dir.join("report.html");
+    ok(&[
+        "report",
+        "baseline",
+        "short-trail",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    let html = std::fs::read_to_string(&out).unwrap();
+    for id in [
+        "bicycles",
+        "model",
+        "indices",
+        "comparison",
+        "reduced-vs-full",
+        "gains",
+        "pictures",
+        "design-rule",
+    ] {
+        assert!(
+            html.contains(&format!("<section id=\"{id}\">")),
+            "section {id}"
+        );
+    }
+    assert_eq!(html.matches("<svg").count(), 5);
+    for bad in ["<script", "<link", "src=\"http", "@import", "url("] {
+        assert!(!html.contains(bad), "{bad}");
+    }
+    // Appendix B and section 2.5 for the two configurations: the Table 7 entries.
+    assert!(html.contains("10.72–16.90") && html.contains("8.74–10.39"));
+    // Does not overwrite without --force.
+    let err = fails(&["report", "baseline", "-o", out.to_str().unwrap()]);
+    assert!(err.contains("--force"));
+}
+
+#[test]
+fn bad_plot_requests_get_one_clear_message_and_no_file() {
+    let dir = tempdir();
+    let o = dir.join("x.svg");
+    let os = o.to_str().unwrap();
+    let cases: &[(&[&str], &str)] = &[
+        (
+            &["plot", "map", "baseline", "-o", os, "--x", "colour"],
+            "unknown parameter",
+        ),
+        (
+            &[
+                "plot",
+                "map",
+                "baseline",
+                "-o",
+                os,
+                "--x-range",
+                "5 in..1 in",
+            ],
+            "empty or reversed",
+        ),
+        (
+            &[
+                "plot",
+                "map",
+                "baseline",
+                "-o",
+                os,
+                "--x-range",
+                "1 in..1 in",
+            ],
+            "empty or reversed",
+        ),
+        (
+            &["plot", "map", "baseline", "-o", os, "--x-steps", "0"],
+            "--x-steps 0",
+        ),
+        (
+            &["plot", "map", "baseline", "-o", os, "--index", "beauty"],
+            "unknown index",
+        ),
+        (
+            &["plot", "map", "baseline", "-o", os, "--y", "trail"],
+            "two different",
+        ),
+        (
+            &["plot", "root-locus", "baseline", "-o", "/no/such/dir/x.svg"],
+            "does not exist",
+        ),
+        (
+            &["plot", "root-locus", "baseline", "-o", "x.jpg"],
+            ".svg or .png",
+        ),
+        (
+            &["plot", "eigenvalues", "baseline", "short-trail", "-o", os],
+            "one bicycle",
+        ),
+        (
+            &["plot", "root-locus", "baseline", "-o", os, "--xlim", "5,1"],
+            "--xlim",
+        ),
+        (
+            &["plot", "root-locus", "baseline", "-o", os, "--width", "10"],
+            "--width",
+        ),
+        (
+            &[
+                "simulate",
+                "baseline",
+                "--speed",
+                "12 mph",
+                "--duration",
+                "0 s",
+            ],
+            "--duration",
+        ),
+        (
+            &[
+                "simulate",
+                "baseline",
+                "--speed",
+                "12 mph",
+                "--excitation",
+                "pulse",
+                "--pulse-length",
+                "-1 s",
+            ],
+            "--pulse-length",
+        ),
+    ];
+    for (args, needle) in cases {
+        let err = fails(args);
+        assert!(err.contains(needle), "{args:?}: {err}");
+        assert!(!o.exists(), "{args:?} left a file");
+    }
+    // An unknown plot kind is a usage error (clap), not a panic.
+    let out = bikestab(&["plot", "spaghetti", "baseline", "-o", os]);
+    assert!(
+        !out.status.success()
+            && String::from_utf8_lossy(&out.stderr).contains("invalid value 'spaghetti'")
+    );
+}

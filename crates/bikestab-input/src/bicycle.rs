@@ -368,6 +368,10 @@ fn example_for(kind: Kind) -> &'static str {
         Kind::Damping => "0 N*m*s",
         Kind::Speed => "12 mph",
         Kind::Acceleration => "9.80665 m/s^2",
+        Kind::Time => "10 s",
+        Kind::Frequency => "1 Hz",
+        Kind::Torque => "1 N*m",
+        Kind::Ratio => "1",
     }
 }
 

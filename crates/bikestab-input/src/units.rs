@@ -222,6 +222,16 @@ const SYMBOLS: &[Symbol] = &[
         factor: factor::MPH,
         dim: SPEED,
     },
+    Symbol {
+        names: &["Hz"],
+        factor: 1.0,
+        dim: Dim::new(0, 0, -1, 0),
+    },
+    Symbol {
+        names: &["ms"],
+        factor: 0.001,
+        dim: TIME,
+    },
 ];
 
 /// What a parameter must be.
@@ -245,6 +255,14 @@ pub enum Kind {
     Speed,
     /// An acceleration (m/s²).
     Acceleration,
+    /// A time (s).
+    Time,
+    /// A frequency (Hz).
+    Frequency,
+    /// A torque (N·m).
+    Torque,
+    /// A pure number.
+    Ratio,
 }
 
 impl Kind {
@@ -258,6 +276,10 @@ impl Kind {
         const D: [Dim; 2] = [Dim::new(1, 2, -1, 0), Dim::new(1, 2, -1, -1)];
         const V: [Dim; 1] = [SPEED];
         const ACC: [Dim; 1] = [Dim::new(0, 1, -2, 0)];
+        const T: [Dim; 1] = [TIME];
+        const HZ: [Dim; 1] = [Dim::new(0, 0, -1, 0)];
+        const TQ: [Dim; 2] = [Dim::new(1, 2, -2, 0), Dim::new(1, 2, -2, -1)];
+        const R: [Dim; 1] = [Dim::new(0, 0, 0, 0)];
         match self {
             Kind::Length => &L,
             Kind::Angle => &A,
@@ -268,6 +290,10 @@ impl Kind {
             Kind::Damping => &D,
             Kind::Speed => &V,
             Kind::Acceleration => &ACC,
+            Kind::Time => &T,
+            Kind::Frequency => &HZ,
+            Kind::Torque => &TQ,
+            Kind::Ratio => &R,
         }
     }
 
@@ -287,6 +313,10 @@ impl Kind {
             Kind::Damping => "a steer damping (torque per steer rate), e.g. \"0.5 lbf*in*s\" or \"0.06 N*m*s\"",
             Kind::Speed => "a speed, e.g. \"12 mph\", \"19 km/h\", \"5.4 m/s\", \"17.6 ft/s\", \"211 in/s\"",
             Kind::Acceleration => "an acceleration, e.g. \"9.80665 m/s^2\" or \"32.174 ft/s^2\"",
+            Kind::Time => "a time, e.g. \"10 s\" or \"500 ms\"",
+            Kind::Frequency => "a frequency, e.g. \"0.01 Hz\" or \"100 Hz\"",
+            Kind::Torque => "a torque, e.g. \"1 N*m\" or \"1 lbf*ft\"",
+            Kind::Ratio => "a number",
         }
     }
 }
@@ -497,6 +527,9 @@ pub fn parse_quantity(text: &str, kind: Kind) -> Result<f64, QuantityError> {
         return Err(QuantityError::NotFinite {
             text: t.to_string(),
         });
+    }
+    if unit.is_empty() && kind == Kind::Ratio {
+        return Ok(value);
     }
     if unit.is_empty() {
         return Err(QuantityError::NoUnit {

@@ -15,7 +15,6 @@ use crate::criteria;
 use crate::gains;
 use crate::model::{check_speed, AnalysisError, Model, ModelId};
 use crate::modes::{modal_roots, ModalRoots, Mode, Tracker};
-use num_complex::Complex64;
 
 const MPH: f64 = 0.447_04;
 
@@ -838,5 +837,36 @@ pub fn index_value(
         IndexKind::StableRangeLow => Ok(stable_range(model, settings)?.map(|r| r.lo.speed())),
         IndexKind::StableRangeHigh => Ok(stable_range(model, settings)?.map(|r| r.hi.speed())),
         _ => Ok(kind.of(&stability_indices(model, settings)?)),
+    }
+}
+
+/// One cell of a design-space map: `base` with two parameters set, analysed by model `id`
+/// for index `kind`. `None` where the bicycle is not allowed (e.g. a c.g. outside the
+/// wheelbase) or the index is undefined there.
+#[allow(clippy::too_many_arguments)]
+pub fn map_cell(
+    base: &crate::calspan::CalspanBicycle,
+    id: ModelId,
+    x: (crate::calspan::CalspanParameter, f64),
+    y: (crate::calspan::CalspanParameter, f64),
+    kind: IndexKind,
+    settings: &IndexSettings,
+) -> Option<f64> {
+    let b = y.0.set(&x.0.set(base, x.1), y.1);
+    let model = Model::new(id, b).ok()?;
+    index_value(&model, kind, settings)
+        .ok()
+        .flatten()
+        .filter(|v| v.is_finite())
+}
+
+/// The settings a design-space map uses: the default ones with a 0.1 mph search grid up to
+/// `max_speed`. Crossings are solved exactly whatever the grid; the grid only bounds the
+/// narrowest stability window that can be seen.
+pub fn map_settings(max_speed: f64) -> IndexSettings {
+    IndexSettings {
+        max_speed,
+        grid_step: 0.1 * MPH,
+        ..IndexSettings::default()
     }
 }

@@ -44,6 +44,7 @@ pub mod modes;
 pub mod poly;
 pub mod response;
 pub mod roots;
+pub mod rules;
 #[cfg(test)]
 mod testdata;
 #[cfg(test)]

@@ -1,0 +1,462 @@
+//! `bikestab report`: the whole evaluation of a bicycle as one self-contained HTML file
+//! (inline CSS and SVG, no scripts, no fonts or images fetched from anywhere).
+
+use crate::args::*;
+use crate::commands::{index_rows, speed_arg, write_whole, INDEX_NOTES};
+use crate::display::{sig, SpeedUnit};
+use crate::figures;
+use crate::subject::{Built, Subject};
+use anyhow::{bail, Result};
+use bikestab_input::{to_toml, AnyBicycle, UnitSystem};
+use bikestab_model::gains::steady_state_gains;
+use bikestab_model::indices::{stability_indices, IndexSettings, StabilityIndices};
+use bikestab_model::model::ModelId;
+use bikestab_model::rules::DesignRule;
+
+fn esc(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+const CSS: &str = "body{font-family:'DejaVu Sans',Verdana,sans-serif;max-width:1100px;margin:2em auto;padding:0 1em;color:#222;line-height:1.45}\
+h1{font-size:1.6em}h2{border-bottom:2px solid #0072B2;padding-bottom:.2em;margin-top:2em}\
+table{border-collapse:collapse;margin:.8em 0;font-size:.92em}td,th{border:1px solid #bbb;padding:.25em .6em;text-align:left;vertical-align:top}\
+th{background:#eef4fa}td.n{text-align:right;font-variant-numeric:tabular-nums}.pass{color:#0072B2;font-weight:bold}.fail{color:#D55E00;font-weight:bold}\
+.note{color:#555;font-size:.9em}figure{margin:1em 0}figure svg{max-width:100%;height:auto;border:1px solid #ddd}nav a{margin-right:1em}";
+
+struct Section {
+    id: &'static str,
+    title: &'static str,
+    body: String,
+}
+
+fn table(header: &[String], rows: &[Vec<String>]) -> String {
+    let mut s = String::from("<table><tr>");
+    for h in header {
+        s += &format!("<th>{}</th>", esc(h));
+    }
+    s += "</tr>";
+    for r in rows {
+        s += "<tr>";
+        for (k, c) in r.iter().enumerate() {
+            let cls = if k > 0
+                && c.chars()
+                    .next()
+                    .is_some_and(|ch| ch.is_ascii_digit() || ch == '-' || ch == '−')
+            {
+                " class=\"n\""
+            } else {
+                ""
+            };
+            s += &format!("<td{cls}>{}</td>", esc(c).replace('\n', "<br>"));
+        }
+        s += "</tr>";
+    }
+    s + "</table>"
+}
+
+fn svg(fig: &bikestab_plot::Figure, caption: &str) -> Result<String> {
+    let svg = bikestab_plot::render_svg(fig, 1000, 650)?;
+    // Drop any XML prolog: the SVG is inlined in HTML.
+    let svg = match svg.find("<svg") {
+        Some(i) => &svg[i..],
+        None => &svg,
+    };
+    Ok(format!(
+        "<figure>{svg}<figcaption class=\"note\">{}</figcaption></figure>",
+        esc(caption)
+    ))
+}
+
+fn parameters(subject: &Subject) -> String {
+    match &subject.any {
+        AnyBicycle::Calspan(b) => {
+            let rows: Vec<Vec<String>> = to_toml(b, b.units)
+                .lines()
+                .filter_map(|l| l.split_once(" = "))
+                .filter(|(k, _)| *k != "name" && *k != "notes")
+                .map(|(k, v)| {
+                    let spec = bikestab_input::bicycle::KEYS
+                        .iter()
+                        .find(|s| s.key == k || s.alias == Some(k));
+                    vec![
+                        k.to_string(),
+                        v.trim_matches('"').to_string(),
+                        spec.map(|s| format!("{} — {}", s.symbol, s.meaning))
+                            .unwrap_or_default(),
+                    ]
+                })
+                .collect();
+            table(
+                &["key".into(), "value".into(), "symbol — meaning".into()],
+                &rows,
+            )
+        }
+        AnyBicycle::Benchmark(b) => {
+            let rows: Vec<Vec<String>> = bikestab_input::benchmark::BENCHMARK_KEYS
+                .iter()
+                .zip(b.bike.named())
+                .map(|((k, _, meaning), (_, v))| {
+                    vec![k.to_string(), sig(v, 8), meaning.to_string()]
+                })
+                .collect();
+            table(
+                &["key".into(), "value (SI)".into(), "meaning".into()],
+                &rows,
+            )
+        }
+    }
+}
+
+const NEGLECTS: &str = "<p>The Calspan model (report section 2.1) is linear about upright, straight-ahead running at constant speed, with tyre side forces proportional to slip angle and built up without lag; it neglects camber thrust and every other tyre force and moment, products of inertia (the frame's plane of symmetry), and treats the rider as rigid except for upper-body lean. The reduced expression (section 2.2) further neglects steer damping, the gyroscopic yaw-rate term of the roll equation, many inertial couplings of M_F and I_3, and terms in (a C_αF − b C_αR) (a neutral-steer bicycle). The Whipple model (Meijaard et al. 2007) has knife-edge wheels that roll without slipping and keeps every inertial coupling, but has no tyres and a rigid rider.</p>";
+
+fn index_table(cols: &[(&Subject, &StabilityIndices)], unit: &SpeedUnit) -> String {
+    let rows: Vec<Vec<crate::commands::IndexRow>> =
+        cols.iter().map(|(_, ix)| index_rows(ix, unit)).collect();
+    let base: Vec<Vec<&crate::commands::IndexRow>> = rows
+        .iter()
+        .map(|r| {
+            r.iter()
+                .filter(|x| !x.label.starts_with("all stable intervals"))
+                .collect()
+        })
+        .collect();
+    let mut header = vec!["index".to_string()];
+    header.extend(
+        cols.iter().enumerate().map(|(k, (s, ix))| {
+            format!("{} {} [{}]", k + 1, figures::label_of(s), ix.model.name())
+        }),
+    );
+    let mut out = Vec::new();
+    for k in 0..base[0].len() {
+        let mut row = vec![base[0][k].label.clone()];
+        for (c, col) in base.iter().enumerate() {
+            let r = col[k];
+            let mut cell = r.text.clone();
+            if c > 0 {
+                if let (Some(v), Some(v0)) = (r.value, base[0][k].value) {
+                    cell += &format!(" ({:+.*})", r.digits, v - v0);
+                }
+            }
+            row.push(cell);
+        }
+        out.push(row);
+    }
+    table(&header, &out)
+}
+
+pub fn report(args: &ReportArgs) -> Result<String> {
+    if args.output.extension().and_then(|e| e.to_str()) != Some("html") {
+        bail!(
+            "-o {}: the report is an HTML file; give a name ending in .html",
+            args.output.display()
+        );
+    }
+    if args.output.exists() && !args.force {
+        bail!(
+            "{} exists; use --force to overwrite it",
+            args.output.display()
+        );
+    }
+    if let Some(d) = args.output.parent().filter(|d| !d.as_os_str().is_empty()) {
+        if !d.is_dir() {
+            bail!(
+                "cannot write {}: the folder {} does not exist",
+                args.output.display(),
+                d.display()
+            );
+        }
+    }
+    let subjects: Vec<(Subject, Built)> = args
+        .bikes
+        .iter()
+        .map(|s| {
+            let subject = Subject::load(s)?;
+            let built = subject.build(subject.model_or_default(args.model))?;
+            Ok((subject, built))
+        })
+        .collect::<Result<_>>()?;
+    let (first, main) = &subjects[0];
+    let unit = first.speed_unit(args.speed_unit);
+    let settings = IndexSettings::default();
+    let mut sections = Vec::new();
+
+    // The bicycles.
+    let mut body = String::new();
+    for (s, b) in &subjects {
+        body += &format!(
+            "<h3>{}</h3><p class=\"note\">{} — {}</p>",
+            esc(s.name()),
+            esc(s.any.origin()),
+            esc(s.any.notes().unwrap_or(""))
+        );
+        body += &parameters(s);
+        for n in &b.notes {
+            body += &format!("<p class=\"note\">note: {}</p>", esc(n));
+        }
+    }
+    sections.push(Section {
+        id: "bicycles",
+        title: "The bicycles",
+        body,
+    });
+
+    // The model.
+    let mut body = format!(
+        "<p>Main analysis: <b>{}</b> — {}.</p>",
+        main.model.id().name(),
+        esc(main.model.id().description())
+    );
+    body += NEGLECTS;
+    sections.push(Section {
+        id: "model",
+        title: "The model and what it neglects",
+        body,
+    });
+
+    // Stability indices and the Table 7 comparison.
+    let ixs: Vec<StabilityIndices> = subjects
+        .iter()
+        .map(|(_, b)| stability_indices(&b.model, &settings))
+        .collect::<Result<_, _>>()?;
+    let cols: Vec<(&Subject, &StabilityIndices)> =
+        subjects.iter().map(|(s, _)| s).zip(ixs.iter()).collect();
+    let mut body = index_table(&cols[..1], &unit);
+    body += &format!(
+        "<p class=\"note\">{}</p>",
+        esc(INDEX_NOTES).replace('\n', "<br>")
+    );
+    sections.push(Section {
+        id: "indices",
+        title: "Stability indices",
+        body,
+    });
+    if subjects.len() > 1 {
+        let body = index_table(&cols, &unit) + "<p class=\"note\">The report's Table 7 for the bicycles given, differences from column 1 in brackets.</p>";
+        sections.push(Section {
+            id: "comparison",
+            title: "Comparison (Table 7)",
+            body,
+        });
+    }
+
+    // Reduced against full.
+    let mut body = String::from("<p>The report's tables use the reduced expression; the exact determinant of its own equations of motion agrees at low speed and can disagree at high speed. For each Calspan bicycle here:</p>");
+    for (s, _) in &subjects {
+        let Ok(red) = s.build(ModelId::CalspanReduced) else {
+            continue;
+        };
+        let full = s.build(ModelId::CalspanFull)?;
+        let (ir, iff) = (
+            stability_indices(&red.model, &settings)?,
+            stability_indices(&full.model, &settings)?,
+        );
+        body += &format!("<h3>{}</h3>", esc(s.name()));
+        body += &index_table(&[(s, &ir), (s, &iff)], &unit);
+    }
+    sections.push(Section {
+        id: "reduced-vs-full",
+        title: "Where the reduced and full models disagree",
+        body,
+    });
+
+    // Gains.
+    let (cal, _) = first.calspan()?;
+    let mut rows = Vec::new();
+    let speeds = [
+        speed_arg("speed", "5 mph")?,
+        speed_arg("speed", "10 mph")?,
+        speed_arg("speed", "12 mph")?,
+    ];
+    let mut gains = Vec::new();
+    for &v in &speeds {
+        gains.push(steady_state_gains(&cal, v)?);
+    }
+    let deg = 180.0 / std::f64::consts::PI;
+    let ftlb = bikestab_input::units::factor::POUND_FORCE * bikestab_input::units::factor::FOOT;
+    type GainFn =
+        fn(&bikestab_model::gains::SteadyStateGains) -> Option<bikestab_model::gains::Gain>;
+    let items: [(&str, GainFn, f64, &str); 5] = [
+        (
+            "δ/T steer per steer torque",
+            |g| Some(g.delta_per_torque),
+            deg * ftlb,
+            "deg/(lbf*ft)",
+        ),
+        (
+            "r/T yaw rate per steer torque",
+            |g| Some(g.yaw_rate_per_torque),
+            deg * ftlb,
+            "(deg/s)/(lbf*ft)",
+        ),
+        (
+            "φ/T roll per steer torque",
+            |g| Some(g.roll_per_torque),
+            deg * ftlb,
+            "deg/(lbf*ft)",
+        ),
+        (
+            "φ/δ roll per steer angle",
+            |g| Some(g.roll_per_delta),
+            1.0,
+            "deg/deg",
+        ),
+        (
+            "φ/φ_R roll per rider lean",
+            |g| g.roll_per_lean,
+            1.0,
+            "deg/deg",
+        ),
+    ];
+    for (name, f, k, u) in items {
+        let mut row = vec![format!("{name} ({u})")];
+        for g in &gains {
+            row.push(match f(g) {
+                Some(x) => format!(
+                    "{} / {}",
+                    x.exact.map(|v| sig(v * k, 4)).unwrap_or("—".into()),
+                    x.reduced.map(|v| sig(v * k, 4)).unwrap_or("—".into())
+                ),
+                None => "— (no rider parameters)".into(),
+            });
+        }
+        rows.push(row);
+    }
+    let mut header = vec!["gain: exact / report closed form".to_string()];
+    header.extend(speeds.iter().map(|v| unit.fmt(*v)));
+    let mut body = table(&header, &rows);
+    body += "<p class=\"note\">The report's tentative criterion for r/T is 0.5–1.0 deg/s per ft·lb up to 10 mph.</p>";
+    sections.push(Section {
+        id: "gains",
+        title: "Steady-state control gains (section 2.3)",
+        body,
+    });
+
+    // Pictures.
+    let range = SpeedRange {
+        from: "0.5 mph".into(),
+        to: "40 mph".into(),
+        points: 400,
+    };
+    let sweep_speeds = figures::speeds(&range, &crate::display::MPH)?;
+    let marks = vec![
+        speed_arg("m", "10 mph")?,
+        speed_arg("m", "20 mph")?,
+        speed_arg("m", "30 mph")?,
+    ];
+    let mut body = svg(
+        &figures::root_locus(&figures::LocusInput { subjects: &subjects, speeds: sweep_speeds.clone(), marks, unit, xlim: None, ylim: None })?,
+        "Root locus (the report's Figure B-1): one colour per bicycle, arrows toward increasing speed, circles at 10, 20 and 30 mph.",
+    )?;
+    body += &svg(
+        &figures::eigenvalues(first, main, &sweep_speeds, &unit)?,
+        "Real parts and frequencies of the roots against speed; the stable range shaded.",
+    )?;
+    let full = first.build(if main.model.id() == ModelId::Whipple {
+        ModelId::Whipple
+    } else {
+        ModelId::CalspanFull
+    })?;
+    let bode_speeds = [
+        speed_arg("s", "8 mph")?,
+        speed_arg("s", "12 mph")?,
+        speed_arg("s", "16 mph")?,
+    ];
+    body += &svg(
+        &figures::bode(
+            first,
+            &full,
+            &bode_speeds,
+            InputArg::Torque,
+            OutputArg::Steer,
+            (0.01, 100.0),
+            &unit,
+        )?,
+        "Steer angle per steer torque, magnitude and phase, at three speeds.",
+    )?;
+    let ix_full = stability_indices(&full.model, &settings)?;
+    let v_resp = ix_full
+        .stable_range
+        .map(|r| 0.5 * (r.lo.speed() + r.hi.speed()))
+        .unwrap_or(speeds[2]);
+    let opts = ResponseOptions {
+        input: InputArg::Torque,
+        excitation: ExcitationArg::Step,
+        amplitude: None,
+        pulse_length: "0.5 s".into(),
+        duration: "10 s".into(),
+        samples: 801,
+    };
+    match figures::response(first, &full, v_resp, &unit, &opts) {
+        Ok(f) => body += &svg(&f, "Response to a 1 N·m steer-torque step, in the middle of the stable range (steady state dashed).")?,
+        Err(e) => body += &format!("<p class=\"note\">No time response: {}</p>", esc(&format!("{e:#}"))),
+    }
+    sections.push(Section {
+        id: "pictures",
+        title: "Root locus, eigenvalues, Bode and response",
+        body,
+    });
+
+    // Design rule.
+    let rule = DesignRule::Iso4210Annex;
+    let system = match &first.any {
+        AnyBicycle::Calspan(b) => b.units,
+        AnyBicycle::Benchmark(_) => UnitSystem::Metric,
+    };
+    let mut rows = Vec::new();
+    for (s, _) in &subjects {
+        let (b, _) = s.calspan()?;
+        let c = rule.check(&b);
+        rows.push(vec![
+            figures::label_of(s),
+            if c.pass {
+                "passes".into()
+            } else {
+                "fails".into()
+            },
+            c.reasons.join("; "),
+        ]);
+    }
+    let mut body = format!("<p>{}</p>", esc(&rule.name()));
+    body += &table(&["bicycle".into(), "result".into(), "why".into()], &rows)
+        .replace("<td>passes</td>", "<td class=\"pass\">passes</td>")
+        .replace("<td>fails</td>", "<td class=\"fail\">fails</td>");
+    body += &svg(
+        &figures::design_chart(&subjects, &rule, TrailArg::Mechanical, system)?,
+        "The design-rule region (the report's Figure 4) with each bicycle placed.",
+    )?;
+    body += "<p class=\"note\">The report argues (section 2.5) that such rules do not discriminate by tyres or inertias, which the indices above do.</p>";
+    sections.push(Section {
+        id: "design-rule",
+        title: "Design-rule check",
+        body,
+    });
+
+    let mut html = format!(
+        "<!DOCTYPE html><html lang=\"en\"><head><meta charset=\"utf-8\"><title>bikestab report — {}</title><style>{CSS}</style></head><body>",
+        esc(first.name())
+    );
+    html += &format!("<h1>bikestab report — {}</h1><p class=\"note\">bikestab {} — the analysis of the Calspan report ZN-5921-V-2 (1976); every number was computed by the tool.</p><nav>", esc(first.name()), env!("CARGO_PKG_VERSION"));
+    for s in &sections {
+        html += &format!("<a href=\"#{}\">{}</a>", s.id, esc(s.title));
+    }
+    html += "</nav>";
+    for s in &sections {
+        html += &format!(
+            "<section id=\"{}\"><h2>{}</h2>{}</section>",
+            s.id,
+            esc(s.title),
+            s.body
+        );
+    }
+    html += "</body></html>\n";
+    write_whole(&args.output, &html)?;
+    Ok(format!(
+        "wrote {} ({} sections, {} KB)\n",
+        args.output.display(),
+        sections.len(),
+        html.len() / 1024
+    ))
+}

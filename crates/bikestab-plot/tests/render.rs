@@ -1,0 +1,304 @@
+//! Every figure kind renders to valid SVG and PNG of the requested size, with its labels;
+//! files are written whole or not at all; one SVG is pinned as a snapshot.
+
+use bikestab_plot::*;
+use std::path::PathBuf;
+
+fn curve(label: &str, pts: &[(f64, f64)], colour: usize) -> Curve {
+    Curve {
+        label: label.into(),
+        points: pts.iter().map(|p| Some(*p)).collect(),
+        colour,
+        dashed: false,
+    }
+}
+
+fn figures() -> Vec<(&'static str, Figure, Vec<&'static str>)> {
+    let line: Vec<(f64, f64)> = (0..50)
+        .map(|k| (k as f64 * 0.2 - 8.0, (k as f64 * 0.2).sin() * 3.0 + 4.0))
+        .collect();
+    vec![
+        (
+            "root-locus",
+            Figure::RootLocus(RootLocus {
+                title: "Root locus — test bike".into(),
+                tracks: vec![curve("test bike", &line, 0)],
+                markers: vec![Marker {
+                    at: line[10],
+                    label: "10".into(),
+                    colour: 0,
+                }],
+                view: ((-10.0, 5.0), (-1.0, 10.0)),
+                note: "Off this view: second oscillatory".into(),
+            }),
+            vec![
+                "Root locus",
+                "Re λ (1/s)",
+                "Im λ (1/s)",
+                "test bike",
+                "Off this view",
+            ],
+        ),
+        (
+            "eigenvalues",
+            Figure::Eigenvalues(Eigenvalues {
+                title: "Eigenvalues against speed".into(),
+                speed_label: "speed (mph)".into(),
+                real: vec![curve(
+                    "oscillatory",
+                    &line
+                        .iter()
+                        .map(|p| (p.0 + 10.0, p.1 - 4.0))
+                        .collect::<Vec<_>>(),
+                    3,
+                )],
+                frequency: vec![curve(
+                    "oscillatory",
+                    &line
+                        .iter()
+                        .map(|p| (p.0 + 10.0, p.1.abs()))
+                        .collect::<Vec<_>>(),
+                    3,
+                )],
+                shaded: vec![(3.0, 5.0)],
+                marks: vec![SpeedMark {
+                    at: 3.0,
+                    label: "stable from 3.00 mph".into(),
+                }],
+                speed_range: (2.0, 11.8),
+                real_range: (-4.0, 4.0),
+                frequency_range: (0.0, 8.0),
+                note: String::new(),
+            }),
+            vec![
+                "speed (mph)",
+                "Re λ (1/s)",
+                "frequency",
+                "stable from 3.00 mph",
+                "oscillatory",
+            ],
+        ),
+        (
+            "bode",
+            Figure::Bode(Bode {
+                title: "steer / torque".into(),
+                magnitude_label: "|H| (dB)".into(),
+                magnitude: vec![curve(
+                    "12.00 mph",
+                    &(1..100)
+                        .map(|k| (k as f64 * 0.1, -20.0 * (k as f64).log10()))
+                        .collect::<Vec<_>>(),
+                    0,
+                )],
+                phase: vec![curve(
+                    "12.00 mph",
+                    &(1..100)
+                        .map(|k| (k as f64 * 0.1, -(k as f64)))
+                        .collect::<Vec<_>>(),
+                    0,
+                )],
+                frequency_range: (0.1, 9.9),
+            }),
+            vec!["frequency (Hz)", "|H| (dB)", "phase (deg)", "12.00 mph"],
+        ),
+        (
+            "response",
+            Figure::Response(Response {
+                title: "Response to a step".into(),
+                panels: vec![ResponsePanel {
+                    label: "steer angle δ (deg)".into(),
+                    curve: curve(
+                        "steer angle δ",
+                        &(0..100)
+                            .map(|k| (k as f64 * 0.1, 1.0 - (-(k as f64) * 0.1).exp()))
+                            .collect::<Vec<_>>(),
+                        3,
+                    ),
+                    steady_state: Some(1.0),
+                }],
+                time_range: (0.0, 9.9),
+                note: "exact".into(),
+            }),
+            vec!["time (s)", "steer angle δ (deg)", "steady state 1.000"],
+        ),
+        (
+            "design-chart",
+            Figure::DesignChart(DesignChart {
+                title: "Design-rule check".into(),
+                trail_label: "mechanical trail (in)".into(),
+                region: vec![(65.0, 1.0), (75.0, 1.0), (75.0, 3.0), (65.0, 3.0)],
+                region_label: "rule region".into(),
+                bicycles: vec![
+                    PlacedBicycle {
+                        label: "baseline".into(),
+                        at: (69.0, 3.5),
+                        pass: false,
+                    },
+                    PlacedBicycle {
+                        label: "short-trail".into(),
+                        at: (69.0, 1.5),
+                        pass: true,
+                    },
+                ],
+                view: ((60.0, 80.0), (0.0, 5.0)),
+                note: "drawn for R = 13.6 in".into(),
+            }),
+            vec![
+                "head angle (deg)",
+                "mechanical trail (in)",
+                "baseline",
+                "short-trail",
+                "passes the rule",
+                "fails the rule",
+            ],
+        ),
+        (
+            "map",
+            Figure::Map(Map {
+                title: "stable-range-width".into(),
+                x_label: "trail (in)".into(),
+                y_label: "head_angle (deg)".into(),
+                value_label: "width (mph)".into(),
+                xs: (0..10).map(|k| k as f64).collect(),
+                ys: (0..8).map(|k| 60.0 + k as f64).collect(),
+                values: (0..8)
+                    .map(|j| {
+                        (0..10)
+                            .map(|i| if i == 0 { None } else { Some((i + j) as f64) })
+                            .collect()
+                    })
+                    .collect(),
+                undefined_label: "no stable range".into(),
+                contours: vec![5.0, 10.0],
+                bicycles: vec![Marker {
+                    at: (3.0, 65.0),
+                    label: "baseline".into(),
+                    colour: 4,
+                }],
+            }),
+            vec![
+                "trail (in)",
+                "head_angle (deg)",
+                "width (mph)",
+                "baseline",
+                "no stable",
+            ],
+        ),
+    ]
+}
+
+fn png_size(bytes: &[u8]) -> (u32, u32) {
+    assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "not a PNG");
+    assert_eq!(&bytes[12..16], b"IHDR");
+    let w = u32::from_be_bytes(bytes[16..20].try_into().unwrap());
+    let h = u32::from_be_bytes(bytes[20..24].try_into().unwrap());
+    (w, h)
+}
+
+fn tmp(name: &str) -> PathBuf {
+    // One folder per test file name prefix, so that parallel tests do not see each other's
+    // temporary files.
+    let test = std::thread::current()
+        .name()
+        .unwrap_or("t")
+        .replace("::", "-");
+    let d = std::env::temp_dir().join(format!("bikestab-plot-test-{}-{test}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d.join(name)
+}
+
+#[test]
+fn every_kind_renders_svg_and_png_with_its_labels() {
+    for (name, fig, labels) in figures() {
+        let svg = render_svg(&fig, 900, 640).unwrap();
+        assert!(svg.starts_with("<svg") || svg.contains("<svg"), "{name}");
+        assert!(
+            svg.contains("width=\"900\"") && svg.contains("height=\"640\""),
+            "{name}: size"
+        );
+        for l in labels {
+            assert!(svg.contains(l), "{name}: label {l:?} missing");
+        }
+        let path = tmp(&format!("{name}.png"));
+        render_file(&fig, 640, 480, &path).unwrap();
+        let bytes = std::fs::read(&path).unwrap();
+        assert_eq!(png_size(&bytes), (640, 480), "{name}");
+        let spath = tmp(&format!("{name}.svg"));
+        render_file(&fig, 500, 400, &spath).unwrap();
+        assert!(std::fs::read_to_string(&spath)
+            .unwrap()
+            .contains("width=\"500\""));
+    }
+}
+
+#[test]
+fn bad_requests_are_errors_and_leave_no_file() {
+    let (_, fig, _) = figures().remove(0);
+    assert!(matches!(
+        render_file(&fig, 640, 480, &tmp("x.jpg")),
+        Err(PlotError::UnknownFormat { .. })
+    ));
+    assert!(matches!(
+        render_svg(&fig, 10, 480),
+        Err(PlotError::InvalidSize { .. })
+    ));
+    let missing = std::env::temp_dir()
+        .join("no-such-dir-bikestab")
+        .join("a.png");
+    assert!(matches!(
+        render_file(&fig, 640, 480, &missing),
+        Err(PlotError::Io { .. })
+    ));
+    // An empty figure fails before anything is written.
+    let empty = Figure::RootLocus(RootLocus {
+        title: "t".into(),
+        tracks: vec![],
+        markers: vec![],
+        view: ((0.0, 1.0), (0.0, 1.0)),
+        note: String::new(),
+    });
+    let p = tmp("empty.png");
+    let _ = std::fs::remove_file(&p);
+    assert!(render_file(&empty, 640, 480, &p).is_err());
+    assert!(!p.exists());
+    let leftovers: Vec<_> = std::fs::read_dir(p.parent().unwrap())
+        .unwrap()
+        .flatten()
+        .filter(|e| e.file_name().to_string_lossy().contains(".tmp."))
+        .collect();
+    assert!(leftovers.is_empty(), "temporary files left: {leftovers:?}");
+}
+
+#[test]
+fn contours_of_a_plane_are_straight() {
+    // values = x + y: the level-5 contour crosses each cell edge where x + y = 5.
+    let xs: Vec<f64> = (0..6).map(|k| k as f64).collect();
+    let ys = xs.clone();
+    let values: Vec<Vec<Option<f64>>> = ys
+        .iter()
+        .map(|y| xs.iter().map(|x| Some(x + y)).collect())
+        .collect();
+    let segs = contour_segments(&xs, &ys, &values, 4.5);
+    assert!(!segs.is_empty());
+    for (a, b) in segs {
+        assert!((a.0 + a.1 - 4.5).abs() < 1e-12 && (b.0 + b.1 - 4.5).abs() < 1e-12);
+    }
+}
+
+#[test]
+fn svg_snapshot_of_the_design_chart() {
+    // A fixed figure: the drawing code's output must not change unnoticed.
+    // BIKESTAB_UPDATE_SNAPSHOTS=1 rewrites it.
+    let (_, fig, _) = figures().remove(4);
+    let svg = render_svg(&fig, 800, 500).unwrap();
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/snapshots/design-chart.svg");
+    if std::env::var_os("BIKESTAB_UPDATE_SNAPSHOTS").is_some() {
+        std::fs::create_dir_all(path.parent().unwrap()).unwrap();
+        std::fs::write(&path, &svg).unwrap();
+    }
+    let want = std::fs::read_to_string(&path).expect("snapshot present");
+    assert_eq!(
+        svg, want,
+        "SVG snapshot differs (BIKESTAB_UPDATE_SNAPSHOTS=1 to accept)"
+    );
+}
