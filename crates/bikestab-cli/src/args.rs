@@ -142,9 +142,11 @@ pub struct PlotArgs {
     /// Height (px).
     #[arg(long, default_value_t = 700)]
     pub height: u32,
-    /// Model (default: each bicycle's own).
-    #[arg(long, value_enum)]
-    pub model: Option<ModelArg>,
+    /// Model(s), comma-separated (default: each bicycle's own). A root locus overlays every
+    /// bicycle in every model given (e.g. --model whipple,calspan-full); the other kinds use
+    /// the first.
+    #[arg(long, value_enum, value_delimiter = ',')]
+    pub model: Vec<ModelArg>,
     /// Speed unit of axes and labels.
     #[arg(long, value_enum)]
     pub speed_unit: Option<SpeedUnitArg>,

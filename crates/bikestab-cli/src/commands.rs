@@ -1434,7 +1434,16 @@ pub fn plot(args: &PlotArgs) -> Result<String> {
             args.height
         );
     }
-    let subjects = built_subjects(&args.bikes, args.model)?;
+    let subjects = if args.kind == PlotKind::RootLocus && args.model.len() > 1 {
+        // Every bicycle in every model, overlaid.
+        let mut all = Vec::new();
+        for m in &args.model {
+            all.extend(built_subjects(&args.bikes, Some(*m))?);
+        }
+        all
+    } else {
+        built_subjects(&args.bikes, args.model.first().copied())?
+    };
     let unit = subjects[0].0.speed_unit(args.speed_unit);
     let one = |what: &str| -> Result<()> {
         if subjects.len() > 1 {

@@ -194,9 +194,22 @@ pub fn root_locus(inp: &LocusInput) -> Result<Figure> {
             .collect::<Vec<_>>()
             .join("; ");
     }
-    let names: Vec<&str> = inp.subjects.iter().map(|(s, _)| s.name()).collect();
+    let mut names: Vec<&str> = Vec::new();
+    let mut models: Vec<&str> = Vec::new();
+    for (s, b) in inp.subjects {
+        if !names.contains(&s.name()) {
+            names.push(s.name());
+        }
+        if !models.contains(&b.model.id().name()) {
+            models.push(b.model.id().name());
+        }
+    }
     Ok(Figure::RootLocus(RootLocus {
-        title: format!("Root locus — {}", names.join(" vs ")),
+        title: format!(
+            "Root locus — {} — model {}",
+            names.join(" vs "),
+            models.join(", ")
+        ),
         tracks: curves,
         markers,
         view,

@@ -733,6 +733,16 @@ fn every_plot_kind_renders_from_the_command_line() {
             "stable-range-width",
         ),
         (&["plot", "root-locus", "benchmark"], "whipple"),
+        (
+            &[
+                "plot",
+                "root-locus",
+                "benchmark",
+                "--model",
+                "whipple,calspan-full,calspan-reduced",
+            ],
+            "[calspan-full]",
+        ),
     ];
     for (k, (args, label)) in cases.iter().enumerate() {
         let svg = dir.join(format!("p{k}.svg"));
