@@ -207,7 +207,7 @@ pub struct Map {
     pub xs: Vec<f64>,
     /// Grid y values, ascending.
     pub ys: Vec<f64>,
-    /// `values[j][i]` at (xs[i], ys[j]); `None` where undefined.
+    /// `values[j][i]` at `(xs[i], ys[j])`; `None` where undefined.
     pub values: Vec<Vec<Option<f64>>>,
     /// What an undefined cell means (legend).
     pub undefined_label: String,
