@@ -307,10 +307,7 @@ fn solve_warm_fast(p: &Poly, prev: &Roots) -> Option<Roots> {
         z: [Roots::EMPTY; 8],
         n,
     };
-    let ok = match n {
-        4 => newton_fast::<4>(c, &prev.z[..4], &mut out.z[..4]),
-        _ => newton_fast::<6>(c, &prev.z[..6], &mut out.z[..6]),
-    };
+    let ok = newton_polish(&c[..=n], &prev.z[..n], &mut out.z[..n]);
     ok.then_some(out)
 }
 
@@ -349,12 +346,7 @@ fn solve_impl(p: &Poly, previous: Option<&Roots>) -> Result<Roots, RootError> {
     if warm && n > 2 {
         let q = &p.coeffs()[zeros..=degree];
         let mut z = [Complex64::new(0.0, 0.0); 8];
-        let polished = match (zeros, degree) {
-            (0, 4) => newton_fast::<4>(p.coeffs(), &guess[..n], &mut z[..n]),
-            (0, 6) => newton_fast::<6>(p.coeffs(), &guess[..n], &mut z[..n]),
-            _ => newton_polish(q, &guess[..n], &mut z[..n]),
-        };
-        if polished {
+        if newton_polish(q, &guess[..n], &mut z[..n]) {
             for zi in &z[..n] {
                 out.push(*zi);
             }
@@ -431,28 +423,28 @@ fn small_degree(q: &[f64], z: &mut [Complex64]) {
     }
 }
 
-/// Newton polishing for a polynomial of degree `DEG` with no zero roots, stored unshifted
-/// in `q` (`q[k]` multiplies `s^k`): the same acceptance rules as [`newton_polish`], with
-/// Horner's recurrences unrolled at compile time, one root at a time.
-fn newton_fast<const DEG: usize>(
-    q: &[f64; Poly::CAPACITY],
-    guess: &[Complex64],
-    z: &mut [Complex64],
-) -> bool {
+/// Newton polishing of every previous root of the polynomial `q` (`q[k]` multiplies `s^k`)
+/// of degree `deg`, one root at a time; `true` when the result is trustworthy: every root
+/// converged to the residual bound, stayed near its start, the roots are distinct and
+/// their sum is Vieta's. Inlined into [`newton_polish`], which calls it with a constant
+/// degree for the common cases so that Horner's recurrences unroll.
+#[inline(always)]
+fn newton_core(q: &[f64], deg: usize, guess: &[Complex64], z: &mut [Complex64]) -> bool {
     const TOL: f64 = 16.0 * f64::EPSILON;
     const FINAL_STEP: f64 = 1e-8;
-    if guess.len() != DEG || z.len() != DEG || DEG >= Poly::CAPACITY {
+    if guess.len() != deg || z.len() != deg || q.len() <= deg {
         return false;
     }
+    let q = &q[..=deg];
     let bound = |r: f64| {
-        let mut b = q[DEG].abs();
-        for k in (0..DEG).rev() {
+        let mut b = q[deg].abs();
+        for k in (0..deg).rev() {
             b = b * r + q[k].abs();
         }
         b
     };
     let mut i = 0;
-    while i < DEG {
+    while i < deg {
         let g = guess[i];
         if g.im == 0.0 {
             let x0 = g.re;
@@ -460,8 +452,8 @@ fn newton_fast<const DEG: usize>(
             let mut x = x0;
             let mut ok = false;
             for _ in 0..MAX_NEWTON_ITERATIONS {
-                let (mut p, mut d) = (q[DEG], 0.0);
-                for k in (0..DEG).rev() {
+                let (mut p, mut d) = (q[deg], 0.0);
+                for k in (0..deg).rev() {
                     d = d * x + p;
                     p = p * x + q[k];
                 }
@@ -486,7 +478,7 @@ fn newton_fast<const DEG: usize>(
             z[i] = Complex64::new(x, 0.0);
             i += 1;
         } else {
-            if i + 1 >= DEG || guess[i + 1] != g.conj() {
+            if i + 1 >= deg || guess[i + 1] != g.conj() {
                 return false;
             }
             let w0 = Complex64::new(g.re, g.im.abs());
@@ -494,8 +486,8 @@ fn newton_fast<const DEG: usize>(
             let (mut wr, mut wi) = (w0.re, w0.im);
             let mut ok = false;
             for _ in 0..MAX_NEWTON_ITERATIONS {
-                let (mut pr, mut pi, mut dr, mut di) = (q[DEG], 0.0, 0.0, 0.0);
-                for k in (0..DEG).rev() {
+                let (mut pr, mut pi, mut dr, mut di) = (q[deg], 0.0, 0.0, 0.0);
+                for k in (0..deg).rev() {
                     let ndr = dr * wr - di * wi + pr;
                     let ndi = dr * wi + di * wr + pi;
                     let npr = pr * wr - pi * wi + q[k];
@@ -542,7 +534,7 @@ fn newton_fast<const DEG: usize>(
             i += 2;
         }
     }
-    distinct_and_complete(&q[..=DEG], z)
+    distinct_and_complete(&q[..=deg], z)
 }
 
 /// The polished roots are distinct, and none is lost: their sum is −q_{n−1}/q_n (Vieta).
@@ -564,204 +556,14 @@ fn distinct_and_complete(q: &[f64], z: &[Complex64]) -> bool {
         && sum.im.abs() <= 1e-9 * abs_sum
 }
 
-/// Newton polishing of every previous root; `true` when the result is trustworthy.
+/// Newton polishing of every previous root (see [`newton_core`]), with the degree made a
+/// compile-time constant for the Whipple (4) and Calspan (6) polynomials.
 fn newton_polish(q: &[f64], guess: &[Complex64], z: &mut [Complex64]) -> bool {
-    match q.len() - 1 {
-        4 => newton_polish_deg::<4>(q, guess, z),
-        6 => newton_polish_deg::<6>(q, guess, z),
-        _ => newton_polish_deg::<0>(q, guess, z),
+    match q.len().wrapping_sub(1) {
+        4 => newton_core(q, 4, guess, z),
+        6 => newton_core(q, 6, guess, z),
+        d => newton_core(q, d, guess, z),
     }
-}
-
-/// [`newton_polish`] for a degree fixed at compile time (or read from `q` when `DEG = 0`).
-///
-/// All real roots are iterated in lockstep, and so are all pairs (one member each): the
-/// Horner recurrences of different roots are independent, so evaluating them together
-/// lets the processor overlap them instead of waiting on one dependency chain at a time.
-fn newton_polish_deg<const DEG: usize>(
-    q: &[f64],
-    guess: &[Complex64],
-    z: &mut [Complex64],
-) -> bool {
-    // Converged when the residual is at Horner's rounding bound (2n ulps of Σ|q_k||z|^k),
-    // or the step is at the rounding level of the root.
-    const TOL: f64 = 16.0 * f64::EPSILON;
-    // A step this small from a point already within the acceptance tolerance lands, by
-    // Newton's quadratic convergence, at the rounding level (relative error ≈ step² times
-    // |z|/separation, and separation ≥ 1e-6 |z| is checked below): accept without a
-    // confirming evaluation.
-    const FINAL_STEP: f64 = 1e-8;
-    let n = guess.len();
-    // DEG is the degree when known at compile time (4: Whipple, 6: Calspan), so that the
-    // Horner loops unroll; 0 means "read it from q".
-    let deg = if DEG == 0 { q.len() - 1 } else { DEG };
-    if deg != q.len() - 1 {
-        return false;
-    }
-
-    // Split the previous roots into reals and pair representatives (Im > 0), remembering
-    // where each goes in the output (pairs are stored as (z, z̄), adjacent).
-    let mut xs = [0.0f64; 8];
-    let mut x_at = [0usize; 8];
-    let mut nr = 0;
-    let mut ws = [Complex64::new(0.0, 0.0); 4];
-    let mut w_at = [0usize; 4];
-    let mut np = 0;
-    let mut i = 0;
-    while i < n {
-        let g = guess[i];
-        if g.im == 0.0 {
-            xs[nr] = g.re;
-            x_at[nr] = i;
-            nr += 1;
-            i += 1;
-        } else {
-            if i + 1 >= n || guess[i + 1] != g.conj() || np == ws.len() {
-                return false;
-            }
-            ws[np] = Complex64::new(g.re, g.im.abs());
-            w_at[np] = i;
-            np += 1;
-            i += 2;
-        }
-    }
-
-    let mut x_done = [false; 8];
-    let mut w_done = [false; 4];
-    let mut x_ok = [false; 8];
-    let mut w_ok = [false; 4];
-    // The residual scale Σ|q_k||z|^k at the starting points. The iterates must stay within
-    // 1e-3 (relative) of them (checked below), so the scale stays within ~1 % and need not
-    // be recomputed at every step.
-    let x0 = xs;
-    let w0 = ws;
-    let mut b = [0.0f64; 8];
-    for l in 0..nr {
-        let ax = xs[l].abs();
-        b[l] = q[..=deg]
-            .iter()
-            .rev()
-            .fold(0.0, |acc, c| acc * ax + c.abs());
-    }
-    let mut cb = [0.0f64; 4];
-    for l in 0..np {
-        let aw = ws[l].norm_sqr().sqrt();
-        cb[l] = q[..=deg]
-            .iter()
-            .rev()
-            .fold(0.0, |acc, c| acc * aw + c.abs());
-    }
-    for _ in 0..MAX_NEWTON_ITERATIONS {
-        // Real roots, all lanes together.
-        let mut p = [0.0f64; 8];
-        let mut d = [0.0f64; 8];
-        for l in 0..nr {
-            p[l] = q[deg];
-        }
-        for k in (0..deg).rev() {
-            let c = q[k];
-            for l in 0..nr {
-                d[l] = d[l] * xs[l] + p[l];
-                p[l] = p[l] * xs[l] + c;
-            }
-        }
-        for l in 0..nr {
-            if x_done[l] {
-                continue;
-            }
-            if p[l].abs() <= TOL * b[l] {
-                x_done[l] = true;
-                x_ok[l] = true;
-            } else if d[l] == 0.0 {
-                x_done[l] = true;
-            } else {
-                let dx = p[l] / d[l];
-                xs[l] -= dx;
-                let within = p[l].abs() <= BACKWARD_ERROR_TOLERANCE * b[l];
-                if (within && dx.abs() <= FINAL_STEP * xs[l].abs()) || dx.abs() <= TOL * xs[l].abs()
-                {
-                    x_done[l] = true;
-                    x_ok[l] = within;
-                }
-            }
-        }
-        // Pairs, all lanes together.
-        let mut cp = [Complex64::new(0.0, 0.0); 4];
-        let mut cd = [Complex64::new(0.0, 0.0); 4];
-        for l in 0..np {
-            cp[l] = Complex64::new(q[deg], 0.0);
-        }
-        for k in (0..deg).rev() {
-            let c = q[k];
-            for l in 0..np {
-                cd[l] = cd[l] * ws[l] + cp[l];
-                cp[l] = cp[l] * ws[l] + c;
-            }
-        }
-        for l in 0..np {
-            if w_done[l] {
-                continue;
-            }
-            let v2 = cp[l].norm_sqr();
-            if v2 <= (TOL * cb[l]) * (TOL * cb[l]) {
-                w_done[l] = true;
-                w_ok[l] = true;
-            } else if cd[l].norm_sqr() == 0.0 {
-                w_done[l] = true;
-            } else {
-                let dw = cp[l] / cd[l];
-                ws[l] -= dw;
-                let tol = BACKWARD_ERROR_TOLERANCE * cb[l];
-                let within = v2 <= tol * tol;
-                let (step2, size2) = (dw.norm_sqr(), ws[l].norm_sqr());
-                if (within && step2 <= FINAL_STEP * FINAL_STEP * size2)
-                    || step2 <= TOL * TOL * size2
-                {
-                    w_done[l] = true;
-                    w_ok[l] = within;
-                }
-            }
-        }
-        if x_done[..nr].iter().all(|&d| d) && w_done[..np].iter().all(|&d| d) {
-            break;
-        }
-    }
-    for l in 0..nr {
-        if !x_ok[l] || !xs[l].is_finite() || (xs[l] - x0[l]).abs() > 1e-3 * x0[l].abs() {
-            return false;
-        }
-        z[x_at[l]] = Complex64::new(xs[l], 0.0);
-    }
-    for l in 0..np {
-        let w = ws[l];
-        // A pair whose imaginary part collapses is about to split into two real roots:
-        // leave that to the simultaneous iteration.
-        if !w_ok[l]
-            || !w.is_finite()
-            || w.im * w.im <= 1e-12 * w.norm_sqr()
-            || (w - w0[l]).norm_sqr() > 1e-6 * w0[l].norm_sqr()
-        {
-            return false;
-        }
-        let w = Complex64::new(w.re, w.im.abs());
-        z[w_at[l]] = w;
-        z[w_at[l] + 1] = w.conj();
-    }
-    // Distinct roots, and none lost: their sum must be −q_{n−1}/q_n (Vieta).
-    for a in 0..n {
-        for b in a + 1..n {
-            let scale = z[a].norm_sqr().max(z[b].norm_sqr());
-            if (z[a] - z[b]).norm_sqr() <= 1e-12 * scale {
-                return false;
-            }
-        }
-    }
-    let sum: Complex64 = z.iter().sum();
-    // Σ|z| bounded by the 1-norm (no square roots).
-    let abs_sum: f64 = z.iter().map(|w| w.re.abs() + w.im.abs()).sum();
-    let expected = -q[n - 1] / q[n];
-    (sum.re - expected).abs() <= 1e-9 * abs_sum.max(expected.abs())
-        && sum.im.abs() <= 1e-9 * abs_sum
 }
 
 /// Nudges coincident starting points apart (Aberth divides by their differences).
