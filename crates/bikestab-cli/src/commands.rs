@@ -168,14 +168,7 @@ fn show_benchmark(args: &ShowArgs, b: &bikestab_input::LoadedBenchmark) -> Resul
                 "meaning".into(),
             ]);
             for ((k, kind, meaning), (_, v)) in BENCHMARK_KEYS.iter().zip(b.bike.named()) {
-                let unit = match kind {
-                    Kind::Length => "m",
-                    Kind::Angle => "rad",
-                    Kind::Mass => "kg",
-                    Kind::Inertia => "kg*m^2",
-                    Kind::Acceleration => "m/s^2",
-                    _ => "",
-                };
+                let unit = kind.si_unit();
                 let sigma = b
                     .uncertainties
                     .iter()

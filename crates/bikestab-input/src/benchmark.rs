@@ -138,14 +138,9 @@ fn assemble(values: &[Option<f64>; 26], origin: &str) -> Result<WhippleBicycle, 
         i_fyy: v("IFyy"),
     };
     b.validate().map_err(|e| {
-        let unit = match key_index(e.field).map(|i| BENCHMARK_KEYS[i].1) {
-            Some(Kind::Length) => "m",
-            Some(Kind::Angle) => "rad",
-            Some(Kind::Mass) => "kg",
-            Some(Kind::Inertia) => "kg*m^2",
-            Some(Kind::Acceleration) => "m/s^2",
-            _ => "",
-        };
+        let unit = key_index(e.field)
+            .map(|i| BENCHMARK_KEYS[i].1.si_unit())
+            .unwrap_or("");
         InputError::Parameter {
             origin: origin.to_string(),
             key: e.field.to_string(),
@@ -181,12 +176,7 @@ fn duplicate(origin: &str, key: &str) -> InputError {
 
 /// Parses a bikestab benchmark TOML file.
 pub fn parse_benchmark_toml(text: &str, origin: &str) -> Result<LoadedBenchmark, InputError> {
-    let table: toml::Table = text
-        .parse()
-        .map_err(|e: toml::de::Error| InputError::Toml {
-            origin: origin.to_string(),
-            message: e.to_string().trim().replace('\n', " "),
-        })?;
+    let table = crate::bicycle::parse_toml(text, origin)?;
     let mut values = [None; 26];
     let mut name = None;
     let mut notes = None;
@@ -426,21 +416,13 @@ pub fn parse_bicycleparameters_yaml(
 /// Writes a benchmark bicycle as a bikestab TOML file (SI, every value with its unit, in
 /// the shortest form that reads back to the same double: the round trip is exact).
 pub fn benchmark_to_toml(b: &LoadedBenchmark) -> String {
-    let unit = |k: Kind| match k {
-        Kind::Length => "m",
-        Kind::Angle => "rad",
-        Kind::Mass => "kg",
-        Kind::Inertia => "kg*m^2",
-        Kind::Acceleration => "m/s^2",
-        _ => "",
-    };
     let mut s = String::from("parameterization = \"benchmark\"\n");
     s += &format!("name = {}\n", toml::Value::String(b.name.clone()));
     if let Some(n) = &b.notes {
         s += &format!("notes = {}\n", toml::Value::String(n.clone()));
     }
     for ((key, kind, _), (_, value)) in BENCHMARK_KEYS.iter().zip(b.bike.named()) {
-        s += &format!("{key} = \"{value:e} {}\"\n", unit(*kind));
+        s += &format!("{key} = \"{value:e} {}\"\n", kind.si_unit());
     }
     if let Some((f, r)) = b.cornering_stiffness {
         s += &format!("front_cornering_stiffness = \"{f:e} N/rad\"\nrear_cornering_stiffness = \"{r:e} N/rad\"\n");

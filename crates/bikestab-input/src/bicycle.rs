@@ -375,14 +375,17 @@ fn example_for(kind: Kind) -> &'static str {
     }
 }
 
+/// Parses TOML, the parser's message (with line and column) on one line in the error.
+pub(crate) fn parse_toml(text: &str, origin: &str) -> Result<toml::Table, InputError> {
+    text.parse().map_err(|e: toml::de::Error| InputError::Toml {
+        origin: origin.to_string(),
+        message: e.to_string().trim().replace('\n', " "),
+    })
+}
+
 /// Parses a bicycle file's text. `origin` names it in errors.
 pub fn parse_bicycle(text: &str, origin: &str) -> Result<LoadedBicycle, InputError> {
-    let table: toml::Table = text
-        .parse()
-        .map_err(|e: toml::de::Error| InputError::Toml {
-            origin: origin.to_string(),
-            message: e.to_string().trim().replace('\n', " "),
-        })?;
+    let table = parse_toml(text, origin)?;
     let known = all_keys();
     for (key, _) in table.iter() {
         if key == "name" || key == "notes" || known.contains(&key.as_str()) {

@@ -297,6 +297,25 @@ impl Kind {
         }
     }
 
+    /// The SI unit the model uses for this kind, as written in files.
+    pub fn si_unit(self) -> &'static str {
+        match self {
+            Kind::Length => "m",
+            Kind::Angle => "rad",
+            Kind::Force => "N",
+            Kind::Mass => "kg",
+            Kind::CorneringStiffness => "N/rad",
+            Kind::Inertia => "kg*m^2",
+            Kind::Damping => "N*m*s",
+            Kind::Speed => "m/s",
+            Kind::Acceleration => "m/s^2",
+            Kind::Time => "s",
+            Kind::Frequency => "Hz",
+            Kind::Torque => "N*m",
+            Kind::Ratio => "",
+        }
+    }
+
     /// What the kind is, in words, with examples of accepted units.
     pub fn describe(self) -> &'static str {
         match self {
