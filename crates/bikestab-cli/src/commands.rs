@@ -788,6 +788,60 @@ pub fn indices(args: &IndicesArgs) -> Result<String> {
     }
 }
 
+/// An index comparison, one row per index (`label`, one cell per column): Table 7 and the
+/// other indices. Each cell after the first carries its difference from the first column,
+/// after `difference_separator`, when one is given. Rows are matched by position (every
+/// column has the same rows except "all stable intervals", left out here); when the columns
+/// are of different models, the oscillatory mode is named in both vocabularies.
+pub(crate) fn comparison_grid(
+    ixs: &[&StabilityIndices],
+    unit: &SpeedUnit,
+    difference_separator: Option<&str>,
+) -> Vec<(String, Vec<String>)> {
+    let rows: Vec<Vec<IndexRow>> = ixs
+        .iter()
+        .map(|ix| {
+            index_rows(ix, unit)
+                .into_iter()
+                .filter(|x| !x.label.starts_with("all stable intervals"))
+                .collect()
+        })
+        .collect();
+    let several_models = ixs.iter().any(|ix| ix.model != ixs[0].model);
+    (0..rows[0].len())
+        .map(|k| {
+            let mut label = rows[0][k].label.clone();
+            if several_models {
+                label = label
+                    .replace("weave mode", "oscillatory (weave) mode")
+                    .replace("weave pair", "oscillatory (weave) pair")
+                    .replace("weave bifurcation", "oscillatory (weave) bifurcation");
+            }
+            let reference = rows[0][k].value;
+            let cells = rows
+                .iter()
+                .enumerate()
+                .map(|(c, col)| {
+                    let r = &col[k];
+                    let mut cell = r.text.clone();
+                    if let (Some(sep), true, Some(v), Some(v0)) =
+                        (difference_separator, c > 0, r.value, reference)
+                    {
+                        let what = if r.label.starts_with("speed range") {
+                            "width "
+                        } else {
+                            ""
+                        };
+                        cell += &format!("{sep}({what}{:+.*})", r.digits, v - v0);
+                    }
+                    cell
+                })
+                .collect();
+            (label, cells)
+        })
+        .collect()
+}
+
 fn short_label(subject: &Subject) -> String {
     let spec = &subject.spec;
     if !std::path::Path::new(spec).exists() {
@@ -841,8 +895,6 @@ pub fn compare(args: &CompareArgs) -> Result<String> {
             Ok(serde_json::to_string_pretty(&v)? + "\n")
         }
         Format::Table | Format::Csv => {
-            let rows: Vec<Vec<IndexRow>> =
-                columns.iter().map(|c| index_rows(&c.ix, &unit)).collect();
             let several_models = columns.iter().any(|c| c.ix.model != columns[0].ix.model);
             let labels: Vec<String> = columns
                 .iter()
@@ -854,39 +906,17 @@ pub fn compare(args: &CompareArgs) -> Result<String> {
                     }
                 })
                 .collect();
-            // Rows are matched by position: every column has the same rows, except the
-            // "all stable intervals" row, which appears only where there are several.
-            let base: Vec<Vec<&IndexRow>> = rows
-                .iter()
-                .map(|r| {
-                    r.iter()
-                        .filter(|x| !x.label.starts_with("all stable intervals"))
-                        .collect()
-                })
-                .collect();
-            let nrows = base[0].len();
-            let generic_label = |k: usize| -> String {
-                // Model-neutral label: the first column's, with the oscillatory mode named
-                // generically when models differ.
-                let l = base[0][k].label.clone();
-                if several_models {
-                    l.replace("weave mode", "oscillatory (weave) mode")
-                        .replace("weave pair", "oscillatory (weave) pair")
-                        .replace("weave bifurcation", "oscillatory (weave) bifurcation")
-                } else {
-                    l
-                }
-            };
+            let ixs: Vec<&StabilityIndices> = columns.iter().map(|c| &c.ix).collect();
             if args.format == Format::Csv {
                 let mut out = String::from("index");
                 for l in &labels {
                     out += &format!(",{}", csv_field(l));
                 }
                 out += "\n";
-                for k in 0..nrows {
-                    out += &csv_field(&generic_label(k));
-                    for col in &base {
-                        out += &format!(",{}", csv_field(&col[k].text));
+                for (label, cells) in comparison_grid(&ixs, &unit, None) {
+                    out += &csv_field(&label);
+                    for c in cells {
+                        out += &format!(",{}", csv_field(&c));
                     }
                     out += "\n";
                 }
@@ -900,25 +930,10 @@ pub fn compare(args: &CompareArgs) -> Result<String> {
                     .map(|(k, l)| format!("{} {l}", k + 1)),
             );
             let mut t = table(header);
-            for k in 0..nrows {
-                let mut cells = vec![generic_label(k)];
-                let reference = base[0][k].value;
-                for (c, col) in base.iter().enumerate() {
-                    let r = col[k];
-                    let mut cell = r.text.clone();
-                    if c > 0 {
-                        if let (Some(v), Some(v0)) = (r.value, reference) {
-                            let what = if r.label.starts_with("speed range") {
-                                "width "
-                            } else {
-                                ""
-                            };
-                            cell += &format!("\n({what}{:+.*})", r.digits, v - v0);
-                        }
-                    }
-                    cells.push(cell);
-                }
-                t.add_row(cells);
+            for (label, cells) in comparison_grid(&ixs, &unit, Some("\n")) {
+                let mut row = vec![label];
+                row.extend(cells);
+                t.add_row(row);
             }
             let mut legend = String::new();
             for (k, c) in columns.iter().enumerate() {

@@ -2,7 +2,7 @@
 //! (inline CSS and SVG, no scripts, no fonts or images fetched from anywhere).
 
 use crate::args::*;
-use crate::commands::{index_rows, speed_arg, write_whole, INDEX_NOTES};
+use crate::commands::{comparison_grid, speed_arg, write_whole, INDEX_NOTES};
 use crate::display::{sig, SpeedUnit};
 use crate::figures;
 use crate::subject::{Built, Subject};
@@ -113,38 +113,18 @@ fn parameters(subject: &Subject) -> String {
 const NEGLECTS: &str = "<p>The Calspan model (report section 2.1) is linear about upright, straight-ahead running at constant speed, with tyre side forces proportional to slip angle and built up without lag; it neglects camber thrust and every other tyre force and moment, products of inertia (the frame's plane of symmetry), and treats the rider as rigid except for upper-body lean. The reduced expression (section 2.2) further neglects steer damping, the gyroscopic yaw-rate term of the roll equation, many inertial couplings of M_F and I_3, and terms in (a C_αF − b C_αR) (a neutral-steer bicycle). The Whipple model (Meijaard et al. 2007) has knife-edge wheels that roll without slipping and keeps every inertial coupling, but has no tyres and a rigid rider.</p>";
 
 fn index_table(cols: &[(&Subject, &StabilityIndices)], unit: &SpeedUnit) -> String {
-    let rows: Vec<Vec<crate::commands::IndexRow>> =
-        cols.iter().map(|(_, ix)| index_rows(ix, unit)).collect();
-    let base: Vec<Vec<&crate::commands::IndexRow>> = rows
-        .iter()
-        .map(|r| {
-            r.iter()
-                .filter(|x| !x.label.starts_with("all stable intervals"))
-                .collect()
-        })
-        .collect();
     let mut header = vec!["index".to_string()];
     header.extend(
         cols.iter().enumerate().map(|(k, (s, ix))| {
             format!("{} {} [{}]", k + 1, figures::label_of(s), ix.model.name())
         }),
     );
-    let mut out = Vec::new();
-    for k in 0..base[0].len() {
-        let mut row = vec![base[0][k].label.clone()];
-        for (c, col) in base.iter().enumerate() {
-            let r = col[k];
-            let mut cell = r.text.clone();
-            if c > 0 {
-                if let (Some(v), Some(v0)) = (r.value, base[0][k].value) {
-                    cell += &format!(" ({:+.*})", r.digits, v - v0);
-                }
-            }
-            row.push(cell);
-        }
-        out.push(row);
-    }
-    table(&header, &out)
+    let ixs: Vec<&StabilityIndices> = cols.iter().map(|(_, ix)| *ix).collect();
+    let rows: Vec<Vec<String>> = comparison_grid(&ixs, unit, Some(" "))
+        .into_iter()
+        .map(|(label, cells)| std::iter::once(label).chain(cells).collect())
+        .collect();
+    table(&header, &rows)
 }
 
 pub fn report(args: &ReportArgs) -> Result<String> {
