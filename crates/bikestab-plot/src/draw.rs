@@ -232,6 +232,46 @@ where
         .map_err(err)
 }
 
+type Chart<'a, DB> = ChartContext<
+    'a,
+    DB,
+    Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+>;
+
+/// A linear chart on `area` with labelled axes in the house style (`mesh`: light grid lines).
+#[allow(clippy::too_many_arguments)]
+fn linear_chart<'a, DB: DrawingBackend + 'a>(
+    area: &'a DrawingArea<DB, Shift>,
+    x: (f64, f64),
+    y: (f64, f64),
+    x_desc: &str,
+    y_desc: &str,
+    fs: f64,
+    (margin, y_label_em): (u32, f64),
+    mesh: bool,
+) -> Result<Chart<'a, DB>, PlotError>
+where
+    DB::ErrorType: 'static,
+{
+    let mut chart = ChartBuilder::on(area)
+        .margin(margin)
+        .x_label_area_size((fs * 3.0) as u32)
+        .y_label_area_size((fs * y_label_em) as u32)
+        .build_cartesian_2d(x.0..x.1, y.0..y.1)
+        .map_err(err)?;
+    let mut m = chart.configure_mesh();
+    m.x_desc(x_desc)
+        .y_desc(y_desc)
+        .label_style((FONT, fs))
+        .axis_desc_style((FONT, fs))
+        .light_line_style(RGBColor(235, 235, 235));
+    if !mesh {
+        m.disable_mesh();
+    }
+    m.draw().map_err(err)?;
+    Ok(chart)
+}
+
 fn root_locus<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     d: &RootLocus,
@@ -249,21 +289,7 @@ where
     let (_, h) = area.dim_in_pixel();
     let fs = font_size(h, 14.0);
     let (x, y) = (padded(d.view.0), padded(d.view.1));
-    let mut chart = ChartBuilder::on(&area)
-        .margin(12)
-        .x_label_area_size((fs * 3.0) as u32)
-        .y_label_area_size((fs * 4.5) as u32)
-        .build_cartesian_2d(x.0..x.1, y.0..y.1)
-        .map_err(err)?;
-    chart
-        .configure_mesh()
-        .x_desc("Re λ (1/s)")
-        .y_desc("Im λ (1/s)")
-        .label_style((FONT, fs))
-        .axis_desc_style((FONT, fs))
-        .light_line_style(RGBColor(235, 235, 235))
-        .draw()
-        .map_err(err)?;
+    let mut chart = linear_chart(&area, x, y, "Re λ (1/s)", "Im λ (1/s)", fs, (12, 4.5), true)?;
     // Axes through the origin.
     let axis = ShapeStyle {
         color: RGBColor(90, 90, 90).to_rgba(),
@@ -362,21 +388,16 @@ where
             "frequency |λ|/2π (Hz)",
         ),
     ] {
-        let mut chart = ChartBuilder::on(panel)
-            .margin(10)
-            .x_label_area_size((fs * 3.0) as u32)
-            .y_label_area_size((fs * 4.5) as u32)
-            .build_cartesian_2d(sx.0..sx.1, yr.0..yr.1)
-            .map_err(err)?;
-        chart
-            .configure_mesh()
-            .x_desc(d.speed_label.as_str())
-            .y_desc(ydesc)
-            .label_style((FONT, fs))
-            .axis_desc_style((FONT, fs))
-            .light_line_style(RGBColor(235, 235, 235))
-            .draw()
-            .map_err(err)?;
+        let mut chart = linear_chart(
+            panel,
+            sx,
+            yr,
+            d.speed_label.as_str(),
+            ydesc,
+            fs,
+            (10, 4.5),
+            true,
+        )?;
         for &(a, b) in &d.shaded {
             let (a, b) = (a.max(sx.0), b.min(sx.1));
             if b > a {
@@ -568,21 +589,16 @@ where
             });
         let pad = ((hi - lo) * 0.08).max(1e-12);
         let yr = (lo - pad, hi + pad);
-        let mut chart = ChartBuilder::on(cell)
-            .margin(8)
-            .x_label_area_size((fs * 3.0) as u32)
-            .y_label_area_size((fs * 5.0) as u32)
-            .build_cartesian_2d(tr.0..tr.1, yr.0..yr.1)
-            .map_err(err)?;
-        chart
-            .configure_mesh()
-            .x_desc("time (s)")
-            .y_desc(p.label.as_str())
-            .label_style((FONT, fs))
-            .axis_desc_style((FONT, fs))
-            .light_line_style(RGBColor(235, 235, 235))
-            .draw()
-            .map_err(err)?;
+        let mut chart = linear_chart(
+            cell,
+            tr,
+            yr,
+            "time (s)",
+            p.label.as_str(),
+            fs,
+            (8, 5.0),
+            true,
+        )?;
         draw_curves(&mut chart, std::slice::from_ref(&p.curve), tr, yr, 2, true)?;
         if let Some(s) = p.steady_state {
             chart
@@ -638,21 +654,16 @@ where
     let (_, h) = area.dim_in_pixel();
     let fs = font_size(h, 14.0);
     let (x, y) = (padded(d.view.0), padded(d.view.1));
-    let mut chart = ChartBuilder::on(&area)
-        .margin(12)
-        .x_label_area_size((fs * 3.0) as u32)
-        .y_label_area_size((fs * 4.5) as u32)
-        .build_cartesian_2d(x.0..x.1, y.0..y.1)
-        .map_err(err)?;
-    chart
-        .configure_mesh()
-        .x_desc("head angle (deg)")
-        .y_desc(d.trail_label.as_str())
-        .label_style((FONT, fs))
-        .axis_desc_style((FONT, fs))
-        .light_line_style(RGBColor(235, 235, 235))
-        .draw()
-        .map_err(err)?;
+    let mut chart = linear_chart(
+        &area,
+        x,
+        y,
+        "head angle (deg)",
+        d.trail_label.as_str(),
+        fs,
+        (12, 4.5),
+        true,
+    )?;
     if d.region.len() >= 3 {
         let green = RGBColor(0, 158, 115);
         chart
@@ -819,21 +830,16 @@ where
         (vmin - 0.5, vmax + 0.5)
     };
     let norm = |v: f64| ((v - vmin) / (vmax - vmin)).clamp(0.0, 1.0);
-    let mut chart = ChartBuilder::on(&plot)
-        .margin(12)
-        .x_label_area_size((fs * 3.0) as u32)
-        .y_label_area_size((fs * 4.5) as u32)
-        .build_cartesian_2d(x.0..x.1, y.0..y.1)
-        .map_err(err)?;
-    chart
-        .configure_mesh()
-        .x_desc(d.x_label.as_str())
-        .y_desc(d.y_label.as_str())
-        .label_style((FONT, fs))
-        .axis_desc_style((FONT, fs))
-        .disable_mesh()
-        .draw()
-        .map_err(err)?;
+    let mut chart = linear_chart(
+        &plot,
+        x,
+        y,
+        d.x_label.as_str(),
+        d.y_label.as_str(),
+        fs,
+        (12, 4.5),
+        false,
+    )?;
     // Cells centred on the grid points (half cells at the edges).
     let edge = |v: &[f64], k: usize| -> (f64, f64) {
         let lo = if k == 0 {
