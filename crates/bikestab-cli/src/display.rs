@@ -49,9 +49,14 @@ impl SpeedUnit {
             },
         }
     }
-    /// `"12.00 mph"`.
+    /// `"12.00 mph"` (significant digits for speeds below 0.01 of the unit).
     pub fn fmt(&self, v: f64) -> String {
-        format!("{:.2} {}", v / self.factor, self.label)
+        let x = v / self.factor;
+        if x != 0.0 && x.abs() < 0.01 {
+            format!("{} {}", sig(x, 3), self.label)
+        } else {
+            format!("{x:.2} {}", self.label)
+        }
     }
     /// The number only, to at most two decimals without trailing zeros ("12", "5.36").
     pub fn short(&self, v: f64) -> String {

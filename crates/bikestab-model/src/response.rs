@@ -29,6 +29,8 @@ pub enum Excitation {
 /// The modal form of a strictly proper transfer function.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ModalResponse {
+    /// Speed of the transfer function (m/s), for messages.
+    speed: f64,
     poles: Vec<Complex64>,
     /// N(p_i)/D'(p_i): impulse residues.
     residues: Vec<Complex64>,
@@ -71,6 +73,7 @@ impl ModalResponse {
         }
         let dc_gain = h.dc_gain();
         let r = ModalResponse {
+            speed: h.speed,
             poles,
             residues,
             dc_gain,
@@ -137,7 +140,7 @@ impl ModalResponse {
     pub fn evaluate(&self, input: Excitation, times: &[f64]) -> Result<Vec<f64>, AnalysisError> {
         let undefined = |why: &'static str| AnalysisError::Undefined {
             what: "the time response",
-            speed: 0.0,
+            speed: self.speed,
             why,
         };
         let mut out = Vec::with_capacity(times.len());
