@@ -1016,3 +1016,22 @@ fn bad_plot_requests_get_one_clear_message_and_no_file() {
             && String::from_utf8_lossy(&out.stderr).contains("invalid value 'spaghetti'")
     );
 }
+
+#[test]
+fn a_design_rule_from_a_file() {
+    let dir = tempdir();
+    let rule = dir.join("rule.toml");
+    std::fs::write(
+        &rule,
+        "name = \"wide rule\"\ntrail = \"mechanical\"\npoints = [[\"60 deg\", \"2 in\"], [\"80 deg\", \"2 in\"], [\"80 deg\", \"5 in\"], [\"60 deg\", \"5 in\"]]\n",
+    )
+    .unwrap();
+    let svg = dir.join("chart.svg");
+    let out = ok(&["plot", "design-chart", "baseline", "short-trail", "long-trail", "--rule", rule.to_str().unwrap(), "-o", svg.to_str().unwrap()]);
+    assert!(out.contains("baseline: passes") && out.contains("short-trail: fails") && out.contains("long-trail: passes"), "{out}");
+    assert!(std::fs::read_to_string(&svg).unwrap().contains("wide rule"));
+    // A bad rule file is named.
+    std::fs::write(&rule, "name = \"x\"\npoints = [[\"60 deg\", \"2 in\"]]\ncolour = 1\n").unwrap();
+    let err = fails(&["plot", "design-chart", "baseline", "--rule", rule.to_str().unwrap(), "-o", svg.to_str().unwrap()]);
+    assert!(err.contains("unknown key `colour`"), "{err}");
+}
