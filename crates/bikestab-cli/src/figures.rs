@@ -933,7 +933,16 @@ pub fn map(
         xs: xs.iter().map(|x| x / xf).collect(),
         ys: ys.iter().map(|y| y / yf).collect(),
         values,
-        undefined_label: "undefined or not allowed".into(),
+        undefined_label: match kind {
+            IndexKind::OnsetSpeed | IndexKind::OnsetFrequency => {
+                format!("no onset below {}, or not allowed", unit.fmt(max_speed))
+            }
+            IndexKind::StableRangeWidth
+            | IndexKind::StableRangeLow
+            | IndexKind::StableRangeHigh => "no stable range, or not allowed".into(),
+            IndexKind::CapsizeTimeConstant => "capsize stable, or not allowed".into(),
+            _ => "undefined or not allowed".into(),
+        },
         contours,
         bicycles,
     });

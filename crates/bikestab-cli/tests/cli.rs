@@ -1027,11 +1027,38 @@ fn a_design_rule_from_a_file() {
     )
     .unwrap();
     let svg = dir.join("chart.svg");
-    let out = ok(&["plot", "design-chart", "baseline", "short-trail", "long-trail", "--rule", rule.to_str().unwrap(), "-o", svg.to_str().unwrap()]);
-    assert!(out.contains("baseline: passes") && out.contains("short-trail: fails") && out.contains("long-trail: passes"), "{out}");
+    let out = ok(&[
+        "plot",
+        "design-chart",
+        "baseline",
+        "short-trail",
+        "long-trail",
+        "--rule",
+        rule.to_str().unwrap(),
+        "-o",
+        svg.to_str().unwrap(),
+    ]);
+    assert!(
+        out.contains("baseline: passes")
+            && out.contains("short-trail: fails")
+            && out.contains("long-trail: passes"),
+        "{out}"
+    );
     assert!(std::fs::read_to_string(&svg).unwrap().contains("wide rule"));
     // A bad rule file is named.
-    std::fs::write(&rule, "name = \"x\"\npoints = [[\"60 deg\", \"2 in\"]]\ncolour = 1\n").unwrap();
-    let err = fails(&["plot", "design-chart", "baseline", "--rule", rule.to_str().unwrap(), "-o", svg.to_str().unwrap()]);
+    std::fs::write(
+        &rule,
+        "name = \"x\"\npoints = [[\"60 deg\", \"2 in\"]]\ncolour = 1\n",
+    )
+    .unwrap();
+    let err = fails(&[
+        "plot",
+        "design-chart",
+        "baseline",
+        "--rule",
+        rule.to_str().unwrap(),
+        "-o",
+        svg.to_str().unwrap(),
+    ]);
     assert!(err.contains("unknown key `colour`"), "{err}");
 }

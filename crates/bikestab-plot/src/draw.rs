@@ -806,7 +806,7 @@ where
     let area = frame(root, &d.title, "")?;
     let (w, h) = area.dim_in_pixel();
     let fs = font_size(h, 13.0);
-    let (plot, bar) = area.split_horizontally(w - (fs * 7.0) as u32);
+    let (plot, bar) = area.split_horizontally(w - (fs * 8.0) as u32);
     let x = (d.xs[0], d.xs[d.xs.len() - 1]);
     let y = (d.ys[0], d.ys[d.ys.len() - 1]);
     let defined: Vec<f64> = d
@@ -918,7 +918,7 @@ where
     }
     // Colour bar.
     let (bw, bh) = bar.dim_in_pixel();
-    let top = (fs * 2.0) as i32;
+    let top = (fs * 3.0) as i32;
     let bottom = bh as i32 - (fs * 4.0) as i32;
     let x0 = (fs * 0.8) as i32;
     let x1 = x0 + (fs * 1.5) as i32;
@@ -946,15 +946,22 @@ where
         ))
         .map_err(err)?;
     }
-    bar.draw(&Text::new(
-        d.value_label.clone(),
-        (x0, top - (fs * 0.6) as i32),
-        (FONT, fs * 0.85)
-            .into_font()
-            .color(&BLACK)
-            .pos(Pos::new(HPos::Left, VPos::Bottom)),
-    ))
-    .map_err(err)?;
+    // The label on two lines, name above unit, to fit the bar's width.
+    let (name, unit) = match d.value_label.split_once(" (") {
+        Some((n, u)) => (n.to_string(), format!("({u}")),
+        None => (d.value_label.clone(), String::new()),
+    };
+    for (i, line) in [unit, name].iter().enumerate() {
+        bar.draw(&Text::new(
+            line.clone(),
+            (x0, top - (fs * (0.4 + 1.0 * i as f64)) as i32),
+            (FONT, fs * 0.8)
+                .into_font()
+                .color(&BLACK)
+                .pos(Pos::new(HPos::Left, VPos::Bottom)),
+        ))
+        .map_err(err)?;
+    }
     if defined.len() < d.xs.len() * d.ys.len() {
         let yb = bottom + (fs * 1.2) as i32;
         bar.draw(&Rectangle::new(
