@@ -158,7 +158,7 @@ fn figures() -> Vec<(&'static str, Figure, Vec<&'static str>)> {
                 title: "stable-range-width".into(),
                 x_label: "trail (in)".into(),
                 y_label: "head_angle (deg)".into(),
-                value_label: "width (mph)".into(),
+                value_label: "bar value (mph)".into(),
                 xs: (0..10).map(|k| k as f64).collect(),
                 ys: (0..8).map(|k| 60.0 + k as f64).collect(),
                 values: (0..8)
@@ -179,7 +179,9 @@ fn figures() -> Vec<(&'static str, Figure, Vec<&'static str>)> {
             vec![
                 "trail (in)",
                 "head_angle (deg)",
-                "width (mph)",
+                // The colour-bar label is drawn on two lines, name above unit.
+                "bar value",
+                "(mph)",
                 "baseline",
                 "no stable",
             ],
