@@ -80,6 +80,8 @@ fn baseline_preset_is_table6() {
     }
     assert_eq!(b.steer_damping, 0.0);
     assert!(b.rider_lean.is_some());
+    // The model crate's own constant (used by its tests and benchmarks) is the same bicycle.
+    assert!(same(&b, &CalspanBicycle::TABLE6));
 }
 
 #[test]

@@ -3,18 +3,15 @@
 //! computed as `bikestab plot map` does (the same `map_cell`, rows in parallel with rayon on
 //! every core), against the same map on one thread measured in the same run.
 
-mod common;
-
-use bikestab_model::calspan::CalspanParameter;
+use bikestab_model::calspan::{CalspanBicycle, CalspanParameter};
 use bikestab_model::indices::{map_cell, map_settings, IndexKind};
 use bikestab_model::model::ModelId;
-use common::baseline;
 use rayon::prelude::*;
 use std::time::Instant;
 
 fn main() {
     let n = 200;
-    let base = baseline();
+    let base = CalspanBicycle::TABLE6;
     let settings = map_settings(60.0 * 0.447_04);
     let trail: Vec<f64> = (0..n)
         .map(|k| 0.0254 * (0.5 + 4.5 * k as f64 / (n - 1) as f64))

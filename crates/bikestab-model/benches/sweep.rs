@@ -6,11 +6,9 @@
 //! is the figure the README states. Each measurement is the best of several repetitions
 //! (the minimum is the least noisy estimate of the cost on an otherwise idle core).
 
-mod common;
-
+use bikestab_model::calspan::CalspanBicycle;
 use bikestab_model::model::{Model, ModelId, RootFollower};
 use bikestab_model::roots::{self, Roots};
-use common::baseline;
 use std::hint::black_box;
 use std::time::Instant;
 
@@ -60,7 +58,7 @@ fn polynomial_only(model: &Model, v: &[f64]) -> f64 {
 
 fn main() {
     let v = speeds();
-    let bike = baseline();
+    let bike = CalspanBicycle::TABLE6;
     println!("bikestab sweep benchmark: {N} speeds from 1 to 40 mph, best of {REPS}, one thread");
     println!(
         "{:<18} {:>14} {:>14} {:>16} {:>10}",

@@ -74,6 +74,41 @@ pub struct ParameterError {
 pub const STANDARD_GRAVITY: f64 = 9.80665;
 
 impl CalspanBicycle {
+    /// Table 6 of the report: the 22 in Schwinn Suburban with a 160 lb rider, converted to
+    /// SI exactly (1 in = 0.0254 m, 1 lbf = 4.4482216152605 N, standard gravity). The
+    /// rider-lean parameters are not in the report: 90 lbf and 12 in are assumed, as in the
+    /// `baseline` preset.
+    pub const TABLE6: CalspanBicycle = {
+        const IN: f64 = 0.0254;
+        const LBF: f64 = 4.448_221_615_260_5;
+        const DEG: f64 = std::f64::consts::PI / 180.0;
+        const G: f64 = STANDARD_GRAVITY;
+        CalspanBicycle {
+            wheelbase: 41.5 * IN,
+            steer_axis_tilt: 21.0 * DEG,
+            trail: 3.0 * IN,
+            fork_cg_offset: 1.5 * IN,
+            cg_height: 39.54 * IN,
+            cg_ahead_of_rear_axle: 16.57 * IN,
+            wheel_radius: 13.6 * IN,
+            front_cornering_stiffness: -14.19 * LBF / DEG,
+            rear_cornering_stiffness: -18.46 * LBF / DEG,
+            total_mass: 200.8 * LBF / G,
+            fork_mass: 11.4 * LBF / G,
+            roll_inertia: 134.22 * LBF * IN,
+            yaw_inertia: 42.39 * LBF * IN,
+            steer_inertia: 1.86 * LBF * IN,
+            front_spin_inertia: 1.76 * LBF * IN,
+            rear_spin_inertia: 1.76 * LBF * IN,
+            steer_damping: 0.0,
+            gravity: G,
+            rider_lean: Some(RiderLean {
+                upper_body_mass: 90.0 * LBF / G,
+                cg_above_pivot: 12.0 * IN,
+            }),
+        }
+    };
+
     /// a = l − b, horizontal distance from the total c.g. to the front axle (m).
     pub fn a(&self) -> f64 {
         self.wheelbase - self.cg_ahead_of_rear_axle
