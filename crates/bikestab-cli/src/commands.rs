@@ -972,7 +972,7 @@ pub fn compare(args: &CompareArgs) -> Result<String> {
 // ---------------------------------------------------------------- gains
 
 /// Display units of a gain in the user's system: (label, factor from SI).
-fn gain_display(kind: &str, system: UnitSystem) -> (&'static str, f64) {
+pub(crate) fn gain_display(kind: &str, system: UnitSystem) -> (&'static str, f64) {
     let torque = match system {
         UnitSystem::Imperial => factor::POUND_FORCE * factor::FOOT,
         UnitSystem::Metric => 1.0,

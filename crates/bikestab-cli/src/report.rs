@@ -2,7 +2,7 @@
 //! (inline CSS and SVG, no scripts, no fonts or images fetched from anywhere).
 
 use crate::args::*;
-use crate::commands::{comparison_grid, speed_arg, write_whole, INDEX_NOTES};
+use crate::commands::{comparison_grid, gain_display, speed_arg, write_whole, INDEX_NOTES};
 use crate::display::{sig, SpeedUnit};
 use crate::figures;
 use crate::subject::{Built, Subject};
@@ -254,43 +254,42 @@ pub fn report(args: &ReportArgs) -> Result<String> {
     for &v in &speeds {
         gains.push(steady_state_gains(&cal, v)?);
     }
-    let deg = 180.0 / std::f64::consts::PI;
-    let ftlb = bikestab_input::units::factor::POUND_FORCE * bikestab_input::units::factor::FOOT;
+    let system = match &first.any {
+        AnyBicycle::Calspan(b) => b.units,
+        AnyBicycle::Benchmark(_) => UnitSystem::Metric,
+    };
     type GainFn =
         fn(&bikestab_model::gains::SteadyStateGains) -> Option<bikestab_model::gains::Gain>;
-    let items: [(&str, GainFn, f64, &str); 5] = [
+    // The same display units as `bikestab gains`.
+    let items: [(&str, GainFn, &str); 5] = [
         (
             "δ/T steer per steer torque",
             |g| Some(g.delta_per_torque),
-            deg * ftlb,
-            "deg/(lbf*ft)",
+            "angle/torque",
         ),
         (
             "r/T yaw rate per steer torque",
             |g| Some(g.yaw_rate_per_torque),
-            deg * ftlb,
-            "(deg/s)/(lbf*ft)",
+            "rate/torque",
         ),
         (
             "φ/T roll per steer torque",
             |g| Some(g.roll_per_torque),
-            deg * ftlb,
-            "deg/(lbf*ft)",
+            "angle/torque",
         ),
         (
             "φ/δ roll per steer angle",
             |g| Some(g.roll_per_delta),
-            1.0,
-            "deg/deg",
+            "angle/angle",
         ),
         (
             "φ/φ_R roll per rider lean",
             |g| g.roll_per_lean,
-            1.0,
-            "deg/deg",
+            "angle/angle",
         ),
     ];
-    for (name, f, k, u) in items {
+    for (name, f, kind) in items {
+        let (u, k) = gain_display(kind, system);
         let mut row = vec![format!("{name} ({u})")];
         for g in &gains {
             row.push(match f(g) {
@@ -381,10 +380,6 @@ pub fn report(args: &ReportArgs) -> Result<String> {
 
     // Design rule.
     let rule = DesignRule::Iso4210Annex;
-    let system = match &first.any {
-        AnyBicycle::Calspan(b) => b.units,
-        AnyBicycle::Benchmark(_) => UnitSystem::Metric,
-    };
     let mut rows = Vec::new();
     for (s, _) in &subjects {
         let (b, _) = s.calspan()?;
