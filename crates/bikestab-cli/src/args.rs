@@ -25,34 +25,68 @@ pub struct Cli {
 
 #[derive(Debug, Subcommand)]
 pub enum Command {
-    /// List the built-in bicycles (Calspan Table 6 and the section 2.5 variants).
+    /// List the built-in bicycles (Calspan Table 6, the section 2.5 variants, the benchmark).
+    #[command(after_help = "Examples:\n  bikestab presets\n  bikestab presets --format json")]
     Presets(FormatOnly),
     /// Show a bicycle's parameters; `--format toml` prints a file to start a design from.
+    #[command(
+        after_help = "Examples:\n  bikestab show baseline\n  bikestab show baseline --format toml --units metric > my-bike.toml"
+    )]
     Show(ShowArgs),
-    /// The six roots at one speed, each with its mode, frequency, damping or time constant.
+    /// The roots at one speed (six for the Calspan models, four for Whipple), each with its
+    /// mode, frequency, damping or time constant.
+    #[command(
+        after_help = "Examples:\n  bikestab roots baseline --speed \"12 mph\"\n  bikestab roots benchmark --speed \"5 m/s\" --format json"
+    )]
     Roots(RootsArgs),
-    /// Roots against speed, modes followed by continuity.
+    /// Roots against speed, modes followed by continuity (CSV and JSON stream: any size in
+    /// bounded memory).
+    #[command(
+        after_help = "Examples:\n  bikestab sweep short-trail --from \"4 mph\" --to \"24 mph\" --points 6\n  bikestab sweep baseline --points 100000 --format csv > sweep.csv"
+    )]
     Sweep(SweepArgs),
     /// Every stability index: stable speed range, inversion speed, V_G, oscillatory onset,
     /// capsize time constant, minimum free-control speeds.
+    #[command(
+        after_help = "Examples:\n  bikestab indices baseline\n  bikestab indices benchmark --format json\n  bikestab indices my-bike.toml --model calspan-full --eval-speed \"20 km/h\""
+    )]
     Indices(IndicesArgs),
     /// Steady-state control gains (section 2.3): exact (full model, s → 0) and the report's
     /// closed forms.
+    #[command(
+        after_help = "Examples:\n  bikestab gains baseline --speed \"10 mph\"\n  bikestab gains benchmark --speed \"4 m/s\" --model whipple"
+    )]
     Gains(GainsArgs),
     /// A transfer function: coefficients, poles, zeros (and the report's Table 1 numerator).
+    #[command(
+        after_help = "Examples:\n  bikestab tf baseline --speed \"12 mph\" --model calspan-full\n  bikestab tf baseline --speed \"12 mph\" --input lean --output roll --model calspan-full"
+    )]
     Tf(TfArgs),
     /// The report's Table 7 for any set of bicycles and models, with differences from the
     /// first column.
+    #[command(
+        after_help = "Examples:\n  bikestab compare baseline short-trail long-trail\n  bikestab compare benchmark --model whipple,calspan-full,calspan-reduced"
+    )]
     Compare(CompareArgs),
     /// Convert a bicycle to another parameterisation (benchmark → Calspan, or a
     /// BicycleParameters file → a benchmark TOML file), saying what is lost.
+    #[command(
+        after_help = "Examples:\n  bikestab convert benchmark --to calspan\n  bikestab convert BrowserBenchmark.txt --to benchmark -o browser.toml"
+    )]
     Convert(ConvertArgs),
     /// Draw a picture: root-locus, eigenvalues, bode, response, design-chart or map; SVG or
     /// PNG by the output's extension.
+    #[command(
+        after_help = "Examples:\n  bikestab plot root-locus baseline short-trail -o locus.svg\n  bikestab plot map baseline --x trail --x-range \"0.5 in..5 in\" --y head_angle --y-range \"60 deg..80 deg\" -o map.png"
+    )]
     Plot(Box<PlotArgs>),
-    /// The exact time response to a steer-torque or rider-lean input, as CSV (or JSON).
+    /// The exact time response to a steer-torque or rider-lean input, as CSV (or JSON), SI.
+    #[command(
+        after_help = "Examples:\n  bikestab simulate baseline --speed \"14 mph\" --model calspan-full\n  bikestab simulate baseline --speed \"14 mph\" --input lean --format json"
+    )]
     Simulate(SimulateArgs),
     /// The whole evaluation of one or more bicycles as one self-contained HTML file.
+    #[command(after_help = "Examples:\n  bikestab report baseline short-trail -o report.html")]
     Report(ReportArgs),
 }
 
@@ -92,12 +126,12 @@ pub enum TrailArg {
 
 #[derive(Debug, Args, Clone)]
 pub struct SpeedRange {
-    /// Lowest speed of the sweep.
-    #[arg(long, default_value = "0.5 mph", allow_hyphen_values = true)]
-    pub from: String,
-    /// Highest speed of the sweep.
-    #[arg(long, default_value = "40 mph", allow_hyphen_values = true)]
-    pub to: String,
+    /// Lowest speed of the sweep (default 0.5 mph, 1 km/h or 0.2 m/s: the bicycle's unit).
+    #[arg(long, allow_hyphen_values = true)]
+    pub from: Option<String>,
+    /// Highest speed of the sweep (default 40 mph, 64 km/h or 18 m/s).
+    #[arg(long, allow_hyphen_values = true)]
+    pub to: Option<String>,
     /// Number of speeds.
     #[arg(long, default_value_t = 400)]
     pub points: u64,
@@ -152,18 +186,20 @@ pub struct PlotArgs {
     pub speed_unit: Option<SpeedUnitArg>,
     #[command(flatten)]
     pub range: SpeedRange,
-    /// Root locus: speeds to mark, comma-separated.
-    #[arg(long, value_delimiter = ',', default_value = "10 mph,20 mph,30 mph")]
-    pub marks: Vec<String>,
+    /// Root locus: speeds to mark, comma-separated (default 10, 20, 30 mph; 15, 30, 45 km/h;
+    /// 4, 8, 12 m/s: the bicycle's unit).
+    #[arg(long, value_delimiter = ',')]
+    pub marks: Option<Vec<String>>,
     /// Root locus: real-axis view "lo,hi" (1/s).
     #[arg(long, allow_hyphen_values = true)]
     pub xlim: Option<String>,
     /// Root locus: imaginary-axis view "lo,hi" (1/s).
     #[arg(long, allow_hyphen_values = true)]
     pub ylim: Option<String>,
-    /// Bode and response: speed(s), comma-separated (Bode overlays several).
-    #[arg(long, value_delimiter = ',', default_value = "8 mph,12 mph,16 mph")]
-    pub speed: Vec<String>,
+    /// Bode and response: speed(s), comma-separated (Bode overlays several; default 8, 12,
+    /// 16 mph or the round equivalents; a response defaults to the middle of the stable range).
+    #[arg(long, value_delimiter = ',')]
+    pub speed: Option<Vec<String>>,
     /// Bode: output.
     #[arg(long, value_enum, default_value_t = OutputArg::Steer)]
     pub output_variable: OutputArg,
@@ -183,6 +219,15 @@ pub struct PlotArgs {
     pub trail: TrailArg,
     #[command(flatten)]
     pub map: MapOptions,
+    /// Overwrite existing output files.
+    #[arg(long)]
+    pub force: bool,
+}
+
+fn index_names() -> clap::builder::PossibleValuesParser {
+    clap::builder::PossibleValuesParser::new(
+        bikestab_model::indices::IndexKind::ALL.map(|k| k.name()),
+    )
 }
 
 #[derive(Debug, Args, Clone)]
@@ -206,7 +251,7 @@ pub struct MapOptions {
     #[arg(long, default_value_t = 40)]
     pub y_steps: usize,
     /// Map: the index shown as colour.
-    #[arg(long, default_value = "stable-range-width")]
+    #[arg(long, default_value = "stable-range-width", value_parser = index_names())]
     pub index: String,
     /// Map: also write the grid as CSV here.
     #[arg(long)]
@@ -214,9 +259,9 @@ pub struct MapOptions {
     /// Map: number of contour lines.
     #[arg(long, default_value_t = 6)]
     pub contours: usize,
-    /// Map: highest speed searched for crossings.
-    #[arg(long, default_value = "60 mph")]
-    pub map_max_speed: String,
+    /// Map: highest speed searched for crossings (default 60 mph, 100 km/h or 27 m/s).
+    #[arg(long, allow_hyphen_values = true)]
+    pub map_max_speed: Option<String>,
 }
 
 #[derive(Debug, Args)]
@@ -231,7 +276,7 @@ pub struct SimulateArgs {
     /// Model (default: the bicycle's own; calspan-reduced gives only the steer angle).
     #[arg(long, value_enum)]
     pub model: Option<ModelArg>,
-    /// Output format: csv (default) or json.
+    /// Output format: csv (default) or json; both SI (rad, rad/s).
     #[arg(long, value_enum, default_value_t = Format::Csv)]
     pub format: Format,
 }
@@ -368,12 +413,12 @@ pub struct RootsArgs {
 pub struct SweepArgs {
     /// Bicycle file or preset.
     pub bike: String,
-    /// Lowest speed, with its unit.
-    #[arg(long, default_value = "1 mph", allow_hyphen_values = true)]
-    pub from: String,
-    /// Highest speed, with its unit.
-    #[arg(long, default_value = "40 mph", allow_hyphen_values = true)]
-    pub to: String,
+    /// Lowest speed, with its unit (default 1 mph, 2 km/h or 0.5 m/s: the bicycle's unit).
+    #[arg(long, allow_hyphen_values = true)]
+    pub from: Option<String>,
+    /// Highest speed, with its unit (default 40 mph, 64 km/h or 18 m/s).
+    #[arg(long, allow_hyphen_values = true)]
+    pub to: Option<String>,
     /// Number of speeds, evenly spaced, ends included (1 to 1,000,000; 10,000 for a table).
     #[arg(long, default_value_t = 40)]
     pub points: u64,
@@ -383,15 +428,16 @@ pub struct SweepArgs {
 
 #[derive(Debug, Args, Clone)]
 pub struct IndexOptions {
-    /// Speed at which the oscillatory mode is evaluated (the report: 12 mph).
-    #[arg(long, default_value = "12 mph", allow_hyphen_values = true)]
-    pub eval_speed: String,
-    /// Speed of the capsize time constant (the report: 20 mph).
-    #[arg(long, default_value = "20 mph", allow_hyphen_values = true)]
-    pub capsize_speed: String,
-    /// Highest speed searched for crossings.
-    #[arg(long, default_value = "100 mph", allow_hyphen_values = true)]
-    pub max_speed: String,
+    /// Speed at which the oscillatory mode is evaluated (default: the report's 12 mph for
+    /// imperial files, 20 km/h for metric ones, 5 m/s for benchmark bicycles).
+    #[arg(long, allow_hyphen_values = true)]
+    pub eval_speed: Option<String>,
+    /// Speed of the capsize time constant (default: the report's 20 mph; 30 km/h; 9 m/s).
+    #[arg(long, allow_hyphen_values = true)]
+    pub capsize_speed: Option<String>,
+    /// Highest speed searched for crossings (default 100 mph; 160 km/h; 45 m/s).
+    #[arg(long, allow_hyphen_values = true)]
+    pub max_speed: Option<String>,
 }
 
 #[derive(Debug, Args)]
@@ -411,6 +457,11 @@ pub struct GainsArgs {
     /// Forward speed, with its unit.
     #[arg(long, allow_hyphen_values = true)]
     pub speed: String,
+    /// Model of the exact gains (default calspan-full, beside the report's closed forms;
+    /// calspan-reduced shows the closed forms only; whipple the benchmark's steer-torque
+    /// gains, which has no lean input).
+    #[arg(long, value_enum)]
+    pub model: Option<ModelArg>,
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Table)]
     pub format: Format,
@@ -453,6 +504,21 @@ pub struct CompareArgs {
     /// Speed unit of tables.
     #[arg(long, value_enum)]
     pub speed_unit: Option<SpeedUnitArg>,
+    /// Table layout: columns (the report's Table 7, one column per bicycle), rows (one row
+    /// per bicycle, the main indices: fits a narrow terminal), or auto (rows when standard
+    /// output is a terminal narrower than the columns layout).
+    #[arg(long, value_enum, default_value_t = LayoutArg::Auto)]
+    pub layout: LayoutArg,
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum, PartialEq, Eq)]
+pub enum LayoutArg {
+    /// Decide by the terminal's width.
+    Auto,
+    /// One column per bicycle (Table 7).
+    Columns,
+    /// One row per bicycle.
+    Rows,
 }
 
 #[derive(Debug, Clone, Copy, ValueEnum, PartialEq, Eq)]

@@ -1,49 +1,39 @@
-//! `bikestab`: a thin binary over `bikestab-model` and `bikestab-input`.
+//! `bikestab`: a thin binary over `bikestab-analysis`: arguments → request → analysis →
+//! exporter.
 
 mod args;
 mod commands;
-mod display;
-mod figures;
-mod report;
-mod subject;
 
 use clap::Parser;
 use std::io::Write;
 
-fn run(cli: &args::Cli) -> anyhow::Result<String> {
-    use args::Command::*;
-    match &cli.command {
-        Presets(a) => commands::presets(a),
-        Show(a) => commands::show(a),
-        Roots(a) => commands::roots(a),
-        Sweep(a) => commands::sweep_cmd(a),
-        Indices(a) => commands::indices(a),
-        Gains(a) => commands::gains(a),
-        Tf(a) => commands::tf(a),
-        Compare(a) => commands::compare(a),
-        Convert(a) => commands::convert(a),
-        Plot(a) => commands::plot(a),
-        Simulate(a) => commands::simulate(a),
-        Report(a) => report::report(a),
-    }
-}
-
 fn main() {
     let cli = args::Cli::parse();
-    match run(&cli) {
-        Ok(text) => {
-            let mut out = std::io::stdout().lock();
-            // A closed pipe (`bikestab sweep … | head`) is not an error.
-            if let Err(e) = out.write_all(text.as_bytes()).and_then(|_| out.flush()) {
-                if e.kind() != std::io::ErrorKind::BrokenPipe {
-                    eprintln!("error: cannot write output: {e}");
-                    std::process::exit(1);
-                }
-            }
-        }
+    let stdout = std::io::stdout();
+    let mut out = std::io::BufWriter::with_capacity(1 << 16, stdout.lock());
+    let result = commands::run(&cli, &mut out).and_then(|code| {
+        out.flush()
+            .map_err(|e| anyhow::Error::new(bikestab_analysis::Error::Io(e)))?;
+        Ok(code)
+    });
+    match result {
+        Ok(code) => std::process::exit(code),
         Err(e) => {
-            eprintln!("error: {e:#}");
+            // A closed pipe (`bikestab sweep … | head`) is not an error.
+            if is_broken_pipe(&e) {
+                std::process::exit(0);
+            }
+            drop(out);
+            eprintln!("error: {e}");
             std::process::exit(1);
         }
     }
+}
+
+fn is_broken_pipe(e: &anyhow::Error) -> bool {
+    e.chain().any(|c| {
+        c.downcast_ref::<std::io::Error>()
+            .is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe)
+            || matches!(c.downcast_ref::<bikestab_analysis::Error>(), Some(bikestab_analysis::Error::Io(io)) if io.kind() == std::io::ErrorKind::BrokenPipe)
+    })
 }

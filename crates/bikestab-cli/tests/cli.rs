@@ -105,7 +105,8 @@ fn compare_json_holds_table7() {
     let mut args = vec!["compare", "--format", "json"];
     args.extend(PRESETS);
     let v = json(&args);
-    let arr = v.as_array().unwrap();
+    assert_eq!(v["schema_version"], 1);
+    let arr = v["columns"].as_array().unwrap();
     assert_eq!(arr.len(), 8);
     let mph = 0.44704;
     // Configuration 1 against the spec's reconstruction, to its printed digits.
@@ -184,12 +185,13 @@ fn gains_json_contract() {
         "roll_per_lean",
         "yaw_rate_per_lean",
     ] {
-        let g = &v[key];
+        let g = gain(&v, key);
         assert!(
             g["exact"].is_f64() && g["reduced"].is_f64() && g["unit"].is_string(),
             "{key}: {g}"
         );
     }
+    assert_eq!(v["model"], "calspan-full");
     // Spec: |r/T| ≈ 50 exact, 45 closed form (deg/s per ft·lb), outside 0.5–1.0.
     let c = &v["yaw_rate_per_torque_criterion"];
     assert!((c["exact_deg_per_s_per_ft_lbf"].as_f64().unwrap().abs() - 50.0).abs() < 1.0);
@@ -215,8 +217,26 @@ fn lean_gains_are_null_without_rider_parameters() {
         "--format",
         "json",
     ]);
-    assert!(v["delta_per_lean"].is_null());
-    assert!(v["delta_per_torque"]["exact"].is_f64());
+    let lean = gain(&v, "delta_per_lean");
+    assert!(lean["exact"].is_null() && lean["reduced"].is_null());
+    assert!(lean["why_missing"]
+        .as_str()
+        .unwrap()
+        .contains("rider-lean parameters"));
+    assert!(gain(&v, "delta_per_torque")["exact"].is_f64());
+    // Every blank says why: the table of indices explains the missing lean speed.
+    let t = ok(&["indices", path.to_str().unwrap()]);
+    assert!(t.contains("no rider-lean parameters"), "{t}");
+}
+
+/// The gain `key` of a `gains --format json` output.
+fn gain<'a>(v: &'a serde_json::Value, key: &str) -> &'a serde_json::Value {
+    v["gains"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|g| g["gain"] == key)
+        .unwrap_or_else(|| panic!("no gain {key} in {v}"))
 }
 
 #[test]
@@ -257,15 +277,28 @@ fn the_same_bicycle_in_si_gives_the_same_indices() {
     let path = dir.join("suburban-si.toml");
     std::fs::write(&path, si).unwrap();
     for model in ["calspan-reduced", "calspan-full"] {
-        let a = json(&["indices", "baseline", "--format", "json", "--model", model]);
-        let b = json(&[
+        // The same evaluation speeds for both (a metric file's defaults are round km/h).
+        let at = [
+            "--eval-speed",
+            "12 mph",
+            "--capsize-speed",
+            "20 mph",
+            "--max-speed",
+            "100 mph",
+        ];
+        let mut ra = vec!["indices", "baseline", "--format", "json", "--model", model];
+        ra.extend(at);
+        let a = json(&ra);
+        let mut rb = vec![
             "indices",
             path.to_str().unwrap(),
             "--format",
             "json",
             "--model",
             model,
-        ]);
+        ];
+        rb.extend(at);
+        let b = json(&rb);
         for key in [
             "inversion_speed_m_per_s",
             "vg_speed_m_per_s",
@@ -278,8 +311,14 @@ fn the_same_bicycle_in_si_gives_the_same_indices() {
             assert!((x - y).abs() <= 1e-8 * x.abs(), "{model} {key}: {x} vs {y}");
         }
     }
-    // The metric file's tables default to km/h.
-    assert!(ok(&["indices", path.to_str().unwrap()]).contains("(km/h)"));
+    // The metric file's tables default to km/h, with round defaults in km/h, said.
+    let t = ok(&["indices", path.to_str().unwrap()]);
+    assert!(
+        t.contains("(km/h)")
+            && t.contains("at 20 km/h")
+            && t.contains("Defaults used: oscillatory mode at 20 km/h"),
+        "{t}"
+    );
 }
 
 #[test]
@@ -307,7 +346,9 @@ fn show_toml_round_trips_and_presets_list() {
     for p in PRESETS {
         assert!(list.contains(p));
     }
+    assert!(list.contains("benchmark"), "{list}");
     let presets = json(&["presets", "--format", "json"]);
+    let presets = &presets["presets"];
     assert_eq!(presets.as_array().unwrap().len(), 9);
     assert_eq!(presets[8]["preset"], "benchmark");
 }
@@ -498,7 +539,7 @@ fn one_bicycle_in_three_models_side_by_side() {
         "--format",
         "json",
     ]);
-    let arr = v.as_array().unwrap();
+    let arr = v["columns"].as_array().unwrap();
     assert_eq!(arr.len(), 3);
     let models: Vec<&str> = arr.iter().map(|x| x["model"].as_str().unwrap()).collect();
     assert_eq!(models, ["whipple", "calspan-full", "calspan-reduced"]);
@@ -538,6 +579,8 @@ fn convert_writes_files_that_load_and_agree() {
         text.contains("# NOTE: the wheels differ") && text.contains("wheelbase = \"1020 mm\""),
         "{text}"
     );
+    // The same evaluation speed for both (the metric file defaults to round km/h, the
+    // benchmark bicycle to round m/s).
     let a = json(&[
         "indices",
         cal.to_str().unwrap(),
@@ -545,6 +588,8 @@ fn convert_writes_files_that_load_and_agree() {
         "calspan-full",
         "--format",
         "json",
+        "--eval-speed",
+        "5 m/s",
     ]);
     let b = json(&[
         "indices",
@@ -553,6 +598,8 @@ fn convert_writes_files_that_load_and_agree() {
         "calspan-full",
         "--format",
         "json",
+        "--eval-speed",
+        "5 m/s",
     ]);
     for key in [
         "weave_speed_m_per_s",
@@ -843,10 +890,11 @@ fn simulate_starts_at_zero_and_settles_at_the_steady_state() {
         "--samples",
         "2001",
     ]);
-    let lines: Vec<&str> = csv.lines().filter(|l| !l.starts_with('#')).collect();
+    let lines: Vec<&str> = csv.lines().collect();
+    // Plain CSV in SI: no comment line, radians.
     assert_eq!(
         lines[0],
-        "time_s,steer_deg,roll_deg,yaw_rate_deg_per_s,sideslip_deg"
+        "time_s,steer_rad,roll_rad,yaw_rate_rad_per_s,sideslip_rad"
     );
     let first: Vec<f64> = lines[1].split(',').map(|v| v.parse().unwrap()).collect();
     let last: Vec<f64> = lines[lines.len() - 1]
@@ -854,11 +902,10 @@ fn simulate_starts_at_zero_and_settles_at_the_steady_state() {
         .map(|v| v.parse().unwrap())
         .collect();
     let g = json(&["gains", "baseline", "--speed", "14 mph", "--format", "json"]);
-    let deg = 180.0 / std::f64::consts::PI;
     let want = [
-        g["delta_per_torque"]["exact"].as_f64().unwrap() * deg,
-        g["roll_per_torque"]["exact"].as_f64().unwrap() * deg,
-        g["yaw_rate_per_torque"]["exact"].as_f64().unwrap() * deg,
+        gain(&g, "delta_per_torque")["exact"].as_f64().unwrap(),
+        gain(&g, "roll_per_torque")["exact"].as_f64().unwrap(),
+        gain(&g, "yaw_rate_per_torque")["exact"].as_f64().unwrap(),
     ];
     for k in 1..4 {
         assert!(
@@ -953,7 +1000,7 @@ fn bad_plot_requests_get_one_clear_message_and_no_file() {
         ),
         (
             &["plot", "map", "baseline", "-o", os, "--index", "beauty"],
-            "unknown index",
+            "possible values: stable-range-width",
         ),
         (
             &["plot", "map", "baseline", "-o", os, "--y", "trail"],

@@ -1,17 +1,20 @@
 //! `bikestab report`: the whole evaluation of a bicycle as one self-contained HTML file
 //! (inline CSS and SVG, no scripts, no fonts or images fetched from anywhere).
 
-use crate::args::*;
-use crate::commands::{comparison_grid, gain_display, speed_arg, write_whole, INDEX_NOTES};
-use crate::display::{sig, SpeedUnit};
-use crate::figures;
+use crate::error::Result;
+use crate::fmt::sig;
+use crate::gains::{gain_display, GainKind};
+use crate::indices::{comparison_grid, IndexOptions, IndicesResult, INDEX_NOTES};
+use crate::options::Speed;
+use crate::plots as figures;
+use crate::simulate::ResponseOptions;
 use crate::subject::{Built, Subject};
-use anyhow::{bail, Result};
-use bikestab_input::{to_toml, AnyBicycle, UnitSystem};
+use crate::units::SpeedUnit;
+use bikestab_input::{to_toml, AnyBicycle};
 use bikestab_model::gains::steady_state_gains;
-use bikestab_model::indices::{stability_indices, IndexSettings, StabilityIndices};
 use bikestab_model::model::ModelId;
-use bikestab_model::rules::DesignRule;
+use bikestab_model::rules::{DesignRule, TrailKind};
+use bikestab_model::transfer::{Input, Output as Motion};
 
 fn esc(s: &str) -> String {
     s.replace('&', "&amp;")
@@ -112,55 +115,57 @@ fn parameters(subject: &Subject) -> String {
 
 const NEGLECTS: &str = "<p>The Calspan model (report section 2.1) is linear about upright, straight-ahead running at constant speed, with tyre side forces proportional to slip angle and built up without lag; it neglects camber thrust and every other tyre force and moment, products of inertia (the frame's plane of symmetry), and treats the rider as rigid except for upper-body lean. The reduced expression (section 2.2) further neglects steer damping, the gyroscopic yaw-rate term of the roll equation, many inertial couplings of M_F and I_3, and terms in (a C_αF − b C_αR) (a neutral-steer bicycle). The Whipple model (Meijaard et al. 2007) has knife-edge wheels that roll without slipping and keeps every inertial coupling, but has no tyres and a rigid rider.</p>";
 
-fn index_table(cols: &[(&Subject, &StabilityIndices)], unit: &SpeedUnit) -> String {
+fn index_table(cols: &[&IndicesResult], unit: SpeedUnit) -> String {
     let mut header = vec!["index".to_string()];
     header.extend(
-        cols.iter().enumerate().map(|(k, (s, ix))| {
-            format!("{} {} [{}]", k + 1, figures::label_of(s), ix.model.name())
-        }),
+        cols.iter()
+            .enumerate()
+            .map(|(k, c)| format!("{} {} [{}]", k + 1, c.label, c.model)),
     );
-    let ixs: Vec<&StabilityIndices> = cols.iter().map(|(_, ix)| *ix).collect();
-    let rows: Vec<Vec<String>> = comparison_grid(&ixs, unit, Some(" "))
+    let rows: Vec<Vec<String>> = comparison_grid(cols, unit, Some(" "))
         .into_iter()
         .map(|(label, cells)| std::iter::once(label).chain(cells).collect())
         .collect();
     table(&header, &rows)
 }
 
-pub fn report(args: &ReportArgs) -> Result<String> {
-    if args.output.extension().and_then(|e| e.to_str()) != Some("html") {
-        bail!(
-            "-o {}: the report is an HTML file; give a name ending in .html",
-            args.output.display()
-        );
+/// `report`: the request.
+#[derive(Clone, Debug)]
+pub struct ReportRequest {
+    /// Bicycle files or presets; the first is the subject, the rest are compared with it.
+    pub bikes: Vec<String>,
+    /// Model of the main analysis (default: the first bicycle's own).
+    pub model: Option<ModelId>,
+    /// Speed unit (default: the first bicycle's own).
+    pub speed_unit: Option<SpeedUnit>,
+}
+
+/// The report: its HTML and its sections.
+#[derive(Clone, Debug)]
+pub struct ReportResult {
+    /// The self-contained HTML page.
+    pub html: String,
+    /// Section ids, in order.
+    pub sections: Vec<&'static str>,
+}
+
+fn indices_of(subject: &Subject, built: Built, unit: SpeedUnit) -> Result<IndicesResult> {
+    crate::indices::indices_of(subject, built, unit, &IndexOptions::default())
+}
+
+/// `report`: the whole evaluation of one or more bicycles as one self-contained HTML page.
+pub fn report(req: &ReportRequest) -> Result<ReportResult> {
+    if req.bikes.is_empty() {
+        bail!("the report needs at least one bicycle");
     }
-    if args.output.exists() && !args.force {
-        bail!(
-            "{} exists; use --force to overwrite it",
-            args.output.display()
-        );
-    }
-    if let Some(d) = args.output.parent().filter(|d| !d.as_os_str().is_empty()) {
-        if !d.is_dir() {
-            bail!(
-                "cannot write {}: the folder {} does not exist",
-                args.output.display(),
-                d.display()
-            );
-        }
-    }
-    let subjects: Vec<(Subject, Built)> = args
+    let subjects: Vec<(Subject, Built)> = req
         .bikes
         .iter()
-        .map(|s| {
-            let subject = Subject::load(s)?;
-            let built = subject.build(subject.model_or_default(args.model))?;
-            Ok((subject, built))
-        })
+        .map(|s| Subject::load_built(s, req.model))
         .collect::<Result<_>>()?;
     let (first, main) = &subjects[0];
-    let unit = first.speed_unit(args.speed_unit);
-    let settings = IndexSettings::default();
+    let unit = first.speed_unit(req.speed_unit);
+    let d = first.defaults();
     let mut sections = Vec::new();
 
     // The bicycles.
@@ -197,13 +202,12 @@ pub fn report(args: &ReportArgs) -> Result<String> {
     });
 
     // Stability indices and the Table 7 comparison.
-    let ixs: Vec<StabilityIndices> = subjects
+    let ixs: Vec<IndicesResult> = subjects
         .iter()
-        .map(|(_, b)| stability_indices(&b.model, &settings))
-        .collect::<Result<_, _>>()?;
-    let cols: Vec<(&Subject, &StabilityIndices)> =
-        subjects.iter().map(|(s, _)| s).zip(ixs.iter()).collect();
-    let mut body = index_table(&cols[..1], &unit);
+        .map(|(s, b)| indices_of(s, b.clone(), unit))
+        .collect::<Result<_>>()?;
+    let cols: Vec<&IndicesResult> = ixs.iter().collect();
+    let mut body = index_table(&cols[..1], unit);
     body += &format!(
         "<p class=\"note\">{}</p>",
         esc(INDEX_NOTES).replace('\n', "<br>")
@@ -214,7 +218,7 @@ pub fn report(args: &ReportArgs) -> Result<String> {
         body,
     });
     if subjects.len() > 1 {
-        let body = index_table(&cols, &unit) + "<p class=\"note\">The report's Table 7 for the bicycles given, differences from column 1 in brackets.</p>";
+        let body = index_table(&cols, unit) + "<p class=\"note\">The report's Table 7 for the bicycles given, differences from column 1 in brackets.</p>";
         sections.push(Section {
             id: "comparison",
             title: "Comparison (Table 7)",
@@ -229,12 +233,9 @@ pub fn report(args: &ReportArgs) -> Result<String> {
             continue;
         };
         let full = s.build(ModelId::CalspanFull)?;
-        let (ir, iff) = (
-            stability_indices(&red.model, &settings)?,
-            stability_indices(&full.model, &settings)?,
-        );
+        let (ir, iff) = (indices_of(s, red, unit)?, indices_of(s, full, unit)?);
         body += &format!("<h3>{}</h3>", esc(s.name()));
-        body += &index_table(&[(s, &ir), (s, &iff)], &unit);
+        body += &index_table(&[&ir, &iff], unit);
     }
     sections.push(Section {
         id: "reduced-vs-full",
@@ -245,47 +246,40 @@ pub fn report(args: &ReportArgs) -> Result<String> {
     // Gains.
     let (cal, _) = first.calspan()?;
     let mut rows = Vec::new();
-    let speeds = [
-        speed_arg("speed", "5 mph")?,
-        speed_arg("speed", "10 mph")?,
-        speed_arg("speed", "12 mph")?,
-    ];
+    let speeds = d.gains.map(|x| d.si(x));
     let mut gains = Vec::new();
     for &v in &speeds {
         gains.push(steady_state_gains(&cal, v)?);
     }
-    let system = match &first.any {
-        AnyBicycle::Calspan(b) => b.units,
-        AnyBicycle::Benchmark(_) => UnitSystem::Metric,
-    };
+    let system = first.system();
     type GainFn =
         fn(&bikestab_model::gains::SteadyStateGains) -> Option<bikestab_model::gains::Gain>;
     // The same display units as `bikestab gains`.
-    let items: [(&str, GainFn, &str); 5] = [
+    let items: [(&str, GainFn, GainKind); 5] = [
         (
             "δ/T steer per steer torque",
             |g| Some(g.delta_per_torque),
-            "angle/torque",
+            GainKind::AnglePerTorque,
         ),
         (
             "r/T yaw rate per steer torque",
             |g| Some(g.yaw_rate_per_torque),
-            "rate/torque",
+            GainKind::RatePerTorque,
         ),
         (
             "φ/T roll per steer torque",
             |g| Some(g.roll_per_torque),
-            "angle/torque",
+            GainKind::AnglePerTorque,
         ),
         (
             "φ/δ roll per steer angle",
             |g| Some(g.roll_per_delta),
-            "angle/angle",
+            GainKind::AnglePerAngle,
         ),
         (
             "φ/φ_R roll per rider lean",
             |g| g.roll_per_lean,
-            "angle/angle",
+            GainKind::AnglePerAngle,
         ),
     ];
     for (name, f, kind) in items {
@@ -314,23 +308,19 @@ pub fn report(args: &ReportArgs) -> Result<String> {
     });
 
     // Pictures.
-    let range = SpeedRange {
-        from: "0.5 mph".into(),
-        to: "40 mph".into(),
-        points: 400,
-    };
-    let sweep_speeds = figures::speeds(&range, &crate::display::MPH)?;
-    let marks = vec![
-        speed_arg("m", "10 mph")?,
-        speed_arg("m", "20 mph")?,
-        speed_arg("m", "30 mph")?,
-    ];
+    let sweep_speeds = figures::speeds(
+        Speed::of(d.plot_sweep.0, d.unit),
+        Speed::of(d.plot_sweep.1, d.unit),
+        400,
+        d.unit,
+    )?;
+    let marks = d.marks.map(|x| d.si(x)).to_vec();
     let mut body = svg(
         &figures::root_locus(&figures::LocusInput { subjects: &subjects, speeds: sweep_speeds.clone(), marks, unit, xlim: None, ylim: None })?,
-        "Root locus (the report's Figure B-1): one colour per bicycle, arrows toward increasing speed, circles at 10, 20 and 30 mph.",
+        &format!("Root locus (the report's Figure B-1): one colour per bicycle, arrows toward increasing speed, circles at {}.", d.marks.map(|x| d.text(x)).join(", ")),
     )?;
     body += &svg(
-        &figures::eigenvalues(first, main, &sweep_speeds, &unit)?,
+        &figures::eigenvalues(first, main, &sweep_speeds, unit)?,
         "Real parts and frequencies of the roots against speed; the stable range shaded.",
     )?;
     let full = first.build(if main.model.id() == ModelId::Whipple {
@@ -338,39 +328,27 @@ pub fn report(args: &ReportArgs) -> Result<String> {
     } else {
         ModelId::CalspanFull
     })?;
-    let bode_speeds = [
-        speed_arg("s", "8 mph")?,
-        speed_arg("s", "12 mph")?,
-        speed_arg("s", "16 mph")?,
-    ];
+    let bode_speeds = d.bode.map(|x| d.si(x));
     body += &svg(
         &figures::bode(
             first,
             &full,
             &bode_speeds,
-            InputArg::Torque,
-            OutputArg::Steer,
+            Input::SteerTorque,
+            Motion::Steer,
             (0.01, 100.0),
-            &unit,
+            unit,
         )?,
         "Steer angle per steer torque, magnitude and phase, at three speeds.",
     )?;
-    let ix_full = stability_indices(&full.model, &settings)?;
-    let v_resp = ix_full
-        .stable_range
-        .map(|r| 0.5 * (r.lo.speed() + r.hi.speed()))
-        .unwrap_or(speeds[2]);
+    let v_resp = figures::stable_middle(&full, speeds[2])?;
     let opts = ResponseOptions {
-        input: InputArg::Torque,
-        excitation: ExcitationArg::Step,
-        amplitude: None,
-        pulse_length: "0.5 s".into(),
-        duration: "10 s".into(),
         samples: 801,
+        ..ResponseOptions::default()
     };
-    match figures::response(first, &full, v_resp, &unit, &opts) {
+    match figures::response(first, &full, v_resp, unit, &opts) {
         Ok(f) => body += &svg(&f, "Response to a 1 N·m steer-torque step, in the middle of the stable range (steady state dashed).")?,
-        Err(e) => body += &format!("<p class=\"note\">No time response: {}</p>", esc(&format!("{e:#}"))),
+        Err(e) => body += &format!("<p class=\"note\">No time response: {}</p>", esc(&e.to_string())),
     }
     sections.push(Section {
         id: "pictures",
@@ -385,7 +363,7 @@ pub fn report(args: &ReportArgs) -> Result<String> {
         let (b, _) = s.calspan()?;
         let c = rule.check(&b);
         rows.push(vec![
-            figures::label_of(s),
+            s.label(),
             if c.pass {
                 "passes".into()
             } else {
@@ -399,7 +377,7 @@ pub fn report(args: &ReportArgs) -> Result<String> {
         .replace("<td>passes</td>", "<td class=\"pass\">passes</td>")
         .replace("<td>fails</td>", "<td class=\"fail\">fails</td>");
     body += &svg(
-        &figures::design_chart(&subjects, &rule, TrailArg::Mechanical, system)?,
+        &figures::design_chart(&subjects, &rule, TrailKind::Mechanical, system)?,
         "The design-rule region (the report's Figure 4) with each bicycle placed.",
     )?;
     body += "<p class=\"note\">The report argues (section 2.5) that such rules do not discriminate by tyres or inertias, which the indices above do.</p>";
@@ -427,11 +405,8 @@ pub fn report(args: &ReportArgs) -> Result<String> {
         );
     }
     html += "</body></html>\n";
-    write_whole(&args.output, &html)?;
-    Ok(format!(
-        "wrote {} ({} sections, {} KB)\n",
-        args.output.display(),
-        sections.len(),
-        html.len() / 1024
-    ))
+    Ok(ReportResult {
+        html,
+        sections: sections.iter().map(|s| s.id).collect(),
+    })
 }

@@ -1,116 +1,74 @@
-//! Builds the figures: computes with the model, hands plain data to `bikestab-plot`.
+//! The pictures: computes with the model, hands plain data to `bikestab-plot`. Maps run in
+//! parallel and report progress through a callback.
 
-use crate::args::*;
-use crate::display::SpeedUnit;
+use crate::error::{Context, Error, Result};
+use crate::options::Speed;
+use crate::simulate::{response_of, ResponseOptions};
 use crate::subject::{Built, Subject};
-use anyhow::{bail, Context, Result};
+use crate::units::SpeedUnit;
 use bikestab_input::units::{factor, parse_quantity, Kind};
-use bikestab_input::{AnyBicycle, UnitSystem};
+use bikestab_input::UnitSystem;
 use bikestab_model::calspan::{CalspanParameter, ParameterDimension};
 use bikestab_model::indices::{stability_indices, IndexKind, IndexSettings};
 use bikestab_model::model::ModelId;
 use bikestab_model::modes::{sweep, ModalRoots, Mode};
-use bikestab_model::response::{frequency_response, Excitation, ModalResponse};
+use bikestab_model::response::frequency_response;
 use bikestab_model::rules::{DesignRule, TrailKind};
-use bikestab_model::transfer::{transfer_function, Input, Output};
+use bikestab_model::transfer::{transfer_function, Input, Output as Motion};
 use bikestab_plot::{
     Bode, Curve, DesignChart, Eigenvalues, Figure, Map, Marker, PlacedBicycle, ResponsePanel,
     RootLocus, SpeedMark,
 };
+use rayon::prelude::*;
 
-/// Evenly spaced speeds in the display unit.
-pub fn speeds(range: &SpeedRange, unit: &SpeedUnit) -> Result<Vec<f64>> {
-    let from = crate::commands::speed_arg("--from", &range.from)?;
-    let to = crate::commands::speed_arg("--to", &range.to)?;
-    if to <= from {
+/// A progress callback: (cells done, cells in all). Called from worker threads.
+pub type Progress<'a> = Option<&'a (dyn Fn(usize, usize) + Sync)>;
+
+/// Most cells of one map.
+pub const MAX_MAP_CELLS: usize = 250_000;
+/// Most speeds of one plotted sweep.
+pub const MAX_PLOT_POINTS: u64 = 100_000;
+
+/// Evenly spaced speeds in the display unit, `points` of them from `from` to `to`.
+pub fn speeds(from: Speed, to: Speed, points: u64, unit: SpeedUnit) -> Result<Vec<f64>> {
+    if to.si <= from.si {
         bail!(
-            "--from \"{}\" must be below --to \"{}\"",
-            range.from,
-            range.to
+            "--from {} must be below --to {}",
+            unit.fmt(from.si),
+            unit.fmt(to.si)
         );
     }
-    if !(2..=100_000).contains(&range.points) {
-        bail!(
-            "--points {}: a plotted sweep needs 2 to 100000 speeds",
-            range.points
-        );
+    if !(2..=MAX_PLOT_POINTS).contains(&points) {
+        return Err(Error::option_number(
+            "--points",
+            points,
+            format!("a plotted sweep needs 2 to {MAX_PLOT_POINTS} speeds"),
+        ));
     }
-    let (a, b) = (from / unit.factor, to / unit.factor);
-    let n = range.points - 1;
+    let (a, b) = (from.in_unit(unit), to.in_unit(unit));
+    let n = points - 1;
     Ok((0..=n)
-        .map(|k| (a + (b - a) * k as f64 / n as f64) * unit.factor)
+        .map(|k| unit.to_si(a + (b - a) * k as f64 / n as f64))
         .collect())
 }
 
-fn mode_colour(m: Mode) -> usize {
-    match m {
-        Mode::Oscillatory => 3,
-        Mode::OscillatoryReal => 1,
-        Mode::Capsize => 4,
-        Mode::FastReal => 2,
-        Mode::SecondOscillatory => 5,
-    }
-}
-
-/// Tracks of a sweep as point lists, by track id.
-/// (speed, root, mode) along one track.
-type TrackPoint = (f64, num_complex::Complex64, Mode);
-
-fn tracks(rows: &[ModalRoots]) -> Vec<(usize, Vec<TrackPoint>)> {
-    let mut map: std::collections::BTreeMap<usize, Vec<TrackPoint>> = Default::default();
-    for r in rows {
-        for x in &r.roots {
-            map.entry(x.track)
-                .or_default()
-                .push((r.speed, x.value, x.mode));
-        }
-    }
-    map.into_iter().collect()
-}
-
-/// The default root-locus view: the oscillatory loop and the two slow real roots (capsize
-/// and the slowest fast real root), with a margin; and the modes left off it.
-fn slow_view(rows: &[ModalRoots]) -> ((f64, f64), (f64, f64)) {
-    let first = &rows[0];
-    let castor = first
-        .roots
-        .iter()
-        .filter(|x| x.mode == Mode::FastReal)
-        .min_by(|a, b| a.value.norm().total_cmp(&b.value.norm()))
-        .map(|x| x.track);
-    let slow: std::collections::HashSet<usize> = first
-        .roots
-        .iter()
-        .filter(|x| {
-            matches!(
-                x.mode,
-                Mode::Oscillatory | Mode::OscillatoryReal | Mode::Capsize
-            ) || Some(x.track) == castor
-        })
-        .map(|x| x.track)
-        .collect();
-    let (mut x0, mut x1, mut y1) = (f64::INFINITY, f64::NEG_INFINITY, 0.0f64);
-    for r in rows {
-        for x in r.roots.iter().filter(|x| slow.contains(&x.track)) {
-            x0 = x0.min(x.value.re);
-            x1 = x1.max(x.value.re);
-            y1 = y1.max(x.value.im.abs());
-        }
-    }
-    let w = (x1 - x0).max(1.0);
-    let y1 = y1.max(1.0);
-    ((x0 - 0.05 * w, x1 + 0.05 * w), (-0.05 * y1, 1.08 * y1))
-}
-
+/// What a root locus shows.
 pub struct LocusInput<'a> {
+    /// Every bicycle in every model.
     pub subjects: &'a [(Subject, Built)],
+    /// The speeds (m/s).
     pub speeds: Vec<f64>,
+    /// Speeds to mark (m/s).
     pub marks: Vec<f64>,
+    /// The speed unit of labels.
     pub unit: SpeedUnit,
+    /// Real-axis view (1/s).
     pub xlim: Option<(f64, f64)>,
+    /// Imaginary-axis view (1/s).
     pub ylim: Option<(f64, f64)>,
 }
 
+/// The root locus (the report's Figure B-1).
 pub fn root_locus(inp: &LocusInput) -> Result<Figure> {
     let mut curves = Vec::new();
     let mut markers = Vec::new();
@@ -217,11 +175,12 @@ pub fn root_locus(inp: &LocusInput) -> Result<Figure> {
     }))
 }
 
+/// Real parts and frequencies against speed, the stable intervals shaded.
 pub fn eigenvalues(
     subject: &Subject,
     built: &Built,
     speeds: &[f64],
-    unit: &SpeedUnit,
+    unit: SpeedUnit,
 ) -> Result<Figure> {
     let id = built.model.id();
     let rows = sweep(&built.model, speeds)?;
@@ -238,7 +197,7 @@ pub fn eigenvalues(
                     label: m.label_for(id).to_string(),
                     points: seg
                         .iter()
-                        .map(|p| Some((p.0 / unit.factor, p.1.re)))
+                        .map(|p| Some((p.0 / unit.factor(), p.1.re)))
                         .collect(),
                     colour: mode_colour(m),
                     dashed: false,
@@ -249,7 +208,7 @@ pub fn eigenvalues(
                         .iter()
                         .map(|p| {
                             (p.1.im > 0.0)
-                                .then(|| (p.0 / unit.factor, p.1.norm() / std::f64::consts::TAU))
+                                .then(|| (p.0 / unit.factor(), p.1.norm() / std::f64::consts::TAU))
                         })
                         .collect(),
                     colour: mode_colour(m),
@@ -268,23 +227,23 @@ pub fn eigenvalues(
     let mut marks = Vec::new();
     if let Some(r) = ix.stable_range {
         marks.push(SpeedMark {
-            at: r.lo.speed() / unit.factor,
+            at: r.lo.speed() / unit.factor(),
             label: format!("stable from {}", unit.fmt(r.lo.speed())),
         });
         marks.push(SpeedMark {
-            at: r.hi.speed() / unit.factor,
+            at: r.hi.speed() / unit.factor(),
             label: format!("to {}", unit.fmt(r.hi.speed())),
         });
     }
     if let Some(v) = ix.inversion_speed {
         marks.push(SpeedMark {
-            at: v / unit.factor,
+            at: v / unit.factor(),
             label: format!("inversion {}", unit.fmt(v)),
         });
     }
     if let Some(o) = ix.oscillatory_onset {
         marks.push(SpeedMark {
-            at: o.speed / unit.factor,
+            at: o.speed / unit.factor(),
             label: format!("onset {} ({:.2} Hz)", unit.fmt(o.speed), o.frequency_hz),
         });
     }
@@ -299,60 +258,108 @@ pub fn eigenvalues(
         .fold(1.0f64, f64::max);
     Ok(Figure::Eigenvalues(Eigenvalues {
         title: format!("Eigenvalues against speed — {} — model {}", subject.name(), id.name()),
-        speed_label: format!("speed ({})", unit.label),
+        speed_label: format!("speed ({})", unit.label()),
         real,
         frequency: freq,
-        shaded: ix.stable_intervals.iter().map(|i| (i.lo.speed() / unit.factor, i.hi.speed() / unit.factor)).collect(),
+        shaded: ix.stable_intervals.iter().map(|i| (i.lo.speed() / unit.factor(), i.hi.speed() / unit.factor())).collect(),
         marks,
-        speed_range: (speeds[0] / unit.factor, speeds[speeds.len() - 1] / unit.factor),
+        speed_range: (speeds[0] / unit.factor(), speeds[speeds.len() - 1] / unit.factor()),
         real_range: (x0, x1.max(0.5)),
         frequency_range: (0.0, (1.15 * fmax).max(y1 / std::f64::consts::TAU)),
         note: "Shaded: every root stable. Colours follow the modes (identified by continuity); frequencies are |λ|/2π of the complex roots.".into(),
     }))
 }
 
-fn input_of(a: InputArg) -> Input {
-    match a {
-        InputArg::Torque => Input::SteerTorque,
-        InputArg::Lean => Input::RiderLean,
+fn mode_colour(m: Mode) -> usize {
+    match m {
+        Mode::Oscillatory => 3,
+        Mode::OscillatoryReal => 1,
+        Mode::Capsize => 4,
+        Mode::FastReal => 2,
+        Mode::SecondOscillatory => 5,
     }
 }
 
-fn output_of(a: OutputArg) -> Output {
-    match a {
-        OutputArg::Steer => Output::Steer,
-        OutputArg::Roll => Output::Roll,
-        OutputArg::Yaw => Output::YawRate,
-        OutputArg::Sideslip => Output::Sideslip,
+/// Tracks of a sweep as point lists, by track id.
+/// (speed, root, mode) along one track.
+type TrackPoint = (f64, num_complex::Complex64, Mode);
+
+fn tracks(rows: &[ModalRoots]) -> Vec<(usize, Vec<TrackPoint>)> {
+    let mut map: std::collections::BTreeMap<usize, Vec<TrackPoint>> = Default::default();
+    for r in rows {
+        for x in &r.roots {
+            map.entry(x.track)
+                .or_default()
+                .push((r.speed, x.value, x.mode));
+        }
     }
+    map.into_iter().collect()
 }
 
-fn output_label(o: Output) -> (&'static str, &'static str) {
+/// The default root-locus view: the oscillatory loop and the two slow real roots (capsize
+/// and the slowest fast real root), with a margin; and the modes left off it.
+fn slow_view(rows: &[ModalRoots]) -> ((f64, f64), (f64, f64)) {
+    let first = &rows[0];
+    let castor = first
+        .roots
+        .iter()
+        .filter(|x| x.mode == Mode::FastReal)
+        .min_by(|a, b| a.value.norm().total_cmp(&b.value.norm()))
+        .map(|x| x.track);
+    let slow: std::collections::HashSet<usize> = first
+        .roots
+        .iter()
+        .filter(|x| {
+            matches!(
+                x.mode,
+                Mode::Oscillatory | Mode::OscillatoryReal | Mode::Capsize
+            ) || Some(x.track) == castor
+        })
+        .map(|x| x.track)
+        .collect();
+    let (mut x0, mut x1, mut y1) = (f64::INFINITY, f64::NEG_INFINITY, 0.0f64);
+    for r in rows {
+        for x in r.roots.iter().filter(|x| slow.contains(&x.track)) {
+            x0 = x0.min(x.value.re);
+            x1 = x1.max(x.value.re);
+            y1 = y1.max(x.value.im.abs());
+        }
+    }
+    let w = (x1 - x0).max(1.0);
+    let y1 = y1.max(1.0);
+    ((x0 - 0.05 * w, x1 + 0.05 * w), (-0.05 * y1, 1.08 * y1))
+}
+
+fn output_label(o: Motion) -> (&'static str, &'static str) {
     match o {
-        Output::Steer => ("steer angle δ", "deg"),
-        Output::Roll => ("roll angle φ", "deg"),
-        Output::YawRate => ("yaw rate r", "deg/s"),
-        Output::Sideslip => ("sideslip β", "deg"),
+        Motion::Steer => ("steer angle δ", "deg"),
+        Motion::Roll => ("roll angle φ", "deg"),
+        Motion::YawRate => ("yaw rate r", "deg/s"),
+        Motion::Sideslip => ("sideslip β", "deg"),
     }
 }
 
+/// Magnitude and phase against frequency at several speeds.
 pub fn bode(
     subject: &Subject,
     built: &Built,
     speeds: &[f64],
-    input: InputArg,
-    output: OutputArg,
+    input: Input,
+    output: Motion,
     f: (f64, f64),
-    unit: &SpeedUnit,
+    unit: SpeedUnit,
 ) -> Result<Figure> {
     if !(f.0 > 0.0 && f.1 > f.0) {
-        bail!("--fmin and --fmax must be positive and increasing");
+        bail!(
+            "--fmin and --fmax must be positive and increasing (got {} Hz and {} Hz)",
+            f.0,
+            f.1
+        );
     }
     let n = 400;
     let freqs: Vec<f64> = (0..n)
         .map(|k| f.0 * (f.1 / f.0).powf(k as f64 / (n - 1) as f64))
         .collect();
-    let (input, output) = (input_of(input), output_of(output));
     let mut mag = Vec::new();
     let mut ph = Vec::new();
     for (k, &v) in speeds.iter().enumerate() {
@@ -397,162 +404,62 @@ pub fn bode(
     }))
 }
 
-/// A computed time response: times and, per output, values in display units.
-pub struct ResponseData {
-    pub times: Vec<f64>,
-    pub outputs: Vec<(Output, Vec<f64>, Option<f64>)>,
-    pub input_text: String,
-    pub notes: Vec<String>,
-}
-
-pub fn response_data(built: &Built, v: f64, opts: &ResponseOptions) -> Result<ResponseData> {
-    let input = input_of(opts.input);
-    let duration = parse_quantity(&opts.duration, Kind::Time).context("--duration")?;
-    if !(duration > 0.0 && duration <= 1e4) {
-        bail!(
-            "--duration \"{}\" must be greater than zero and at most 10000 s",
-            opts.duration
-        );
-    }
-    if !(2..=1_000_000).contains(&opts.samples) {
-        bail!("--samples {} must be from 2 to 1000000", opts.samples);
-    }
-    let (amplitude, amp_text) = match (input, &opts.amplitude) {
-        (Input::SteerTorque, None) => (1.0, "1 N*m".to_string()),
-        (Input::RiderLean, None) => (1f64.to_radians(), "1 deg".to_string()),
-        (Input::SteerTorque, Some(t)) => (
-            parse_quantity(t, Kind::Torque).context("--amplitude")?,
-            t.clone(),
-        ),
-        (Input::RiderLean, Some(t)) => (
-            parse_quantity(t, Kind::Angle).context("--amplitude")?,
-            t.clone(),
-        ),
-    };
-    let excitation = match opts.excitation {
-        ExcitationArg::Step => Excitation::Step,
-        ExcitationArg::Impulse => Excitation::Impulse,
-        ExcitationArg::Pulse => {
-            let w = parse_quantity(&opts.pulse_length, Kind::Time).context("--pulse-length")?;
-            if w.is_nan() || w <= 0.0 {
-                bail!(
-                    "--pulse-length \"{}\" must be greater than zero",
-                    opts.pulse_length
-                );
-            }
-            Excitation::Pulse(w)
-        }
-    };
-    let times: Vec<f64> = (0..opts.samples)
-        .map(|k| duration * k as f64 / (opts.samples - 1) as f64)
-        .collect();
-    let candidates: &[Output] = match built.model.id() {
-        ModelId::CalspanReduced => &[Output::Steer],
-        ModelId::CalspanFull => &[
-            Output::Steer,
-            Output::Roll,
-            Output::YawRate,
-            Output::Sideslip,
-        ],
-        ModelId::Whipple => &[Output::Steer, Output::Roll, Output::YawRate],
-    };
-    let mut outputs = Vec::new();
-    for &o in candidates {
-        let h = transfer_function(&built.model, v, input, o)?;
-        let r = ModalResponse::new(&h)?;
-        let y = r.evaluate(excitation, &times)?;
-        // rad → deg and rad/s → deg/s alike.
-        let to_display = 180.0 / std::f64::consts::PI;
-        let steady = if excitation == Excitation::Step {
-            r.steady_state().map(|s| s * amplitude * to_display)
-        } else {
-            None
-        };
-        outputs.push((
-            o,
-            y.iter().map(|v| v * amplitude * to_display).collect(),
-            steady,
-        ));
-    }
-    let mut notes = vec![
-        "Computed exactly by partial fractions of the transfer functions (no time stepping)."
-            .to_string(),
-    ];
-    if built.model.id() == ModelId::CalspanReduced {
-        notes.push("The reduced expression gives only the steer angle (Table 1); use --model calspan-full for all four outputs.".into());
-    }
-    if excitation == Excitation::Step && outputs.iter().all(|o| o.2.is_none()) {
-        notes.push("Not stable at this speed: no steady state; the response grows.".into());
-    }
-    let what = match excitation {
-        Excitation::Step => "step",
-        Excitation::Impulse => "impulse",
-        Excitation::Pulse(_) => "pulse",
-    };
-    let input_text = format!(
-        "{what} of {amp_text} {}",
-        if input == Input::SteerTorque {
-            "steer torque"
-        } else {
-            "rider lean"
-        }
-    );
-    Ok(ResponseData {
-        times,
-        outputs,
-        input_text,
-        notes,
-    })
-}
-
+/// The time response at speed `v`.
 pub fn response(
     subject: &Subject,
     built: &Built,
     v: f64,
-    unit: &SpeedUnit,
+    unit: SpeedUnit,
     opts: &ResponseOptions,
 ) -> Result<Figure> {
-    let d = response_data(built, v, opts)?;
-    let panels = d
-        .outputs
+    let (times, outputs, input_text, notes) = response_of(built, v, opts)?;
+    let to_display = 180.0 / std::f64::consts::PI;
+    let panels = outputs
         .iter()
         .enumerate()
-        .map(|(k, (o, y, s))| {
-            let (name, u) = output_label(*o);
+        .map(|(k, s)| {
+            let (name, u) = output_label(s.motion.unwrap_or(Motion::Steer));
             ResponsePanel {
                 label: format!("{name} ({u})"),
                 curve: Curve {
                     label: name.to_string(),
-                    points: d.times.iter().zip(y).map(|(t, v)| Some((*t, *v))).collect(),
+                    points: times
+                        .iter()
+                        .zip(&s.values)
+                        .map(|(t, v)| Some((*t, v * to_display)))
+                        .collect(),
                     colour: [3, 4, 2, 5][k % 4],
                     dashed: false,
                 },
-                steady_state: *s,
+                steady_state: s.steady_state.map(|x| x * to_display),
             }
         })
         .collect();
     Ok(Figure::Response(bikestab_plot::Response {
         title: format!(
             "Response to a {} — {} at {} — model {}",
-            d.input_text,
+            input_text,
             subject.name(),
             unit.fmt(v),
             built.model.id().name()
         ),
         panels,
-        time_range: (0.0, d.times[d.times.len() - 1]),
-        note: d.notes.join("\n"),
+        time_range: (0.0, times[times.len() - 1]),
+        note: notes.join("\n"),
     }))
 }
 
 /// Reads a rule polygon file: `name`, `trail = "mechanical"|"ground"`, and `points`, a list
 /// of [head angle, trail] pairs with units.
 pub fn read_rule(path: &std::path::Path) -> Result<DesignRule> {
-    let text = std::fs::read_to_string(path)
-        .with_context(|| format!("cannot read rule file {}", path.display()))?;
-    let t: toml::Table = text
-        .parse()
-        .with_context(|| format!("{}: not valid TOML", path.display()))?;
+    let text = std::fs::read_to_string(path).map_err(|e| Error::File {
+        path: path.display().to_string(),
+        message: format!("cannot read the rule file: {e}"),
+    })?;
+    let t: toml::Table = text.parse().map_err(|e: toml::de::Error| Error::File {
+        path: path.display().to_string(),
+        message: format!("not valid TOML: {e}"),
+    })?;
     for k in t.keys() {
         if !["name", "trail", "points"].contains(&k.as_str()) {
             bail!(
@@ -578,22 +485,23 @@ pub fn read_rule(path: &std::path::Path) -> Result<DesignRule> {
             path.display()
         ),
     };
-    let points = t
-        .get("points")
-        .and_then(|v| v.as_array())
-        .with_context(|| {
+    let points = t.get("points").and_then(|v| v.as_array()).ok_or_else(|| {
+        Error::Unsupported({
             format!(
                 "{}: missing `points = [[\"65 deg\", \"2 in\"], …]`",
                 path.display()
             )
-        })?;
+        })
+    })?;
     let mut vertices = Vec::new();
     for p in points {
-        let pair = p.as_array().filter(|a| a.len() == 2).with_context(|| {
-            format!(
-                "{}: each point is [head angle, trail], e.g. [\"65 deg\", \"2 in\"]",
-                path.display()
-            )
+        let pair = p.as_array().filter(|a| a.len() == 2).ok_or_else(|| {
+            Error::Unsupported({
+                format!(
+                    "{}: each point is [head angle, trail], e.g. [\"65 deg\", \"2 in\"]",
+                    path.display()
+                )
+            })
         })?;
         let (Some(h), Some(tr)) = (pair[0].as_str(), pair[1].as_str()) else {
             bail!(
@@ -602,9 +510,9 @@ pub fn read_rule(path: &std::path::Path) -> Result<DesignRule> {
             );
         };
         let h = parse_quantity(h, Kind::Angle)
-            .with_context(|| format!("{}: head angle", path.display()))?;
+            .context_with(|| format!("{}: head angle", path.display()))?;
         let tr = parse_quantity(tr, Kind::Length)
-            .with_context(|| format!("{}: trail", path.display()))?;
+            .context_with(|| format!("{}: trail", path.display()))?;
         vertices.push((h, tr));
     }
     if vertices.len() < 3 {
@@ -624,16 +532,13 @@ fn length_display(system: UnitSystem) -> (&'static str, f64) {
     }
 }
 
+/// Head angle × trail with the design rule's region (the report's Figure 4).
 pub fn design_chart(
     subjects: &[(Subject, Built)],
     rule: &DesignRule,
-    trail: TrailArg,
+    kind: TrailKind,
     system: UnitSystem,
 ) -> Result<Figure> {
-    let kind = match trail {
-        TrailArg::Mechanical => TrailKind::Mechanical,
-        TrailArg::Ground => TrailKind::Ground,
-    };
     let (lu, lf) = length_display(system);
     let mut placed = Vec::new();
     let mut bikes = Vec::new();
@@ -645,7 +550,7 @@ pub fn design_chart(
             TrailKind::Ground => b.trail / b.steer_axis_tilt.cos(),
         };
         placed.push(PlacedBicycle {
-            label: label_of(s),
+            label: s.label(),
             at: (b.head_angle().to_degrees(), t / lf),
             pass: c.pass,
         });
@@ -677,7 +582,11 @@ pub fn design_chart(
         r / lf,
         subjects[0].0.name()
     );
-    if matches!(rule, DesignRule::Iso4210Annex) {
+    // The report's own Figure 4 discussion applies to the report's configurations only.
+    let report_presets = subjects.iter().all(|(s, _)| {
+        !std::path::Path::new(&s.spec).exists() && bikestab_input::presets::find(&s.spec).is_some()
+    });
+    if matches!(rule, DesignRule::Iso4210Annex) && report_presets {
         note += "\nThe report's Figure 4 (lost from the scan) has configurations 3, 4, 5 outside and 1, 2 inside. With its 3.0 in read as mechanical trail, 1 lands just outside (ground trail 3.21 in > 3.13 in); read as ground trail it passes.";
     }
     Ok(Figure::DesignChart(DesignChart {
@@ -699,17 +608,6 @@ pub fn design_chart(
         ),
         note,
     }))
-}
-
-pub fn label_of(s: &Subject) -> String {
-    let p = std::path::Path::new(&s.spec);
-    if p.exists() {
-        p.file_stem()
-            .map(|x| x.to_string_lossy().into_owned())
-            .unwrap_or_else(|| s.name().to_string())
-    } else {
-        s.spec.clone()
-    }
 }
 
 /// Display unit of a map parameter.
@@ -749,15 +647,15 @@ fn kind_of(p: CalspanParameter) -> Kind {
 }
 
 fn axis(name: &str, range: &str, steps: usize, flag: &str) -> Result<(CalspanParameter, Vec<f64>)> {
-    let p = CalspanParameter::from_name(name).with_context(|| {
-        format!(
+    let p = CalspanParameter::from_name(name).ok_or_else(|| {
+        Error::Unsupported(format!(
             "--{flag} {name}: unknown parameter; use one of {}",
             CalspanParameter::ALL
                 .iter()
                 .map(|p| p.name())
                 .collect::<Vec<_>>()
                 .join(", ")
-        )
+        ))
     })?;
     let Some((a, b)) = range.split_once("..") else {
         bail!(
@@ -765,9 +663,9 @@ fn axis(name: &str, range: &str, steps: usize, flag: &str) -> Result<(CalspanPar
         );
     };
     let lo =
-        parse_quantity(a, kind_of(p)).with_context(|| format!("--{flag}-range \"{range}\""))?;
+        parse_quantity(a, kind_of(p)).context_with(|| format!("--{flag}-range \"{range}\""))?;
     let hi =
-        parse_quantity(b, kind_of(p)).with_context(|| format!("--{flag}-range \"{range}\""))?;
+        parse_quantity(b, kind_of(p)).context_with(|| format!("--{flag}-range \"{range}\""))?;
     if hi <= lo || hi.is_nan() || lo.is_nan() {
         bail!(
             "--{flag}-range \"{range}\": the range is empty or reversed; give lo..hi with lo < hi"
@@ -784,41 +682,72 @@ fn axis(name: &str, range: &str, steps: usize, flag: &str) -> Result<(CalspanPar
     ))
 }
 
+/// A map: the figure and its grid as CSV.
 pub struct MapResult {
+    /// The figure.
     pub figure: Figure,
+    /// The grid, one row per cell, SI.
     pub csv: String,
 }
 
+/// What a map varies and shows.
+#[derive(Clone, Debug)]
+pub struct MapOptions {
+    /// x parameter (a Calspan key, or head_angle, spin_inertia, cornering_stiffness_scale).
+    pub x: String,
+    /// x range "lo..hi" with units.
+    pub x_range: String,
+    /// x steps.
+    pub x_steps: usize,
+    /// y parameter.
+    pub y: String,
+    /// y range.
+    pub y_range: String,
+    /// y steps.
+    pub y_steps: usize,
+    /// The index shown as colour.
+    pub index: IndexKind,
+    /// Number of contour lines.
+    pub contours: usize,
+    /// Highest speed searched (default: the bicycle's unit's round default, 60 mph).
+    pub map_max_speed: Option<Speed>,
+}
+
+/// The index of a map by its name (`stable-range-width`, …).
 pub fn index_kind(name: &str) -> Result<IndexKind> {
     IndexKind::ALL
         .into_iter()
         .find(|k| k.name() == name)
-        .with_context(|| {
-            format!(
-                "--index {name}: unknown index; use one of {}",
-                IndexKind::ALL
-                    .iter()
-                    .map(|k| k.name())
-                    .collect::<Vec<_>>()
-                    .join(", ")
+        .ok_or_else(|| {
+            Error::option(
+                "--index",
+                name,
+                format!(
+                    "unknown index; use one of {}",
+                    IndexKind::ALL
+                        .iter()
+                        .map(|k| k.name())
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
             )
         })
 }
 
+/// A design-space map of an index over two parameters, in parallel.
 pub fn map(
     subjects: &[(Subject, Built)],
     opts: &MapOptions,
-    unit: &SpeedUnit,
-    progress: bool,
+    unit: SpeedUnit,
+    progress: Progress<'_>,
 ) -> Result<MapResult> {
-    use rayon::prelude::*;
     let (subject, built) = &subjects[0];
     let id = built.model.id();
     if id == ModelId::Whipple {
         bail!("maps vary Calspan parameters: use --model calspan-reduced or calspan-full (a benchmark bicycle is converted)");
     }
     let (base, _) = subject.calspan()?;
-    let kind = index_kind(&opts.index)?;
+    let kind = opts.index;
     if opts.x == opts.y {
         bail!(
             "--x and --y are both {}: choose two different parameters",
@@ -827,45 +756,51 @@ pub fn map(
     }
     let (px, xs) = axis(&opts.x, &opts.x_range, opts.x_steps, "x")?;
     let (py, ys) = axis(&opts.y, &opts.y_range, opts.y_steps, "y")?;
+    let cells_total = xs.len() * ys.len();
+    if cells_total > MAX_MAP_CELLS {
+        return Err(Error::option_number(
+            "--x-steps × --y-steps",
+            cells_total,
+            format!("a map has at most {MAX_MAP_CELLS} cells"),
+        ));
+    }
     if px == py {
         bail!(
             "--x and --y are both {}: choose two different parameters",
             px.name()
         );
     }
-    let max_speed = crate::commands::speed_arg("--map-max-speed", &opts.map_max_speed)?;
+    let max_speed = opts.map_max_speed.map(|s| s.si).unwrap_or_else(|| {
+        let d = subject.defaults();
+        d.si(d.map_max_speed)
+    });
+    if max_speed <= 0.1 * bikestab_input::units::factor::MPH {
+        return Err(Error::option_number(
+            "--map-max-speed",
+            unit.fmt(max_speed),
+            "must be above the lowest speed searched, 0.1 mph",
+        ));
+    }
     let settings = bikestab_model::indices::map_settings(max_speed);
-    let system = match &subject.any {
-        AnyBicycle::Calspan(b) => b.units,
-        AnyBicycle::Benchmark(_) => UnitSystem::Metric,
-    };
+    let system = subject.system();
     let total = xs.len() * ys.len();
-    let bar = if progress {
-        indicatif::ProgressBar::new(total as u64)
-    } else {
-        indicatif::ProgressBar::hidden()
-    };
-    bar.set_style(
-        indicatif::ProgressStyle::with_template(
-            "{msg} {bar:40} {pos}/{len} cells, {elapsed} (eta {eta})",
-        )
-        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-    );
-    bar.set_message(format!("map of {}", kind.name()));
+    let done = std::sync::atomic::AtomicUsize::new(0);
     let cells: Vec<(f64, f64, Option<f64>)> = ys
         .par_iter()
         .flat_map_iter(|&y| xs.iter().map(move |&x| (x, y)))
         .map(|(x, y)| {
             let v = bikestab_model::indices::map_cell(&base, id, (px, x), (py, y), kind, &settings);
-            bar.inc(1);
+            let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+            if let Some(p) = progress {
+                p(n, total);
+            }
             (x, y, v)
         })
         .collect();
-    bar.finish_and_clear();
     let (xu, xf) = param_display(px, system);
     let (yu, yf) = param_display(py, system);
     let (vu, vf) = if kind.is_speed() {
-        (unit.label, unit.factor)
+        (unit.label(), unit.factor())
     } else if kind == IndexKind::CapsizeTimeConstant {
         ("s", 1.0)
     } else if matches!(
@@ -895,7 +830,7 @@ pub fn map(
     };
     let bicycles = subjects
         .iter()
-        .filter_map(|(s, _)| s.calspan().ok().map(|(b, _)| (label_of(s), b)))
+        .filter_map(|(s, _)| s.calspan().ok().map(|(b, _)| (s.label(), b)))
         .map(|(l, b)| Marker {
             at: (px.get(&b) / xf, py.get(&b) / yf),
             label: l,
@@ -958,5 +893,254 @@ fn si_unit(p: CalspanParameter) -> &'static str {
         ParameterDimension::Inertia => "kg_m2",
         ParameterDimension::Damping => "n_m_s",
         ParameterDimension::Ratio => "ratio",
+    }
+}
+
+/// The middle of a model's stable speed range (default index settings), or `fallback`
+/// when it has none.
+pub fn stable_middle(built: &Built, fallback: f64) -> Result<f64> {
+    let ix = stability_indices(&built.model, &IndexSettings::default())?;
+    Ok(ix
+        .stable_range
+        .map(|r| 0.5 * (r.lo.speed() + r.hi.speed()))
+        .unwrap_or(fallback))
+}
+
+/// Which picture.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PlotKind {
+    /// Roots in the complex plane as speed rises (the report's Figure B-1).
+    RootLocus,
+    /// Real parts and frequencies against speed.
+    Eigenvalues,
+    /// Magnitude and phase against frequency.
+    Bode,
+    /// Time response to a steer-torque or rider-lean input.
+    Response,
+    /// Head angle × trail with the design rule (the report's Figure 4).
+    DesignChart,
+    /// A design-space map: an index over two parameters.
+    Map,
+}
+
+impl PlotKind {
+    /// The name (`root-locus`, …).
+    pub fn name(self) -> &'static str {
+        match self {
+            PlotKind::RootLocus => "root-locus",
+            PlotKind::Eigenvalues => "eigenvalues",
+            PlotKind::Bode => "bode",
+            PlotKind::Response => "response",
+            PlotKind::DesignChart => "design-chart",
+            PlotKind::Map => "map",
+        }
+    }
+}
+
+/// `plot`: the request (SI; `None` takes the first bicycle's round defaults).
+#[derive(Clone, Debug)]
+pub struct PlotRequest {
+    /// What to draw.
+    pub kind: PlotKind,
+    /// Bicycle files or presets.
+    pub bikes: Vec<String>,
+    /// Models (a root locus overlays every bicycle in every model; the others use the first).
+    pub models: Vec<ModelId>,
+    /// Speed unit of axes and labels.
+    pub speed_unit: Option<SpeedUnit>,
+    /// Sweep range.
+    pub from: Option<Speed>,
+    /// Sweep range.
+    pub to: Option<Speed>,
+    /// Number of speeds of the sweep.
+    pub points: u64,
+    /// Root locus: speeds to mark.
+    pub marks: Option<Vec<Speed>>,
+    /// Root locus: real-axis view (1/s).
+    pub xlim: Option<(f64, f64)>,
+    /// Root locus: imaginary-axis view (1/s).
+    pub ylim: Option<(f64, f64)>,
+    /// Bode and response: speeds.
+    pub speeds: Option<Vec<Speed>>,
+    /// Bode: output.
+    pub output_variable: Motion,
+    /// Bode: frequency range (Hz).
+    pub frequency_range: (f64, f64),
+    /// Response: the input.
+    pub response: ResponseOptions,
+    /// Design chart: the rule.
+    pub rule: Option<DesignRule>,
+    /// Design chart: which trail.
+    pub trail: TrailKind,
+    /// Map options.
+    pub map: MapOptions,
+}
+
+/// `plot`: the figure, and what the command says beside it.
+pub struct PlotResult {
+    /// The figure.
+    pub figure: Figure,
+    /// Lines to show (design-rule verdicts, which defaults were used).
+    pub messages: Vec<String>,
+    /// A map's grid as CSV.
+    pub map_csv: Option<String>,
+}
+
+/// Most bicycles × models in one plot.
+pub const MAX_PLOT_SUBJECTS: usize = 32;
+
+/// `plot`: builds the figure.
+pub fn plot(req: &PlotRequest, progress: Progress<'_>) -> Result<PlotResult> {
+    if req.bikes.is_empty() {
+        bail!("plot needs at least one bicycle");
+    }
+    let load = |m: Option<ModelId>| -> Result<Vec<(Subject, Built)>> {
+        req.bikes
+            .iter()
+            .map(|b| Subject::load_built(b, m))
+            .collect()
+    };
+    let subjects = if req.kind == PlotKind::RootLocus && req.models.len() > 1 {
+        let mut all = Vec::new();
+        for m in &req.models {
+            all.extend(load(Some(*m))?);
+        }
+        all
+    } else {
+        load(req.models.first().copied())?
+    };
+    if subjects.len() > MAX_PLOT_SUBJECTS {
+        return Err(Error::option_number(
+            "bicycles × models",
+            subjects.len(),
+            format!("a plot draws at most {MAX_PLOT_SUBJECTS}"),
+        ));
+    }
+    let first = &subjects[0].0;
+    let unit = first.speed_unit(req.speed_unit);
+    let d = first.defaults();
+    let mut messages = Vec::new();
+    let one = |what: &str| -> Result<()> {
+        if subjects.len() > 1 {
+            bail!("`plot {what}` draws one bicycle; give one (root-locus, design-chart and map take several)");
+        }
+        Ok(())
+    };
+    let sweep_speeds = || {
+        speeds(
+            req.from.unwrap_or(Speed::of(d.plot_sweep.0, d.unit)),
+            req.to.unwrap_or(Speed::of(d.plot_sweep.1, d.unit)),
+            req.points,
+            unit,
+        )
+    };
+    let mut map_csv = None;
+    let figure = match req.kind {
+        PlotKind::RootLocus => {
+            let marks = match &req.marks {
+                Some(m) => m.iter().map(|s| s.si).collect(),
+                None => {
+                    messages.push(format!(
+                        "speed marks (default): {}",
+                        d.marks.map(|x| d.text(x)).join(", ")
+                    ));
+                    d.marks.map(|x| d.si(x)).to_vec()
+                }
+            };
+            root_locus(&LocusInput {
+                subjects: &subjects,
+                speeds: sweep_speeds()?,
+                marks,
+                unit,
+                xlim: req.xlim,
+                ylim: req.ylim,
+            })?
+        }
+        PlotKind::Eigenvalues => {
+            one("eigenvalues")?;
+            eigenvalues(first, &subjects[0].1, &sweep_speeds()?, unit)?
+        }
+        PlotKind::Bode => {
+            one("bode")?;
+            let sp: Vec<f64> = match &req.speeds {
+                Some(s) => s.iter().map(|s| s.si).collect(),
+                None => d.bode.map(|x| d.si(x)).to_vec(),
+            };
+            bode(
+                first,
+                &subjects[0].1,
+                &sp,
+                req.response.input,
+                req.output_variable,
+                req.frequency_range,
+                unit,
+            )?
+        }
+        PlotKind::Response => {
+            one("response")?;
+            let built = &subjects[0].1;
+            let v = match req.speeds.as_ref().and_then(|s| s.first()) {
+                Some(s) => s.si,
+                None => {
+                    let v = stable_middle(built, d.si(d.eval_speed))?;
+                    messages.push(format!(
+                        "speed (default: the middle of the stable range): {}",
+                        unit.fmt(v)
+                    ));
+                    v
+                }
+            };
+            response(first, built, v, unit, &req.response)?
+        }
+        PlotKind::DesignChart => {
+            let rule = req.rule.clone().unwrap_or(DesignRule::Iso4210Annex);
+            for (s, _) in &subjects {
+                let (b, _) = s.calspan()?;
+                let c = rule.check(&b);
+                messages.push(format!(
+                    "{}: {}{}",
+                    s.label(),
+                    if c.pass { "passes" } else { "fails" },
+                    if c.reasons.is_empty() {
+                        String::new()
+                    } else {
+                        format!(" ({})", c.reasons.join("; "))
+                    }
+                ));
+            }
+            design_chart(&subjects, &rule, req.trail, first.system())?
+        }
+        PlotKind::Map => {
+            let r = map(&subjects, &req.map, unit, progress)?;
+            map_csv = Some(r.csv);
+            r.figure
+        }
+    };
+    Ok(PlotResult {
+        figure,
+        messages,
+        map_csv,
+    })
+}
+
+/// Checks that `path` names an image format the plot crate writes (`.svg`, `.png`).
+pub fn check_image_path(path: &std::path::Path) -> Result<()> {
+    bikestab_plot::ImageFormat::of_path(path)?;
+    Ok(())
+}
+
+/// Renders `figure` to `path` (SVG or PNG by extension), whole or not at all.
+pub fn write_figure(
+    figure: &Figure,
+    width: u32,
+    height: u32,
+    path: &std::path::Path,
+) -> Result<()> {
+    match bikestab_plot::ImageFormat::of_path(path)? {
+        bikestab_plot::ImageFormat::Svg => {
+            let svg = bikestab_plot::render_svg(figure, width, height)?;
+            crate::files::write_whole(path, svg.as_bytes())
+        }
+        _ => Ok(bikestab_plot::render_file(figure, width, height, path)?),
     }
 }

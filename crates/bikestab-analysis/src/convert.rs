@@ -1,0 +1,117 @@
+//! `convert`: a bicycle in another parameterisation, saying what the conversion loses.
+
+use crate::error::{Error, Result};
+use crate::export::{Format, Output};
+use crate::subject::Subject;
+use bikestab_input::{benchmark_to_toml, to_toml, AnyBicycle, LoadedBicycle, UnitSystem};
+use serde::Serialize;
+
+/// The target parameterisation.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, schemars::JsonSchema)]
+#[serde(rename_all = "kebab-case")]
+pub enum ConvertTo {
+    /// The Calspan parameterisation.
+    Calspan,
+    /// The benchmark parameterisation (a bikestab TOML file).
+    Benchmark,
+}
+
+/// `convert`: the request.
+#[derive(Clone, Debug)]
+pub struct ConvertRequest {
+    /// The bicycle.
+    pub bike: String,
+    /// The target.
+    pub to: ConvertTo,
+    /// Front and rear cornering stiffness (N/rad, negative) for the Calspan models.
+    pub cornering_stiffness: Option<(f64, f64)>,
+    /// Unit system of a Calspan file (default metric, or the file's own).
+    pub units: Option<UnitSystem>,
+}
+
+/// `convert`: the result.
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
+pub struct ConvertResult {
+    /// The target parameterisation.
+    pub to: ConvertTo,
+    /// The file's text.
+    pub file: String,
+    /// What the conversion dropped or assumed.
+    pub losses: Vec<String>,
+}
+
+/// `convert`: converts a bicycle; the file it returns loads and validates.
+pub fn convert(req: &ConvertRequest) -> Result<ConvertResult> {
+    let subject = Subject::load(&req.bike)?;
+    let (text, losses) = match (&subject.any, req.to) {
+        (AnyBicycle::Benchmark(b), ConvertTo::Calspan) => {
+            let (f, r) = match (req.cornering_stiffness, b.cornering_stiffness) {
+                (Some((f, r)), _) | (None, Some((f, r))) => (Some(f), Some(r)),
+                (None, None) => (None, None),
+            };
+            let c = bikestab_model::whipple::to_calspan(&b.bike, f, r);
+            let mut notes = format!("Converted by bikestab from the benchmark parameterisation ({}).", b.origin);
+            for l in &c.losses {
+                notes += &format!(" Note: {l}.");
+            }
+            let loaded = LoadedBicycle {
+                name: format!("{} (as Calspan parameters)", b.name),
+                notes: Some(notes),
+                bike: c.bike,
+                units: req.units.unwrap_or(UnitSystem::Metric),
+                origin: b.origin.clone(),
+            };
+            let mut out = String::from("# bikestab bicycle file (Calspan parameterisation), converted from a benchmark bicycle.\n");
+            for l in &c.losses {
+                out += &format!("# NOTE: {l}\n");
+            }
+            (out + &to_toml(&loaded, loaded.units), c.losses.iter().map(|l| l.to_string()).collect())
+        }
+        (AnyBicycle::Benchmark(b), ConvertTo::Benchmark) => {
+            let mut b = b.clone();
+            if let Some(cs) = req.cornering_stiffness {
+                b.cornering_stiffness = Some(cs);
+            }
+            (benchmark_to_toml(&b), Vec::new())
+        }
+        (AnyBicycle::Calspan(_), ConvertTo::Benchmark) => {
+            return Err(Error::Unsupported(format!(
+                "{}: a Calspan bicycle cannot be converted to the benchmark parameterisation: it lacks the separate frame and wheel masses, positions and inertia tensors the Whipple model needs",
+                subject.any.origin()
+            )))
+        }
+        (AnyBicycle::Calspan(b), ConvertTo::Calspan) => (to_toml(b, req.units.unwrap_or(b.units)), Vec::new()),
+    };
+    // The file written must be one that loads: validate it before handing it out.
+    let origin = format!(
+        "{} converted to {}",
+        subject.any.origin(),
+        if req.to == ConvertTo::Calspan {
+            "calspan"
+        } else {
+            "benchmark"
+        }
+    );
+    bikestab_input::parse_any(&text, &origin).map_err(|e| {
+        Error::Unsupported(format!(
+            "{}: the converted bicycle is not valid, so no file is written: {e}",
+            subject.any.origin()
+        ))
+    })?;
+    Ok(ConvertResult {
+        to: req.to,
+        file: text,
+        losses,
+    })
+}
+
+impl Output for ConvertResult {
+    const COMMAND: &'static str = "convert";
+    const FORMATS: &'static [Format] = &[Format::Toml, Format::Json];
+    fn table(&self) -> String {
+        self.file.clone()
+    }
+    fn toml(&self) -> String {
+        self.file.clone()
+    }
+}

@@ -1,0 +1,76 @@
+//! Number formatting for tables and CSV: significant digits for people, shortest
+//! round-trip decimals for machines.
+
+/// Significant-digit formatting for tables: `sig(0.0123456, 4)` = `0.01235`; "—" for a
+/// non-finite number (never printed as a result: the analyses refuse them first).
+pub fn sig(x: f64, digits: usize) -> String {
+    if !x.is_finite() {
+        return "—".into();
+    }
+    if x == 0.0 {
+        return "0".into();
+    }
+    let mag = x.abs().log10().floor() as i32;
+    if !(-4..=7).contains(&mag) {
+        return format!("{:.*e}", digits.saturating_sub(1), x);
+    }
+    let decimals = (digits as i32 - 1 - mag).max(0) as usize;
+    format!("{x:.decimals$}")
+}
+
+/// An optional number, or "—".
+pub fn opt(x: Option<f64>, f: impl Fn(f64) -> String) -> String {
+    x.map(f).unwrap_or_else(|| "—".into())
+}
+
+/// A number without trailing zeros (`12`, `0.5`).
+pub fn trim(x: f64) -> String {
+    let s = format!("{x}");
+    s
+}
+
+/// Appends the shortest decimal that reads back as `x` (ryu; `1`, not `1.0`; `1e-7`
+/// written out as `1e-7`). A non-finite number is written as nothing (an empty CSV cell).
+pub fn push_num(out: &mut String, x: f64) {
+    if !x.is_finite() {
+        return;
+    }
+    let mut buf = ryu::Buffer::new();
+    let s = buf.format_finite(x);
+    out.push_str(s.strip_suffix(".0").unwrap_or(s));
+}
+
+/// The shortest round-trip decimal of `x`, as a string.
+pub fn num(x: f64) -> String {
+    let mut s = String::new();
+    push_num(&mut s, x);
+    s
+}
+
+/// An optional number as a CSV cell (empty when absent).
+pub fn opt_num(x: Option<f64>) -> String {
+    x.map(num).unwrap_or_default()
+}
+
+/// A CSV field, quoted when it needs to be (RFC 4180).
+pub fn csv_field(s: &str) -> String {
+    if s.contains([',', '"', '\n', '\r']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_string()
+    }
+}
+
+/// A comfy-table with the project's style.
+pub fn table(header: Vec<String>) -> comfy_table::Table {
+    let mut t = comfy_table::Table::new();
+    t.load_style(comfy_table::presets::UTF8_FULL_CONDENSED)
+        .set_content_arrangement(comfy_table::ContentArrangement::Disabled)
+        .set_header(header);
+    t
+}
+
+/// `note: …` lines, one per note.
+pub fn notes_text(notes: &[String]) -> String {
+    notes.iter().map(|n| format!("note: {n}\n")).collect()
+}

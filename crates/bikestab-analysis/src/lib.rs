@@ -1,0 +1,56 @@
+//! # bikestab-analysis
+//!
+//! What a bikestab command *means*, shared by every front end (the command line, the web
+//! workbench, the Python package):
+//!
+//! * **requests** in SI, one struct per analysis (`RootsRequest`, `SweepRequest`, …);
+//! * **one function per analysis**, one module each: [`bicycles`] (presets, show),
+//!   [`roots`] (roots, sweep), [`indices`] (indices, compare), [`gains`], [`tf`],
+//!   [`convert`], [`simulate`], [`plots`] (every picture and the map), [`report`], each
+//!   returning
+//! * **typed results** that derive [`serde::Serialize`] and [`schemars::JsonSchema`]: the
+//!   JSON a user sees is these types serialised, with a `schema_version`;
+//! * **exporters**, one per format ([`export`]): table, JSON and CSV, through which every
+//!   command's output goes. Sweeps stream: their points are written as they are computed.
+//!
+//! Options arrive as text with units (`"12 mph"`) from every front end alike; [`options`]
+//! turns them into SI once, at this edge, and names the flag in every error.
+//!
+//! This crate computes nothing itself: the physics is `bikestab-model`'s, the files are
+//! `bikestab-input`'s and the pictures `bikestab-plot`'s. It does no printing, knows no
+//! command-line parser, and returns typed errors ([`Error`]).
+#![warn(missing_docs)]
+
+/// `return Err(Error::Unsupported(format!(…)))`.
+macro_rules! bail {
+    ($($t:tt)*) => {
+        return Err($crate::error::Error::Unsupported(format!($($t)*)))
+    };
+}
+
+pub mod bicycles;
+pub mod convert;
+pub mod error;
+pub mod export;
+pub mod files;
+pub mod fmt;
+pub mod gains;
+pub mod indices;
+pub mod options;
+pub mod plots;
+pub mod report;
+pub mod roots;
+pub mod schema;
+pub mod simulate;
+pub mod subject;
+pub mod tf;
+pub mod units;
+
+pub use error::{Error, Result};
+pub use export::{Format, Output};
+pub use subject::{Built, Subject};
+pub use units::SpeedUnit;
+
+/// Version of the JSON contract: every JSON output carries it as `"schema_version"`. It
+/// rises when a key is removed or changes meaning (adding a key does not raise it).
+pub const SCHEMA_VERSION: u32 = 1;

@@ -1,0 +1,582 @@
+//! `roots` (the roots at one speed, each with its mode) and `sweep` (roots against speed,
+//! modes followed by continuity; streamed).
+
+use crate::error::{Error, Result};
+use crate::export::{unsupported, Format, Output};
+use crate::fmt::{opt, push_num, sig, table};
+use crate::options::Speed;
+use crate::subject::{Built, Subject};
+use crate::units::SpeedUnit;
+use bikestab_model::model::ModelId;
+use bikestab_model::modes::{ModalRoot, ModalRoots, Mode, RootStability, Tracker};
+use serde::Serialize;
+use std::io::Write;
+
+/// Which bicycle, which model, which speed unit: the part every request shares.
+#[derive(Clone, Debug)]
+pub struct Target {
+    /// A bicycle file path or preset name.
+    pub bike: String,
+    /// The model (default: the bicycle's own).
+    pub model: Option<ModelId>,
+    /// The speed unit of tables (default: the bicycle's own).
+    pub speed_unit: Option<SpeedUnit>,
+}
+
+impl Target {
+    /// A bicycle in its default model and unit.
+    pub fn new(bike: &str) -> Target {
+        Target {
+            bike: bike.to_string(),
+            model: None,
+            speed_unit: None,
+        }
+    }
+    /// Loads the bicycle and builds the model.
+    pub fn load(&self) -> Result<(Subject, Built, SpeedUnit)> {
+        let (s, b) = Subject::load_built(&self.bike, self.model)?;
+        let u = s.speed_unit(self.speed_unit);
+        Ok((s, b, u))
+    }
+}
+
+/// Stability of a root, as serialised.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, schemars::JsonSchema)]
+#[serde(rename_all = "lowercase")]
+pub enum Stability {
+    /// Re λ < 0.
+    Stable,
+    /// Re λ = 0.
+    Neutral,
+    /// Re λ > 0.
+    Unstable,
+}
+
+impl Stability {
+    fn of(r: &ModalRoot) -> Stability {
+        match r.stability() {
+            RootStability::Stable => Stability::Stable,
+            RootStability::Neutral => Stability::Neutral,
+            RootStability::Unstable => Stability::Unstable,
+        }
+    }
+    /// The word.
+    pub fn word(self) -> &'static str {
+        match self {
+            Stability::Stable => "stable",
+            Stability::Neutral => "neutral",
+            Stability::Unstable => "unstable",
+        }
+    }
+}
+
+/// One root with its mode.
+#[derive(Clone, Debug, PartialEq, Serialize, schemars::JsonSchema)]
+pub struct RootInfo {
+    /// Real part (1/s).
+    pub re: f64,
+    /// Imaginary part (1/s).
+    pub im: f64,
+    /// The mode, in the model's vocabulary (`oscillatory`, `weave`, `capsize`, …).
+    pub mode: String,
+    /// The continuity track: the same number at every speed of a sweep.
+    pub track: usize,
+    /// |λ|/2π of a complex root (Hz).
+    pub natural_frequency_hz: Option<f64>,
+    /// Im λ/2π of a complex root (Hz).
+    pub damped_frequency_hz: Option<f64>,
+    /// −Re λ/|λ| of a complex root.
+    pub damping_ratio: Option<f64>,
+    /// 1/|λ| of a real root (s).
+    pub time_constant_s: Option<f64>,
+    /// Stable, neutral or unstable.
+    pub stability: Stability,
+    /// The mode (typed), for exporters.
+    #[serde(skip)]
+    pub mode_id: Option<Mode>,
+}
+
+impl RootInfo {
+    /// From a labelled root.
+    pub fn of(r: &ModalRoot, model: ModelId) -> RootInfo {
+        RootInfo {
+            re: r.value.re,
+            im: r.value.im,
+            mode: r.mode.key_for(model).to_string(),
+            track: r.track,
+            natural_frequency_hz: r.natural_frequency_hz(),
+            damped_frequency_hz: r.damped_frequency_hz(),
+            damping_ratio: r.damping_ratio(),
+            time_constant_s: r.time_constant_s(),
+            stability: Stability::of(r),
+            mode_id: Some(r.mode),
+        }
+    }
+}
+
+/// Every root is finite, or the error names the quantity and the speed.
+pub fn check_finite(r: &ModalRoots) -> Result<()> {
+    if r.roots
+        .iter()
+        .any(|x| !(x.value.re.is_finite() && x.value.im.is_finite()))
+    {
+        return Err(Error::Unsupported(format!(
+            "a root at {} m/s is not a finite number: the bicycle's parameters are outside what the root solver can represent",
+            r.speed
+        )));
+    }
+    Ok(())
+}
+
+/// `roots`: the request.
+#[derive(Clone, Debug)]
+pub struct RootsRequest {
+    /// Bicycle, model, unit.
+    pub target: Target,
+    /// The speed.
+    pub speed: Speed,
+}
+
+/// `roots`: the result.
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
+pub struct RootsResult {
+    /// The bicycle's name.
+    pub bicycle: String,
+    /// The model.
+    pub model: String,
+    /// The speed (m/s).
+    pub speed_m_per_s: f64,
+    /// Every root has Re λ < 0.
+    pub stable: bool,
+    /// The roots, ordered by mode.
+    pub roots: Vec<RootInfo>,
+    /// What building the model converted or assumed.
+    pub notes: Vec<String>,
+    #[serde(skip)]
+    pub(crate) heading: String,
+    #[serde(skip)]
+    pub(crate) model_id: Option<ModelId>,
+}
+
+/// `bicycle — model M — extra`.
+pub fn heading(subject: &Subject, model: ModelId, extra: &str) -> String {
+    let mut s = format!("{} — model {}", subject.name(), model.name());
+    if !extra.is_empty() {
+        s += " — ";
+        s += extra;
+    }
+    s
+}
+
+/// `roots`: the labelled roots at one speed.
+pub fn roots(req: &RootsRequest) -> Result<RootsResult> {
+    let (subject, built, unit) = req.target.load()?;
+    let id = built.model.id();
+    let v = req.speed.si;
+    let r = bikestab_model::modes::modal_roots(&built.model, v)?;
+    check_finite(&r)?;
+    Ok(RootsResult {
+        bicycle: subject.name().to_string(),
+        model: id.name().to_string(),
+        speed_m_per_s: v,
+        stable: r.is_stable(),
+        roots: r.roots.iter().map(|x| RootInfo::of(x, id)).collect(),
+        notes: built.notes,
+        heading: heading(&subject, id, &format!("{} ({:.4} m/s)", unit.fmt(v), v)),
+        model_id: Some(id),
+    })
+}
+
+impl Output for RootsResult {
+    const COMMAND: &'static str = "roots";
+    const FORMATS: &'static [Format] = &[Format::Table, Format::Json, Format::Csv];
+    fn table(&self) -> String {
+        let id = self.model_id.unwrap_or(ModelId::CalspanReduced);
+        let mut t = table(
+            [
+                "mode",
+                "Re λ (1/s)",
+                "Im λ (1/s)",
+                "natural freq (Hz)",
+                "damping ratio",
+                "time constant (s)",
+                "",
+            ]
+            .map(String::from)
+            .to_vec(),
+        );
+        for root in &self.roots {
+            t.add_row(vec![
+                root.mode_id
+                    .map(|m| m.label_for(id))
+                    .unwrap_or(&root.mode)
+                    .to_string(),
+                sig(root.re, 6),
+                sig(root.im, 6),
+                opt(root.natural_frequency_hz, |f| sig(f, 4)),
+                opt(root.damping_ratio, |z| sig(z, 3)),
+                opt(root.time_constant_s, |tc| sig(tc, 4)),
+                root.stability.word().to_string(),
+            ]);
+        }
+        let verdict = if self.stable {
+            "stable: every root has a negative real part".to_string()
+        } else {
+            let n = self.roots.iter().filter(|x| x.re >= 0.0).count();
+            format!("not stable: {n} root(s) with Re λ ≥ 0")
+        };
+        format!(
+            "{}\n{t}\n{verdict}. Time constants are 1/|λ| (decay when stable, growth when unstable).\n{}",
+            self.heading,
+            crate::fmt::notes_text(&self.notes)
+        )
+    }
+    fn csv(&self) -> String {
+        let mut s = String::from(
+            "mode,re_per_s,im_per_s,natural_frequency_hz,damping_ratio,time_constant_s,stability\n",
+        );
+        for root in &self.roots {
+            s += &root.mode;
+            for x in [
+                Some(root.re),
+                Some(root.im),
+                root.natural_frequency_hz,
+                root.damping_ratio,
+                root.time_constant_s,
+            ] {
+                s.push(',');
+                if let Some(x) = x {
+                    push_num(&mut s, x);
+                }
+            }
+            s.push(',');
+            s += root.stability.word();
+            s.push('\n');
+        }
+        s
+    }
+}
+
+// ---------------------------------------------------------------- sweep
+
+/// Most speeds in one sweep in CSV or JSON (streamed: memory does not grow with it).
+pub const MAX_SWEEP_POINTS: u64 = 1_000_000;
+/// Most rows of a sweep printed as a table.
+pub const MAX_TABLE_POINTS: u64 = 10_000;
+
+/// `sweep`: the request.
+#[derive(Clone, Debug)]
+pub struct SweepRequest {
+    /// Bicycle, model, unit.
+    pub target: Target,
+    /// Lowest speed (default: the bicycle's unit's round default, 1 mph for imperial).
+    pub from: Option<Speed>,
+    /// Highest speed (default 40 mph, or the round equivalent).
+    pub to: Option<Speed>,
+    /// Number of speeds, evenly spaced in the display unit, ends included.
+    pub points: u64,
+}
+
+/// The header of a sweep: everything but its points.
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
+pub struct SweepHeader {
+    /// The bicycle's name.
+    pub bicycle: String,
+    /// The model.
+    pub model: String,
+    /// The speed unit of the `speed_<unit>` CSV column.
+    pub speed_unit: SpeedUnit,
+    /// Number of points.
+    pub point_count: u64,
+    /// What building the model converted or assumed.
+    pub notes: Vec<String>,
+}
+
+/// One speed of a sweep.
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
+pub struct SweepPoint {
+    /// The speed (m/s).
+    pub speed_m_per_s: f64,
+    /// Every root has Re λ < 0.
+    pub stable: bool,
+    /// The largest real part (1/s).
+    pub max_re_per_s: f64,
+    /// The roots, ordered by mode.
+    pub roots: Vec<RootInfo>,
+}
+
+/// The JSON document of a sweep (its schema; the points are streamed).
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
+pub struct SweepDocument {
+    /// The header.
+    #[serde(flatten)]
+    pub header: SweepHeader,
+    /// The points, in speed order.
+    pub points: Vec<SweepPoint>,
+}
+
+/// A prepared sweep: the bicycle, the model and the speeds, computed point by point.
+pub struct Sweep {
+    subject: Subject,
+    built: Built,
+    unit: SpeedUnit,
+    from: (f64, f64),
+    to: (f64, f64),
+    points: u64,
+    /// The header.
+    pub header: SweepHeader,
+}
+
+/// Validates a sweep request and prepares it.
+pub fn prepare_sweep(req: &SweepRequest) -> Result<Sweep> {
+    let (subject, built, unit) = req.target.load()?;
+    let d = subject.defaults();
+    let from = req.from.unwrap_or(Speed::of(d.sweep.0, d.unit));
+    let to = req.to.unwrap_or(Speed::of(d.sweep.1, d.unit));
+    if req.points == 0 {
+        return Err(Error::option_number(
+            "--points",
+            0,
+            format!("a sweep needs at least 1 speed (allowed: 1 to {MAX_SWEEP_POINTS})"),
+        ));
+    }
+    if req.points > MAX_SWEEP_POINTS {
+        return Err(Error::option_number(
+            "--points",
+            req.points,
+            format!("too many (allowed: 1 to {MAX_SWEEP_POINTS})"),
+        ));
+    }
+    if req.points > 1 && to.si <= from.si {
+        return Err(Error::Unsupported(format!(
+            "--from {} must be below --to {} for a sweep of {} points",
+            unit.fmt(from.si),
+            unit.fmt(to.si),
+            req.points
+        )));
+    }
+    built.model.check_speed(from.si)?;
+    let id = built.model.id();
+    let header = SweepHeader {
+        bicycle: subject.name().to_string(),
+        model: id.name().to_string(),
+        speed_unit: unit,
+        point_count: req.points,
+        notes: built.notes.clone(),
+    };
+    Ok(Sweep {
+        from: (from.si, from.in_unit(unit)),
+        to: (to.si, to.in_unit(unit)),
+        subject,
+        built,
+        unit,
+        points: req.points,
+        header,
+    })
+}
+
+impl Sweep {
+    /// The k-th speed: (m/s, in the display unit). Evenly spaced in the display unit, so
+    /// that a sweep from 1 mph to 40 mph lands on round numbers of mph; the ends are the
+    /// speeds as given.
+    pub fn speed(&self, k: u64) -> (f64, f64) {
+        let n = self.points.saturating_sub(1);
+        if k == 0 || n == 0 {
+            return self.from;
+        }
+        if k == n {
+            return self.to;
+        }
+        let x = self.from.1 + (self.to.1 - self.from.1) * k as f64 / n as f64;
+        (self.unit.to_si(x), x)
+    }
+
+    /// Computes every point in speed order, handing each to `sink` as it is computed.
+    pub fn run(&self, mut sink: impl FnMut(f64, &ModalRoots) -> Result<()>) -> Result<()> {
+        let mut t = Tracker::new(&self.built.model)?;
+        for k in 0..self.points {
+            let (v, x) = self.speed(k);
+            let r = t.advance_to(v)?;
+            check_finite(&r)?;
+            sink(x, &r)?;
+        }
+        Ok(())
+    }
+
+    /// The model.
+    pub fn model(&self) -> ModelId {
+        self.built.model.id()
+    }
+}
+
+fn point(r: &ModalRoots, id: ModelId) -> SweepPoint {
+    SweepPoint {
+        speed_m_per_s: r.speed,
+        stable: r.is_stable(),
+        max_re_per_s: r.max_real(),
+        roots: r.roots.iter().map(|x| RootInfo::of(x, id)).collect(),
+    }
+}
+
+const SWEEP_FORMATS: &[Format] = &[Format::Table, Format::Json, Format::Csv];
+
+/// Writes a sweep in `format` to `w` as it is computed: JSON and CSV in bounded memory
+/// (one row at a time), a table of at most [`MAX_TABLE_POINTS`] rows.
+pub fn write_sweep(req: &SweepRequest, format: Format, w: &mut dyn Write) -> Result<()> {
+    if !SWEEP_FORMATS.contains(&format) {
+        return Err(unsupported(format, "sweep", SWEEP_FORMATS));
+    }
+    if format == Format::Table && req.points > MAX_TABLE_POINTS {
+        return Err(Error::option_number(
+            "--points",
+            req.points,
+            format!("too many rows for a table (at most {MAX_TABLE_POINTS}); use --format csv or json for up to {MAX_SWEEP_POINTS}"),
+        ));
+    }
+    let sweep = prepare_sweep(req)?;
+    let id = sweep.model();
+    let io = crate::export::io_error;
+    match format {
+        Format::Csv => {
+            let mut line = String::with_capacity(512);
+            let mut header_done = false;
+            sweep.run(|x, r| {
+                line.clear();
+                if !header_done {
+                    line += "speed_m_per_s,speed_";
+                    line += sweep.unit.key();
+                    line += ",model,stable,max_re_per_s";
+                    for k in 1..=r.roots.len() {
+                        line += &format!(",root{k}_mode,root{k}_re_per_s,root{k}_im_per_s");
+                    }
+                    line.push('\n');
+                    header_done = true;
+                }
+                csv_row(&mut line, x, r, id);
+                w.write_all(line.as_bytes()).map_err(io)
+            })
+        }
+        Format::Json => {
+            let mut head = serde_json::to_string_pretty(&crate::export::Versioned {
+                schema_version: crate::SCHEMA_VERSION,
+                result: &sweep.header,
+            })
+            .map_err(|e| Error::Unsupported(e.to_string()))?;
+            // Open the object again to append the streamed points.
+            head.truncate(head.trim_end().len() - 1);
+            head = head.trim_end().to_string();
+            head += ",\n  \"points\": [";
+            w.write_all(head.as_bytes()).map_err(io)?;
+            let mut first = true;
+            let mut buf = Vec::with_capacity(1024);
+            sweep.run(|_, r| {
+                buf.clear();
+                buf.extend_from_slice(if first { b"\n    " } else { b",\n    " });
+                first = false;
+                serde_json::to_writer(&mut buf, &point(r, id))
+                    .map_err(|e| Error::Unsupported(e.to_string()))?;
+                w.write_all(&buf).map_err(io)
+            })?;
+            w.write_all(if first { b"]\n}\n" } else { b"\n  ]\n}\n" })
+                .map_err(io)
+        }
+        _ => {
+            let mut rows = Vec::new();
+            sweep.run(|x, r| {
+                rows.push((x, r.clone()));
+                Ok(())
+            })?;
+            let text = sweep_table(&sweep, &rows);
+            w.write_all(text.as_bytes()).map_err(io)
+        }
+    }
+}
+
+/// One CSV row of a sweep: the speed in SI and in the display unit (as generated, no
+/// round trip), then each root by track: mode, re, im.
+pub fn csv_row(line: &mut String, x: f64, r: &ModalRoots, id: ModelId) {
+    push_num(line, r.speed);
+    line.push(',');
+    push_num(line, x);
+    line.push(',');
+    line.push_str(id.name());
+    line.push_str(if r.is_stable() { ",true," } else { ",false," });
+    push_num(line, r.max_real());
+    let mut by_track: [Option<&ModalRoot>; 8] = [None; 8];
+    for root in &r.roots {
+        if root.track < 8 {
+            by_track[root.track] = Some(root);
+        }
+    }
+    for root in by_track.iter().flatten() {
+        line.push(',');
+        line.push_str(root.mode.key_for(id));
+        line.push(',');
+        push_num(line, root.value.re);
+        line.push(',');
+        push_num(line, root.value.im);
+    }
+    line.push('\n');
+}
+
+fn sweep_table(sweep: &Sweep, rows: &[(f64, ModalRoots)]) -> String {
+    let id = sweep.model();
+    let unit = sweep.unit;
+    let mut t = table(
+        [
+            format!("speed ({})", unit.label()),
+            "stable".into(),
+            format!("{} f (Hz)", Mode::Oscillatory.label_for(id)),
+            format!("{} ζ", Mode::Oscillatory.label_for(id)),
+            "capsize λ (1/s)".into(),
+            "max Re λ (1/s)".into(),
+            "other roots".into(),
+        ]
+        .to_vec(),
+    );
+    for (x, r) in rows {
+        let osc = r
+            .roots
+            .iter()
+            .find(|x| x.mode == Mode::Oscillatory && x.value.im > 0.0);
+        let capsize = r.roots.iter().find(|x| x.mode == Mode::Capsize);
+        let others: Vec<String> = r
+            .roots
+            .iter()
+            .filter(|x| !matches!(x.mode, Mode::Oscillatory | Mode::Capsize) && x.value.im >= 0.0)
+            .map(|x| {
+                if x.value.im > 0.0 {
+                    format!("{}±{}i", sig(x.value.re, 4), sig(x.value.im, 4))
+                } else {
+                    sig(x.value.re, 4)
+                }
+            })
+            .collect();
+        t.add_row(vec![
+            format!("{x:.2}"),
+            if r.is_stable() {
+                "yes".into()
+            } else {
+                "no".into()
+            },
+            opt(osc.and_then(|x| x.natural_frequency_hz()), |f| sig(f, 3)),
+            opt(osc.and_then(|x| x.damping_ratio()), |z| sig(z, 3)),
+            opt(capsize.map(|x| x.value.re), |v| sig(v, 4)),
+            sig(r.max_real(), 4),
+            others.join("  "),
+        ]);
+    }
+    let (from, to) = (
+        sweep.speed(0).0,
+        sweep.speed(sweep.points.saturating_sub(1)).0,
+    );
+    format!(
+        "{}\n{t}\nModes are followed by continuity in speed; `--format csv` gives every root.\n{}",
+        heading(
+            &sweep.subject,
+            id,
+            &format!("{} to {}", unit.fmt(from), unit.fmt(to))
+        ),
+        crate::fmt::notes_text(&sweep.built.notes)
+    )
+}
