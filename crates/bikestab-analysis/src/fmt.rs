@@ -25,14 +25,18 @@ pub fn opt(x: Option<f64>, f: impl Fn(f64) -> String) -> String {
 
 /// A number without trailing zeros (`12`, `0.5`).
 pub fn trim(x: f64) -> String {
-    let s = format!("{x}");
-    s
+    format!("{x}")
 }
 
 /// Appends the shortest decimal that reads back as `x` (ryu; `1`, not `1.0`; `1e-7`
 /// written out as `1e-7`). A non-finite number is written as nothing (an empty CSV cell).
 pub fn push_num(out: &mut String, x: f64) {
     if !x.is_finite() {
+        return;
+    }
+    if x == 0.0 {
+        // The imaginary part of every real root: the commonest number of a sweep.
+        out.push_str(if x.is_sign_negative() { "-0" } else { "0" });
         return;
     }
     let mut buf = ryu::Buffer::new();

@@ -1109,3 +1109,176 @@ fn a_design_rule_from_a_file() {
     ]);
     assert!(err.contains("unknown key `colour`"), "{err}");
 }
+
+#[test]
+fn what_a_new_user_met_is_fixed() {
+    let dir = tempdir();
+    // Format errors use the flag's spelling and list the command's formats.
+    let err = fails(&["presets", "--format", "csv"]);
+    assert!(
+        err.contains("--format csv is not available for `presets` (it has: table, json)"),
+        "{err}"
+    );
+    // The presets table lists the benchmark bicycle.
+    assert!(ok(&["presets"]).contains("benchmark"));
+    // gains takes --model, with a clear error where the model does not apply.
+    let w = json(&[
+        "gains",
+        "benchmark",
+        "--speed",
+        "4 m/s",
+        "--model",
+        "whipple",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(w["model"], "whipple");
+    assert!(gain(&w, "delta_per_torque")["exact"].is_f64());
+    assert!(gain(&w, "delta_per_lean")["why_missing"]
+        .as_str()
+        .unwrap()
+        .contains("no rider-lean input"));
+    let err = fails(&[
+        "gains", "baseline", "--speed", "4 m/s", "--model", "whipple",
+    ]);
+    assert!(err.contains("benchmark parameterisation"), "{err}");
+    // Every writer refuses to overwrite without --force, and never writes over an input.
+    let svg = dir.join("locus.svg");
+    let s = svg.to_str().unwrap();
+    ok(&["plot", "root-locus", "baseline", "-o", s]);
+    let err = fails(&["plot", "root-locus", "baseline", "-o", s]);
+    assert!(err.contains("--force"), "{err}");
+    ok(&["plot", "root-locus", "baseline", "-o", s, "--force"]);
+    let bike = dir.join("bike.toml");
+    std::fs::write(&bike, ok(&["show", "baseline", "--format", "toml"])).unwrap();
+    let before = std::fs::read_to_string(&bike).unwrap();
+    let b = bike.to_str().unwrap();
+    let err = fails(&[
+        "plot",
+        "map",
+        b,
+        "-o",
+        s,
+        "--force",
+        "--csv",
+        b,
+        "--x-steps",
+        "2",
+        "--y-steps",
+        "2",
+    ]);
+    assert!(err.contains("one of this command's inputs"), "{err}");
+    let err = fails(&[
+        "plot",
+        "map",
+        b,
+        "-o",
+        s,
+        "--force",
+        "--csv",
+        s,
+        "--x-steps",
+        "2",
+        "--y-steps",
+        "2",
+    ]);
+    assert!(err.contains("two outputs"), "{err}");
+    assert_eq!(
+        std::fs::read_to_string(&bike).unwrap(),
+        before,
+        "the input was written over"
+    );
+    // CSV is plain: no JSON in cells, no display ranges, one column per number.
+    for args in [
+        vec!["indices", "baseline", "--format", "csv"],
+        vec!["compare", "baseline", "short-trail", "--format", "csv"],
+        vec!["gains", "baseline", "--speed", "10 mph", "--format", "csv"],
+    ] {
+        let csv = ok(&args);
+        assert!(
+            !csv.contains('[')
+                && !csv.contains('–')
+                && !csv.contains("\"\"\"")
+                && !csv.starts_with('#'),
+            "{args:?}: {csv}"
+        );
+        // Fields separated by commas outside RFC 4180 quotes.
+        let fields = |l: &str| {
+            l.chars()
+                .fold((1, false), |(n, q), c| match c {
+                    '"' => (n, !q),
+                    ',' if !q => (n + 1, q),
+                    _ => (n, q),
+                })
+                .0
+        };
+        let widths: Vec<usize> = csv.lines().map(fields).collect();
+        assert!(
+            widths.iter().all(|w| *w == widths[0]),
+            "{args:?}: ragged CSV {widths:?}"
+        );
+    }
+    // JSON is SI everywhere: simulate gives radians.
+    let sim = json(&[
+        "simulate",
+        "baseline",
+        "--speed",
+        "14 mph",
+        "--format",
+        "json",
+        "--samples",
+        "3",
+    ]);
+    let text = sim.to_string();
+    assert!(
+        !text.contains("_deg") && sim["outputs"][0]["unit"] == "rad",
+        "{text}"
+    );
+    // A value error in a file is said once.
+    let badfile = dir.join("bad.toml");
+    std::fs::write(
+        &badfile,
+        before.replace("wheelbase = \"41.5 in\"", "wheelbase = \"41.5\""),
+    )
+    .unwrap();
+    let err = fails(&["indices", badfile.to_str().unwrap()]);
+    assert_eq!(err.matches("has no unit").count(), 1, "{err}");
+    // Help names the Whipple model's four roots and gives examples.
+    let help = ok(&["roots", "--help"]);
+    assert!(
+        help.contains("four for Whipple") && help.contains("Examples:"),
+        "{help}"
+    );
+    assert!(ok(&["plot", "--help"]).contains("stable-range-width"));
+    // A narrow layout of a wide comparison fits 100 columns.
+    let mut args = vec!["compare", "--layout", "rows"];
+    args.extend(PRESETS);
+    let rows = ok(&args);
+    let widest = rows
+        .lines()
+        .take_while(|l| !l.starts_with("The oscillatory"))
+        .map(|l| l.chars().count())
+        .max()
+        .unwrap();
+    assert!(widest <= 100, "rows layout is {widest} wide:\n{rows}");
+    // Sweep speeds in the display unit are printed as given, with no unit round trip.
+    let csv = ok(&[
+        "sweep", "baseline", "--from", "1 mph", "--to", "40 mph", "--points", "40", "--format",
+        "csv",
+    ]);
+    for line in csv.lines().skip(1) {
+        let mph = line.split(',').nth(1).unwrap();
+        assert!(!mph.contains("0000000"), "{mph}");
+    }
+}
+
+#[test]
+fn a_large_sweep_streams() {
+    // 40,000 speeds of JSON: written as computed (the process stays small; the output is
+    // read back as one JSON document with every point).
+    let out = bikestab(&["sweep", "baseline", "--points", "40000", "--format", "json"]);
+    assert!(out.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["points"].as_array().unwrap().len(), 40_000);
+    assert_eq!(v["point_count"], 40_000);
+}
