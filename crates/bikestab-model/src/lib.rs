@@ -34,6 +34,7 @@
 //! algebra of the report, hence the crate-wide `needless_range_loop` allowance.
 #![allow(clippy::needless_range_loop)]
 #![warn(missing_docs)]
+pub mod boundaries;
 pub mod calspan;
 mod criteria;
 pub mod gains;
@@ -45,6 +46,7 @@ pub mod poly;
 pub mod response;
 pub mod roots;
 pub mod rules;
+pub mod speed_poly;
 #[cfg(test)]
 mod testdata;
 #[cfg(test)]

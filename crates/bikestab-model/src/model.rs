@@ -120,6 +120,10 @@ pub enum AnalysisError {
     /// An argument out of range (empty sweep, reversed range, …).
     #[error("{0}")]
     InvalidArgument(String),
+    /// The exact stability boundaries could not be certified (see
+    /// [`crate::boundaries`]).
+    #[error(transparent)]
+    Boundary(#[from] crate::boundaries::BoundaryError),
 }
 
 impl Model {
