@@ -116,6 +116,26 @@ pub enum BoundaryError {
         /// The change found.
         found: i64,
     },
+    /// A bisection was given a bracket whose ends do not differ.
+    #[error("no change to bisect between {lo} and {hi} m/s: both ends give the same answer")]
+    NoChangeInBracket {
+        /// Lower end (m/s).
+        lo: f64,
+        /// Upper end (m/s).
+        hi: f64,
+    },
+    /// An iteration for a quantity did not converge inside the bracket where it must lie.
+    #[error(
+        "{what}: the iteration did not converge to a verified solution between {lo} and {hi} m/s"
+    )]
+    NoConvergence {
+        /// The quantity.
+        what: &'static str,
+        /// Lower end of the bracket (m/s).
+        lo: f64,
+        /// Upper end (m/s).
+        hi: f64,
+    },
     /// A quantity that must be finite is not.
     #[error("{what} is not finite at {speed} m/s")]
     NonFinite {

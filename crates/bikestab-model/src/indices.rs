@@ -1,15 +1,21 @@
 //! The stability indices of the report (sections 2.3–2.5, Table 7), defined as in
 //! `shared/spec/calspan-model.md`.
 //!
-//! Speeds where stability changes are bracketed on a grid from [`IndexSettings::min_speed`]
-//! to [`IndexSettings::max_speed`] (roots followed by continuity, so each crossing is known
-//! to be a real root or a complex pair), then solved on the polynomial criterion of that
-//! crossing (the constant coefficient, or the Hurwitz determinant Δ_{n−1}) by bisection to
-//! machine precision. Where the criterion does not change sign across the bracket, the
-//! crossing is bisected on the roots themselves to [`IndexSettings::tolerance`] (1e-7 mph)
-//! instead. A stability window narrower than the grid step (0.05 mph) can be missed;
-//! nothing else is read off the grid.
+//! [`stability_indices`] takes every speed where stability changes from the exact
+//! boundaries of [`crate::boundaries`]: the zeros of the constant coefficient and of the
+//! Hurwitz determinant Δ_{n−1} as polynomials in V, all of them isolated with certainty in
+//! `[min_speed, max_speed]` and refined to adjacent doubles, so a stability window of any
+//! width is found. Modes come from following the roots by continuity ([`Tracker`]).
+//!
+//! [`stability_indices_grid`] is the earlier method, kept for the benchmarks and the
+//! agreement tests: crossings bracketed on a grid ([`IndexSettings::grid_step`], 0.05 mph)
+//! and solved on their criterion, where a window narrower than the grid step can be
+//! missed.
 
+use crate::boundaries::{
+    lowest_numerator_zero, stability_boundaries, stable_windows, BoundaryError, Criterion,
+    Crossing, CrossingKind, Direction, NonCrossing, SpeedCharacteristic, StableWindow,
+};
 use crate::calspan::{equations_of_motion, CalspanBicycle};
 use crate::criteria;
 use crate::gains;
@@ -29,9 +35,11 @@ pub struct IndexSettings {
     pub min_speed: f64,
     /// Highest speed searched.
     pub max_speed: f64,
-    /// Grid step of the search.
+    /// Grid step of the search by [`stability_indices_grid`] (the exact method does not
+    /// use it).
     pub grid_step: f64,
-    /// Width to which every crossing speed is bisected.
+    /// Width to which [`stability_indices_grid`] bisects a crossing that its criterion
+    /// does not bracket (the exact method refines every crossing to adjacent doubles).
     pub tolerance: f64,
 }
 
@@ -178,10 +186,24 @@ pub struct StabilityIndices {
     pub model: ModelId,
     /// Settings used.
     pub settings: IndexSettings,
-    /// Every speed interval in which all roots have negative real parts.
+    /// Every speed interval in which all roots have negative real parts, in increasing
+    /// speed (the same windows as [`StabilityIndices::stable_speed_windows`], an open upper
+    /// end shown as [`Limit::SearchBound`] at the top of the range).
     pub stable_intervals: Vec<SpeedInterval>,
-    /// The widest of them: the report's "speed range for unconditional stability".
+    /// Every window of unconditional stability in the searched range, in increasing speed;
+    /// `hi` is `None` when the window is still open at the top of the range.
+    pub stable_speed_windows: Vec<StableWindow>,
+    /// The report's "speed range for unconditional stability": the widest window (of equal
+    /// widths, the higher). The report's bicycles have one window; where there are several,
+    /// the others are in [`StabilityIndices::stable_speed_windows`].
     pub stable_range: Option<SpeedInterval>,
+    /// Every imaginary-axis crossing in the searched range, with the mode of the crossing
+    /// root by continuity. Empty from [`stability_indices_grid`], which does not enumerate
+    /// them.
+    pub crossings: Vec<LabelledCrossing>,
+    /// Zeros of the Hurwitz determinant that are not crossings (two roots summing to zero
+    /// off the axis). Empty from [`stability_indices_grid`].
+    pub non_crossings: Vec<NonCrossing>,
     /// Weave speed (m/s): the lowest speed at which the oscillatory (weave) pair becomes
     /// stable. Meijaard et al.'s v_w for the Whipple model.
     pub weave_speed: Option<f64>,
@@ -207,6 +229,16 @@ pub struct StabilityIndices {
     pub capsize_time_constant: Option<f64>,
     /// Minimum free-control speeds (Calspan models).
     pub free_control: Option<FreeControlSpeeds>,
+}
+
+/// An imaginary-axis crossing with the mode, by continuity, of the root that crosses.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LabelledCrossing {
+    /// Where, which kind, which way.
+    pub crossing: Crossing,
+    /// The mode of the crossing root (for a real root, the tracked real root nearest
+    /// zero; for a pair, the tracked root nearest iω).
+    pub mode: Mode,
 }
 
 /// A double real root: where two real roots meet and become a complex pair.
@@ -237,7 +269,8 @@ pub fn vg_speed(bike: &CalspanBicycle) -> Option<f64> {
 }
 
 /// Bisects `[lo, hi]` where `positive(lo) != positive(hi)` down to `tol`; returns the
-/// bracket.
+/// bracket. A bracket whose ends agree holds no change to find: that is an error (it
+/// used to return the upper end as if it were the answer).
 fn bisect(
     mut lo: f64,
     mut hi: f64,
@@ -245,6 +278,9 @@ fn bisect(
     mut positive: impl FnMut(f64) -> Result<bool, AnalysisError>,
 ) -> Result<(f64, f64), AnalysisError> {
     let p_lo = positive(lo)?;
+    if positive(hi)? == p_lo {
+        return Err(BoundaryError::NoChangeInBracket { lo, hi }.into());
+    }
     for _ in 0..MAX_BISECTIONS {
         if hi - lo <= tol {
             break;
@@ -261,16 +297,16 @@ fn bisect(
 
 /// Which criterion a crossing satisfies.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Crossing {
+enum GridCrossing {
     Real,
     Complex,
 }
 
-fn criterion(model: &Model, v: f64, kind: Crossing) -> Result<Option<f64>, AnalysisError> {
+fn criterion(model: &Model, v: f64, kind: GridCrossing) -> Result<Option<f64>, AnalysisError> {
     let p = model.characteristic(v)?;
     Ok(match kind {
-        Crossing::Real => criteria::real_crossing(&p),
-        Crossing::Complex => criteria::complex_crossing(&p),
+        GridCrossing::Real => criteria::real_crossing(&p),
+        GridCrossing::Complex => criteria::complex_crossing(&p),
     })
 }
 
@@ -281,7 +317,7 @@ fn solve_crossing(
     model: &Model,
     lo: f64,
     hi: f64,
-    kind: Crossing,
+    kind: GridCrossing,
     tol: f64,
     fallback: impl FnMut(f64) -> Result<bool, AnalysisError>,
 ) -> Result<f64, AnalysisError> {
@@ -321,7 +357,7 @@ fn first_crossing(
     tracked: &[ModalRoots],
     which: impl Fn(&crate::modes::ModalRoot) -> bool,
     to_unstable: bool,
-) -> Option<(usize, Crossing, Mode)> {
+) -> Option<(usize, GridCrossing, Mode)> {
     for k in 1..tracked.len() {
         for r0 in tracked[k - 1]
             .roots
@@ -342,9 +378,9 @@ fn first_crossing(
             };
             if crossed {
                 let kind = if r0.value.im != 0.0 && r1.value.im != 0.0 {
-                    Crossing::Complex
+                    GridCrossing::Complex
                 } else {
-                    Crossing::Real
+                    GridCrossing::Real
                 };
                 return Some((k, kind, r1.mode));
             }
@@ -353,8 +389,12 @@ fn first_crossing(
     None
 }
 
-/// Computes every index.
-pub fn stability_indices(
+/// Computes every index on a speed grid (the method before [`stability_indices`]): every
+/// root tracked at each grid point, each crossing bracketed where the grid sees a change
+/// and solved on its criterion. A stability window narrower than
+/// [`IndexSettings::grid_step`] can be missed. Kept for the benchmarks and the agreement
+/// tests; [`stability_indices`] is exact.
+pub fn stability_indices_grid(
     model: &Model,
     settings: &IndexSettings,
 ) -> Result<StabilityIndices, AnalysisError> {
@@ -413,7 +453,7 @@ pub fn stability_indices(
                     model,
                     grid[k - 1],
                     grid[k],
-                    Crossing::Real,
+                    GridCrossing::Real,
                     tol,
                     real_unstable,
                 )?;
@@ -421,7 +461,8 @@ pub fn stability_indices(
             }
             None => (None, None),
         };
-    let oscillatory_bifurcation = bifurcation(model, &grid, &tracked)?;
+    let oscillatory_bifurcation =
+        bifurcation(model, &SpeedCharacteristic::new(model)?, &grid, &tracked)?;
 
     // Oscillatory onset: first upward crossing of a complex pair above the lower limit.
     let mut oscillatory_onset = None;
@@ -434,13 +475,15 @@ pub fn stability_indices(
             if grid[k - 1] <= lo_speed {
                 continue;
             }
+            // A pair must exist on both sides: one born in the right half-plane (from two
+            // unstable real roots) does not cross the axis.
             let (a, b) = (max_complex(&tracked[k - 1]), max_complex(&tracked[k]));
-            if a < 0.0 && b >= 0.0 {
+            if a.is_finite() && a < 0.0 && b >= 0.0 {
                 let v = solve_crossing(
                     model,
                     grid[k - 1],
                     grid[k],
-                    Crossing::Complex,
+                    GridCrossing::Complex,
                     tol,
                     pair_unstable,
                 )?;
@@ -462,7 +505,174 @@ pub fn stability_indices(
         }
     }
 
-    // The oscillatory mode at the evaluation speed.
+    let (oscillatory_at_eval, capsize_time_constant) = at_evaluation_speeds(model, settings)?;
+
+    let calspan = model.calspan_bicycle();
+    let free_control = match calspan {
+        Some(b) => Some(free_control_speeds(b, &grid, tol)?),
+        None => None,
+    };
+
+    let stable_speed_windows = stable_intervals
+        .iter()
+        .map(|i| StableWindow {
+            lo: i.lo,
+            hi: match i.hi {
+                Limit::Crossing(v) => Some(v),
+                Limit::SearchBound(_) => None,
+            },
+        })
+        .collect();
+    Ok(StabilityIndices {
+        model: model.id(),
+        settings: *settings,
+        stable_intervals,
+        stable_speed_windows,
+        stable_range,
+        crossings: Vec::new(),
+        non_crossings: Vec::new(),
+        weave_speed,
+        capsize_speed,
+        capsize_crossing_mode,
+        oscillatory_bifurcation,
+        inversion_speed: calspan.and_then(inversion_speed),
+        vg_speed: calspan.and_then(vg_speed),
+        oscillatory_onset,
+        oscillatory_at_eval,
+        capsize_time_constant,
+        free_control,
+    })
+}
+
+/// Computes every index from the exact stability boundaries
+/// ([`crate::boundaries::stability_boundaries`]): every crossing in
+/// `[min_speed, max_speed]` is a certified zero of `a_0(V)` or `Δ_{n−1}(V)` refined to
+/// adjacent doubles, whatever its distance from the next (no grid: a window of any width is
+/// found). Modes are then read off one [`Tracker`] pass from the anchor speed through the
+/// range in steps of at most [`crate::modes::MAX_STEP_RATIO`], which also brackets the
+/// oscillatory bifurcation; the free-control speeds are the lowest zeros of their
+/// numerators, exact in V. [`IndexSettings::grid_step`] and [`IndexSettings::tolerance`]
+/// are not used.
+pub fn stability_indices(
+    model: &Model,
+    settings: &IndexSettings,
+) -> Result<StabilityIndices, AnalysisError> {
+    settings.validate()?;
+    let (lo, hi) = (settings.min_speed, settings.max_speed);
+    let bd = stability_boundaries(model, lo, hi)?;
+    let stable_intervals: Vec<SpeedInterval> = bd.windows.iter().map(|w| w.interval(hi)).collect();
+    let stable_range = stable_intervals
+        .iter()
+        .copied()
+        .max_by(|a, b| a.width().total_cmp(&b.width()));
+
+    // One tracked pass: geometric steps of the tracker's own ratio through the range, with
+    // every crossing speed among them.
+    let mut speeds: Vec<f64> = Vec::new();
+    let mut v = lo;
+    while v < hi && speeds.len() < MAX_GRID_POINTS {
+        speeds.push(v);
+        v *= crate::modes::MAX_STEP_RATIO;
+    }
+    speeds.push(hi);
+    speeds.extend(bd.crossings.iter().map(|c| c.speed));
+    speeds.sort_by(f64::total_cmp);
+    speeds.dedup();
+    let mut tracker = Tracker::new(model)?;
+    let tracked: Vec<ModalRoots> = speeds
+        .iter()
+        .map(|&v| tracker.advance_to(v))
+        .collect::<Result<_, _>>()?;
+    let mut crossings = Vec::with_capacity(bd.crossings.len());
+    for c in &bd.crossings {
+        let k = speeds
+            .binary_search_by(|x| x.total_cmp(&c.speed))
+            .map_err(|_| AnalysisError::Undefined {
+                what: "mode of a crossing",
+                speed: c.speed,
+                why: "the crossing speed is missing from the tracked speeds",
+            })?;
+        let mode = tracked[k]
+            .roots
+            .iter()
+            .filter(|r| match c.kind {
+                CrossingKind::RealRoot => r.value.im == 0.0,
+                CrossingKind::ComplexPair => r.value.im > 0.0,
+            })
+            .min_by(|a, b| {
+                (a.value - c.root)
+                    .norm()
+                    .total_cmp(&(b.value - c.root).norm())
+            })
+            .map(|r| r.mode)
+            .ok_or(AnalysisError::Undefined {
+                what: "mode of a crossing",
+                speed: c.speed,
+                why: "no tracked root of the crossing's kind there",
+            })?;
+        crossings.push(LabelledCrossing { crossing: *c, mode });
+    }
+    let first = |kind: CrossingKind, dir: Direction, ok: &dyn Fn(&LabelledCrossing) -> bool| {
+        crossings
+            .iter()
+            .find(|c| c.crossing.kind == kind && c.crossing.direction == dir && ok(c))
+            .copied()
+    };
+    // Weave speed: the oscillatory pair becomes stable. Capsize speed: a real root becomes
+    // unstable (whichever root it is: see `stability_indices_grid`).
+    let weave_speed = first(CrossingKind::ComplexPair, Direction::ToStable, &|c| {
+        c.mode == Mode::Oscillatory
+    })
+    .map(|c| c.crossing.speed);
+    let capsize = first(CrossingKind::RealRoot, Direction::ToUnstable, &|_| true);
+    // Onset: the first pair crossing into the right half-plane above the stable range's
+    // lower limit (a pair born there from two unstable real roots does not cross the axis,
+    // so it is not an onset).
+    let oscillatory_onset = stable_range.and_then(|r| {
+        first(CrossingKind::ComplexPair, Direction::ToUnstable, &|c| {
+            c.crossing.speed > r.lo.speed()
+        })
+        .map(|c| OscillatoryOnset {
+            speed: c.crossing.speed,
+            frequency_hz: c.crossing.frequency_hz().unwrap_or(0.0),
+            mode: c.mode,
+        })
+    });
+    let characteristic = SpeedCharacteristic::new(model)?;
+    let oscillatory_bifurcation = bifurcation(model, &characteristic, &speeds, &tracked)?;
+    let (oscillatory_at_eval, capsize_time_constant) = at_evaluation_speeds(model, settings)?;
+    let calspan = model.calspan_bicycle();
+    let free_control = match calspan {
+        Some(b) => Some(free_control_speeds_exact(b, lo, hi)?),
+        None => None,
+    };
+    Ok(StabilityIndices {
+        model: model.id(),
+        settings: *settings,
+        stable_intervals,
+        stable_speed_windows: bd.windows.clone(),
+        stable_range,
+        crossings,
+        non_crossings: bd.non_crossings.clone(),
+        weave_speed,
+        capsize_speed: capsize.map(|c| c.crossing.speed),
+        capsize_crossing_mode: capsize.map(|c| c.mode),
+        oscillatory_bifurcation,
+        inversion_speed: calspan.and_then(inversion_speed),
+        vg_speed: calspan.and_then(vg_speed),
+        oscillatory_onset,
+        oscillatory_at_eval,
+        capsize_time_constant,
+        free_control,
+    })
+}
+
+/// The oscillatory mode at the evaluation speed and the capsize time constant at its
+/// speed (each by [`modal_roots`], tracked from the anchor speed).
+fn at_evaluation_speeds(
+    model: &Model,
+    settings: &IndexSettings,
+) -> Result<(Option<OscillatoryMode>, Option<f64>), AnalysisError> {
     let at_eval = modal_roots(model, settings.eval_speed)?;
     let oscillatory_at_eval = at_eval.lowest_frequency_pair().map(|r| OscillatoryMode {
         root: r.value,
@@ -470,8 +680,6 @@ pub fn stability_indices(
         natural_frequency_hz: r.natural_frequency_hz().unwrap_or(0.0),
         damping_ratio: r.damping_ratio().unwrap_or(0.0),
     });
-
-    // Capsize time constant.
     let at_capsize = modal_roots(model, settings.capsize_speed)?;
     let positive_real: Vec<_> = at_capsize
         .roots
@@ -486,30 +694,7 @@ pub fn stability_indices(
                 .iter()
                 .min_by(|a, b| a.value.re.total_cmp(&b.value.re))
         });
-    let capsize_time_constant = capsize_root.map(|r| 1.0 / r.value.re);
-
-    let calspan = model.calspan_bicycle();
-    let free_control = match calspan {
-        Some(b) => Some(free_control_speeds(b, &grid, tol)?),
-        None => None,
-    };
-
-    Ok(StabilityIndices {
-        model: model.id(),
-        settings: *settings,
-        stable_intervals,
-        stable_range,
-        weave_speed,
-        capsize_speed,
-        capsize_crossing_mode,
-        oscillatory_bifurcation,
-        inversion_speed: calspan.and_then(inversion_speed),
-        vg_speed: calspan.and_then(vg_speed),
-        oscillatory_onset,
-        oscillatory_at_eval,
-        capsize_time_constant,
-        free_control,
-    })
+    Ok((oscillatory_at_eval, capsize_root.map(|r| 1.0 / r.value.re)))
 }
 
 fn max_complex(r: &ModalRoots) -> f64 {
@@ -520,74 +705,120 @@ fn max_complex(r: &ModalRoots) -> f64 {
         .fold(f64::NEG_INFINITY, f64::max)
 }
 
-/// Where the two real roots of the oscillatory lineage meet, solved by Newton's method on
-/// `p(s; v) = 0, ∂p/∂s(s; v) = 0` from the grid bracket (bounded; `None` if it does not
-/// converge).
+/// Where the two real roots of the oscillatory lineage meet: every tracked step where the
+/// two real roots of [`Mode::OscillatoryReal`] become the pair of [`Mode::Oscillatory`] is
+/// a candidate bracket, and the double root is solved there by Newton's method on
+/// `p(s; v) = 0, ∂p/∂s(s; v) = 0` (with ∂p/∂v exact from the coefficients in V), from
+/// three starts. A solution is accepted only when it lies inside its bracket and both
+/// `p` and `∂p/∂s` vanish to 1e-11 of their magnitudes (a hundred times the rounding floor
+/// of the Horner sums); the first accepted candidate is returned. Candidates exist but none
+/// converges: [`BoundaryError::NoConvergence`].
 fn bifurcation(
     model: &Model,
-    grid: &[f64],
+    ch: &SpeedCharacteristic,
+    speeds: &[f64],
     tracked: &[ModalRoots],
 ) -> Result<Option<Bifurcation>, AnalysisError> {
-    for k in 1..grid.len() {
+    let _ = model;
+    let mut failed: Option<(f64, f64)> = None;
+    for k in 1..speeds.len().min(tracked.len()) {
         let before: Vec<f64> = tracked[k - 1]
             .of_mode(Mode::OscillatoryReal)
             .map(|x| x.value.re)
             .collect();
-        let after = tracked[k].of_mode(Mode::Oscillatory).count();
-        if before.len() != 2 || after != 2 {
+        let after: Vec<f64> = tracked[k]
+            .of_mode(Mode::Oscillatory)
+            .map(|x| x.value.re)
+            .collect();
+        if before.len() != 2 || after.len() != 2 {
             continue;
         }
-        let mut v = grid[k - 1];
-        let mut s = 0.5 * (before[0] + before[1]);
-        for _ in 0..60 {
-            let p = model.characteristic(v)?;
-            let pv = model.characteristic_dv(v)?;
-            let ps = p.derivative();
-            let (f1, f2) = (p.eval(s), ps.eval(s));
-            // Jacobian [[p_s, p_v], [p_ss, p_sv]].
-            let (j11, j12) = (ps.eval(s), pv.eval(s));
-            let (j21, j22) = (ps.derivative().eval(s), pv.derivative().eval(s));
-            let det = j11 * j22 - j12 * j21;
-            if det == 0.0 || !det.is_finite() {
-                break;
-            }
-            let ds = (f1 * j22 - j12 * f2) / det;
-            let dv = (j11 * f2 - j21 * f1) / det;
-            s -= ds;
-            v -= dv;
-            if !(v.is_finite() && s.is_finite()) || v <= 0.0 {
-                break;
-            }
-            if dv.abs() <= 4.0 * f64::EPSILON * v.abs()
-                && ds.abs() <= 4.0 * f64::EPSILON * s.abs().max(1e-300)
-            {
-                return Ok(Some(Bifurcation {
-                    speed: v,
-                    double_root: s,
-                }));
-            }
-        }
-        // A converged pair of iterates at the rounding floor also counts.
-        if v.is_finite()
-            && v > grid[k - 1] - (grid[k] - grid[k - 1])
-            && v < grid[k] + (grid[k] - grid[k - 1])
+        let (v0, v1) = (speeds[k - 1], speeds[k]);
+        let s0 = 0.5 * (before[0] + before[1]);
+        let starts = [
+            (v0, s0),
+            (v1, after[0]),
+            (0.5 * (v0 + v1), 0.5 * (s0 + after[0])),
+        ];
+        if let Some(b) = starts
+            .iter()
+            .find_map(|&(v, s)| double_root(ch, v0, v1, v, s))
         {
-            let p = model.characteristic(v)?;
-            let scale = p
-                .coeffs()
-                .iter()
-                .rev()
-                .fold(0.0, |acc: f64, &a| acc * s.abs() + a.abs());
-            if p.eval(s).abs() <= 1e-12 * scale {
-                return Ok(Some(Bifurcation {
-                    speed: v,
-                    double_root: s,
-                }));
+            return Ok(Some(b));
+        }
+        failed = failed.or(Some((v0, v1)));
+    }
+    match failed {
+        Some((lo, hi)) => Err(BoundaryError::NoConvergence {
+            what: "the oscillatory bifurcation (double real root)",
+            lo,
+            hi,
+        }
+        .into()),
+        None => Ok(None),
+    }
+}
+
+/// Newton's method on `p = 0, ∂p/∂s = 0` from `(v, s)`; `Some` only for a verified double
+/// root with speed in `[lo, hi]`.
+fn double_root(ch: &SpeedCharacteristic, lo: f64, hi: f64, v: f64, s: f64) -> Option<Bifurcation> {
+    let n = ch.degree();
+    let (mut v, mut s) = (v, s);
+    let eval = |v: f64, s: f64| {
+        // p, p_s, p_ss, p_v, p_sv and the magnitudes of p and p_s.
+        let (mut p, mut ps, mut pss, mut pv, mut psv, mut mp, mut mps) =
+            (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+        for k in (0..=n).rev() {
+            let a = ch.coefficient(k);
+            let (ak, dak) = (a.eval(v), a.derivative().eval(v));
+            pss = pss * s + 2.0 * ps;
+            ps = ps * s + p;
+            p = p * s + ak;
+            psv = psv * s + pv;
+            pv = pv * s + dak;
+            mps = mps * s.abs() + mp;
+            mp = mp * s.abs() + ak.abs();
+        }
+        (p, ps, pss, pv, psv, mp, mps)
+    };
+    // Iterate to the rounding floor: until the step is at the last bits, or stops
+    // shrinking (bounded).
+    let mut last_step = f64::INFINITY;
+    let mut stalled = 0;
+    for _ in 0..60 {
+        let (p, ps, pss, pv, psv, ..) = eval(v, s);
+        // Jacobian [[p_s, p_v], [p_ss, p_sv]].
+        let det = ps * psv - pv * pss;
+        if det == 0.0 || !det.is_finite() {
+            break;
+        }
+        let ds = (p * psv - pv * ps) / det;
+        let dv = (ps * ps - pss * p) / det;
+        s -= ds;
+        v -= dv;
+        if !(v.is_finite() && s.is_finite()) || v <= 0.0 {
+            return None;
+        }
+        let step = (dv / v)
+            .abs()
+            .max((ds / s.abs().max(f64::MIN_POSITIVE)).abs());
+        if step <= 4.0 * f64::EPSILON {
+            break;
+        }
+        if step >= 0.5 * last_step {
+            stalled += 1;
+            if stalled >= 3 {
+                break;
             }
         }
-        return Ok(None);
+        last_step = last_step.min(step);
     }
-    Ok(None)
+    let (p, ps, _, _, _, mp, mps) = eval(v, s);
+    let vanish = p.abs() <= 1e-11 * mp && ps.abs() <= 1e-11 * mps.max(f64::MIN_POSITIVE);
+    (vanish && v >= lo && v <= hi).then_some(Bifurcation {
+        speed: v,
+        double_root: s,
+    })
 }
 
 fn max_real_complex(z: &[num_complex::Complex64]) -> f64 {
@@ -620,14 +851,42 @@ fn lowest_zero(
     Ok(None)
 }
 
-/// The minimum free-control speeds of a bicycle (they do not depend on the root model).
+/// The minimum free-control speeds of a bicycle (they do not depend on the root model),
+/// exact: the lowest certified zero in `[lo, hi]` (m/s) of each numerator as a polynomial
+/// in V ([`crate::boundaries::lowest_numerator_zero`]).
+pub fn free_control_speeds_exact(
+    bike: &CalspanBicycle,
+    lo: f64,
+    hi: f64,
+) -> Result<FreeControlSpeeds, AnalysisError> {
+    let torque_exact = lowest_numerator_zero(bike, Criterion::TorqueRollNumerator, lo, hi)?;
+    let lean_exact = match bike.rider_lean {
+        None => None,
+        Some(_) => lowest_numerator_zero(bike, Criterion::LeanRollNumerator, lo, hi)?,
+    };
+    Ok(FreeControlSpeeds {
+        torque_closed_form: gains::torque_free_control_speed_closed_form(bike),
+        torque_exact,
+        lean_table3: bike
+            .rider_lean
+            .and_then(|_| gains::lean_free_control_speed_table3(bike)),
+        lean_exact,
+    })
+}
+
+/// The minimum free-control speeds of a bicycle on a speed grid (the method of
+/// [`stability_indices_grid`]): each numerator's lowest sign change on `grid`, bisected to
+/// `tol`.
 pub fn free_control_speeds(
     bike: &CalspanBicycle,
     grid: &[f64],
     tol: f64,
 ) -> Result<FreeControlSpeeds, AnalysisError> {
+    // Numerator of φ/T (and of φ/δ): the cofactor of the steer row and roll column at
+    // s = 0. The ratio φ/δ also changes sign at its pole, where δ/T's numerator vanishes;
+    // that is not a zero of the roll response, so the numerator is what is searched.
     let torque_exact = lowest_zero(grid, tol, |v| {
-        gains::position_control_exact(bike, v).map(|x| x[2])
+        Some(equations_of_motion(bike, v).cofactor(3, 2).eval(0.0))
     })?;
     let lean_exact = match bike.rider_lean {
         None => None,
@@ -679,9 +938,9 @@ pub fn stable_intervals_on(
         let (was, is) = (roots[k - 1].max_real() < 0.0, roots[k].max_real() < 0.0);
         if was != is {
             let kind = if unstable_reals(&roots[k - 1]) != unstable_reals(&roots[k]) {
-                Crossing::Real
+                GridCrossing::Real
             } else {
-                Crossing::Complex
+                GridCrossing::Complex
             };
             let v = solve_crossing(
                 model,
@@ -710,9 +969,25 @@ pub fn stable_intervals_on(
     Ok(out)
 }
 
-/// The widest stable interval on the settings' grid (the fast path of
-/// [`stability_indices`]'s `stable_range`: the same grid gives the same value).
+/// The widest stable window, exact (the fast path of [`stability_indices`]'s
+/// `stable_range`: the same windows, from [`crate::boundaries::stable_windows`], without
+/// classifying the crossings or tracking modes).
 pub fn stable_range(
+    model: &Model,
+    settings: &IndexSettings,
+) -> Result<Option<SpeedInterval>, AnalysisError> {
+    settings.validate()?;
+    Ok(
+        stable_windows(model, settings.min_speed, settings.max_speed)?
+            .into_iter()
+            .map(|w| w.interval(settings.max_speed))
+            .max_by(|a, b| a.width().total_cmp(&b.width())),
+    )
+}
+
+/// The widest stable interval on the settings' grid (the fast path of
+/// [`stability_indices_grid`]'s `stable_range`: the same grid gives the same value).
+pub fn stable_range_grid(
     model: &Model,
     settings: &IndexSettings,
 ) -> Result<Option<SpeedInterval>, AnalysisError> {
@@ -820,29 +1095,58 @@ impl IndexKind {
 }
 
 /// One index for one model, by the cheapest route that gives the same value as
-/// [`stability_indices`]: closed forms, the fast stable-range search, or the full set.
+/// [`stability_indices`]: closed forms, the exact stable windows, or the full set.
 pub fn index_value(
     model: &Model,
     kind: IndexKind,
     settings: &IndexSettings,
 ) -> Result<Option<f64>, AnalysisError> {
+    index_value_by(model, kind, settings, Method::Exact)
+}
+
+/// [`index_value`] by the grid method ([`stability_indices_grid`], [`stable_range_grid`]),
+/// for the benchmarks and the agreement tests.
+pub fn index_value_grid(
+    model: &Model,
+    kind: IndexKind,
+    settings: &IndexSettings,
+) -> Result<Option<f64>, AnalysisError> {
+    index_value_by(model, kind, settings, Method::Grid)
+}
+
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Method {
+    Exact,
+    Grid,
+}
+
+fn index_value_by(
+    model: &Model,
+    kind: IndexKind,
+    settings: &IndexSettings,
+    method: Method,
+) -> Result<Option<f64>, AnalysisError> {
+    let range = |m: &Model| match method {
+        Method::Exact => stable_range(m, settings),
+        Method::Grid => stable_range_grid(m, settings),
+    };
     match kind {
         IndexKind::InversionSpeed => Ok(model.calspan_bicycle().and_then(inversion_speed)),
         IndexKind::VgSpeed => Ok(model.calspan_bicycle().and_then(vg_speed)),
-        IndexKind::StableRangeWidth => Ok(Some(
-            stable_range(model, settings)?
-                .map(|r| r.width())
-                .unwrap_or(0.0),
-        )),
-        IndexKind::StableRangeLow => Ok(stable_range(model, settings)?.map(|r| r.lo.speed())),
-        IndexKind::StableRangeHigh => Ok(stable_range(model, settings)?.map(|r| r.hi.speed())),
-        _ => Ok(kind.of(&stability_indices(model, settings)?)),
+        IndexKind::StableRangeWidth => Ok(Some(range(model)?.map(|r| r.width()).unwrap_or(0.0))),
+        IndexKind::StableRangeLow => Ok(range(model)?.map(|r| r.lo.speed())),
+        IndexKind::StableRangeHigh => Ok(range(model)?.map(|r| r.hi.speed())),
+        _ => Ok(kind.of(&match method {
+            Method::Exact => stability_indices(model, settings)?,
+            Method::Grid => stability_indices_grid(model, settings)?,
+        })),
     }
 }
 
 /// One cell of a design-space map: `base` with two parameters set, analysed by model `id`
-/// for index `kind`. `None` where the bicycle is not allowed (e.g. a c.g. outside the
-/// wheelbase) or the index is undefined there.
+/// for index `kind` with the exact boundaries ([`index_value`]). `None` where the bicycle
+/// is not allowed (e.g. a c.g. outside the wheelbase) or the index is undefined there
+/// (including where the boundaries cannot be certified).
 #[allow(clippy::too_many_arguments)]
 pub fn map_cell(
     base: &crate::calspan::CalspanBicycle,
@@ -860,9 +1164,27 @@ pub fn map_cell(
         .filter(|v| v.is_finite())
 }
 
-/// The settings a design-space map uses: the default ones with a 0.1 mph search grid up to
-/// `max_speed`. Crossings are solved exactly whatever the grid; the grid only bounds the
-/// narrowest stability window that can be seen.
+/// [`map_cell`] by the grid method ([`index_value_grid`]), for the benchmark.
+#[allow(clippy::too_many_arguments)]
+pub fn map_cell_grid(
+    base: &crate::calspan::CalspanBicycle,
+    id: ModelId,
+    x: (crate::calspan::CalspanParameter, f64),
+    y: (crate::calspan::CalspanParameter, f64),
+    kind: IndexKind,
+    settings: &IndexSettings,
+) -> Option<f64> {
+    let b = y.0.set(&x.0.set(base, x.1), y.1);
+    let model = Model::new(id, b).ok()?;
+    index_value_grid(&model, kind, settings)
+        .ok()
+        .flatten()
+        .filter(|v| v.is_finite())
+}
+
+/// The settings a design-space map uses: the default ones up to `max_speed`, with a
+/// 0.1 mph search grid for the grid method ([`map_cell_grid`]; there the grid bounds the
+/// narrowest stability window that can be seen). [`map_cell`] is exact and ignores it.
 pub fn map_settings(max_speed: f64) -> IndexSettings {
     IndexSettings {
         max_speed,
