@@ -34,6 +34,7 @@
 //! algebra of the report, hence the crate-wide `needless_range_loop` allowance.
 #![allow(clippy::needless_range_loop)]
 #![warn(missing_docs)]
+pub mod assembly;
 pub mod calspan;
 mod criteria;
 pub mod gains;
