@@ -22,6 +22,110 @@ pub enum BenchmarkFormat {
     BicycleParametersText,
     /// BicycleParameters YAML parameter set.
     BicycleParametersYaml,
+    /// bikestab TOML in the geometry parameterisation (a bicycle as it is built), converted
+    /// by [`crate::geometry`].
+    Geometry,
+    /// A JBike6 `JBini_*.m` parameter file, converted by [`crate::jbike6`].
+    JBike6,
+}
+
+/// Why a key that BicycleParameters carries is not used.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum IgnoredWhy {
+    /// A lateral c.g. offset (`yB`, `yH`): the linear model assumes the bicycle symmetric
+    /// about its plane; a non-zero offset breaks that symmetry.
+    LateralOffset,
+    /// An out-of-plane product of inertia (`IBxy`, `IByz`, …): zero by the same symmetry.
+    OutOfPlaneProduct,
+    /// `IRzz`, `IFzz`: BicycleParameters' linear model sets them equal to `IRxx`, `IFxx`.
+    WheelYawInertia,
+    /// A further rigid body (D flywheel, G handlebar, S fork, …) that BicycleParameters'
+    /// `benchmark_par_to_canonical` does not use.
+    ExtraBody,
+    /// A point of the rider-lean model (`xcl`, `zcl`), not part of the Whipple model.
+    LeanPivot,
+    /// A forward speed (`v`), not a design parameter.
+    Speed,
+}
+
+impl IgnoredWhy {
+    /// The reason in words.
+    pub fn describe(self) -> &'static str {
+        match self {
+            IgnoredWhy::LateralOffset => "a lateral offset of a c.g.; the linear Whipple model assumes the bicycle symmetric about its plane, so a non-zero value breaks that symmetry and cannot be represented (BicycleParameters' linear model ignores it too)",
+            IgnoredWhy::OutOfPlaneProduct => "an out-of-plane product of inertia, zero for a bicycle symmetric about its plane; the linear model does not use it (nor does BicycleParameters')",
+            IgnoredWhy::WheelYawInertia => "BicycleParameters' linear model (benchmark_par_to_canonical) sets IRzz = IRxx and IFzz = IFxx, ignoring the given value; bikestab does the same",
+            IgnoredWhy::ExtraBody => "a parameter of a further rigid body that BicycleParameters' linear model (benchmark_par_to_canonical) does not use; bikestab ignores it too, so the result equals BicycleParameters' Bicycle.eig",
+            IgnoredWhy::LeanPivot => "a point of BicycleParameters' rider-lean model, not part of the Whipple model",
+            IgnoredWhy::Speed => "a speed, not a design parameter",
+        }
+    }
+}
+
+/// Something the loader estimated, computed, assumed or ignored, to be shown wherever the
+/// bicycle is used.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Remark {
+    /// A value the file did not give, estimated by a documented model.
+    Estimated {
+        /// The key it stands for, as a file would give it (`front_wheel.spin_inertia`).
+        key: String,
+        /// The estimate (SI).
+        value: f64,
+        /// Its SI unit.
+        unit: &'static str,
+        /// The model and its source.
+        basis: &'static str,
+    },
+    /// An inertia tensor the file did not give, estimated by a documented model.
+    EstimatedInertia {
+        /// The key it stands for (`rider.inertia`).
+        key: String,
+        /// The estimate about the body's own c.g. (kg·m²).
+        inertia: bikestab_model::assembly::Inertia,
+        /// The model and its source.
+        basis: &'static str,
+    },
+    /// A value computed from the file's values and worth showing (the trail).
+    Computed {
+        /// What it is.
+        what: &'static str,
+        /// The value (SI).
+        value: f64,
+        /// Its SI unit.
+        unit: &'static str,
+    },
+    /// A key that is read but not used.
+    Ignored {
+        /// The key.
+        key: String,
+        /// Its value (SI).
+        value: f64,
+        /// Why.
+        why: IgnoredWhy,
+    },
+    /// An assumption made in reading the file (a default, a folded term).
+    Assumed(String),
+}
+
+impl std::fmt::Display for Remark {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Remark::Estimated { key, value, unit, basis } => {
+                write!(f, "estimated {key} = {value:.6} {unit}: {basis}")
+            }
+            Remark::EstimatedInertia { key, inertia: i, basis } => write!(
+                f,
+                "estimated {key} = {{ xx = {:.4}, yy = {:.4}, zz = {:.4}, xz = {:.4} }} kg*m^2: {basis}",
+                i.xx, i.yy, i.zz, i.xz
+            ),
+            Remark::Computed { what, value, unit } => write!(f, "{what} = {value:.6} {unit}"),
+            Remark::Ignored { key, value, why } => {
+                write!(f, "ignored `{key}` = {value}: {}", why.describe())
+            }
+            Remark::Assumed(text) => f.write_str(text),
+        }
+    }
 }
 
 /// A bicycle read in the benchmark parameterisation.
@@ -41,6 +145,18 @@ pub struct LoadedBenchmark {
     pub origin: String,
     /// Which format.
     pub format: BenchmarkFormat,
+    /// What was estimated, computed, assumed or ignored in reading it: show each wherever
+    /// the bicycle is used.
+    pub remarks: Vec<Remark>,
+    /// For a bicycle read in the geometry parameterisation: the description as built.
+    pub geometry: Option<Box<crate::geometry::LoadedGeometry>>,
+}
+
+impl LoadedBenchmark {
+    /// The remarks as lines of text.
+    pub fn remark_lines(&self) -> Vec<String> {
+        self.remarks.iter().map(|r| r.to_string()).collect()
+    }
 }
 
 /// The 26 names, in the paper's order, with what each is.
@@ -88,6 +204,34 @@ pub const BENCHMARK_KEYS: [(&str, Kind, &str); 26] = [
     ),
     ("IFyy", Kind::Inertia, "front wheel spin inertia"),
 ];
+
+/// Keys BicycleParameters carries beyond the 26 that its linear model does not use, and why
+/// (BicycleParameters' `bicycle.benchmark_par_to_canonical`, which `Bicycle.canonical` and
+/// `Bicycle.eig` call, reads only the 26 and overwrites `IRzz`, `IFzz`). `None` for a key
+/// BicycleParameters does not carry.
+pub fn bicycleparameters_extra_key(name: &str) -> Option<IgnoredWhy> {
+    const COMPONENTS: [&str; 6] = ["xx", "yy", "zz", "xy", "xz", "yz"];
+    match name {
+        "yB" | "yH" => return Some(IgnoredWhy::LateralOffset),
+        "IBxy" | "IByz" | "IHxy" | "IHyz" => return Some(IgnoredWhy::OutOfPlaneProduct),
+        "IRzz" | "IFzz" => return Some(IgnoredWhy::WheelYawInertia),
+        "xcl" | "zcl" => return Some(IgnoredWhy::LeanPivot),
+        "v" => return Some(IgnoredWhy::Speed),
+        _ => {}
+    }
+    // Further bodies: D (flywheel), G (handlebar), S (fork) — m, x, y, z and the inertia
+    // components.
+    let mut chars = name.chars();
+    let first = chars.next()?;
+    let rest: String = chars.collect();
+    let body_of = |s: &str| matches!(s, "D" | "G" | "S");
+    let extra = match first {
+        'm' | 'x' | 'y' | 'z' => body_of(&rest),
+        'I' => rest.len() == 3 && body_of(&rest[..1]) && COMPONENTS.contains(&&rest[1..]),
+        _ => false,
+    };
+    extra.then_some(IgnoredWhy::ExtraBody)
+}
 
 fn key_index(name: &str) -> Option<usize> {
     BENCHMARK_KEYS.iter().position(|(k, _, _)| *k == name)
@@ -154,14 +298,10 @@ fn assemble(values: &[Option<f64>; 26], origin: &str) -> Result<WhippleBicycle, 
 
 fn unknown(origin: &str, key: &str) -> InputError {
     let known: Vec<&str> = BENCHMARK_KEYS.iter().map(|(k, _, _)| *k).collect();
-    let suggestion = known
-        .iter()
-        .find(|k| k.eq_ignore_ascii_case(key))
-        .map(|k| format!(" (did you mean `{k}`? names are case-sensitive)"))
-        .unwrap_or_default();
+    let suggestion = crate::hints::suggest(key, crate::hints::Parameterisation::Benchmark, &known);
     InputError::UnknownKey {
         origin: origin.to_string(),
-        key: key.to_string(),
+        key: crate::hints::shorten(key),
         suggestion,
         known: known.join(", "),
     }
@@ -187,7 +327,7 @@ pub fn parse_benchmark_toml(text: &str, origin: &str) -> Result<LoadedBenchmark,
             other => Err(InputError::NotAString {
                 origin: origin.to_string(),
                 key: key.clone(),
-                value: other.to_string(),
+                value: crate::hints::shorten(&other.to_string()),
                 example: format!("{other} m"),
             }),
         };
@@ -230,6 +370,9 @@ pub fn parse_benchmark_toml(text: &str, origin: &str) -> Result<LoadedBenchmark,
                         source,
                     }
                 })?;
+                if k == "lam" {
+                    crate::geometry::check_tilt(origin, "lam", v)?;
+                }
                 values[i] = Some(v);
             }
         }
@@ -280,6 +423,8 @@ pub fn parse_benchmark_toml(text: &str, origin: &str) -> Result<LoadedBenchmark,
         cornering_stiffness,
         origin: origin.to_string(),
         format: BenchmarkFormat::Toml,
+        remarks: Vec::new(),
+        geometry: None,
     })
 }
 
@@ -308,6 +453,7 @@ pub fn parse_bicycleparameters_text(
 ) -> Result<LoadedBenchmark, InputError> {
     let mut values = [None; 26];
     let mut uncertainties = Vec::new();
+    let mut remarks = Vec::new();
     for (n, raw) in text.lines().enumerate() {
         let line = raw.trim();
         if line.is_empty() || line.starts_with('#') {
@@ -323,14 +469,29 @@ pub fn parse_bicycleparameters_text(
             });
         };
         let key = key.trim();
-        let i = key_index(key).ok_or_else(|| unknown(origin, key))?;
-        if values[i].is_some() {
-            return Err(duplicate(origin, key));
-        }
         let (value, sigma) = match rest.split_once("+/-") {
             Some((v, s)) => (v, Some(s)),
             None => (rest, None),
         };
+        if let Some(why) = bicycleparameters_extra_key(key) {
+            if remarks
+                .iter()
+                .any(|r| matches!(r, Remark::Ignored { key: k, .. } if k == key))
+            {
+                return Err(duplicate(origin, key));
+            }
+            let value = number(origin, key, value, n + 1)?;
+            remarks.push(Remark::Ignored {
+                key: key.to_string(),
+                value,
+                why,
+            });
+            continue;
+        }
+        let i = key_index(key).ok_or_else(|| unknown(origin, key))?;
+        if values[i].is_some() {
+            return Err(duplicate(origin, key));
+        }
         values[i] = Some(number(origin, key, value, n + 1)?);
         if let Some(s) = sigma {
             let s = number(origin, key, s, n + 1)?;
@@ -350,6 +511,8 @@ pub fn parse_bicycleparameters_text(
         cornering_stiffness: None,
         origin: origin.to_string(),
         format: BenchmarkFormat::BicycleParametersText,
+        remarks,
+        geometry: None,
     })
 }
 
@@ -381,14 +544,19 @@ pub fn parse_bicycleparameters_yaml(
         .and_then(|v| v.as_hash())
         .ok_or_else(|| bad("no `values:` mapping".into()))?;
     let mut values = [None; 26];
+    let mut remarks = Vec::new();
     for (k, v) in values_map {
         let key = k
             .as_str()
             .ok_or_else(|| bad(format!("a key of `values` is not a name: {k:?}")))?;
-        if key == "v" {
+        let extra = bicycleparameters_extra_key(key);
+        if extra == Some(IgnoredWhy::Speed) {
             continue; // a speed, not a design parameter
         }
-        let i = key_index(key).ok_or_else(|| unknown(origin, key))?;
+        let i = match extra {
+            Some(_) => None,
+            None => Some(key_index(key).ok_or_else(|| unknown(origin, key))?),
+        };
         let x = match v {
             Yaml::Real(s) => s.parse::<f64>().ok(),
             Yaml::Integer(n) => Some(*n as f64),
@@ -396,7 +564,15 @@ pub fn parse_bicycleparameters_yaml(
         }
         .filter(|x| x.is_finite())
         .ok_or_else(|| bad(format!("`{key}`: {v:?} is not a finite number (SI units)")))?;
-        values[i] = Some(x);
+        match (i, extra) {
+            (Some(i), _) => values[i] = Some(x),
+            (None, Some(why)) => remarks.push(Remark::Ignored {
+                key: key.to_string(),
+                value: x,
+                why,
+            }),
+            (None, None) => {}
+        }
     }
     let description = get("description")
         .and_then(|d| d.as_str())
@@ -410,6 +586,8 @@ pub fn parse_bicycleparameters_yaml(
         cornering_stiffness: None,
         origin: origin.to_string(),
         format: BenchmarkFormat::BicycleParametersYaml,
+        remarks,
+        geometry: None,
     })
 }
 

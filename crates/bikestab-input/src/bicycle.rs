@@ -322,21 +322,6 @@ pub enum InputError {
     },
 }
 
-fn edit_distance(a: &str, b: &str) -> usize {
-    let b: Vec<char> = b.chars().collect();
-    let mut prev: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.chars().enumerate() {
-        let mut cur = vec![i + 1; b.len() + 1];
-        for (j, &cb) in b.iter().enumerate() {
-            cur[j + 1] = (prev[j] + usize::from(ca != cb))
-                .min(prev[j + 1] + 1)
-                .min(cur[j] + 1);
-        }
-        prev = cur;
-    }
-    prev[b.len()]
-}
-
 fn all_keys() -> Vec<&'static str> {
     KEYS.iter()
         .flat_map(|k| std::iter::once(k.key).chain(k.alias))
@@ -391,18 +376,13 @@ pub fn parse_bicycle(text: &str, origin: &str) -> Result<LoadedBicycle, InputErr
         if key == "name" || key == "notes" || known.contains(&key.as_str()) {
             continue;
         }
-        let best = known
-            .iter()
-            .chain(["name", "notes"].iter())
-            .map(|k| (edit_distance(key, k), *k))
-            .min();
-        let suggestion = match best {
-            Some((d, k)) if d <= 3 => format!(" (did you mean `{k}`?)"),
-            _ => String::new(),
-        };
+        let mut candidates = known.clone();
+        candidates.extend(["name", "notes"]);
+        let suggestion =
+            crate::hints::suggest(key, crate::hints::Parameterisation::Calspan, &candidates);
         return Err(InputError::UnknownKey {
             origin: origin.to_string(),
-            key: key.clone(),
+            key: crate::hints::shorten(key),
             suggestion,
             known: known.join(", "),
         });
@@ -414,7 +394,7 @@ pub fn parse_bicycle(text: &str, origin: &str) -> Result<LoadedBicycle, InputErr
             Some(other) => Err(InputError::NotAString {
                 origin: origin.to_string(),
                 key: key.to_string(),
-                value: other.to_string(),
+                value: crate::hints::shorten(&other.to_string()),
                 example: match other {
                     toml::Value::Integer(_) | toml::Value::Float(_) => {
                         let unit = units::unit_of(example_for(kind_of(key))).unwrap_or("");
@@ -492,8 +472,22 @@ pub fn parse_bicycle(text: &str, origin: &str) -> Result<LoadedBicycle, InputErr
         }
     };
     let tilt = match val("steer_axis_tilt") {
-        Some((v, "head_angle")) => std::f64::consts::FRAC_PI_2 - v,
-        Some((v, _)) => v,
+        Some((v, "head_angle")) => {
+            if v < std::f64::consts::FRAC_PI_4 {
+                return Err(InputError::Parameter {
+                    origin: origin.to_string(),
+                    key: "head_angle".into(),
+                    raw: format!("{:.4} deg", v.to_degrees()),
+                    si: format!("{v} rad"),
+                    allowed: format!("a head angle of 45 deg or more, from the horizontal (bicycles have 60-75 deg); did you mean steer_axis_tilt = \"{:.4} deg\", the angle from the vertical?", v.to_degrees()),
+                });
+            }
+            std::f64::consts::FRAC_PI_2 - v
+        }
+        Some((v, _)) => {
+            crate::geometry::check_tilt(origin, "steer_axis_tilt", v)?;
+            v
+        }
         None => 0.0,
     };
     let rider = match (

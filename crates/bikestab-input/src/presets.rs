@@ -125,6 +125,17 @@ pub fn load_bicycle(spec: &str) -> Result<LoadedBicycle, InputError> {
 /// The benchmark bicycle of Meijaard et al. (2007), Table 1.
 pub const BENCHMARK_PRESET: &str = include_str!("../presets/benchmark.toml");
 
+/// The benchmark bicycle of Meijaard et al. (2007), Table 1, in the geometry
+/// parameterisation (a bicycle as it is built).
+pub const BENCHMARK_GEOMETRY_PRESET: &str = include_str!("../presets/benchmark-geometry.toml");
+
+/// Presets beyond the Calspan eight, by name: (name, text). Each loads through
+/// [`parse_any`].
+pub const OTHER_PRESETS: [(&str, &str); 2] = [
+    ("benchmark", BENCHMARK_PRESET),
+    ("benchmark-geometry", BENCHMARK_GEOMETRY_PRESET),
+];
+
 /// A bicycle in either parameterisation.
 #[derive(Clone, Debug, PartialEq)]
 pub enum AnyBicycle {
@@ -158,11 +169,26 @@ impl AnyBicycle {
     }
 }
 
-/// `true` when a TOML text is in the benchmark parameterisation.
-fn is_benchmark_toml(text: &str) -> bool {
-    text.parse::<toml::Table>()
-        .map(|t| t.contains_key("parameterization") || t.contains_key("w"))
-        .unwrap_or(false)
+/// The TOML parameterisations.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum TomlForm {
+    Calspan,
+    Benchmark,
+    Geometry,
+}
+
+/// Which parameterisation a TOML text is in: `parameterization = "geometry"` is the
+/// geometry form; any other `parameterization` or a `w` key the benchmark one.
+fn toml_form(text: &str) -> TomlForm {
+    match text.parse::<toml::Table>() {
+        Ok(t) => match t.get("parameterization") {
+            Some(toml::Value::String(p)) if p == "geometry" => TomlForm::Geometry,
+            Some(_) => TomlForm::Benchmark,
+            None if t.contains_key("w") => TomlForm::Benchmark,
+            None => TomlForm::Calspan,
+        },
+        Err(_) => TomlForm::Calspan,
+    }
 }
 
 /// Parses text of any supported format; `origin` is its name in messages and decides the
@@ -180,12 +206,15 @@ pub fn parse_any(text: &str, origin: &str) -> Result<AnyBicycle, InputError> {
             crate::benchmark::parse_bicycleparameters_yaml(text, origin)?,
         ));
     }
-    if is_benchmark_toml(text) {
-        return Ok(AnyBicycle::Benchmark(
+    match toml_form(text) {
+        TomlForm::Geometry => Ok(AnyBicycle::Benchmark(crate::geometry::parse_geometry_toml(
+            text, origin,
+        )?)),
+        TomlForm::Benchmark => Ok(AnyBicycle::Benchmark(
             crate::benchmark::parse_benchmark_toml(text, origin)?,
-        ));
+        )),
+        TomlForm::Calspan => Ok(AnyBicycle::Calspan(parse_bicycle(text, origin)?)),
     }
-    Ok(AnyBicycle::Calspan(parse_bicycle(text, origin)?))
 }
 
 /// Loads `spec`, a path to a file of any supported format or a preset name (the Calspan
@@ -204,12 +233,18 @@ pub fn load_any(spec: &str) -> Result<AnyBicycle, InputError> {
             crate::benchmark::parse_benchmark_toml(BENCHMARK_PRESET, "preset:benchmark")?,
         ));
     }
+    if spec == "benchmark-geometry" {
+        return Ok(AnyBicycle::Benchmark(crate::geometry::parse_geometry_toml(
+            BENCHMARK_GEOMETRY_PRESET,
+            "preset:benchmark-geometry",
+        )?));
+    }
     match load_bicycle(spec) {
         Ok(b) => Ok(AnyBicycle::Calspan(b)),
         Err(InputError::NotFound { name, why, presets }) => Err(InputError::NotFound {
             name,
             why,
-            presets: format!("{presets}, benchmark"),
+            presets: format!("{presets}, benchmark, benchmark-geometry"),
         }),
         Err(e) => Err(e),
     }

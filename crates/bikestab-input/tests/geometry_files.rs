@@ -1,0 +1,271 @@
+//! The geometry parameterisation: the benchmark written as built reproduces Table 1 and its
+//! eigenvalues; estimates are reported and overridable; what is refused.
+
+use bikestab_input::{geometry_to_toml, load_any, parse_any, AnyBicycle, InputError, Remark};
+use bikestab_model::indices::{stability_indices, IndexSettings};
+use bikestab_model::model::Model;
+use bikestab_model::whipple::WhippleBicycle;
+use num_complex::Complex64;
+
+fn bench(b: AnyBicycle) -> bikestab_input::LoadedBenchmark {
+    match b {
+        AnyBicycle::Benchmark(b) => b,
+        AnyBicycle::Calspan(_) => panic!("expected a benchmark bicycle"),
+    }
+}
+
+fn rel(a: f64, b: f64) -> f64 {
+    (a - b).abs() / b.abs().max(f64::MIN_POSITIVE)
+}
+
+#[test]
+fn the_benchmark_as_built_is_table_1_to_1e_12() {
+    let g = bench(load_any("benchmark-geometry").unwrap());
+    // Every value but c is copied (decimal to double, exact as in the benchmark preset); c
+    // comes from the fork offset through two trigonometric products and a quotient: a few
+    // ulps. The issue's bound is 1e-12 relative.
+    for ((k, x), (_, y)) in g
+        .bike
+        .named()
+        .iter()
+        .zip(WhippleBicycle::BENCHMARK.named().iter())
+    {
+        assert!((x - y).abs() <= 1e-12 * y.abs(), "{k}: {x} vs {y}");
+    }
+    // The trail is computed and reported.
+    let t = g.geometry.as_ref().unwrap().trail;
+    assert!(rel(t.ground, 0.08) <= 1e-12);
+    assert!(rel(t.mechanical, 0.08 * (std::f64::consts::PI / 10.0).cos()) <= 1e-12);
+    assert!(g
+        .remark_lines()
+        .iter()
+        .any(|l| l.starts_with("trail (mechanical")));
+    // Nothing estimated but the tyres (which the paper does not have).
+    let estimated: Vec<&str> = g
+        .remarks
+        .iter()
+        .filter_map(|r| match r {
+            Remark::Estimated { key, .. } => Some(key.as_str()),
+            Remark::EstimatedInertia { key, .. } => Some(key.as_str()),
+            _ => None,
+        })
+        .collect();
+    assert_eq!(
+        estimated,
+        [
+            "tyres.front_cornering_stiffness",
+            "tyres.rear_cornering_stiffness"
+        ]
+    );
+}
+
+#[test]
+fn the_benchmark_as_built_has_table_2_eigenvalues_and_critical_speeds() {
+    // Meijaard et al. (2007) Table 2 (the spec's 14-digit values). The parameters differ from
+    // Table 1 by ulps in c, so the roots agree to ~1e-13; 1e-11 leaves room for the solver's
+    // own rounding (the model's tests hold it to 1e-12 on the exact parameters).
+    let g = bench(load_any("benchmark-geometry").unwrap());
+    let model = Model::whipple(g.bike).unwrap();
+    let table = [
+        (5.0, Complex64::new(-14.0783896927982, 0.0)),
+        (5.0, Complex64::new(-0.32286642900409, 0.0)),
+        (5.0, Complex64::new(-0.77534188219585, 4.46486771378823)),
+        (10.0, Complex64::new(-3.72016840437287, 10.90681139476287)),
+        (10.0, Complex64::new(0.16105338653172, 0.0)),
+    ];
+    for (v, want) in table {
+        let roots = model.roots(v).unwrap();
+        let best = roots
+            .as_slice()
+            .iter()
+            .map(|z| (z - want).norm() / want.norm())
+            .fold(f64::INFINITY, f64::min);
+        assert!(best <= 1e-11, "v = {v}: {want} off by {best:e}");
+    }
+    let ix = stability_indices(
+        &model,
+        &IndexSettings {
+            max_speed: 10.0,
+            ..IndexSettings::default()
+        },
+    )
+    .unwrap();
+    assert!(rel(ix.weave_speed.unwrap(), 4.29238253634111) <= 1e-11);
+    assert!(rel(ix.capsize_speed.unwrap(), 6.02426201538837) <= 1e-11);
+}
+
+const ROAD: &str = r#"
+parameterization = "geometry"
+name = "My road bike"
+wheelbase = "1000 mm"
+head_angle = "73 deg"
+fork_offset = "45 mm"
+[rear_wheel]
+size = "700x25c"
+mass = "1.0 kg"
+[front_wheel]
+radius = "336 mm"
+mass = "0.8 kg"
+[rear_frame]
+mass = "8 kg"
+cg_forward = "450 mm"
+cg_height = "550 mm"
+[front_assembly]
+mass = "2 kg"
+cg_forward = "950 mm"
+cg_height = "700 mm"
+[rider]
+mass = "75 kg"
+height = "1.78 m"
+posture = "road-hoods"
+[[body]]
+name = "front basket"
+part_of = "front_assembly"
+mass = "1.5 kg"
+cg_forward = "1100 mm"
+cg_height = "800 mm"
+"#;
+
+#[test]
+fn a_road_bike_as_built_loads_with_its_estimates_named() {
+    let b = bench(parse_any(ROAD, "road.toml").unwrap());
+    // 700x25c: BSD 622 mm / 2 + 25 mm = 336 mm.
+    assert!((b.bike.r_r - 0.336).abs() < 1e-15);
+    // Mass is conserved: frame 8 + rider 75 in B; fork 2 + basket 1.5 in H.
+    assert!((b.bike.m_b - 83.0).abs() < 1e-12);
+    assert!((b.bike.m_h - 3.5).abs() < 1e-12);
+    // The basket moves H's c.g. forward and up, by the mass-weighted mean.
+    let want_xh = (2.0 * 0.95 + 1.5 * 1.1) / 3.5;
+    assert!((b.bike.x_h - want_xh).abs() < 1e-15);
+    // Trail: (rF sin lam - offset) / cos lam, lam = 17 deg.
+    let lam = 17f64.to_radians();
+    let c = (0.336 * lam.sin() - 0.045) / lam.cos();
+    assert!((b.bike.c - c).abs() < 1e-15);
+    // Estimates named.
+    let lines = b.remark_lines().join("\n");
+    for key in [
+        "rear_wheel.radius",
+        "rear_wheel.spin_inertia",
+        "front_wheel.diametral_inertia",
+        "rear_frame.inertia",
+        "front_assembly.inertia",
+        "rider.cg_height",
+        "rider.inertia",
+        "tyres.front_cornering_stiffness",
+    ] {
+        assert!(
+            lines.contains(&format!("estimated {key} =")),
+            "{key} in\n{lines}"
+        );
+    }
+    assert!(lines.contains("body `front basket` is taken as a point mass"));
+    // Every estimate is overridable: giving the spin inertia removes its remark.
+    let given = ROAD.replace(
+        "[front_wheel]\nradius = \"336 mm\"",
+        "[front_wheel]\nradius = \"336 mm\"\nspin_inertia = \"0.09 kg*m^2\"",
+    );
+    let b2 = bench(parse_any(&given, "road.toml").unwrap());
+    assert_eq!(b2.bike.i_fyy, 0.09);
+    assert!(!b2
+        .remark_lines()
+        .join("\n")
+        .contains("front_wheel.spin_inertia"));
+    // A finite analysis.
+    let model = Model::whipple(b.bike).unwrap();
+    let ix = stability_indices(
+        &model,
+        &IndexSettings {
+            max_speed: 15.0,
+            ..IndexSettings::default()
+        },
+    )
+    .unwrap();
+    assert!(ix.weave_speed.is_some_and(|v| v.is_finite() && v > 0.0));
+    // Written back as read.
+    assert_eq!(geometry_to_toml(&b).as_deref(), Some(ROAD));
+    let again = bench(parse_any(&geometry_to_toml(&b).unwrap(), "again.toml").unwrap());
+    assert_eq!(again.bike, b.bike);
+}
+
+#[test]
+fn a_head_angle_given_as_tilt_is_an_error_that_asks() {
+    let t = ROAD.replace("head_angle = \"73 deg\"", "steer_axis_tilt = \"73 deg\"");
+    let e = parse_any(&t, "road.toml").unwrap_err().to_string();
+    assert!(e.contains("did you mean head_angle"), "{e}");
+    // The same in a Calspan file.
+    let calspan = bikestab_input::presets::PRESETS[0].text.replace(
+        "steer_axis_tilt = \"21 deg\"",
+        "steer_axis_tilt = \"73 deg\"",
+    );
+    assert!(calspan.contains("73 deg"));
+    let e = parse_any(&calspan, "c.toml").unwrap_err().to_string();
+    assert!(e.contains("did you mean head_angle"), "{e}");
+}
+
+#[test]
+fn fork_offset_in_a_calspan_file_points_to_the_geometry_form() {
+    let text = format!(
+        "{}fork_offset = \"43 mm\"\n",
+        bikestab_input::presets::PRESETS[0].text
+    );
+    let e = parse_any(&text, "c.toml").unwrap_err().to_string();
+    assert!(e.contains("parameterization = \"geometry\""), "{e}");
+    assert!(!e.contains("did you mean `fork_cg_offset`"), "{e}");
+}
+
+#[test]
+fn refusals_name_the_key() {
+    let cases = [
+        (
+            ROAD.replace("mass = \"1.0 kg\"", "mass = 1.0"),
+            "rear_wheel.mass",
+        ),
+        (
+            ROAD.replace("size = \"700x25c\"", "size = \"700x25q\""),
+            "rear_wheel.size",
+        ),
+        (
+            ROAD.replace("posture = \"road-hoods\"", "posture = \"slouch\""),
+            "rider.posture",
+        ),
+        (
+            ROAD.replace("part_of = \"front_assembly\"", "part_of = \"wheel\""),
+            "body[0].part_of",
+        ),
+        (
+            ROAD.replace("cg_height = \"550 mm\"", "cg_hieght = \"550 mm\""),
+            "rear_frame.cg_hieght",
+        ),
+        (ROAD.replace("fork_offset = \"45 mm\"", ""), "fork_offset"),
+    ];
+    for (text, key) in cases {
+        let e = parse_any(&text, "road.toml").unwrap_err();
+        assert!(e.to_string().contains(key), "{key}: {e}");
+        assert!(!matches!(e, InputError::Read { .. }));
+    }
+    // A typo inside a table is offered its table's key.
+    let e = parse_any(
+        &ROAD.replace("cg_height = \"550 mm\"", "cg_hieght = \"550 mm\""),
+        "r.toml",
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("did you mean `cg_height`"), "{e}");
+}
+
+#[test]
+fn tyre_sizes() {
+    use bikestab_input::geometry::wheel_radius_from_size as r;
+    // BSD / 2 + width, mm.
+    for (size, mm) in [
+        ("700x25c", 336.0),
+        ("25-622", 336.0),
+        ("622-25", 336.0),
+        ("650x38b", 330.0),
+        ("29x2.2", 311.0 + 2.2 * 25.4),
+        ("20x1.75", 203.0 + 1.75 * 25.4),
+    ] {
+        assert!((r(size).unwrap() - mm / 1000.0).abs() < 1e-12, "{size}");
+    }
+    assert!(r("big").is_err() && r("700x900c").is_err());
+}
