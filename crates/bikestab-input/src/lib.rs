@@ -11,10 +11,12 @@ pub mod benchmark;
 pub mod bicycle;
 pub mod geometry;
 pub mod hints;
+pub mod jbike6;
 pub mod presets;
 pub mod units;
 
 pub use benchmark::{benchmark_to_toml, BenchmarkFormat, IgnoredWhy, LoadedBenchmark, Remark};
 pub use bicycle::{load_file, parse_bicycle, to_toml, InputError, LoadedBicycle, UnitSystem};
 pub use geometry::{geometry_to_toml, parse_geometry_toml, LoadedGeometry};
+pub use jbike6::{parse_jbike6, to_jbike6};
 pub use presets::{load_any, load_bicycle, parse_any, AnyBicycle, Preset, PRESETS};

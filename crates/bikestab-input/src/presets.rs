@@ -193,13 +193,20 @@ fn toml_form(text: &str) -> TomlForm {
 
 /// Parses text of any supported format; `origin` is its name in messages and decides the
 /// format by extension (`.txt`: BicycleParameters text, `.yml`/`.yaml`: BicycleParameters
-/// YAML, anything else TOML, benchmark when it has `parameterization` or `w`).
+/// YAML, `.m`: a JBike6 `JBini_*.m` file, anything else TOML: the geometry form when
+/// `parameterization = "geometry"`, benchmark when it has another `parameterization` or
+/// `w`, else Calspan).
 pub fn parse_any(text: &str, origin: &str) -> Result<AnyBicycle, InputError> {
     let lower = origin.to_ascii_lowercase();
     if lower.ends_with(".txt") {
         return Ok(AnyBicycle::Benchmark(
             crate::benchmark::parse_bicycleparameters_text(text, origin)?,
         ));
+    }
+    if lower.ends_with(".m") {
+        return Ok(AnyBicycle::Benchmark(crate::jbike6::parse_jbike6(
+            text, origin,
+        )?));
     }
     if lower.ends_with(".yml") || lower.ends_with(".yaml") {
         return Ok(AnyBicycle::Benchmark(
@@ -222,10 +229,24 @@ pub fn parse_any(text: &str, origin: &str) -> Result<AnyBicycle, InputError> {
 pub fn load_any(spec: &str) -> Result<AnyBicycle, InputError> {
     let path = std::path::Path::new(spec);
     if path.exists() {
-        let text = std::fs::read_to_string(path).map_err(|source| InputError::Read {
+        let bytes = std::fs::read(path).map_err(|source| InputError::Read {
             path: spec.to_string(),
             source,
         })?;
+        let text = match String::from_utf8(bytes) {
+            Ok(t) => t,
+            // JBike6 files were written on Windows, often in Latin-1 (its comments have
+            // degree signs): each byte is its code point.
+            Err(e) if spec.to_ascii_lowercase().ends_with(".m") => {
+                e.into_bytes().into_iter().map(char::from).collect()
+            }
+            Err(e) => {
+                return Err(InputError::Read {
+                    path: spec.to_string(),
+                    source: std::io::Error::new(std::io::ErrorKind::InvalidData, e),
+                })
+            }
+        };
         return parse_any(&text, spec);
     }
     if spec == "benchmark" || spec == "meijaard2007" {
