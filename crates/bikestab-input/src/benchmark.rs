@@ -39,8 +39,11 @@ pub enum IgnoredWhy {
     OutOfPlaneProduct,
     /// `IRzz`, `IFzz`: BicycleParameters' linear model sets them equal to `IRxx`, `IFxx`.
     WheelYawInertia,
-    /// A further rigid body (D flywheel, G handlebar, S fork, …) that BicycleParameters'
-    /// `benchmark_par_to_canonical` does not use.
+    /// The handlebar G or the fork S measured separately: BicycleParameters combines them
+    /// into H when it computes the benchmark set, and its linear model uses H only.
+    HandlebarForkPart,
+    /// A further rigid body D (a flywheel) that BicycleParameters' linear model
+    /// (`benchmark_par_to_canonical`) does not use.
     ExtraBody,
     /// A point of the rider-lean model (`xcl`, `zcl`), not part of the Whipple model.
     LeanPivot,
@@ -55,7 +58,8 @@ impl IgnoredWhy {
             IgnoredWhy::LateralOffset => "a lateral offset of a c.g.; the linear Whipple model assumes the bicycle symmetric about its plane, so a non-zero value breaks that symmetry and cannot be represented (BicycleParameters' linear model ignores it too)",
             IgnoredWhy::OutOfPlaneProduct => "an out-of-plane product of inertia, zero for a bicycle symmetric about its plane; the linear model does not use it (nor does BicycleParameters')",
             IgnoredWhy::WheelYawInertia => "BicycleParameters' linear model (benchmark_par_to_canonical) sets IRzz = IRxx and IFzz = IFxx, ignoring the given value; bikestab does the same",
-            IgnoredWhy::ExtraBody => "a parameter of a further rigid body that BicycleParameters' linear model (benchmark_par_to_canonical) does not use; bikestab ignores it too, so the result equals BicycleParameters' Bicycle.eig",
+            IgnoredWhy::HandlebarForkPart => "a parameter of the handlebar (G) or fork (S) measured separately; the front frame H already holds the two combined, and BicycleParameters' linear model (benchmark_par_to_canonical) uses H only",
+            IgnoredWhy::ExtraBody => "a parameter of a further rigid body (D) that BicycleParameters' linear model (benchmark_par_to_canonical, used by Bicycle.eig) does not use; bikestab ignores it too, so a flywheel's mass and gyroscopic effect are not in the results",
             IgnoredWhy::LeanPivot => "a point of BicycleParameters' rider-lean model, not part of the Whipple model",
             IgnoredWhy::Speed => "a speed, not a design parameter",
         }
@@ -121,7 +125,11 @@ impl std::fmt::Display for Remark {
             ),
             Remark::Computed { what, value, unit } => write!(f, "{what} = {value:.6} {unit}"),
             Remark::Ignored { key, value, why } => {
-                write!(f, "ignored `{key}` = {value}: {}", why.describe())
+                write!(f, "ignored `{key}` = {value}: {}", why.describe())?;
+                if *why == IgnoredWhy::LateralOffset && *value != 0.0 {
+                    f.write_str(" — this value is not zero: the bicycle is not symmetric, and the results are those of its symmetric counterpart")?;
+                }
+                Ok(())
             }
             Remark::Assumed(text) => f.write_str(text),
         }
@@ -224,13 +232,16 @@ pub fn bicycleparameters_extra_key(name: &str) -> Option<IgnoredWhy> {
     let mut chars = name.chars();
     let first = chars.next()?;
     let rest: String = chars.collect();
-    let body_of = |s: &str| matches!(s, "D" | "G" | "S");
-    let extra = match first {
-        'm' | 'x' | 'y' | 'z' => body_of(&rest),
-        'I' => rest.len() == 3 && body_of(&rest[..1]) && COMPONENTS.contains(&&rest[1..]),
-        _ => false,
+    let body = match first {
+        'm' | 'x' | 'y' | 'z' => rest.as_str(),
+        'I' if rest.len() == 3 && rest.is_ascii() && COMPONENTS.contains(&&rest[1..]) => &rest[..1],
+        _ => return None,
     };
-    extra.then_some(IgnoredWhy::ExtraBody)
+    match body {
+        "G" | "S" => Some(IgnoredWhy::HandlebarForkPart),
+        "D" => Some(IgnoredWhy::ExtraBody),
+        _ => None,
+    }
 }
 
 fn key_index(name: &str) -> Option<usize> {

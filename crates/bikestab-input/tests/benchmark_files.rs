@@ -138,3 +138,62 @@ fn unknown_missing_and_bad_parameters_are_named() {
     );
     assert!(m.contains("only `benchmark`"), "{m}");
 }
+
+#[test]
+fn bicycleparameters_extra_keys_are_read_ignored_and_named() {
+    // BicycleParameters' files carry lateral offsets, wheel yaw inertias, separately measured
+    // handlebar (G) and fork (S), a flywheel D and the rider-lean point. Its linear model
+    // (bicycle.benchmark_par_to_canonical, which Bicycle.eig uses) reads only the 26 and sets
+    // IRzz = IRxx, IFzz = IFxx, so its eigenvalues are those of the 26: the same file without
+    // the extras must give bit-identical parameters, hence identical results.
+    let (text, path) = data("BrowserBenchmark.txt");
+    let plain = parse_bicycleparameters_text(&text, &path).unwrap();
+    let extras = "yB = 0.01+/-0.0\nyH = 0.0+/-0.0\nIRzz = 0.09+/-0.001\nIFzz = 0.08\nIBxy = 0.0\n\
+                  mD = 1.5+/-0.01\nxD = 0.9\nzD = -0.35\nIDxx = 0.02\nIDyy = 0.04\nIDzz = 0.02\n\
+                  mG = 2.3\nxG = 0.85\nzG = -1.0\nIGxx = 0.1\nIGxz = 0.01\nmS = 1.9\nxS = 1.0\n\
+                  zS = -0.6\nISyy = 0.2\nxcl = 0.3\nzcl = -0.5\n";
+    let with = parse_bicycleparameters_text(&format!("{text}{extras}"), &path).unwrap();
+    assert_eq!(with.bike, plain.bike);
+    let lines = with.remark_lines().join("\n");
+    for key in [
+        "yB", "IRzz", "IBxy", "mD", "IDyy", "mG", "IGxz", "ISyy", "xcl", "zcl",
+    ] {
+        assert!(
+            lines.contains(&format!("ignored `{key}`")),
+            "{key}:\n{lines}"
+        );
+    }
+    assert!(
+        lines.contains("not symmetric"),
+        "a non-zero yB says so:\n{lines}"
+    );
+    assert_eq!(with.remarks.len(), 22);
+    let settings = IndexSettings {
+        max_speed: 15.0,
+        ..IndexSettings::default()
+    };
+    let a = stability_indices(&Model::whipple(plain.bike).unwrap(), &settings).unwrap();
+    let b = stability_indices(&Model::whipple(with.bike).unwrap(), &settings).unwrap();
+    assert_eq!(a.weave_speed, b.weave_speed);
+    assert_eq!(a.capsize_speed, b.capsize_speed);
+    // A key BicycleParameters does not carry stays an error, as does a duplicate.
+    for bad in ["mQ = 1.0\n", "IDxy2 = 1\n", "yB = 0\nyB = 0\n"] {
+        assert!(
+            parse_bicycleparameters_text(&format!("{text}{bad}"), &path).is_err(),
+            "{bad}"
+        );
+    }
+    // The YAML sets likewise.
+    let (yaml, ypath) = data("benchmark-benchmark.yml");
+    let y_plain = parse_bicycleparameters_yaml(&yaml, &ypath).unwrap();
+    let y_with = parse_bicycleparameters_yaml(
+        &yaml.replace(
+            "values:\n",
+            "values:\n        yB: 0.0\n        IRzz: 0.0603\n        mD: 0.5\n",
+        ),
+        &ypath,
+    )
+    .unwrap();
+    assert_eq!(y_with.bike, y_plain.bike);
+    assert_eq!(y_with.remarks.len(), 3);
+}
