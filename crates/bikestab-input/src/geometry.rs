@@ -963,3 +963,66 @@ pub(crate) fn check_tilt(origin: &str, key: &str, tilt: f64) -> Result<(), Input
 pub fn geometry_to_toml(b: &LoadedBenchmark) -> Option<String> {
     b.geometry.as_ref().map(|g| g.source.clone())
 }
+
+/// Writes any benchmark bicycle in the geometry parameterisation, every value explicit and
+/// SI (shortest form that reads back to the same double): the rear frame is body B, the
+/// front assembly body H, the fork offset `r_F sin λ − c cos λ`; the tyres when known. For a
+/// bicycle read in the geometry form this "freezes" its estimates: reading the result back
+/// estimates nothing but what was estimated for the tyres when they were not known. Reading it
+/// back gives the same benchmark parameters, c to a few ulps (through the fork offset).
+pub fn benchmark_to_geometry_toml(b: &LoadedBenchmark) -> String {
+    let g = match &b.geometry {
+        Some(g) => g.geometry,
+        None => BicycleGeometry::from_whipple(&b.bike),
+    };
+    let n = |x: f64| format!("{x:?}");
+    let m = |x: f64| format!("\"{} m\"", n(x));
+    let kg = |x: f64| format!("\"{} kg\"", n(x));
+    let i = |x: f64| format!("\"{} kg*m^2\"", n(x));
+    let inertia = |t: Inertia| {
+        format!(
+            "{{ xx = {}, yy = {}, zz = {}, xz = {} }}",
+            i(t.xx),
+            i(t.yy),
+            i(t.zz),
+            i(t.xz)
+        )
+    };
+    let mut s = String::from(
+        "# bikestab bicycle file in the geometry parameterisation, written by bikestab (SI).\n",
+    );
+    s += "parameterization = \"geometry\"\n";
+    s += &format!("name = {}\n", toml::Value::String(b.name.clone()));
+    if let Some(notes) = &b.notes {
+        s += &format!("notes = {}\n", toml::Value::String(notes.clone()));
+    }
+    s += &format!("wheelbase = {}\n", m(g.wheelbase));
+    s += &format!("steer_axis_tilt = \"{} rad\"\n", n(g.steer_axis_tilt));
+    s += &format!("fork_offset = {}\n", m(g.fork_offset));
+    s += &format!("gravity = \"{} m/s^2\"\n", n(g.gravity));
+    for (key, w) in [("rear_wheel", g.rear_wheel), ("front_wheel", g.front_wheel)] {
+        s += &format!(
+            "\n[{key}]\nradius = {}\nmass = {}\nspin_inertia = {}\ndiametral_inertia = {}\n",
+            m(w.radius),
+            kg(w.mass),
+            i(w.spin_inertia),
+            i(w.diametral_inertia)
+        );
+    }
+    for (key, body) in [
+        ("rear_frame", g.rear_frame),
+        ("front_assembly", g.front_assembly),
+    ] {
+        s += &format!(
+            "\n[{key}]\nmass = {}\ncg_forward = {}\ncg_height = {}\ninertia = {}\n",
+            kg(body.mass),
+            m(body.x),
+            m(-body.z),
+            inertia(body.inertia)
+        );
+    }
+    if let Some((f, r)) = b.cornering_stiffness {
+        s += &format!("\n[tyres]\nfront_cornering_stiffness = \"{} N/rad\"\nrear_cornering_stiffness = \"{} N/rad\"\n", n(f), n(r));
+    }
+    s
+}

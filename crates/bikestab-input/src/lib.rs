@@ -19,7 +19,9 @@ pub mod units;
 
 pub use benchmark::{benchmark_to_toml, BenchmarkFormat, IgnoredWhy, LoadedBenchmark, Remark};
 pub use bicycle::{load_file, parse_bicycle, to_toml, InputError, LoadedBicycle, UnitSystem};
-pub use geometry::{geometry_to_toml, parse_geometry_toml, LoadedGeometry};
+pub use geometry::{
+    benchmark_to_geometry_toml, geometry_to_toml, parse_geometry_toml, LoadedGeometry,
+};
 pub use jbike6::{parse_jbike6, to_jbike6};
 pub use presets::{load_any, load_bicycle, parse_any, AnyBicycle, Preset, PRESETS};
 pub use templates::{template, Template};

@@ -524,10 +524,23 @@ pub fn parse_unit(unit: &str, text: &str) -> Result<(f64, Dim), QuantityError> {
     Ok((factor, dim))
 }
 
+/// Longest quantity text read, in characters.
+pub const MAX_QUANTITY_TEXT: usize = 100;
+
 /// Parses `"value unit"` as a quantity of `kind`, returning its SI value.
 pub fn parse_quantity(text: &str, kind: Kind) -> Result<f64, QuantityError> {
     let expected = kind.describe();
     let t = text.trim();
+    // Bounded work and bounded messages: no quantity is this long.
+    if t.chars().count() > MAX_QUANTITY_TEXT {
+        return Err(QuantityError::Malformed {
+            text: crate::hints::shorten(t),
+            why: format!(
+                "{} characters; a quantity (a number and its unit) has at most {MAX_QUANTITY_TEXT}",
+                t.chars().count()
+            ),
+        });
+    }
     let lower = t.to_ascii_lowercase();
     if lower.starts_with("nan")
         || lower.starts_with("inf")

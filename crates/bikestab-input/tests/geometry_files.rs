@@ -269,3 +269,76 @@ fn tyre_sizes() {
     }
     assert!(r("big").is_err() && r("700x900c").is_err());
 }
+
+#[test]
+fn long_keys_and_values_get_short_messages() {
+    // A 100 kB key and a 100 kB value: the messages stay short (keys and values are cut to
+    // 60 characters) and no edit distance is computed on the long key.
+    let long = "k".repeat(100_000);
+    let text = ROAD.replace(
+        "wheelbase = \"1000 mm\"",
+        &format!("{long} = \"1 m\"\nwheelbase = \"1000 mm\""),
+    );
+    let e = parse_any(&text, "road.toml").unwrap_err().to_string();
+    assert!(e.len() < 2_000, "{} bytes", e.len());
+    let text = ROAD.replace("1000 mm", &format!("1000 {}", "m".repeat(100_000)));
+    let e = parse_any(&text, "road.toml").unwrap_err().to_string();
+    assert!(
+        e.len() < 2_000 && e.contains("wheelbase"),
+        "{} bytes",
+        e.len()
+    );
+    let calspan = format!("{}{long} = 1\n", bikestab_input::presets::PRESETS[0].text);
+    let e = parse_any(&calspan, "c.toml").unwrap_err().to_string();
+    assert!(e.len() < 2_000, "{} bytes", e.len());
+}
+
+#[test]
+fn any_benchmark_bicycle_is_written_in_the_geometry_form_and_back() {
+    use bikestab_input::benchmark_to_geometry_toml;
+    // The benchmark preset, a BicycleParameters file, and a geometry bicycle with estimates.
+    let text = std::fs::read_to_string(format!(
+        "{}/tests/data/bicycleparameters/BrowserBenchmark.txt",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .unwrap();
+    for b in [
+        bench(load_any("benchmark").unwrap()),
+        bench(parse_any(&text, "BrowserBenchmark.txt").unwrap()),
+        bench(parse_any(ROAD, "road.toml").unwrap()),
+    ] {
+        let written = benchmark_to_geometry_toml(&b);
+        let back = bench(parse_any(&written, "written.toml").unwrap());
+        // Every value but c is written in the shortest exact form: bit-identical. c goes
+        // through the fork offset and back (two trigonometric products): a few ulps.
+        for ((k, x), (_, y)) in back.bike.named().iter().zip(b.bike.named().iter()) {
+            let tol = if *k == "c" { 1e-14 } else { 0.0 };
+            assert!(
+                (x - y).abs() <= tol * y.abs(),
+                "{}: {k}: {x} vs {y}",
+                b.name
+            );
+        }
+        // Only the tyres can be estimated on reading it back, and only if they were unknown.
+        let estimated = back
+            .remarks
+            .iter()
+            .filter(|r| {
+                matches!(
+                    r,
+                    Remark::Estimated { .. } | Remark::EstimatedInertia { .. }
+                )
+            })
+            .count();
+        assert_eq!(
+            estimated,
+            if b.cornering_stiffness.is_some() {
+                0
+            } else {
+                2
+            },
+            "{}",
+            b.name
+        );
+    }
+}
