@@ -344,7 +344,21 @@ pub fn parse_jbike6(text: &str, origin: &str) -> Result<LoadedBenchmark, InputEr
         }
     };
     let w = num("wheelbase")?;
-    let lambda = std::f64::consts::FRAC_PI_2 - num("head_angle")?;
+    let head = num("head_angle")?;
+    if !(head > 0.0 && head < std::f64::consts::PI) {
+        return Err(InputError::Parameter {
+            origin: origin.to_string(),
+            key: "head_angle".into(),
+            raw: format!("{head}"),
+            si: format!("{head} rad"),
+            allowed: if head > 3.5 && head < 180.0 {
+                format!("an angle in radians between 0 and pi (JBike6 files are in radians; {head} looks like degrees: {:.8} rad)", head.to_radians())
+            } else {
+                "an angle in radians between 0 and pi (JBike6 files are in radians)".to_string()
+            },
+        });
+    }
+    let lambda = std::f64::consts::FRAC_PI_2 - head;
     let c = num("trail")?;
     let body = |m: &str, x: &str, y: &str, i: &str, a: &str| -> Result<RigidBody, InputError> {
         let i = vec3(i)?;

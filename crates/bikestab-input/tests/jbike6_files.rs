@@ -7,12 +7,17 @@ use bikestab_model::indices::{stability_indices, IndexSettings};
 use bikestab_model::model::Model;
 use bikestab_model::whipple::WhippleBicycle;
 
+/// JBike6's example file for the benchmark bicycle, from the project's shared example data
+/// (`../shared/data/jbike6/`, beside the repository, as the issue names it). It is read there,
+/// not copied into the repository: JBike6's licence does not allow copies of its files.
 fn example() -> (String, String) {
     let path = format!(
-        "{}/tests/data/jbike6/JBini_Benchmark_Paper.m",
+        "{}/../../../shared/data/jbike6/JBini_Benchmark_Paper.m",
         env!("CARGO_MANIFEST_DIR")
     );
-    (std::fs::read_to_string(&path).unwrap(), path)
+    let text = std::fs::read_to_string(&path)
+        .unwrap_or_else(|e| panic!("the shared JBike6 example {path}: {e}"));
+    (text, path)
 }
 
 fn speeds(b: &WhippleBicycle) -> (f64, f64) {
