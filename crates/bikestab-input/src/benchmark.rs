@@ -165,6 +165,16 @@ impl LoadedBenchmark {
     pub fn remark_lines(&self) -> Vec<String> {
         self.remarks.iter().map(|r| r.to_string()).collect()
     }
+
+    /// The Calspan parameters by the benchmark → Calspan conversion, with the file's (or the
+    /// geometry form's estimated) cornering stiffnesses, else the conversion's default.
+    pub fn to_calspan(&self) -> bikestab_model::whipple::CalspanConversion {
+        let (f, r) = match self.cornering_stiffness {
+            Some((f, r)) => (Some(f), Some(r)),
+            None => (None, None),
+        };
+        bikestab_model::whipple::to_calspan(&self.bike, f, r)
+    }
 }
 
 /// The 26 names, in the paper's order, with what each is.
@@ -349,7 +359,8 @@ pub fn parse_benchmark_toml(text: &str, origin: &str) -> Result<LoadedBenchmark,
                     return Err(InputError::Toml {
                         origin: origin.to_string(),
                         message: format!(
-                            "parameterization = \"{p}\": only \"benchmark\" is read here"
+                            "parameterization = \"{}\": \"benchmark\" (the 25 parameters of Meijaard et al. 2007) or \"geometry\" (a bicycle as it is built); names are lower-case",
+                            crate::hints::shorten(&p)
                         ),
                     });
                 }

@@ -342,3 +342,35 @@ fn any_benchmark_bicycle_is_written_in_the_geometry_form_and_back() {
         );
     }
 }
+
+#[test]
+fn the_calspan_parameters_come_from_the_benchmark_conversion() {
+    // The geometry form's estimated tyres are the conversion's own default (-10 x static
+    // load per rad), so the benchmark as built converts to what Table 1 converts to with the
+    // default; only c differs, by ulps (1e-12 relative covers it).
+    let g = bench(load_any("benchmark-geometry").unwrap());
+    let ours = g.to_calspan();
+    let reference = bikestab_model::whipple::to_calspan(&WhippleBicycle::BENCHMARK, None, None);
+    let a = ours.bike;
+    let b = reference.bike;
+    for (k, x, y) in [
+        ("trail", a.trail, b.trail),
+        ("fork_cg_offset", a.fork_cg_offset, b.fork_cg_offset),
+        ("steer_inertia", a.steer_inertia, b.steer_inertia),
+        ("roll_inertia", a.roll_inertia, b.roll_inertia),
+        (
+            "front_cornering_stiffness",
+            a.front_cornering_stiffness,
+            b.front_cornering_stiffness,
+        ),
+        (
+            "rear_cornering_stiffness",
+            a.rear_cornering_stiffness,
+            b.rear_cornering_stiffness,
+        ),
+    ] {
+        assert!(rel(x, y) <= 1e-12, "{k}: {x} vs {y}");
+    }
+    // The trail shown is the Calspan model's t.
+    assert!(rel(g.geometry.unwrap().trail.mechanical, a.trail) <= 1e-15);
+}

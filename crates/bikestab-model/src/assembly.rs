@@ -806,4 +806,30 @@ mod tests {
         assert!((j1 - 0.34142135623731).abs() < 1e-12 && (j2 - 0.05857864376269).abs() < 1e-12);
         assert!(f.is_positive_definite());
     }
+    #[test]
+    fn standing_upright_the_rider_model_has_the_whole_body_cg_of_its_tables() {
+        // Trunk vertical and the feet straight below the hip: the two segments then sit where
+        // Winter's table puts them on a standing body, and the combined c.g. is
+        // 0.678 (0.530 + 0.626 x 0.288) + 0.322 (0.530 - 0.447 x 0.491) = 0.5816 of stature,
+        // written out here from the table's fractions (not through the module's code). The
+        // whole-body c.g. of a standing adult is usually quoted at 55-58 % of stature, which
+        // this two-segment reduction must land in.
+        let h = 1.8;
+        let p = RiderPlacement {
+            hip_x: 0.0,
+            hip_z: -0.530 * h,
+            foot_x: 0.0,
+            foot_z: -0.039 * h,
+            trunk_angle: std::f64::consts::FRAC_PI_2,
+        };
+        let r = rider_body(70.0, h, &p).unwrap();
+        let by_hand = 0.678 * (0.530 + 0.626 * 0.288) + 0.322 * (0.530 - 0.447 * 0.491);
+        assert!(
+            (-r.z / h - by_hand).abs() < 1e-12,
+            "{} vs {by_hand}",
+            -r.z / h
+        );
+        assert!((0.55..=0.59).contains(&by_hand));
+        assert!(r.x.abs() < 1e-15);
+    }
 }
