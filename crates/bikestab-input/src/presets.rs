@@ -125,6 +125,17 @@ pub fn load_bicycle(spec: &str) -> Result<LoadedBicycle, InputError> {
 /// The benchmark bicycle of Meijaard et al. (2007), Table 1.
 pub const BENCHMARK_PRESET: &str = include_str!("../presets/benchmark.toml");
 
+/// The benchmark bicycle of Meijaard et al. (2007), Table 1, in the geometry
+/// parameterisation (a bicycle as it is built).
+pub const BENCHMARK_GEOMETRY_PRESET: &str = include_str!("../presets/benchmark-geometry.toml");
+
+/// Presets beyond the Calspan eight, by name: (name, text). Each loads through
+/// [`parse_any`].
+pub const OTHER_PRESETS: [(&str, &str); 2] = [
+    ("benchmark", BENCHMARK_PRESET),
+    ("benchmark-geometry", BENCHMARK_GEOMETRY_PRESET),
+];
+
 /// A bicycle in either parameterisation.
 #[derive(Clone, Debug, PartialEq)]
 pub enum AnyBicycle {
@@ -158,16 +169,33 @@ impl AnyBicycle {
     }
 }
 
-/// `true` when a TOML text is in the benchmark parameterisation.
-fn is_benchmark_toml(text: &str) -> bool {
-    text.parse::<toml::Table>()
-        .map(|t| t.contains_key("parameterization") || t.contains_key("w"))
-        .unwrap_or(false)
+/// The TOML parameterisations.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum TomlForm {
+    Calspan,
+    Benchmark,
+    Geometry,
+}
+
+/// Which parameterisation a TOML text is in: `parameterization = "geometry"` is the
+/// geometry form; any other `parameterization` or a `w` key the benchmark one.
+fn toml_form(text: &str) -> TomlForm {
+    match text.parse::<toml::Table>() {
+        Ok(t) => match t.get("parameterization") {
+            Some(toml::Value::String(p)) if p == "geometry" => TomlForm::Geometry,
+            Some(_) => TomlForm::Benchmark,
+            None if t.contains_key("w") => TomlForm::Benchmark,
+            None => TomlForm::Calspan,
+        },
+        Err(_) => TomlForm::Calspan,
+    }
 }
 
 /// Parses text of any supported format; `origin` is its name in messages and decides the
 /// format by extension (`.txt`: BicycleParameters text, `.yml`/`.yaml`: BicycleParameters
-/// YAML, anything else TOML, benchmark when it has `parameterization` or `w`).
+/// YAML, `.m`: a JBike6 `JBini_*.m` file, anything else TOML: the geometry form when
+/// `parameterization = "geometry"`, benchmark when it has another `parameterization` or
+/// `w`, else Calspan).
 pub fn parse_any(text: &str, origin: &str) -> Result<AnyBicycle, InputError> {
     let lower = origin.to_ascii_lowercase();
     if lower.ends_with(".txt") {
@@ -175,17 +203,25 @@ pub fn parse_any(text: &str, origin: &str) -> Result<AnyBicycle, InputError> {
             crate::benchmark::parse_bicycleparameters_text(text, origin)?,
         ));
     }
+    if lower.ends_with(".m") {
+        return Ok(AnyBicycle::Benchmark(crate::jbike6::parse_jbike6(
+            text, origin,
+        )?));
+    }
     if lower.ends_with(".yml") || lower.ends_with(".yaml") {
         return Ok(AnyBicycle::Benchmark(
             crate::benchmark::parse_bicycleparameters_yaml(text, origin)?,
         ));
     }
-    if is_benchmark_toml(text) {
-        return Ok(AnyBicycle::Benchmark(
+    match toml_form(text) {
+        TomlForm::Geometry => Ok(AnyBicycle::Benchmark(crate::geometry::parse_geometry_toml(
+            text, origin,
+        )?)),
+        TomlForm::Benchmark => Ok(AnyBicycle::Benchmark(
             crate::benchmark::parse_benchmark_toml(text, origin)?,
-        ));
+        )),
+        TomlForm::Calspan => Ok(AnyBicycle::Calspan(parse_bicycle(text, origin)?)),
     }
-    Ok(AnyBicycle::Calspan(parse_bicycle(text, origin)?))
 }
 
 /// Loads `spec`, a path to a file of any supported format or a preset name (the Calspan
@@ -193,10 +229,24 @@ pub fn parse_any(text: &str, origin: &str) -> Result<AnyBicycle, InputError> {
 pub fn load_any(spec: &str) -> Result<AnyBicycle, InputError> {
     let path = std::path::Path::new(spec);
     if path.exists() {
-        let text = std::fs::read_to_string(path).map_err(|source| InputError::Read {
+        let bytes = std::fs::read(path).map_err(|source| InputError::Read {
             path: spec.to_string(),
             source,
         })?;
+        let text = match String::from_utf8(bytes) {
+            Ok(t) => t,
+            // JBike6 files were written on Windows, often in Latin-1 (its comments have
+            // degree signs): each byte is its code point.
+            Err(e) if spec.to_ascii_lowercase().ends_with(".m") => {
+                e.into_bytes().into_iter().map(char::from).collect()
+            }
+            Err(e) => {
+                return Err(InputError::Read {
+                    path: spec.to_string(),
+                    source: std::io::Error::new(std::io::ErrorKind::InvalidData, e),
+                })
+            }
+        };
         return parse_any(&text, spec);
     }
     if spec == "benchmark" || spec == "meijaard2007" {
@@ -204,12 +254,18 @@ pub fn load_any(spec: &str) -> Result<AnyBicycle, InputError> {
             crate::benchmark::parse_benchmark_toml(BENCHMARK_PRESET, "preset:benchmark")?,
         ));
     }
+    if spec == "benchmark-geometry" {
+        return Ok(AnyBicycle::Benchmark(crate::geometry::parse_geometry_toml(
+            BENCHMARK_GEOMETRY_PRESET,
+            "preset:benchmark-geometry",
+        )?));
+    }
     match load_bicycle(spec) {
         Ok(b) => Ok(AnyBicycle::Calspan(b)),
         Err(InputError::NotFound { name, why, presets }) => Err(InputError::NotFound {
             name,
             why,
-            presets: format!("{presets}, benchmark"),
+            presets: format!("{presets}, benchmark, benchmark-geometry"),
         }),
         Err(e) => Err(e),
     }
