@@ -1,748 +1,1314 @@
-//! Drawing with plotters, generic over the backend.
+//! Each figure kind, laid out (see [`crate::layout`]) and drawn into a [`Scene`].
 
+use crate::font;
+use crate::layout::*;
+use crate::scene::*;
 use crate::*;
-use plotters::coord::Shift;
-use plotters::prelude::*;
-use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 /// Okabe–Ito colours: orange, sky blue, bluish green, blue, vermillion, reddish purple,
 /// yellow, black.
-pub const PALETTE: [RGBColor; 8] = [
-    RGBColor(230, 159, 0),
-    RGBColor(86, 180, 233),
-    RGBColor(0, 158, 115),
-    RGBColor(0, 114, 178),
-    RGBColor(213, 94, 0),
-    RGBColor(204, 121, 167),
-    RGBColor(240, 228, 66),
-    RGBColor(0, 0, 0),
+pub const PALETTE: [Rgb; 8] = [
+    Rgb(230, 159, 0),
+    Rgb(86, 180, 233),
+    Rgb(0, 158, 115),
+    Rgb(0, 114, 178),
+    Rgb(213, 94, 0),
+    Rgb(204, 121, 167),
+    Rgb(240, 228, 66),
+    Rgb(0, 0, 0),
 ];
 
-const FONT: &str = "sans-serif";
-
-fn colour(i: usize) -> RGBColor {
-    PALETTE[i % PALETTE.len()]
+fn colour(i: usize) -> Rgba {
+    let c = PALETTE[i % PALETTE.len()];
+    Rgba(c.0, c.1, c.2, 1.0)
 }
 
-/// Registers the embedded font once.
-pub(crate) fn register_fonts() {
-    static ONCE: std::sync::Once = std::sync::Once::new();
-    ONCE.call_once(|| {
-        let bytes: &'static [u8] = include_bytes!("../fonts/DejaVuSans.ttf");
-        for style in [
-            FontStyle::Normal,
-            FontStyle::Bold,
-            FontStyle::Italic,
-            FontStyle::Oblique,
-        ] {
-            // Registration fails only for invalid font data, which the embedded file is not.
-            let _ = plotters::style::register_font(FONT, style, bytes);
+const GRID: Rgba = Rgba(232, 232, 232, 1.0);
+const FRAME: Rgba = Rgba(110, 110, 110, 1.0);
+const AXIS: Rgba = Rgba(90, 90, 90, 1.0);
+const NOTE: Rgba = Rgba(60, 60, 60, 1.0);
+const STABLE: Rgba = Rgba(0, 158, 115, 0.13);
+const UNDEFINED: Rgba = Rgba(224, 224, 224, 1.0);
+const HATCH: Rgba = Rgba(120, 120, 120, 1.0);
+
+/// The scene being drawn with the texts placed on it.
+pub(crate) struct Canvas {
+    pub scene: Scene,
+    pub placed: Placed,
+    /// Labels that found no free place and were left out.
+    pub dropped: Vec<String>,
+    pub fs: f64,
+}
+
+impl Canvas {
+    fn new(w: u32, h: u32) -> Canvas {
+        Canvas {
+            scene: Scene {
+                width: w,
+                height: h,
+                items: Vec::new(),
+            },
+            placed: Placed::default(),
+            dropped: Vec::new(),
+            fs: (13.0 * (h as f64 / 600.0).clamp(0.8, 2.0)).round(),
         }
-    });
-}
-
-fn err<E: std::fmt::Debug>(e: E) -> PlotError {
-    PlotError::Draw(format!("{e:?}"))
-}
-
-pub(crate) fn draw<DB: DrawingBackend>(fig: &Figure, backend: DB) -> Result<(), PlotError>
-where
-    DB::ErrorType: 'static,
-{
-    let root = backend.into_drawing_area();
-    root.fill(&WHITE).map_err(err)?;
-    match fig {
-        Figure::RootLocus(d) => root_locus(&root, d)?,
-        Figure::Eigenvalues(d) => eigenvalues(&root, d)?,
-        Figure::Bode(d) => bode(&root, d)?,
-        Figure::Response(d) => response(&root, d)?,
-        Figure::DesignChart(d) => design_chart(&root, d)?,
-        Figure::Map(d) => map(&root, d)?,
     }
-    root.present().map_err(err)
-}
-
-fn font_size(area_h: u32, base: f64) -> f64 {
-    (base * (area_h as f64 / 600.0).clamp(0.8, 2.0)).round()
-}
-
-/// Wraps `text` to lines of at most `width` characters, at spaces.
-fn wrap(text: &str, width: usize) -> Vec<String> {
-    let mut out = Vec::new();
-    for para in text.lines() {
-        let mut line = String::new();
-        for word in para.split(' ') {
-            if !line.is_empty() && line.chars().count() + 1 + word.chars().count() > width {
-                out.push(std::mem::take(&mut line));
-            }
-            if !line.is_empty() {
-                line.push(' ');
-            }
-            line.push_str(word);
+    /// Draws a text and records its box.
+    fn put(&mut self, t: Text, role: TextRole) {
+        if t.text.is_empty() {
+            return;
         }
-        out.push(line);
+        self.placed.add(&t.text, t.bounds(), role);
+        self.scene.text(t);
     }
-    out
-}
-
-/// Splits a title area and a note area off `area`; returns the plot area. The title's
-/// font shrinks to fit the width and the note wraps.
-fn frame<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
-    title: &str,
-    note: &str,
-) -> Result<DrawingArea<DB, Shift>, PlotError> {
-    let (w, h) = area.dim_in_pixel();
-    // DejaVu Sans averages about 0.58 em a character.
-    let fit = 0.95 * w as f64 / (0.58 * title.chars().count().max(1) as f64);
-    let fs = font_size(h, 18.0).min(fit).max(9.0);
-    let (top, rest) = area.split_vertically((fs * 2.0) as u32);
-    top.draw(&Text::new(
-        title.to_string(),
-        ((top.dim_in_pixel().0 / 2) as i32, (fs * 0.5) as i32),
-        (FONT, fs)
-            .into_font()
-            .style(FontStyle::Bold)
-            .color(&BLACK)
-            .pos(Pos::new(HPos::Center, VPos::Top)),
-    ))
-    .map_err(err)?;
-    if note.is_empty() {
-        return Ok(rest);
-    }
-    let nfs = font_size(h, 12.0);
-    let lines = wrap(note, ((w as f64 - 20.0) / (0.56 * nfs)).max(20.0) as usize);
-    let note_h = ((lines.len() as f64 + 0.6) * nfs * 1.3) as u32;
-    let (plot, bottom) = rest.split_vertically(rest.dim_in_pixel().1.saturating_sub(note_h));
-    for (i, l) in lines.iter().enumerate() {
-        bottom
-            .draw(&Text::new(
-                l.clone(),
-                (10, (i as f64 * nfs * 1.3 + 0.3 * nfs) as i32),
-                (FONT, nfs).into_font().color(&RGBColor(60, 60, 60)),
-            ))
-            .map_err(err)?;
-    }
-    Ok(plot)
-}
-
-fn in_view(p: (f64, f64), x: (f64, f64), y: (f64, f64)) -> bool {
-    p.0 >= x.0 && p.0 <= x.1 && p.1 >= y.0 && p.1 <= y.1
-}
-
-/// Runs of consecutive in-view points (plotters would squash the rest onto the border).
-fn runs(points: &[Option<(f64, f64)>], x: (f64, f64), y: (f64, f64)) -> Vec<Vec<(f64, f64)>> {
-    let mut out = Vec::new();
-    let mut cur = Vec::new();
-    for p in points {
-        match p {
-            Some(q) if q.0.is_finite() && q.1.is_finite() && in_view(*q, x, y) => cur.push(*q),
-            _ => {
-                if cur.len() > 1 {
-                    out.push(std::mem::take(&mut cur));
-                } else {
-                    cur.clear();
+    /// Places the first of `candidates` (each with a penalty) that collides with no text and
+    /// lies inside `within`, preferring little ink under it. Returns the index chosen.
+    fn place(
+        &mut self,
+        candidates: Vec<(Text, f64)>,
+        role: TextRole,
+        within: &Rect,
+        ink: Option<&Occupancy>,
+    ) -> Option<usize> {
+        let mut best: Option<(f64, usize)> = None;
+        for (k, (t, penalty)) in candidates.iter().enumerate() {
+            let b = t.bounds();
+            if !within.contains(&b) || !self.placed.free(&b) {
+                continue;
+            }
+            let cost = penalty + ink.map_or(0.0, |o| o.cost(&b) as f64 * 4.0);
+            if best.is_none_or(|(c, _)| cost < c) {
+                best = Some((cost, k));
+            }
+        }
+        match best {
+            Some((_, k)) => {
+                let t = candidates[k].0.clone();
+                self.put(t, role);
+                Some(k)
+            }
+            None => {
+                if let Some((t, _)) = candidates.first() {
+                    self.dropped.push(t.text.clone());
                 }
+                None
             }
         }
     }
-    if cur.len() > 1 {
-        out.push(cur);
+}
+
+/// The title on top (shrunk, then wrapped, to fit) and the note wrapped at the bottom;
+/// returns the area left between them.
+fn frame(c: &mut Canvas, title: &str, note: &str) -> Rect {
+    let (w, h) = (c.scene.width as f64, c.scene.height as f64);
+    let pad = (0.6 * c.fs).round();
+    let mut size = (c.fs * 1.3).round();
+    let avail = w - 2.0 * pad;
+    while size > 9.0 && font::width(title, size) > avail {
+        size -= 1.0;
+    }
+    let lines = wrap(title, size, avail);
+    let mut y = pad;
+    for l in &lines {
+        c.put(
+            Text::new(l.clone(), (w / 2.0, y), size, HAlign::Centre, VAlign::Top),
+            TextRole::Title,
+        );
+        y += size * 1.25;
+    }
+    let top = y + 0.3 * c.fs;
+    let nfs = (c.fs * 0.9).round();
+    let mut bottom = h - pad;
+    if !note.trim().is_empty() {
+        let lines = wrap(note, nfs, avail);
+        let lh = nfs * 1.3;
+        bottom = h - pad - lh * lines.len() as f64;
+        for (i, l) in lines.iter().enumerate() {
+            let mut t = Text::new(
+                l.clone(),
+                (pad, bottom + i as f64 * lh + 0.15 * nfs),
+                nfs,
+                HAlign::Left,
+                VAlign::Top,
+            );
+            t.colour = NOTE;
+            c.put(t, TextRole::Note);
+        }
+        bottom -= 0.3 * c.fs;
+    }
+    Rect::new(0.0, top, w, bottom.max(top + 10.0))
+}
+
+/// One axis as asked for.
+#[derive(Clone, Copy)]
+struct AxisSpec<'a> {
+    range: (f64, f64),
+    log: bool,
+    title: &'a str,
+    /// Draw the tick labels and the title.
+    labelled: bool,
+}
+
+/// The plot area of one panel with its scales and ticks.
+struct Axes {
+    area: Rect,
+    x: Scale,
+    y: Scale,
+    xt: Ticks,
+    yt: Ticks,
+}
+
+/// Space kept beside a plot area for a legend.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+struct Reserve {
+    right: f64,
+    top: f64,
+}
+
+/// The reserve of a panel below the first: the top strip belongs to the first panel only.
+fn below(r: Reserve) -> Reserve {
+    Reserve {
+        right: r.right,
+        top: 0.0,
+    }
+}
+
+fn ticks_for(a: &AxisSpec, pixels: f64, per_tick: f64) -> Ticks {
+    if a.log {
+        log_ticks(a.range.0, a.range.1)
+    } else {
+        linear_ticks(a.range.0, a.range.1, pixels, per_tick)
+    }
+}
+
+fn max_width(labels: &[String], fs: f64) -> f64 {
+    labels
+        .iter()
+        .map(|l| font::width(l, fs))
+        .fold(0.0, f64::max)
+}
+
+/// Lays out the axes in `cell`: margins come from the measured tick labels and titles, so
+/// nothing is clipped. `min_left` aligns panels stacked above each other.
+fn layout_axes(
+    cell: Rect,
+    x: &AxisSpec,
+    y: &AxisSpec,
+    fs: f64,
+    reserve: Reserve,
+    min_left: f64,
+) -> Axes {
+    let pad = 0.5 * fs;
+    let tick = 4.0;
+    let tfs = fs * 0.92;
+    let title_h = fs * (font::ASCENT + font::DESCENT);
+    let label_h = tfs * (font::ASCENT + font::DESCENT);
+    let top = cell.y0 + reserve.top + label_h * 0.6 + pad;
+    let bottom = cell.y1
+        - pad
+        - if x.labelled {
+            tick + 3.0 + label_h + 0.5 * fs + title_h
+        } else {
+            tick
+        };
+    let height = (bottom - top).max(20.0);
+    let yt = ticks_for(y, height, 3.2 * fs);
+    let ylw = if y.labelled {
+        max_width(&yt.labels, tfs)
+    } else {
+        0.0
+    };
+    let left = (cell.x0
+        + pad
+        + if y.labelled {
+            title_h + 0.6 * fs + ylw + tick + 3.0
+        } else {
+            tick
+        })
+    .max(min_left);
+    // Two passes: the x ticks depend on the width, the right margin on the last x label.
+    let mut right = cell.x1 - 1.2 * fs - reserve.right;
+    let mut xt = ticks_for(x, right - left, 7.0 * fs);
+    for _ in 0..2 {
+        let per = (max_width(&xt.labels, tfs) + 2.0 * fs).max(5.0 * fs);
+        let width = (right - left).max(20.0);
+        xt = ticks_for(x, width, per);
+        let sx = Scale {
+            lo: x.range.0,
+            hi: x.range.1,
+            p0: left,
+            p1: right,
+            log: x.log,
+        };
+        // The last label must not pass the cell's edge.
+        let overhang = xt
+            .values
+            .iter()
+            .zip(&xt.labels)
+            .map(|(v, l)| sx.map(*v) + font::width(l, tfs) / 2.0 - (cell.x1 - pad - reserve.right))
+            .fold(0.0, f64::max);
+        if overhang <= 0.0 {
+            break;
+        }
+        right -= overhang;
+    }
+    let area = Rect::new(left, top, right.max(left + 20.0), bottom.max(top + 20.0));
+    Axes {
+        x: Scale {
+            lo: x.range.0,
+            hi: x.range.1,
+            p0: area.x0,
+            p1: area.x1,
+            log: x.log,
+        },
+        y: Scale {
+            lo: y.range.0,
+            hi: y.range.1,
+            p0: area.y1,
+            p1: area.y0,
+            log: y.log,
+        },
+        area,
+        xt,
+        yt,
+    }
+}
+
+impl Axes {
+    fn px(&self, p: (f64, f64)) -> (f64, f64) {
+        (self.x.map(p.0), self.y.map(p.1))
+    }
+    /// Visible runs of a polyline in pixels, cut at the plot area's border.
+    fn runs(&self, points: &[Option<(f64, f64)>]) -> Vec<Vec<(f64, f64)>> {
+        let px: Vec<Option<(f64, f64)>> = points
+            .iter()
+            .map(|p| {
+                p.filter(|q| (!self.x.log || q.0 > 0.0) && (!self.y.log || q.1 > 0.0))
+                    .map(|q| self.px(q))
+                    .filter(|q| q.0.is_finite() && q.1.is_finite())
+            })
+            .collect();
+        clip_polyline(&px, &self.area)
+    }
+    fn inside(&self, p: (f64, f64)) -> bool {
+        let q = self.px(p);
+        q.0.is_finite()
+            && q.1.is_finite()
+            && q.0 >= self.area.x0
+            && q.0 <= self.area.x1
+            && q.1 >= self.area.y0
+            && q.1 <= self.area.y1
+    }
+}
+
+/// Grid, frame, ticks, tick labels and axis titles.
+fn draw_axes(c: &mut Canvas, a: &Axes, x: &AxisSpec, y: &AxisSpec) {
+    let fs = c.fs;
+    let tfs = fs * 0.92;
+    let r = a.area;
+    for v in a.xt.values.iter().chain(&a.xt.minor) {
+        let p = a.x.map(*v);
+        c.scene
+            .line(vec![(p, r.y0), (p, r.y1)], Stroke::solid(GRID, 1.0));
+    }
+    for v in &a.yt.values {
+        let p = a.y.map(*v);
+        c.scene
+            .line(vec![(r.x0, p), (r.x1, p)], Stroke::solid(GRID, 1.0));
+    }
+    c.scene.rect(r, None, Some(Stroke::solid(FRAME, 1.0)));
+    for (v, l) in a.xt.values.iter().zip(&a.xt.labels) {
+        let p = a.x.map(*v);
+        c.scene
+            .line(vec![(p, r.y1), (p, r.y1 + 4.0)], Stroke::solid(FRAME, 1.0));
+        if x.labelled {
+            c.put(
+                Text::new(l.clone(), (p, r.y1 + 7.0), tfs, HAlign::Centre, VAlign::Top),
+                TextRole::TickLabel,
+            );
+        }
+    }
+    for (v, l) in a.yt.values.iter().zip(&a.yt.labels) {
+        let p = a.y.map(*v);
+        c.scene
+            .line(vec![(r.x0 - 4.0, p), (r.x0, p)], Stroke::solid(FRAME, 1.0));
+        if y.labelled {
+            c.put(
+                Text::new(
+                    l.clone(),
+                    (r.x0 - 7.0, p),
+                    tfs,
+                    HAlign::Right,
+                    VAlign::Middle,
+                ),
+                TextRole::TickLabel,
+            );
+        }
+    }
+    if x.labelled {
+        let label_h = tfs * (font::ASCENT + font::DESCENT);
+        c.put(
+            Text::new(
+                x.title,
+                ((r.x0 + r.x1) / 2.0, r.y1 + 7.0 + label_h + 0.5 * fs),
+                fs,
+                HAlign::Centre,
+                VAlign::Top,
+            ),
+            TextRole::AxisTitle,
+        );
+    }
+    if y.labelled {
+        let ylw = max_width(&a.yt.labels, tfs);
+        let mut t = Text::new(
+            y.title,
+            (
+                r.x0 - 7.0 - ylw - 0.6 * fs - fs * font::DESCENT,
+                (r.y0 + r.y1) / 2.0,
+            ),
+            fs,
+            HAlign::Centre,
+            VAlign::Bottom,
+        );
+        t.vertical = true;
+        c.put(t, TextRole::AxisTitle);
+    }
+}
+
+/// What a legend entry shows.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Swatch {
+    Line(Rgba, f64, bool),
+    Fill(Rgba),
+    Dot(Rgba),
+    Cross(Rgba),
+    /// Text only.
+    Blank,
+}
+
+struct Legend {
+    entries: Vec<(String, Swatch)>,
+}
+
+impl Legend {
+    /// Width of one column: the widest entry with its swatch and padding.
+    fn column(&self, fs: f64) -> f64 {
+        let w = self
+            .entries
+            .iter()
+            .map(|(l, _)| font::width(l, fs))
+            .fold(0.0, f64::max);
+        w + 22.0 + 6.0 + fs
+    }
+    /// Size of the legend in `cols` columns.
+    fn size(&self, fs: f64, cols: usize) -> (f64, f64) {
+        let cols = cols.clamp(1, self.entries.len().max(1));
+        let rows = self.entries.len().div_ceil(cols);
+        (
+            cols as f64 * self.column(fs) + 12.0 - fs,
+            rows as f64 * fs * 1.35 + 10.0,
+        )
+    }
+    /// As many columns as fit in `width`.
+    fn cols_for(&self, fs: f64, width: f64) -> usize {
+        (((width - 12.0 + fs) / self.column(fs)).floor() as usize)
+            .clamp(1, self.entries.len().max(1))
+    }
+    fn is_empty(&self) -> bool {
+        self.entries.is_empty()
+    }
+}
+
+/// A free inside corner of one of the areas for a legend of `size` (no drawn data under it),
+/// in order: upper right, upper left, lower right, lower left.
+fn free_corner(areas: &[(&Rect, &Occupancy)], size: (f64, f64), placed: &Placed) -> Option<Rect> {
+    let m = 6.0;
+    for (r, occ) in areas {
+        if size.0 + 2.0 * m > r.width() || size.1 + 2.0 * m > r.height() {
+            continue;
+        }
+        for (right, top) in [(true, true), (false, true), (true, false), (false, false)] {
+            let x0 = if right { r.x1 - m - size.0 } else { r.x0 + m };
+            let y0 = if top { r.y0 + m } else { r.y1 - m - size.1 };
+            let b = Rect::new(x0, y0, x0 + size.0, y0 + size.1);
+            if occ.cost(&b.grow(3.0)) == 0 && placed.free(&b) {
+                return Some(b);
+            }
+        }
+    }
+    None
+}
+
+fn draw_swatch(c: &mut Canvas, s: Swatch, x: f64, y: f64) {
+    match s {
+        Swatch::Line(col, w, dashed) => {
+            let st = if dashed {
+                Stroke::dashed(col, w, (5.0, 3.0))
+            } else {
+                Stroke::solid(col, w.max(2.5))
+            };
+            c.scene.line(vec![(x, y), (x + 22.0, y)], st);
+        }
+        Swatch::Fill(col) => {
+            c.scene
+                .rect(Rect::new(x, y - 5.0, x + 22.0, y + 5.0), Some(col), None)
+        }
+        Swatch::Dot(col) => c.scene.circle((x + 11.0, y), 5.0, Some(col), None),
+        Swatch::Cross(col) => cross(c, (x + 11.0, y), 5.0, col),
+        Swatch::Blank => {}
+    }
+}
+
+fn draw_legend(c: &mut Canvas, l: &Legend, at: Rect, cols: usize) {
+    let fs = c.fs;
+    let cols = cols.clamp(1, l.entries.len().max(1));
+    let rows = l.entries.len().div_ceil(cols);
+    c.scene.rect(
+        at,
+        Some(Rgba::WHITE.alpha(0.92)),
+        Some(Stroke::solid(Rgba::grey(150), 1.0)),
+    );
+    c.placed.keep_out.push(at);
+    let cw = l.column(fs);
+    for (i, (label, s)) in l.entries.iter().enumerate() {
+        // Column-major order: read down each column.
+        let (col, row) = (i / rows, i % rows);
+        let x = at.x0 + 6.0 + col as f64 * cw;
+        let y = at.y0 + 5.0 + (row as f64 + 0.5) * fs * 1.35;
+        draw_swatch(c, *s, x, y);
+        c.put(
+            Text::new(
+                label.clone(),
+                (x + 28.0, y),
+                fs,
+                HAlign::Left,
+                VAlign::Middle,
+            ),
+            TextRole::Legend,
+        );
+    }
+}
+
+/// Room for a legend that found no free corner: a strip above the plot area, in as many
+/// columns as fit.
+fn outside_reserve(l: &Legend, cell: &Rect, fs: f64) -> Reserve {
+    let cols = l.cols_for(fs, cell.width() - 2.0 * fs);
+    let (_, h) = l.size(fs, cols);
+    Reserve {
+        right: 0.0,
+        top: h + 0.4 * fs,
+    }
+}
+
+fn outside_rect(l: &Legend, a: &Axes, cell: &Rect, fs: f64) -> (Rect, usize) {
+    let cols = l.cols_for(fs, cell.width() - 2.0 * fs);
+    let (w, h) = l.size(fs, cols);
+    let y0 = cell.y0 + 0.2 * fs;
+    // Centred over the plot area, within the cell.
+    let x0 = ((a.area.x0 + a.area.x1 - w) / 2.0)
+        .clamp(cell.x0 + 0.5 * fs, (cell.x1 - 0.5 * fs - w).max(cell.x0));
+    (Rect::new(x0, y0, x0 + w, y0 + h), cols)
+}
+
+fn hatched(c: &mut Canvas, r: &Rect) {
+    c.scene.rect(*r, Some(UNDEFINED), None);
+    // Lines x − y = k·s of one lattice for the whole canvas, so that neighbouring cells join.
+    let s = 6.0;
+    let k0 = ((r.x0 - r.y1) / s).floor() as i64;
+    let k1 = ((r.x1 - r.y0) / s).ceil() as i64;
+    for k in k0..=k1.min(k0 + 10_000) {
+        let d = k as f64 * s;
+        // Points (y + d, y) for y over the box, clipped.
+        if let Some((a, b)) = clip_segment((r.y0 + d, r.y0), (r.y1 + d, r.y1), r) {
+            c.scene.line(vec![a, b], Stroke::solid(HATCH, 0.8));
+        }
+    }
+}
+
+fn cross(c: &mut Canvas, p: (f64, f64), s: f64, col: Rgba) {
+    let st = Stroke::solid(col, 2.5);
+    c.scene
+        .line(vec![(p.0 - s, p.1 - s), (p.0 + s, p.1 + s)], st);
+    c.scene
+        .line(vec![(p.0 - s, p.1 + s), (p.0 + s, p.1 - s)], st);
+}
+
+/// Candidate places for a label beside a point marker of radius `r`: the eight directions
+/// at growing distances (the farther ones get a leader line and a higher penalty).
+fn around(text: &str, p: (f64, f64), r: f64, fs: f64) -> Vec<(Text, f64)> {
+    let mut out = Vec::new();
+    for (ring, d) in [(0.0, r + 2.0), (40.0, r + 1.2 * fs), (80.0, r + 2.6 * fs)] {
+        for (k, (dx, dy, h, v)) in [
+            (1.0, -1.0, HAlign::Left, VAlign::Bottom),
+            (1.0, 0.0, HAlign::Left, VAlign::Middle),
+            (1.0, 1.0, HAlign::Left, VAlign::Top),
+            (0.0, -1.0, HAlign::Centre, VAlign::Bottom),
+            (0.0, 1.0, HAlign::Centre, VAlign::Top),
+            (-1.0, -1.0, HAlign::Right, VAlign::Bottom),
+            (-1.0, 0.0, HAlign::Right, VAlign::Middle),
+            (-1.0, 1.0, HAlign::Right, VAlign::Top),
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            let f = if dx != 0.0 && dy != 0.0 { 0.75 } else { 1.0 };
+            out.push((
+                Text::new(text, (p.0 + dx * d * f, p.1 + dy * d * f), fs, h, v),
+                ring + k as f64,
+            ));
+        }
     }
     out
 }
+
+/// Places a marker's label; a label set away from its marker gets a thin leader line.
+fn label_marker(
+    c: &mut Canvas,
+    text: &str,
+    p: (f64, f64),
+    r: f64,
+    within: &Rect,
+    ink: &Occupancy,
+    halo: bool,
+) {
+    let fs = c.fs * 0.9;
+    let mut cands = around(text, p, r, fs);
+    for (t, _) in &mut cands {
+        t.halo = halo;
+    }
+    let far: Vec<bool> = cands.iter().map(|(_, pen)| *pen >= 40.0).collect();
+    if let Some(k) = c.place(cands, TextRole::MarkerLabel, within, Some(ink)) {
+        if far[k] {
+            if let Some(TextBox { rect, .. }) = c.placed.boxes.last() {
+                let q = (p.0.clamp(rect.x0, rect.x1), p.1.clamp(rect.y0, rect.y1));
+                c.scene
+                    .line(vec![p, q], Stroke::solid(Rgba::grey(120), 0.8));
+            }
+        }
+    }
+}
+
+fn curve_stroke(cv: &Curve, w: f64) -> Stroke {
+    if cv.dashed {
+        Stroke::dashed(colour(cv.colour), w, (6.0, 4.0))
+    } else {
+        Stroke::solid(colour(cv.colour), w)
+    }
+}
+
+fn curve_legend(curves: &[Curve], l: &mut Legend) {
+    for cv in curves {
+        if !cv.label.is_empty() && !l.entries.iter().any(|(e, _)| *e == cv.label) {
+            l.entries.push((
+                cv.label.clone(),
+                Swatch::Line(colour(cv.colour), 2.5, cv.dashed),
+            ));
+        }
+    }
+}
+
+/// The extent of finite data along one coordinate.
+fn extent(it: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
+    let (a, b) = it
+        .filter(|v| v.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(v), b.max(v))
+        });
+    (a <= b).then_some((a, b))
+}
+
+fn points_of<'a>(curves: &'a [Curve]) -> impl Iterator<Item = (f64, f64)> + 'a {
+    curves
+        .iter()
+        .flat_map(|c| c.points.iter().flatten().copied())
+}
+
+pub(crate) fn draw(fig: &Figure, notes: &Annotations, w: u32, h: u32) -> Result<Canvas, PlotError> {
+    // Legends first go inside, in an empty corner; when none is empty, the figure is laid out
+    // again with room for the legend outside. Two passes at most.
+    let mut reserve = None;
+    for _ in 0..2 {
+        let mut c = Canvas::new(w, h);
+        let fit = match fig {
+            Figure::RootLocus(d) => root_locus(&mut c, d, reserve)?,
+            Figure::Eigenvalues(d) => eigenvalues(&mut c, d, reserve)?,
+            Figure::Bode(d) => bode(&mut c, d, reserve)?,
+            Figure::Response(d) => response(&mut c, d, notes, reserve)?,
+            Figure::DesignChart(d) => design_chart(&mut c, d, reserve)?,
+            Figure::Map(d) => map(&mut c, d)?,
+        };
+        match fit {
+            None => return Ok(c),
+            Some(r) => reserve = Some(r),
+        }
+    }
+    Err(PlotError::Draw("the legend found no place".into()))
+}
+
+/// What a drawing pass reports: `None` when done, or the room its legend needs outside.
+type Pass = Result<Option<Reserve>, PlotError>;
 
 fn padded(r: (f64, f64)) -> (f64, f64) {
-    if r.1 > r.0 {
+    if r.1 > r.0 || !r.0.is_finite() || !r.1.is_finite() {
         r
     } else {
         (r.0 - 1.0, r.0 + 1.0)
     }
 }
 
-fn draw_curves<'a, DB: DrawingBackend + 'a>(
-    chart: &mut ChartContext<
-        'a,
-        DB,
-        Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
-    >,
-    curves: &[Curve],
-    x: (f64, f64),
-    y: (f64, f64),
-    width: u32,
-    legend: bool,
-) -> Result<(), PlotError>
-where
-    DB::ErrorType: 'static,
-{
-    let mut labelled = std::collections::HashSet::new();
-    for c in curves {
-        let col = colour(c.colour);
-        let style = ShapeStyle {
-            color: col.to_rgba(),
-            filled: false,
-            stroke_width: width,
-        };
-        for run in runs(&c.points, x, y) {
-            let s = if c.dashed {
-                chart
-                    .draw_series(DashedLineSeries::new(run, 6, 4, style))
-                    .map_err(err)?
-            } else {
-                chart
-                    .draw_series(LineSeries::new(run, style))
-                    .map_err(err)?
-            };
-            if legend && !c.label.is_empty() && labelled.insert(c.label.clone()) {
-                s.label(c.label.clone()).legend(move |(px, py)| {
-                    PathElement::new(
-                        vec![(px, py), (px + 20, py)],
-                        ShapeStyle {
-                            color: col.to_rgba(),
-                            filled: false,
-                            stroke_width: 3,
-                        },
-                    )
-                });
-            }
-        }
-    }
-    Ok(())
-}
-
-fn legend_box<'a, DB: DrawingBackend + 'a>(
-    chart: &mut ChartContext<
-        'a,
-        DB,
-        Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
-    >,
-    fs: f64,
-    pos: SeriesLabelPosition,
-) -> Result<(), PlotError>
-where
-    DB::ErrorType: 'static,
-{
-    chart
-        .configure_series_labels()
-        .position(pos)
-        .background_style(WHITE.mix(0.85))
-        .border_style(RGBColor(120, 120, 120))
-        .label_font((FONT, fs))
-        .draw()
-        .map_err(err)
-}
-
-type Chart<'a, DB> = ChartContext<
-    'a,
-    DB,
-    Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
->;
-
-/// A linear chart on `area` with labelled axes in the house style (`mesh`: light grid lines).
-#[allow(clippy::too_many_arguments)]
-fn linear_chart<'a, DB: DrawingBackend + 'a>(
-    area: &'a DrawingArea<DB, Shift>,
-    x: (f64, f64),
-    y: (f64, f64),
-    x_desc: &str,
-    y_desc: &str,
-    fs: f64,
-    (margin, y_label_em): (u32, f64),
-    mesh: bool,
-) -> Result<Chart<'a, DB>, PlotError>
-where
-    DB::ErrorType: 'static,
-{
-    let mut chart = ChartBuilder::on(area)
-        .margin(margin)
-        .x_label_area_size((fs * 3.0) as u32)
-        .y_label_area_size((fs * y_label_em) as u32)
-        .build_cartesian_2d(x.0..x.1, y.0..y.1)
-        .map_err(err)?;
-    let mut m = chart.configure_mesh();
-    m.x_desc(x_desc)
-        .y_desc(y_desc)
-        .label_style((FONT, fs))
-        .axis_desc_style((FONT, fs))
-        .light_line_style(RGBColor(235, 235, 235));
-    if !mesh {
-        m.disable_mesh();
-    }
-    m.draw().map_err(err)?;
-    Ok(chart)
-}
-
-fn root_locus<DB: DrawingBackend>(
-    root: &DrawingArea<DB, Shift>,
-    d: &RootLocus,
-) -> Result<(), PlotError>
-where
-    DB::ErrorType: 'static,
-{
+fn root_locus(c: &mut Canvas, d: &RootLocus, reserve: Option<Reserve>) -> Pass {
     if d.tracks
         .iter()
-        .all(|c| c.points.iter().all(|p| p.is_none()))
+        .all(|t| t.points.iter().all(|p| p.is_none()))
     {
         return Err(PlotError::Empty("no roots to draw".into()));
     }
-    let area = frame(root, &d.title, &d.note)?;
-    let (_, h) = area.dim_in_pixel();
-    let fs = font_size(h, 14.0);
-    let (x, y) = (padded(d.view.0), padded(d.view.1));
-    let mut chart = linear_chart(&area, x, y, "Re λ (1/s)", "Im λ (1/s)", fs, (12, 4.5), true)?;
-    // Axes through the origin.
-    let axis = ShapeStyle {
-        color: RGBColor(90, 90, 90).to_rgba(),
-        filled: false,
-        stroke_width: 1,
+    let (xr, yr) = (padded(d.view.0), padded(d.view.1));
+    check_view_against_data(
+        "root-locus view, real axis",
+        xr,
+        extent(points_of(&d.tracks).map(|p| p.0)),
+    )?;
+    check_view_against_data(
+        "root-locus view, imaginary axis",
+        yr,
+        extent(points_of(&d.tracks).map(|p| p.1)),
+    )?;
+    let cell = frame(c, &d.title, &d.note);
+    let x = AxisSpec {
+        range: xr,
+        log: false,
+        title: "Re λ (1/s)",
+        labelled: true,
     };
-    if x.0 < 0.0 && x.1 > 0.0 {
-        chart
-            .draw_series(LineSeries::new(vec![(0.0, y.0), (0.0, y.1)], axis))
-            .map_err(err)?;
+    let y = AxisSpec {
+        range: yr,
+        log: false,
+        title: "Im λ (1/s)",
+        labelled: true,
+    };
+    let a = layout_axes(cell, &x, &y, c.fs, reserve.unwrap_or_default(), 0.0);
+    draw_axes(c, &a, &x, &y);
+    let mut ink = Occupancy::new(a.area);
+    if xr.0 < 0.0 && xr.1 > 0.0 {
+        let p = a.x.map(0.0);
+        c.scene.line(
+            vec![(p, a.area.y0), (p, a.area.y1)],
+            Stroke::solid(AXIS, 1.0),
+        );
     }
-    if y.0 < 0.0 && y.1 > 0.0 {
-        chart
-            .draw_series(LineSeries::new(vec![(x.0, 0.0), (x.1, 0.0)], axis))
-            .map_err(err)?;
+    if yr.0 < 0.0 && yr.1 > 0.0 {
+        let p = a.y.map(0.0);
+        c.scene.line(
+            vec![(a.area.x0, p), (a.area.x1, p)],
+            Stroke::solid(AXIS, 1.0),
+        );
     }
-    draw_curves(&mut chart, &d.tracks, x, y, 2, true)?;
-    // Arrows toward increasing speed, about every eighth of each run.
-    for c in &d.tracks {
-        let col = colour(c.colour);
-        for run in runs(&c.points, x, y) {
-            let n = run.len();
-            let step = (n / 4).max(2);
-            let mut k = step / 2;
-            while k + 1 < n {
-                let (a, b) = (run[k], run[k + 1]);
-                let pa = chart.plotting_area().map_coordinate(&a);
-                let pb = chart.plotting_area().map_coordinate(&b);
-                let (dx, dy) = ((pb.0 - pa.0) as f64, (pb.1 - pa.1) as f64);
-                let len = (dx * dx + dy * dy).sqrt();
-                if len > 0.5 {
-                    let (ux, uy) = (dx / len, dy / len);
-                    let s = 7.0;
-                    let tip = (pb.0 as f64, pb.1 as f64);
-                    let left = (tip.0 - s * ux - 0.6 * s * uy, tip.1 - s * uy + 0.6 * s * ux);
-                    let right = (tip.0 - s * ux + 0.6 * s * uy, tip.1 - s * uy - 0.6 * s * ux);
-                    root.draw(&Polygon::new(
-                        vec![
-                            (tip.0 as i32, tip.1 as i32),
-                            (left.0 as i32, left.1 as i32),
-                            (right.0 as i32, right.1 as i32),
-                        ],
-                        col.filled(),
-                    ))
-                    .map_err(err)?;
+    for t in &d.tracks {
+        for run in a.runs(&t.points) {
+            ink.line(&run);
+            c.scene.line(run.clone(), curve_stroke(t, 2.0));
+            arrows(c, &run, colour(t.colour), &mut ink);
+        }
+    }
+    // Markers at (nearly) the same place and of the same colour share one label: "10, 20".
+    let mut groups: Vec<((f64, f64), usize, Vec<String>)> = Vec::new();
+    for m in d.markers.iter().filter(|m| a.inside(m.at)) {
+        let p = a.px(m.at);
+        c.scene
+            .circle(p, 5.0, None, Some(Stroke::solid(colour(m.colour), 2.0)));
+        ink.rect(&Rect::new(p.0 - 6.0, p.1 - 6.0, p.0 + 6.0, p.1 + 6.0));
+        match groups
+            .iter_mut()
+            .find(|g| g.1 == m.colour && (g.0 .0 - p.0).hypot(g.0 .1 - p.1) < 8.0)
+        {
+            Some(g) => {
+                if !g.2.contains(&m.label) {
+                    g.2.push(m.label.clone())
                 }
-                k += step;
             }
+            None => groups.push((p, m.colour, vec![m.label.clone()])),
         }
     }
-    for m in d.markers.iter().filter(|m| in_view(m.at, x, y)) {
-        let col = colour(m.colour);
-        chart
-            .draw_series(std::iter::once(Circle::new(
-                m.at,
-                5,
-                ShapeStyle {
-                    color: col.to_rgba(),
-                    filled: false,
-                    stroke_width: 2,
-                },
-            )))
-            .map_err(err)?;
-        chart
-            .draw_series(std::iter::once(Text::new(
-                m.label.clone(),
-                m.at,
-                (FONT, fs * 0.9)
-                    .into_font()
-                    .color(&BLACK)
-                    .pos(Pos::new(HPos::Left, VPos::Bottom)),
-            )))
-            .map_err(err)?;
+    let mut legend = Legend {
+        entries: Vec::new(),
+    };
+    curve_legend(&d.tracks, &mut legend);
+    if let Some(r) = legend_place(c, &legend, &[(&a.area, &ink)], &a, &cell, reserve) {
+        return Ok(Some(r));
     }
-    legend_box(&mut chart, fs, SeriesLabelPosition::UpperLeft)
+    for (p, _, labels) in &groups {
+        label_marker(c, &labels.join(", "), *p, 5.0, &a.area, &ink, false);
+    }
+    Ok(None)
 }
 
-fn eigenvalues<DB: DrawingBackend>(
-    root: &DrawingArea<DB, Shift>,
-    d: &Eigenvalues,
-) -> Result<(), PlotError>
-where
-    DB::ErrorType: 'static,
-{
-    let area = frame(root, &d.title, &d.note)?;
-    let (_, h) = area.dim_in_pixel();
-    let fs = font_size(h, 13.0);
-    let (upper, lower) = area.split_vertically(h / 2);
+/// Places the legend in a free corner, or outside when `reserve` says so; returns the room
+/// it needs when it fits nowhere inside on a first pass.
+fn legend_place(
+    c: &mut Canvas,
+    legend: &Legend,
+    areas: &[(&Rect, &Occupancy)],
+    a: &Axes,
+    cell: &Rect,
+    reserve: Option<Reserve>,
+) -> Option<Reserve> {
+    if legend.is_empty() {
+        return None;
+    }
+    let size = legend.size(c.fs, 1);
+    match reserve {
+        Some(_) => {
+            let (at, cols) = outside_rect(legend, a, cell, c.fs);
+            draw_legend(c, legend, at, cols);
+            None
+        }
+        None => match free_corner(areas, size, &c.placed) {
+            Some(at) => {
+                draw_legend(c, legend, at, 1);
+                None
+            }
+            None => Some(outside_reserve(legend, cell, c.fs)),
+        },
+    }
+}
+
+fn arrows(c: &mut Canvas, run: &[(f64, f64)], col: Rgba, ink: &mut Occupancy) {
+    // Arrowheads about every quarter of the run's length, toward its end.
+    let len: f64 = run
+        .windows(2)
+        .map(|w| (w[1].0 - w[0].0).hypot(w[1].1 - w[0].1))
+        .sum();
+    if len < 40.0 {
+        return;
+    }
+    let every = (len / 4.0).max(60.0);
+    let mut next = every / 2.0;
+    let mut s = 0.0;
+    for w in run.windows(2) {
+        let (p, q) = (w[0], w[1]);
+        let l = (q.0 - p.0).hypot(q.1 - p.1);
+        while l > 0.0 && s + l >= next {
+            let t = (next - s) / l;
+            let tip = (p.0 + t * (q.0 - p.0), p.1 + t * (q.1 - p.1));
+            let (ux, uy) = ((q.0 - p.0) / l, (q.1 - p.1) / l);
+            let k = 7.0;
+            let left = (
+                tip.0 - k * ux - 0.55 * k * uy,
+                tip.1 - k * uy + 0.55 * k * ux,
+            );
+            let right = (
+                tip.0 - k * ux + 0.55 * k * uy,
+                tip.1 - k * uy - 0.55 * k * ux,
+            );
+            c.scene.polygon(vec![tip, left, right], col, None);
+            ink.rect(&Rect::new(
+                tip.0 - 5.0,
+                tip.1 - 5.0,
+                tip.0 + 5.0,
+                tip.1 + 5.0,
+            ));
+            next += every;
+        }
+        s += l;
+    }
+}
+
+fn eigenvalues(c: &mut Canvas, d: &Eigenvalues, reserve: Option<Reserve>) -> Pass {
     let sx = padded(d.speed_range);
-    for (panel, curves, yr, ydesc) in [
-        (&upper, &d.real, padded(d.real_range), "Re λ (1/s)"),
-        (
-            &lower,
-            &d.frequency,
-            padded(d.frequency_range),
-            "frequency |λ|/2π (Hz)",
-        ),
+    let rr = padded(d.real_range);
+    let fr = padded(d.frequency_range);
+    check_view_against_data("speed range", sx, extent(points_of(&d.real).map(|p| p.0)))?;
+    check_view_against_data(
+        "real-part range",
+        rr,
+        extent(points_of(&d.real).map(|p| p.1)),
+    )?;
+    check_view_against_data(
+        "frequency range",
+        fr,
+        extent(points_of(&d.frequency).map(|p| p.1)),
+    )?;
+    let cell = frame(c, &d.title, &d.note);
+    let mid = (cell.y0 + cell.y1) / 2.0;
+    let upper = Rect::new(cell.x0, cell.y0, cell.x1, mid);
+    let lower = Rect::new(cell.x0, mid, cell.x1, cell.y1);
+    let x_top = AxisSpec {
+        range: sx,
+        log: false,
+        title: &d.speed_label,
+        labelled: true,
+    };
+    let x_bottom = x_top;
+    let y_real = AxisSpec {
+        range: rr,
+        log: false,
+        title: "Re λ (1/s)",
+        labelled: true,
+    };
+    let y_freq = AxisSpec {
+        range: fr,
+        log: false,
+        title: "frequency |λ|/2π (Hz)",
+        labelled: true,
+    };
+    let res = reserve.unwrap_or_default();
+    let top_res = res;
+    let bottom_res = below(res);
+    let a0 = layout_axes(upper, &x_top, &y_real, c.fs, top_res, 0.0);
+    let a1 = layout_axes(lower, &x_bottom, &y_freq, c.fs, bottom_res, 0.0);
+    let left = a0.area.x0.max(a1.area.x0);
+    let a0 = layout_axes(upper, &x_top, &y_real, c.fs, top_res, left);
+    let a1 = layout_axes(lower, &x_bottom, &y_freq, c.fs, bottom_res, left);
+    let mut inks = Vec::new();
+    let mut curve_ink = Occupancy::new(a0.area);
+    for (a, curves, xs, ys) in [
+        (&a0, &d.real, &x_top, &y_real),
+        (&a1, &d.frequency, &x_bottom, &y_freq),
     ] {
-        let mut chart = linear_chart(
-            panel,
-            sx,
-            yr,
-            d.speed_label.as_str(),
-            ydesc,
-            fs,
-            (10, 4.5),
-            true,
-        )?;
-        for &(a, b) in &d.shaded {
-            let (a, b) = (a.max(sx.0), b.min(sx.1));
-            if b > a {
-                chart
-                    .draw_series(std::iter::once(Rectangle::new(
-                        [(a, yr.0), (b, yr.1)],
-                        RGBColor(0, 158, 115).mix(0.12).filled(),
-                    )))
-                    .map_err(err)?;
+        for &(lo, hi) in &d.shaded {
+            let (lo, hi) = (lo.max(sx.0), hi.min(sx.1));
+            if hi > lo {
+                c.scene.rect(
+                    Rect::new(a.x.map(lo), a.area.y0, a.x.map(hi), a.area.y1),
+                    Some(STABLE),
+                    None,
+                );
             }
         }
-        if yr.0 < 0.0 && yr.1 > 0.0 {
-            chart
-                .draw_series(LineSeries::new(
-                    vec![(sx.0, 0.0), (sx.1, 0.0)],
-                    ShapeStyle {
-                        color: RGBColor(90, 90, 90).to_rgba(),
-                        filled: false,
-                        stroke_width: 1,
-                    },
-                ))
-                .map_err(err)?;
+        draw_axes(c, a, xs, ys);
+        let mut ink = Occupancy::new(a.area);
+        if ys.range.0 < 0.0 && ys.range.1 > 0.0 {
+            let p = a.y.map(0.0);
+            c.scene.line(
+                vec![(a.area.x0, p), (a.area.x1, p)],
+                Stroke::solid(AXIS, 1.0),
+            );
         }
-        draw_curves(&mut chart, curves, sx, yr, 2, std::ptr::eq(curves, &d.real))?;
-        for (i, m) in d.marks.iter().enumerate() {
-            if m.at < sx.0 || m.at > sx.1 {
-                continue;
-            }
-            chart
-                .draw_series(DashedLineSeries::new(
-                    vec![(m.at, yr.0), (m.at, yr.1)],
-                    5,
-                    4,
-                    ShapeStyle {
-                        color: RGBColor(60, 60, 60).to_rgba(),
-                        filled: false,
-                        stroke_width: 1,
-                    },
-                ))
-                .map_err(err)?;
-            if std::ptr::eq(curves, &d.real) {
-                let yl = yr.1 - (yr.1 - yr.0) * (0.06 + 0.07 * (i % 4) as f64);
-                chart
-                    .draw_series(std::iter::once(Text::new(
-                        m.label.clone(),
-                        (m.at, yl),
-                        (FONT, fs * 0.9)
-                            .into_font()
-                            .color(&BLACK)
-                            .pos(Pos::new(HPos::Left, VPos::Center)),
-                    )))
-                    .map_err(err)?;
+        for m in d
+            .marks
+            .iter()
+            .filter(|m| m.at.is_finite() && m.at >= sx.0 && m.at <= sx.1)
+        {
+            let p = a.x.map(m.at);
+            c.scene.line(
+                vec![(p, a.area.y0), (p, a.area.y1)],
+                Stroke::dashed(Rgba::grey(60), 1.0, (5.0, 4.0)),
+            );
+            ink.line(&[(p, a.area.y0), (p, a.area.y1)]);
+        }
+        for cv in curves {
+            for run in a.runs(&cv.points) {
+                ink.line(&run);
+                if std::ptr::eq(a, &a0) {
+                    curve_ink.line(&run);
+                }
+                c.scene.line(run, curve_stroke(cv, 2.0));
             }
         }
-        if std::ptr::eq(curves, &d.real) {
-            legend_box(&mut chart, fs, SeriesLabelPosition::LowerRight)?;
-        }
+        inks.push(ink);
     }
-    Ok(())
+    let mut legend = Legend {
+        entries: Vec::new(),
+    };
+    curve_legend(&d.real, &mut legend);
+    curve_legend(&d.frequency, &mut legend);
+    let areas = [(&a0.area, &inks[0]), (&a1.area, &inks[1])];
+    if let Some(r) = legend_place(c, &legend, &areas, &a0, &upper, reserve) {
+        return Ok(Some(r));
+    }
+    // Mark labels at the top of the upper panel, beside their line, in the first free row.
+    let fs = c.fs * 0.9;
+    let mut marks: Vec<&SpeedMark> = d
+        .marks
+        .iter()
+        .filter(|m| m.at.is_finite() && m.at >= sx.0 && m.at <= sx.1)
+        .collect();
+    marks.sort_by(|a, b| a.at.total_cmp(&b.at));
+    for m in marks {
+        let p = a0.x.map(m.at);
+        let mut cands = Vec::new();
+        for row in 0..8 {
+            let y = a0.area.y0 + 4.0 + row as f64 * fs * 1.3;
+            let pen = row as f64 * 3.0;
+            cands.push((
+                Text::new(m.label.clone(), (p + 4.0, y), fs, HAlign::Left, VAlign::Top),
+                pen,
+            ));
+            cands.push((
+                Text::new(
+                    m.label.clone(),
+                    (p - 4.0, y),
+                    fs,
+                    HAlign::Right,
+                    VAlign::Top,
+                ),
+                pen + 1.0,
+            ));
+        }
+        for (t, _) in &mut cands {
+            t.halo = true;
+        }
+        // Labels may cross the dashed mark lines (their halo keeps them legible), not the curves.
+        c.place(cands, TextRole::Mark, &a0.area, Some(&curve_ink));
+    }
+    Ok(None)
 }
 
-fn bode<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, d: &Bode) -> Result<(), PlotError>
-where
-    DB::ErrorType: 'static,
-{
-    let area = frame(root, &d.title, "")?;
-    let (_, h) = area.dim_in_pixel();
-    let fs = font_size(h, 13.0);
-    let (upper, lower) = area.split_vertically(h / 2);
+fn bode(c: &mut Canvas, d: &Bode, reserve: Option<Reserve>) -> Pass {
     let (f0, f1) = d.frequency_range;
-    if !(f0 > 0.0 && f1 > f0) {
-        return Err(PlotError::Empty(
-            "the frequency range must be positive and increasing".into(),
-        ));
+    if !(f0 > 0.0 && f1 > f0 && f0.is_finite() && f1.is_finite() && f1 / f0 <= 1e24) {
+        return Err(PlotError::InvalidRange {
+            what: "frequency range (Hz)".into(),
+            lo: f0,
+            hi: f1,
+            reason: "it must be positive, increasing and span at most 24 decades".into(),
+        });
     }
-    for (panel, curves, ydesc) in [
-        (&upper, &d.magnitude, d.magnitude_label.as_str()),
-        (&lower, &d.phase, "phase (deg)"),
-    ] {
-        let ys: Vec<f64> = curves
-            .iter()
-            .flat_map(|c| c.points.iter().flatten().map(|p| p.1))
-            .filter(|v| v.is_finite())
-            .collect();
-        if ys.is_empty() {
-            return Err(PlotError::Empty("no frequency response".into()));
-        }
-        let (lo, hi) = ys
-            .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
-                (a.min(v), b.max(v))
-            });
-        let pad = ((hi - lo) * 0.05).max(1.0);
-        let yr = (lo - pad, hi + pad);
-        let mut chart = ChartBuilder::on(panel)
-            .margin(10)
-            .x_label_area_size((fs * 3.0) as u32)
-            .y_label_area_size((fs * 4.5) as u32)
-            .build_cartesian_2d((f0..f1).log_scale(), yr.0..yr.1)
-            .map_err(err)?;
-        chart
-            .configure_mesh()
-            .x_desc("frequency (Hz)")
-            .y_desc(ydesc)
-            .label_style((FONT, fs))
-            .axis_desc_style((FONT, fs))
-            .light_line_style(RGBColor(235, 235, 235))
-            .draw()
-            .map_err(err)?;
-        let mut first = std::collections::HashSet::new();
-        for c in curves {
-            let col = colour(c.colour);
-            let pts: Vec<(f64, f64)> = c
-                .points
-                .iter()
-                .flatten()
-                .copied()
-                .filter(|p| p.0 >= f0 && p.0 <= f1 && p.1.is_finite())
-                .collect();
-            let s = chart
-                .draw_series(LineSeries::new(
-                    pts,
-                    ShapeStyle {
-                        color: col.to_rgba(),
-                        filled: false,
-                        stroke_width: 2,
-                    },
-                ))
-                .map_err(err)?;
-            if first.insert(c.label.clone()) {
-                s.label(c.label.clone()).legend(move |(px, py)| {
-                    PathElement::new(
-                        vec![(px, py), (px + 20, py)],
-                        ShapeStyle {
-                            color: col.to_rgba(),
-                            filled: false,
-                            stroke_width: 3,
-                        },
-                    )
-                });
+    let in_range = |cs: &[Curve]| {
+        extent(
+            cs.iter()
+                .flat_map(|c| c.points.iter().flatten())
+                .filter(|p| p.0 >= f0 && p.0 <= f1)
+                .map(|p| p.1),
+        )
+    };
+    let pad = |r: Option<(f64, f64)>, what: &str| -> Result<(f64, f64), PlotError> {
+        let (lo, hi) =
+            r.ok_or_else(|| PlotError::Empty(format!("no {what} points in the frequency range")))?;
+        let p = ((hi - lo) * 0.06).max(1.0);
+        let r = (lo - p, hi + p);
+        check_range(what, r)?;
+        Ok(r)
+    };
+    let mr = pad(in_range(&d.magnitude), "magnitude (dB)")?;
+    let pr = pad(in_range(&d.phase), "phase (deg)")?;
+    let cell = frame(c, &d.title, "");
+    let mid = (cell.y0 + cell.y1) / 2.0;
+    let upper = Rect::new(cell.x0, cell.y0, cell.x1, mid);
+    let lower = Rect::new(cell.x0, mid, cell.x1, cell.y1);
+    let x = AxisSpec {
+        range: (f0, f1),
+        log: true,
+        title: "frequency (Hz)",
+        labelled: true,
+    };
+    let ym = AxisSpec {
+        range: mr,
+        log: false,
+        title: &d.magnitude_label,
+        labelled: true,
+    };
+    let yp = AxisSpec {
+        range: pr,
+        log: false,
+        title: "phase (deg)",
+        labelled: true,
+    };
+    let res = reserve.unwrap_or_default();
+    let bres = below(res);
+    let left = layout_axes(upper, &x, &ym, c.fs, res, 0.0)
+        .area
+        .x0
+        .max(layout_axes(lower, &x, &yp, c.fs, bres, 0.0).area.x0);
+    let a0 = layout_axes(upper, &x, &ym, c.fs, res, left);
+    let a1 = layout_axes(lower, &x, &yp, c.fs, bres, left);
+    let mut inks = Vec::new();
+    for (a, curves, ys) in [(&a0, &d.magnitude, &ym), (&a1, &d.phase, &yp)] {
+        draw_axes(c, a, &x, ys);
+        let mut ink = Occupancy::new(a.area);
+        for cv in curves {
+            for run in a.runs(&cv.points) {
+                ink.line(&run);
+                c.scene.line(run, curve_stroke(cv, 2.0));
             }
         }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::LowerLeft)
-            .background_style(WHITE.mix(0.85))
-            .border_style(RGBColor(120, 120, 120))
-            .label_font((FONT, fs))
-            .draw()
-            .map_err(err)?;
+        inks.push(ink);
     }
-    Ok(())
+    let mut legend = Legend {
+        entries: Vec::new(),
+    };
+    curve_legend(&d.magnitude, &mut legend);
+    let areas = [(&a0.area, &inks[0]), (&a1.area, &inks[1])];
+    Ok(legend_place(c, &legend, &areas, &a0, &upper, reserve))
 }
 
-fn response<DB: DrawingBackend>(
-    root: &DrawingArea<DB, Shift>,
-    d: &Response,
-) -> Result<(), PlotError>
-where
-    DB::ErrorType: 'static,
-{
+/// Three significant figures, without trailing zeros.
+fn sig3(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return short(v);
+    }
+    let d = (2 - v.abs().log10().floor() as i32).clamp(0, 12) as usize;
+    let s = format!("{v:.d$}");
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    }
+}
+
+/// Envelope doublings shown of a diverging response: the window ends after this many.
+const DOUBLINGS_SHOWN: f64 = 6.0;
+
+fn response(c: &mut Canvas, d: &Response, notes: &Annotations, reserve: Option<Reserve>) -> Pass {
     if d.panels.is_empty() {
         return Err(PlotError::Empty("no outputs".into()));
     }
-    let area = frame(root, &d.title, &d.note)?;
-    let (_, h) = area.dim_in_pixel();
-    let fs = font_size(h, 12.0);
+    let mut tr = padded(d.time_range);
+    check_range("time range (s)", tr)?;
+    if let Some(dv) = notes.divergence {
+        let t2 = dv.doubling_time;
+        if !(t2.is_finite() && t2 > 0.0) {
+            return Err(PlotError::InvalidRange {
+                what: "doubling time (s)".into(),
+                lo: t2,
+                hi: t2,
+                reason: "it must be a positive finite number".into(),
+            });
+        }
+        // A readable window: the first few doublings, and at least a twentieth of the range.
+        let end = (tr.0 + DOUBLINGS_SHOWN * t2).max(tr.0 + (tr.1 - tr.0) / 20.0);
+        tr.1 = tr.1.min(end);
+    }
+    let note = match notes.divergence {
+        Some(dv) if tr.1 < d.time_range.1 => format!(
+            "{}{}The response grows without bound, doubling every {} s: the first {} s of {} s are shown.",
+            d.note,
+            if d.note.is_empty() { "" } else { "\n" },
+            sig3(dv.doubling_time),
+            sig3(tr.1 - tr.0),
+            sig3(d.time_range.1 - d.time_range.0)
+        ),
+        _ => d.note.clone(),
+    };
+    let cell = frame(c, &d.title, &note);
     let cols = if d.panels.len() > 1 { 2 } else { 1 };
     let rows = d.panels.len().div_ceil(cols);
-    let cells = area.split_evenly((rows, cols));
-    let tr = padded(d.time_range);
-    for (cell, p) in cells.iter().zip(&d.panels) {
-        let mut ys: Vec<f64> = p
+    let (cw, ch) = (cell.width() / cols as f64, cell.height() / rows as f64);
+    let mut pending = None;
+    for (k, p) in d.panels.iter().enumerate() {
+        let (i, j) = (k % cols, k / cols);
+        let pc = Rect::new(
+            cell.x0 + i as f64 * cw,
+            cell.y0 + j as f64 * ch,
+            cell.x0 + (i + 1) as f64 * cw,
+            cell.y0 + (j + 1) as f64 * ch,
+        );
+        let ys = p
             .curve
             .points
             .iter()
             .flatten()
+            .filter(|q| q.0 >= tr.0 && q.0 <= tr.1)
             .map(|q| q.1)
-            .filter(|v| v.is_finite())
-            .collect();
-        if let Some(s) = p.steady_state {
-            ys.push(s);
+            .chain(p.steady_state)
+            .chain([0.0]);
+        let (lo, hi) = extent(ys).unwrap_or((-1.0, 1.0));
+        let pad = ((hi - lo) * 0.08).max(1e-9 * hi.abs().max(lo.abs()).max(1e-300));
+        let yr = padded((lo - pad, hi + pad));
+        check_range(&format!("y range of {}", p.label), yr)?;
+        let x = AxisSpec {
+            range: tr,
+            log: false,
+            title: "time (s)",
+            labelled: true,
+        };
+        let y = AxisSpec {
+            range: yr,
+            log: false,
+            title: &p.label,
+            labelled: true,
+        };
+        let a = layout_axes(pc, &x, &y, c.fs, reserve.unwrap_or_default(), 0.0);
+        draw_axes(c, &a, &x, &y);
+        let mut ink = Occupancy::new(a.area);
+        if yr.0 < 0.0 && yr.1 > 0.0 {
+            let z = a.y.map(0.0);
+            c.scene.line(
+                vec![(a.area.x0, z), (a.area.x1, z)],
+                Stroke::solid(AXIS, 1.0),
+            );
         }
-        ys.push(0.0);
-        let (lo, hi) = ys
-            .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
-                (a.min(v), b.max(v))
-            });
-        let pad = ((hi - lo) * 0.08).max(1e-12);
-        let yr = (lo - pad, hi + pad);
-        let mut chart = linear_chart(
-            cell,
-            tr,
-            yr,
-            "time (s)",
-            p.label.as_str(),
-            fs,
-            (8, 5.0),
-            true,
-        )?;
-        draw_curves(&mut chart, std::slice::from_ref(&p.curve), tr, yr, 2, true)?;
-        if let Some(s) = p.steady_state {
-            chart
-                .draw_series(DashedLineSeries::new(
-                    vec![(tr.0, s), (tr.1, s)],
-                    6,
-                    4,
-                    ShapeStyle {
-                        color: RGBColor(60, 60, 60).to_rgba(),
-                        filled: false,
-                        stroke_width: 1,
-                    },
-                ))
-                .map_err(err)?
-                .label(format!("steady state {}", short(s)))
-                .legend(|(px, py)| {
-                    PathElement::new(
-                        vec![(px, py), (px + 20, py)],
-                        ShapeStyle {
-                            color: RGBColor(60, 60, 60).to_rgba(),
-                            filled: false,
-                            stroke_width: 1,
-                        },
-                    )
-                });
+        let mut legend = Legend {
+            entries: Vec::new(),
+        };
+        if let Some(s) = p.steady_state.filter(|s| s.is_finite()) {
+            let y = a.y.map(s);
+            let run = vec![(a.area.x0, y), (a.area.x1, y)];
+            ink.line(&run);
+            c.scene
+                .line(run, Stroke::dashed(Rgba::grey(60), 1.0, (6.0, 4.0)));
         }
-        legend_box(&mut chart, fs, SeriesLabelPosition::LowerRight)?;
+        for run in a.runs(&p.curve.points) {
+            ink.line(&run);
+            c.scene.line(run, curve_stroke(&p.curve, 2.0));
+        }
+        curve_legend(std::slice::from_ref(&p.curve), &mut legend);
+        if let Some(s) = p.steady_state.filter(|s| s.is_finite()) {
+            legend.entries.push((
+                format!("steady state {}", short(s)),
+                Swatch::Line(Rgba::grey(60), 1.0, true),
+            ));
+        }
+        if let Some(dv) = notes.divergence {
+            legend.entries.push((
+                format!("diverges (doubles every {} s)", sig3(dv.doubling_time)),
+                Swatch::Blank,
+            ));
+        }
+        if let Some(r) = legend_place(c, &legend, &[(&a.area, &ink)], &a, &pc, reserve) {
+            pending = Some(r);
+        }
     }
-    Ok(())
+    Ok(pending)
 }
 
-fn short(v: f64) -> String {
-    if v == 0.0 {
-        return "0".into();
-    }
-    let mag = v.abs().log10().floor() as i32;
-    if !(-3..=5).contains(&mag) {
-        format!("{v:.3e}")
-    } else {
-        let d = (3 - mag).max(0) as usize;
-        format!("{v:.d$}")
-    }
-}
-
-fn design_chart<DB: DrawingBackend>(
-    root: &DrawingArea<DB, Shift>,
-    d: &DesignChart,
-) -> Result<(), PlotError>
-where
-    DB::ErrorType: 'static,
-{
-    let area = frame(root, &d.title, &d.note)?;
-    let (_, h) = area.dim_in_pixel();
-    let fs = font_size(h, 14.0);
-    let (x, y) = (padded(d.view.0), padded(d.view.1));
-    let mut chart = linear_chart(
-        &area,
-        x,
-        y,
-        "head angle (deg)",
-        d.trail_label.as_str(),
-        fs,
-        (12, 4.5),
-        true,
-    )?;
+fn design_chart(c: &mut Canvas, d: &DesignChart, reserve: Option<Reserve>) -> Pass {
+    let (xr, yr) = (padded(d.view.0), padded(d.view.1));
+    let data = d
+        .bicycles
+        .iter()
+        .map(|b| b.at)
+        .chain(d.region.iter().copied());
+    let (dx, dy): (Vec<f64>, Vec<f64>) = data.unzip();
+    check_view_against_data("design-chart view, head angle", xr, extent(dx.into_iter()))?;
+    check_view_against_data("design-chart view, trail", yr, extent(dy.into_iter()))?;
+    let cell = frame(c, &d.title, &d.note);
+    let x = AxisSpec {
+        range: xr,
+        log: false,
+        title: "head angle (deg)",
+        labelled: true,
+    };
+    let y = AxisSpec {
+        range: yr,
+        log: false,
+        title: &d.trail_label,
+        labelled: true,
+    };
+    let a = layout_axes(cell, &x, &y, c.fs, reserve.unwrap_or_default(), 0.0);
+    draw_axes(c, &a, &x, &y);
+    let mut ink = Occupancy::new(a.area);
+    let green = Rgba(0, 158, 115, 1.0);
+    let mut legend = Legend {
+        entries: Vec::new(),
+    };
     if d.region.len() >= 3 {
-        let green = RGBColor(0, 158, 115);
-        chart
-            .draw_series(std::iter::once(Polygon::new(
-                d.region.clone(),
-                green.mix(0.18).filled(),
-            )))
-            .map_err(err)?
-            .label(d.region_label.clone())
-            .legend(move |(px, py)| {
-                Rectangle::new([(px, py - 5), (px + 20, py + 5)], green.mix(0.4).filled())
-            });
-        let mut outline = d.region.clone();
-        outline.push(d.region[0]);
-        chart
-            .draw_series(LineSeries::new(
-                outline,
-                ShapeStyle {
-                    color: green.to_rgba(),
-                    filled: false,
-                    stroke_width: 2,
-                },
-            ))
-            .map_err(err)?;
+        let mut closed: Vec<Option<(f64, f64)>> = d.region.iter().map(|p| Some(*p)).collect();
+        closed.push(Some(d.region[0]));
+        // The fill is clipped by drawing it inside the plot area only (a polygon clipped to
+        // the box, Sutherland–Hodgman).
+        let poly: Vec<(f64, f64)> = d.region.iter().map(|p| a.px(*p)).collect();
+        let clipped = clip_polygon(&poly, &a.area);
+        c.scene.polygon(clipped, green.alpha(0.18), None);
+        for run in a.runs(&closed) {
+            ink.line(&run);
+            c.scene.line(run, Stroke::solid(green, 2.0));
+        }
+        legend
+            .entries
+            .push((d.region_label.clone(), Swatch::Fill(green.alpha(0.4))));
     }
     let (pass_c, fail_c) = (colour(3), colour(4));
     let mut shown = (false, false);
-    for b in &d.bicycles {
-        if !in_view(b.at, x, y) {
-            continue;
-        }
-        let c = if b.pass { pass_c } else { fail_c };
-        let s = if b.pass {
-            chart
-                .draw_series(std::iter::once(Circle::new(b.at, 6, c.filled())))
-                .map_err(err)?
-        } else {
-            chart
-                .draw_series(std::iter::once(Cross::new(
-                    b.at,
-                    7,
-                    ShapeStyle {
-                        color: c.to_rgba(),
-                        filled: false,
-                        stroke_width: 3,
-                    },
-                )))
-                .map_err(err)?
-        };
-        if b.pass && !shown.0 {
+    let mut labels = Vec::new();
+    for b in d.bicycles.iter().filter(|b| a.inside(b.at)) {
+        let p = a.px(b.at);
+        if b.pass {
+            c.scene.circle(p, 6.0, Some(pass_c), None);
             shown.0 = true;
-            s.label("passes the rule")
-                .legend(move |(px, py)| Circle::new((px + 10, py), 5, pass_c.filled()));
-        } else if !b.pass && !shown.1 {
+        } else {
+            cross(c, p, 6.0, fail_c);
             shown.1 = true;
-            s.label("fails the rule").legend(move |(px, py)| {
-                Cross::new(
-                    (px + 10, py),
-                    5,
-                    ShapeStyle {
-                        color: fail_c.to_rgba(),
-                        filled: false,
-                        stroke_width: 2,
-                    },
-                )
-            });
         }
-        chart
-            .draw_series(std::iter::once(Text::new(
-                format!(" {}", b.label),
-                b.at,
-                (FONT, fs * 0.9)
-                    .into_font()
-                    .color(&BLACK)
-                    .pos(Pos::new(HPos::Left, VPos::Bottom)),
-            )))
-            .map_err(err)?;
+        ink.rect(&Rect::new(p.0 - 7.0, p.1 - 7.0, p.0 + 7.0, p.1 + 7.0));
+        labels.push((b.label.clone(), p));
     }
-    legend_box(&mut chart, fs, SeriesLabelPosition::UpperRight)
+    if shown.0 {
+        legend
+            .entries
+            .push(("passes the rule".into(), Swatch::Dot(pass_c)));
+    }
+    if shown.1 {
+        legend
+            .entries
+            .push(("fails the rule".into(), Swatch::Cross(fail_c)));
+    }
+    if let Some(r) = legend_place(c, &legend, &[(&a.area, &ink)], &a, &cell, reserve) {
+        return Ok(Some(r));
+    }
+    for (l, p) in labels {
+        label_marker(c, &l, p, 7.0, &a.area, &ink, true);
+    }
+    Ok(None)
+}
+
+/// A polygon clipped to a box (Sutherland–Hodgman).
+fn clip_polygon(poly: &[(f64, f64)], r: &Rect) -> Vec<(f64, f64)> {
+    let mut out: Vec<(f64, f64)> = poly
+        .iter()
+        .copied()
+        .filter(|p| p.0.is_finite() && p.1.is_finite())
+        .collect();
+    type Edge = (fn(&(f64, f64), f64) -> bool, f64, bool);
+    let edges: [Edge; 4] = [
+        (|p, v| p.0 >= v, r.x0, true),
+        (|p, v| p.0 <= v, r.x1, true),
+        (|p, v| p.1 >= v, r.y0, false),
+        (|p, v| p.1 <= v, r.y1, false),
+    ];
+    for (inside, v, vertical) in edges {
+        let input = std::mem::take(&mut out);
+        let n = input.len();
+        for i in 0..n {
+            let (p, q) = (input[i], input[(i + 1) % n]);
+            let cut = |p: (f64, f64), q: (f64, f64)| {
+                if vertical {
+                    let t = (v - p.0) / (q.0 - p.0);
+                    (v, p.1 + t * (q.1 - p.1))
+                } else {
+                    let t = (v - p.1) / (q.1 - p.1);
+                    (p.0 + t * (q.0 - p.0), v)
+                }
+            };
+            match (inside(&p, v), inside(&q, v)) {
+                (true, true) => out.push(q),
+                (true, false) => out.push(cut(p, q)),
+                (false, true) => {
+                    out.push(cut(p, q));
+                    out.push(q);
+                }
+                (false, false) => {}
+            }
+        }
+    }
+    out
+}
+
+/// Viridis, by linear interpolation of 9 stops.
+fn viridis(t: f64) -> Rgba {
+    const S: [(u8, u8, u8); 9] = [
+        (68, 1, 84),
+        (71, 44, 122),
+        (59, 81, 139),
+        (44, 113, 142),
+        (33, 144, 141),
+        (39, 173, 129),
+        (92, 200, 99),
+        (170, 220, 50),
+        (253, 231, 37),
+    ];
+    let t = if t.is_finite() {
+        t.clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    let x = t * 8.0;
+    let i = (x.floor() as usize).min(7);
+    let f = x - i as f64;
+    let (a, b) = (S[i], S[i + 1]);
+    let m = |u: u8, v: u8| (u as f64 + f * (v as f64 - u as f64)).round() as u8;
+    Rgba(m(a.0, b.0), m(a.1, b.1), m(a.2, b.2), 1.0)
 }
 
 /// Line segments of the `level` contour of a grid, by marching squares (`values[j][i]` at
@@ -762,6 +1328,7 @@ pub fn contour_segments(
                     .and_then(|r| r.get(i + di))
                     .copied()
                     .flatten()
+                    .filter(|v| v.is_finite())
             };
             let (Some(a), Some(b), Some(c), Some(d)) =
                 (corner(0, 0), corner(1, 0), corner(1, 1), corner(0, 1))
@@ -794,52 +1361,75 @@ pub fn contour_segments(
     out
 }
 
-fn map<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, d: &Map) -> Result<(), PlotError>
-where
-    DB::ErrorType: 'static,
-{
+fn map(c: &mut Canvas, d: &Map) -> Pass {
     if d.xs.len() < 2 || d.ys.len() < 2 {
         return Err(PlotError::Empty(
             "a map needs at least 2 x 2 grid points".into(),
         ));
     }
-    let area = frame(root, &d.title, "")?;
-    let (w, h) = area.dim_in_pixel();
-    let fs = font_size(h, 13.0);
-    let (plot, bar) = area.split_horizontally(w - (fs * 8.0) as u32);
-    let x = (d.xs[0], d.xs[d.xs.len() - 1]);
-    let y = (d.ys[0], d.ys[d.ys.len() - 1]);
-    let defined: Vec<f64> = d
+    if d.xs.len().saturating_mul(d.ys.len()) > 4_000_000 {
+        return Err(PlotError::Empty(format!(
+            "a map of {} x {} cells is more than the 4,000,000 cells drawn",
+            d.xs.len(),
+            d.ys.len()
+        )));
+    }
+    for (what, v) in [("map x grid", &d.xs), ("map y grid", &d.ys)] {
+        if v.windows(2)
+            .any(|w| w[1].partial_cmp(&w[0]) != Some(std::cmp::Ordering::Greater))
+            || v.iter().any(|x| !x.is_finite())
+        {
+            return Err(PlotError::InvalidRange {
+                what: what.into(),
+                lo: v[0],
+                hi: v[v.len() - 1],
+                reason: "grid values must be finite and strictly increasing".into(),
+            });
+        }
+    }
+    let xr = (d.xs[0], d.xs[d.xs.len() - 1]);
+    let yr = (d.ys[0], d.ys[d.ys.len() - 1]);
+    check_range(&d.x_label, xr)?;
+    check_range(&d.y_label, yr)?;
+    let defined = d
         .values
         .iter()
+        .take(d.ys.len())
+        .flat_map(|r| r.iter().take(d.xs.len()))
         .flatten()
-        .flatten()
-        .copied()
         .filter(|v| v.is_finite())
-        .collect();
-    let (vmin, vmax) = defined
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
-            (a.min(v), b.max(v))
-        });
-    let (vmin, vmax) = if defined.is_empty() {
-        (0.0, 1.0)
-    } else if vmax > vmin {
-        (vmin, vmax)
-    } else {
-        (vmin - 0.5, vmax + 0.5)
+        .count();
+    let vr = extent(d.values.iter().flatten().flatten().copied());
+    let (vmin, vmax) = match vr {
+        None => (0.0, 1.0),
+        Some((a, b)) if b > a => (a, b),
+        Some((a, _)) => (a - 0.5, a + 0.5),
     };
-    let norm = |v: f64| ((v - vmin) / (vmax - vmin)).clamp(0.0, 1.0);
-    let mut chart = linear_chart(
-        &plot,
-        x,
-        y,
-        d.x_label.as_str(),
-        d.y_label.as_str(),
-        fs,
-        (12, 4.5),
-        false,
-    )?;
+    check_range(&d.value_label, (vmin, vmax))?;
+    let cell = frame(c, &d.title, "");
+    let fs = c.fs;
+    // The colour bar's strip: as wide as its tick labels and wrapped titles need.
+    let bfs = fs * 0.85;
+    let (bstep, bticks) = nice_ticks(vmin, vmax, 6);
+    let blabels = tick_labels(bstep, &bticks);
+    let bar_w = 1.5 * fs;
+    let strip = (bar_w + 6.0 + max_width(&blabels, bfs) + fs)
+        .max(8.0 * fs)
+        .min(0.3 * cell.width());
+    let plot_cell = Rect::new(cell.x0, cell.y0, cell.x1 - strip, cell.y1);
+    let x = AxisSpec {
+        range: xr,
+        log: false,
+        title: &d.x_label,
+        labelled: true,
+    };
+    let y = AxisSpec {
+        range: yr,
+        log: false,
+        title: &d.y_label,
+        labelled: true,
+    };
+    let a = layout_axes(plot_cell, &x, &y, fs, Reserve::default(), 0.0);
     // Cells centred on the grid points (half cells at the edges).
     let edge = |v: &[f64], k: usize| -> (f64, f64) {
         let lo = if k == 0 {
@@ -854,139 +1444,211 @@ where
         };
         (lo, hi)
     };
-    let grey = RGBColor(200, 200, 200);
-    let mut cells = Vec::with_capacity(d.xs.len() * d.ys.len());
-    for (j, row) in d.values.iter().enumerate().take(d.ys.len()) {
+    let norm = |v: f64| (v - vmin) / (vmax - vmin);
+    let mut undefined_cells = Vec::new();
+    for j in 0..d.ys.len() {
         let (y0, y1) = edge(&d.ys, j);
-        for (i, v) in row.iter().enumerate().take(d.xs.len()) {
-            let (x0, x1) = edge(&d.xs, i);
-            let c = match v {
-                Some(v) if v.is_finite() => ViridisRGB::get_color(norm(*v)).filled(),
-                _ => grey.filled(),
+        let row = d.values.get(j);
+        // Runs of one colour in a row are drawn as one box.
+        let mut i = 0;
+        while i < d.xs.len() {
+            let val = |i: usize| {
+                row.and_then(|r| r.get(i))
+                    .copied()
+                    .flatten()
+                    .filter(|v| v.is_finite())
             };
-            cells.push(Rectangle::new([(x0, y0), (x1, y1)], c));
+            let col = val(i).map(|v| viridis(norm(v)));
+            let mut k = i + 1;
+            while k < d.xs.len() && val(k).map(|v| viridis(norm(v))) == col {
+                k += 1;
+            }
+            let (x0, _) = edge(&d.xs, i);
+            let (_, x1) = edge(&d.xs, k - 1);
+            let r = Rect::new(a.x.map(x0), a.y.map(y1), a.x.map(x1), a.y.map(y0));
+            match col {
+                // Each box overlaps its right and upper neighbours by a little, so that no
+                // light seam shows between anti-aliased edges.
+                Some(col) => c.scene.rect(
+                    Rect::new(
+                        r.x0,
+                        (r.y0 - 0.6).max(a.area.y0),
+                        (r.x1 + 0.6).min(a.area.x1),
+                        r.y1,
+                    ),
+                    Some(col),
+                    None,
+                ),
+                None => undefined_cells.push(r),
+            }
+            i = k;
         }
     }
-    chart.draw_series(cells).map_err(err)?;
-    for (k, &level) in d.contours.iter().enumerate() {
+    for r in &undefined_cells {
+        hatched(c, r);
+    }
+    draw_axes_over_map(c, &a, &x, &y);
+    let mut ink = Occupancy::new(a.area);
+    let white = Stroke::solid(Rgba::WHITE, 1.2);
+    let mut contour_labels = Vec::new();
+    for &level in d.contours.iter().filter(|l| l.is_finite()) {
         let segs = contour_segments(&d.xs, &d.ys, &d.values, level);
-        let style = ShapeStyle {
-            color: RGBColor(255, 255, 255).to_rgba(),
-            filled: false,
-            stroke_width: 1,
+        for (p, q) in &segs {
+            let run = vec![a.px(*p), a.px(*q)];
+            ink.line(&run);
+            c.scene.line(run, white);
+        }
+        contour_labels.push((level, segs));
+    }
+    let mut markers = Vec::new();
+    for m in d.bicycles.iter().filter(|m| a.inside(m.at)) {
+        let p = a.px(m.at);
+        c.scene.circle(
+            p,
+            6.0,
+            Some(Rgba(213, 94, 0, 1.0)),
+            Some(Stroke::solid(Rgba::BLACK, 1.0)),
+        );
+        ink.rect(&Rect::new(p.0 - 7.0, p.1 - 7.0, p.0 + 7.0, p.1 + 7.0));
+        markers.push((m.label.clone(), p));
+    }
+    for (l, p) in markers {
+        label_marker(c, &l, p, 7.0, &a.area, &ink, true);
+    }
+    // Contour labels on their line, at the first place free of other text, from the middle
+    // of the segment list outwards.
+    let step = d
+        .contours
+        .windows(2)
+        .map(|w| (w[1] - w[0]).abs())
+        .fold(f64::INFINITY, f64::min);
+    for (level, segs) in contour_labels {
+        if segs.is_empty() {
+            continue;
+        }
+        let text = if step.is_finite() && step > 0.0 {
+            let (s, _) = nice_ticks(0.0, step * 10.0, 10);
+            tick_labels(s.min(step), &[level]).remove(0)
+        } else {
+            short(level)
         };
-        chart
-            .draw_series(
-                segs.iter()
-                    .map(|(a, b)| PathElement::new(vec![*a, *b], style)),
-            )
-            .map_err(err)?;
-        // Label each level once, at its first segment.
-        if let Some((a, _)) = segs.get(segs.len() / 2).or(segs.first()) {
-            let _ = k;
-            chart
-                .draw_series(std::iter::once(Text::new(
-                    short(level),
-                    *a,
-                    (FONT, fs * 0.8).into_font().color(&WHITE),
-                )))
-                .map_err(err)?;
+        let n = segs.len();
+        let mut cands = Vec::new();
+        let stride = (n / 40).max(1);
+        for k in 0..n.min(40) {
+            let off = k.div_ceil(2) * stride;
+            let idx = if k % 2 == 0 {
+                n / 2 + off
+            } else {
+                (n / 2).saturating_sub(off)
+            };
+            let Some(&(p, q)) = segs.get(idx) else {
+                continue;
+            };
+            let m = a.px(((p.0 + q.0) / 2.0, (p.1 + q.1) / 2.0));
+            let mut t = Text::new(text.clone(), m, fs * 0.8, HAlign::Centre, VAlign::Middle);
+            t.halo = true;
+            cands.push((t, k as f64));
         }
+        c.place(cands, TextRole::Contour, &a.area, None);
     }
-    for m in d.bicycles.iter().filter(|m| in_view(m.at, x, y)) {
-        chart
-            .draw_series(std::iter::once(Circle::new(
-                m.at,
-                6,
-                ShapeStyle {
-                    color: RGBColor(213, 94, 0).to_rgba(),
-                    filled: true,
-                    stroke_width: 1,
-                },
-            )))
-            .map_err(err)?;
-        chart
-            .draw_series(std::iter::once(Text::new(
-                format!(" {}", m.label),
-                m.at,
-                (FONT, fs * 0.9)
-                    .into_font()
-                    .color(&WHITE)
-                    .pos(Pos::new(HPos::Left, VPos::Bottom)),
-            )))
-            .map_err(err)?;
+    // The colour bar.
+    let bx0 = cell.x1 - strip + 0.6 * fs;
+    let bx1 = bx0 + bar_w;
+    let title_lines = wrap(&d.value_label, bfs, strip - 1.2 * fs);
+    let btop = a.area.y0 + title_lines.len() as f64 * bfs * 1.25 + 0.4 * fs;
+    let undefined = defined < d.xs.len() * d.ys.len();
+    let und_lines = wrap(&d.undefined_label, bfs * 0.9, strip - bar_w - 1.6 * fs);
+    let bbottom = a.area.y1
+        - if undefined {
+            (und_lines.len() as f64 * bfs * 1.15).max(1.5 * fs) + 0.8 * fs
+        } else {
+            0.0
+        };
+    let bbottom = bbottom.max(btop + 20.0);
+    for (i, l) in title_lines.iter().enumerate() {
+        c.put(
+            Text::new(
+                l.clone(),
+                (bx0, a.area.y0 + i as f64 * bfs * 1.25),
+                bfs,
+                HAlign::Left,
+                VAlign::Top,
+            ),
+            TextRole::ColourBar,
+        );
     }
-    // Colour bar.
-    let (bw, bh) = bar.dim_in_pixel();
-    let top = (fs * 3.0) as i32;
-    let bottom = bh as i32 - (fs * 4.0) as i32;
-    let x0 = (fs * 0.8) as i32;
-    let x1 = x0 + (fs * 1.5) as i32;
-    let n = 100;
+    let n = 120;
     for k in 0..n {
-        let t = k as f64 / (n - 1) as f64;
-        let ya = bottom - ((bottom - top) as f64 * (k as f64 / n as f64)) as i32;
-        let yb = bottom - ((bottom - top) as f64 * ((k + 1) as f64 / n as f64)) as i32;
-        bar.draw(&Rectangle::new(
-            [(x0, yb), (x1, ya)],
-            ViridisRGB::get_color(t).filled(),
-        ))
-        .map_err(err)?;
+        let t0 = k as f64 / n as f64;
+        let t1 = (k + 1) as f64 / n as f64;
+        let ya = bbottom - (bbottom - btop) * t0;
+        let yb = bbottom - (bbottom - btop) * t1;
+        let col = viridis((t0 + t1) / 2.0);
+        c.scene.rect(
+            Rect::new(bx0, (yb - 0.8).max(btop), bx1, ya),
+            Some(col),
+            None,
+        );
     }
-    for k in 0..=4 {
-        let t = k as f64 / 4.0;
-        let yv = bottom - ((bottom - top) as f64 * t) as i32;
-        bar.draw(&Text::new(
-            short(vmin + t * (vmax - vmin)),
-            (x1 + 4, yv),
-            (FONT, fs * 0.85)
-                .into_font()
-                .color(&BLACK)
-                .pos(Pos::new(HPos::Left, VPos::Center)),
-        ))
-        .map_err(err)?;
-    }
-    // The label on two lines, name above unit, to fit the bar's width.
-    let (name, unit) = match d.value_label.split_once(" (") {
-        Some((n, u)) => (n.to_string(), format!("({u}")),
-        None => (d.value_label.clone(), String::new()),
+    c.scene.rect(
+        Rect::new(bx0, btop, bx1, bbottom),
+        None,
+        Some(Stroke::solid(FRAME, 1.0)),
+    );
+    let bscale = Scale {
+        lo: vmin,
+        hi: vmax,
+        p0: bbottom,
+        p1: btop,
+        log: false,
     };
-    for (i, line) in [unit, name].iter().enumerate() {
-        bar.draw(&Text::new(
-            line.clone(),
-            (x0, top - (fs * (0.4 + 1.0 * i as f64)) as i32),
-            (FONT, fs * 0.8)
-                .into_font()
-                .color(&BLACK)
-                .pos(Pos::new(HPos::Left, VPos::Bottom)),
-        ))
-        .map_err(err)?;
+    for (v, l) in bticks.iter().zip(&blabels) {
+        let yv = bscale.map(*v);
+        c.scene
+            .line(vec![(bx1, yv), (bx1 + 4.0, yv)], Stroke::solid(FRAME, 1.0));
+        c.put(
+            Text::new(
+                l.clone(),
+                (bx1 + 6.0, yv),
+                bfs,
+                HAlign::Left,
+                VAlign::Middle,
+            ),
+            TextRole::ColourBar,
+        );
     }
-    if defined.len() < d.xs.len() * d.ys.len() {
-        let yb = bottom + (fs * 1.2) as i32;
-        bar.draw(&Rectangle::new(
-            [(x0, yb), (x1, yb + (fs * 1.2) as i32)],
-            grey.filled(),
-        ))
-        .map_err(err)?;
-        for (i, line) in d
-            .undefined_label
-            .split(' ')
-            .collect::<Vec<_>>()
-            .chunks(2)
-            .enumerate()
-        {
-            bar.draw(&Text::new(
-                line.join(" "),
-                (x1 + 4, yb + (i as f64 * fs) as i32),
-                (FONT, fs * 0.75)
-                    .into_font()
-                    .color(&BLACK)
-                    .pos(Pos::new(HPos::Left, VPos::Top)),
-            ))
-            .map_err(err)?;
+    if undefined {
+        let y0 = bbottom + 0.8 * fs;
+        let sw = Rect::new(bx0, y0, bx1, y0 + 1.5 * fs);
+        hatched(c, &sw);
+        c.scene.rect(sw, None, Some(Stroke::solid(FRAME, 1.0)));
+        for (i, l) in und_lines.iter().enumerate() {
+            c.put(
+                Text::new(
+                    l.clone(),
+                    (bx1 + 6.0, y0 + i as f64 * bfs * 1.15),
+                    bfs * 0.9,
+                    HAlign::Left,
+                    VAlign::Top,
+                ),
+                TextRole::ColourBar,
+            );
         }
     }
-    let _ = bw;
-    Ok(())
+    Ok(None)
+}
+
+/// Axes of a map: the frame, ticks and labels, without grid lines over the colours.
+fn draw_axes_over_map(c: &mut Canvas, a: &Axes, x: &AxisSpec, y: &AxisSpec) {
+    // draw_axes draws grid lines first: draw everything, then drop the new grid lines.
+    let before = c.scene.items.len();
+    draw_axes(c, a, x, y);
+    let mut k = 0;
+    c.scene.items.retain(|it| {
+        let keep = k < before
+            || !matches!(it, Item::Path { stroke: Some(s), fill: None, .. } if s.colour == GRID);
+        k += 1;
+        keep
+    });
 }

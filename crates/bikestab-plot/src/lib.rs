@@ -3,19 +3,39 @@
 //! Pictures of data that `bikestab-model` computed: root loci, eigenvalues against speed,
 //! Bode plots, time responses, the design-rule chart and design-space maps. This crate draws;
 //! it computes no physics. Every figure is a plain data structure ([`Figure`]) rendered to an
-//! SVG string ([`render_svg`]) or to an SVG or PNG file chosen by extension ([`render_file`]),
-//! the file written whole or not at all.
+//! SVG string ([`render_svg`]), PNG bytes ([`render_png`]) or an SVG or PNG file chosen by
+//! extension ([`render_file`]), the file written whole or not at all.
 //!
-//! Text is drawn with DejaVu Sans, embedded (`fonts/`), so figures render the same on any
-//! machine. Colours are the Okabe–Ito palette (safe for colour-blind readers) and viridis
-//! for maps.
+//! A layout step places everything: ticks at 1, 2, 5 × 10ⁿ with labels that carry only the
+//! decimals the step needs; margins from the measured width of the tick labels; legends in
+//! a corner where no data are drawn, or outside the plot area when there is none; labels of
+//! marks and markers where they collide with no other text. [`layout`] returns the text boxes
+//! it placed, for checks.
+//!
+//! Text is drawn from the glyph outlines of DejaVu Sans, embedded (`fonts/`): in SVG each
+//! glyph used is defined once as a path and placed where it is drawn, so a figure looks the
+//! same in every viewer, with or without fonts installed (an invisible copy of each text keeps
+//! it selectable and searchable); PNG files are rasterised from the same outlines.
+//! Colours are the Okabe–Ito palette (safe for colour-blind readers) and viridis for maps.
+//!
+//! Every range is checked before anything is drawn ([`PlotError::InvalidRange`]): finite,
+//! increasing, not narrower than 1e-9 of its magnitude, within ±1e15, and a view at most 1e6
+//! times wider than the data it shows.
 #![warn(missing_docs)]
 
 mod draw;
+mod font;
+mod layout;
+mod scene;
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 pub use draw::{contour_segments, PALETTE};
+pub use layout::{nice_levels, Rect, TextBox, TextRole};
+
+/// A colour (red, green, blue).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Rgb(pub u8, pub u8, pub u8);
 
 /// Why a figure could not be made.
 #[derive(Debug, thiserror::Error)]
@@ -34,10 +54,22 @@ pub enum PlotError {
         /// Height (px).
         height: u32,
     },
+    /// A range to draw is not finite, not increasing, degenerate or unbounded.
+    #[error("cannot draw the {what} from {lo:e} to {hi:e}: {reason}")]
+    InvalidRange {
+        /// Which range (axis, view, grid).
+        what: String,
+        /// Its lower end.
+        lo: f64,
+        /// Its upper end.
+        hi: f64,
+        /// What is wrong and what is allowed.
+        reason: String,
+    },
     /// Nothing to draw.
     #[error("nothing to plot: {0}")]
     Empty(String),
-    /// The drawing library failed.
+    /// Drawing or encoding failed.
     #[error("drawing failed: {0}")]
     Draw(String),
     /// The file could not be written.
@@ -197,11 +229,12 @@ pub struct DesignChart {
 pub struct Map {
     /// Title.
     pub title: String,
-    /// x label with unit.
+    /// x-axis title as a reader should see it, with the unit: "trail (in)", not a key.
     pub x_label: String,
-    /// y label with unit.
+    /// y-axis title, the same way: "head angle (deg)".
     pub y_label: String,
-    /// Colour-bar label with unit.
+    /// Colour-bar title with unit ("width of the stable speed range (mph)"); wrapped to the
+    /// bar's width.
     pub value_label: String,
     /// Grid x values (display unit), ascending.
     pub xs: Vec<f64>,
@@ -209,9 +242,11 @@ pub struct Map {
     pub ys: Vec<f64>,
     /// `values[j][i]` at `(xs[i], ys[j])`; `None` where undefined.
     pub values: Vec<Vec<Option<f64>>>,
-    /// What an undefined cell means (legend).
+    /// What an undefined cell means: its legend entry beside a hatched swatch (undefined cells
+    /// are hatched grey, never a colour of the scale).
     pub undefined_label: String,
-    /// Contour levels.
+    /// Contour levels, drawn as given (each labelled on its line); [`nice_levels`] gives
+    /// round ones.
     pub contours: Vec<f64>,
     /// Bicycles to place (x, y, label).
     pub bicycles: Vec<Marker>,
@@ -232,6 +267,37 @@ pub enum Figure {
     DesignChart(DesignChart),
     /// Design-space map.
     Map(Map),
+}
+
+/// Content a figure's data cannot carry that the caller decides: optional, all empty by
+/// default.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Annotations {
+    /// For a time response ([`Figure::Response`]): the response grows without bound. The time
+    /// axis is cut to a readable window (the first six doublings, or a twentieth of the range
+    /// if that is longer) and each panel says "diverges: doubles every … s".
+    pub divergence: Option<Divergence>,
+}
+
+/// A diverging response.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Divergence {
+    /// Time for its envelope to double (s): ln 2 / Re λ of the rightmost root.
+    pub doubling_time: f64,
+}
+
+/// What the layout placed: every text's box, for checks that none overlaps another or
+/// leaves the canvas.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Layout {
+    /// Canvas width (px).
+    pub width: u32,
+    /// Canvas height (px).
+    pub height: u32,
+    /// The texts drawn, each with its ink box.
+    pub texts: Vec<TextBox>,
+    /// Labels that found no free place and were left out (marker labels in a crowd).
+    pub dropped: Vec<String>,
 }
 
 /// Image formats.
@@ -269,63 +335,184 @@ fn check_size(width: u32, height: u32) -> Result<(), PlotError> {
     }
 }
 
-/// The figure as an SVG document of `width` × `height` px.
-pub fn render_svg(fig: &Figure, width: u32, height: u32) -> Result<String, PlotError> {
+fn scene(
+    fig: &Figure,
+    notes: &Annotations,
+    width: u32,
+    height: u32,
+) -> Result<draw::Canvas, PlotError> {
     check_size(width, height)?;
-    draw::register_fonts();
-    let mut out = String::new();
-    {
-        let backend = plotters::backend::SVGBackend::with_string(&mut out, (width, height));
-        draw::draw(fig, backend)?;
-    }
-    Ok(out)
+    draw::draw(fig, notes, width, height)
 }
 
-/// Writes the figure to `path` (SVG or PNG by extension), whole or not at all: it is drawn
-/// into a temporary file beside `path` and renamed over it only when complete.
+/// The layout of the figure at `width` × `height` px: the text boxes it places.
+pub fn layout(
+    fig: &Figure,
+    notes: &Annotations,
+    width: u32,
+    height: u32,
+) -> Result<Layout, PlotError> {
+    let c = scene(fig, notes, width, height)?;
+    Ok(Layout {
+        width,
+        height,
+        texts: c.placed.boxes,
+        dropped: c.dropped,
+    })
+}
+
+/// The figure as an SVG document of `width` × `height` px.
+pub fn render_svg(fig: &Figure, width: u32, height: u32) -> Result<String, PlotError> {
+    render_svg_with(fig, &Annotations::default(), width, height)
+}
+
+/// The figure with annotations as an SVG document.
+pub fn render_svg_with(
+    fig: &Figure,
+    notes: &Annotations,
+    width: u32,
+    height: u32,
+) -> Result<String, PlotError> {
+    Ok(scene::to_svg(&scene(fig, notes, width, height)?.scene))
+}
+
+/// The figure with annotations as a PNG image (bytes of the file).
+pub fn render_png(
+    fig: &Figure,
+    notes: &Annotations,
+    width: u32,
+    height: u32,
+) -> Result<Vec<u8>, PlotError> {
+    let c = scene(fig, notes, width, height)?;
+    let pm = scene::to_pixmap(&c.scene)
+        .ok_or_else(|| PlotError::Draw(format!("cannot make a {width} x {height} px image")))?;
+    pm.encode_png()
+        .map_err(|e| PlotError::Draw(format!("cannot encode the PNG image: {e}")))
+}
+
+/// Writes the figure to `path` (SVG or PNG by extension), whole or not at all. See
+/// [`write_atomically`].
 pub fn render_file(fig: &Figure, width: u32, height: u32, path: &Path) -> Result<(), PlotError> {
+    render_file_with(fig, &Annotations::default(), width, height, path)
+}
+
+/// Writes the figure with annotations to `path`, as [`render_file`].
+pub fn render_file_with(
+    fig: &Figure,
+    notes: &Annotations,
+    width: u32,
+    height: u32,
+    path: &Path,
+) -> Result<(), PlotError> {
     let format = ImageFormat::of_path(path)?;
     check_size(width, height)?;
-    let io = |source| PlotError::Io {
+    // Fail on a missing folder before drawing.
+    let target = resolve_links(path).map_err(|source| io_error(path, source))?;
+    folder_of(&target).map_err(|source| io_error(path, source))?;
+    let bytes = match format {
+        ImageFormat::Svg => render_svg_with(fig, notes, width, height)?.into_bytes(),
+        ImageFormat::Png => render_png(fig, notes, width, height)?,
+    };
+    write_atomically(path, &bytes)
+}
+
+fn io_error(path: &Path, source: std::io::Error) -> PlotError {
+    PlotError::Io {
         path: path.display().to_string(),
         source,
-    };
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-        _ => std::path::PathBuf::from("."),
-    };
-    if !dir.is_dir() {
-        return Err(io(std::io::Error::new(
-            std::io::ErrorKind::NotFound,
-            "the folder does not exist",
-        )));
     }
-    let name = path
+}
+
+/// Follows symbolic links from `path` to the file they name (at most 40 links).
+fn resolve_links(path: &Path) -> std::io::Result<PathBuf> {
+    let mut p = path.to_path_buf();
+    for _ in 0..40 {
+        match std::fs::symlink_metadata(&p) {
+            Ok(m) if m.file_type().is_symlink() => {
+                let t = std::fs::read_link(&p)?;
+                p = if t.is_absolute() {
+                    t
+                } else {
+                    p.parent().unwrap_or(Path::new(".")).join(t)
+                };
+            }
+            _ => return Ok(p),
+        }
+    }
+    Err(std::io::Error::other(
+        "more than 40 symbolic links in a chain",
+    ))
+}
+
+fn folder_of(target: &Path) -> std::io::Result<PathBuf> {
+    let dir = match target.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    if dir.is_dir() {
+        Ok(dir)
+    } else {
+        Err(std::io::Error::new(
+            std::io::ErrorKind::NotFound,
+            format!("the folder {} does not exist", dir.display()),
+        ))
+    }
+}
+
+/// Writes `bytes` to `path` whole or not at all: into a new temporary file in the same
+/// folder as the file written, flushed to disk, then renamed over it; the temporary file is
+/// removed if any step fails. When `path` is a symbolic link, the file it points to is
+/// written (through the chain of links) and the link is kept. An existing file keeps its
+/// permissions.
+pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), PlotError> {
+    use std::io::Write;
+    let err = |source| io_error(path, source);
+    let target = resolve_links(path).map_err(err)?;
+    let dir = folder_of(&target).map_err(err)?;
+    if target.is_dir() {
+        return Err(err(std::io::Error::other("it is a folder")));
+    }
+    let name = target
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let ext = if format == ImageFormat::Png {
-        "png"
-    } else {
-        "svg"
-    };
-    let tmp = dir.join(format!(".{name}.{}.tmp.{ext}", std::process::id()));
-    let result = (|| -> Result<(), PlotError> {
-        match format {
-            ImageFormat::Svg => {
-                let svg = render_svg(fig, width, height)?;
-                std::fs::write(&tmp, svg).map_err(io)?;
+        .unwrap_or_else(|| "figure".into());
+    let old_permissions = std::fs::metadata(&target).ok().map(|m| m.permissions());
+    static COUNTER: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+    // A fresh name: create_new refuses an existing file (or a link planted in its place).
+    let mut opened = None;
+    for _ in 0..100 {
+        let k = COUNTER.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        let tmp = dir.join(format!(".{name}.{}.{k}.tmp", std::process::id()));
+        match std::fs::OpenOptions::new()
+            .write(true)
+            .create_new(true)
+            .open(&tmp)
+        {
+            Ok(f) => {
+                opened = Some((tmp, f));
+                break;
             }
-            ImageFormat::Png => {
-                draw::register_fonts();
-                let backend = plotters::backend::BitMapBackend::new(&tmp, (width, height));
-                draw::draw(fig, backend)?;
-            }
+            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => continue,
+            Err(e) => return Err(err(e)),
         }
-        std::fs::rename(&tmp, path).map_err(io)
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
     }
-    result
+    let Some((tmp, mut file)) = opened else {
+        return Err(err(std::io::Error::other(
+            "no free temporary file name in its folder",
+        )));
+    };
+    let result = (|| {
+        file.write_all(bytes)?;
+        file.sync_all()?;
+        drop(file);
+        if let Some(p) = old_permissions {
+            std::fs::set_permissions(&tmp, p)?;
+        }
+        std::fs::rename(&tmp, &target)
+    })();
+    if let Err(e) = result {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(err(e));
+    }
+    Ok(())
 }

@@ -1,5 +1,5 @@
 //! Every figure kind renders to valid SVG and PNG of the requested size, with its labels;
-//! files are written whole or not at all; one SVG is pinned as a snapshot.
+//! files are written whole or not at all.
 
 use bikestab_plot::*;
 use std::path::PathBuf;
@@ -119,7 +119,7 @@ fn figures() -> Vec<(&'static str, Figure, Vec<&'static str>)> {
                 time_range: (0.0, 9.9),
                 note: "exact".into(),
             }),
-            vec!["time (s)", "steer angle δ (deg)", "steady state 1.000"],
+            vec!["time (s)", "steer angle δ (deg)", "steady state 1"],
         ),
         (
             "design-chart",
@@ -266,7 +266,7 @@ fn bad_requests_are_errors_and_leave_no_file() {
     let leftovers: Vec<_> = std::fs::read_dir(p.parent().unwrap())
         .unwrap()
         .flatten()
-        .filter(|e| e.file_name().to_string_lossy().contains(".tmp."))
+        .filter(|e| e.file_name().to_string_lossy().contains(".tmp"))
         .collect();
     assert!(leftovers.is_empty(), "temporary files left: {leftovers:?}");
 }
