@@ -333,16 +333,18 @@ fn draw_axes(c: &mut Canvas, a: &Axes, x: &AxisSpec, y: &AxisSpec) {
         c.scene
             .line(vec![(r.x0 - 4.0, p), (r.x0, p)], Stroke::solid(FRAME, 1.0));
         if y.labelled {
-            c.put(
-                Text::new(
-                    l.clone(),
-                    (r.x0 - 7.0, p),
-                    tfs,
-                    HAlign::Right,
-                    VAlign::Middle,
-                ),
-                TextRole::TickLabel,
+            // A label at the bottom corner could touch the first x label: then it is left out
+            // (its tick and grid line stay).
+            let t = Text::new(
+                l.clone(),
+                (r.x0 - 7.0, p),
+                tfs,
+                HAlign::Right,
+                VAlign::Middle,
             );
+            if c.placed.free(&t.bounds()) {
+                c.put(t, TextRole::TickLabel);
+            }
         }
     }
     if x.labelled {
@@ -588,6 +590,12 @@ fn label_marker(
     }
 }
 
+/// A reference line (an axis through zero): drawn, and kept clear of legends.
+fn axis_line(c: &mut Canvas, ink: &mut Occupancy, pts: Vec<(f64, f64)>) {
+    ink.line(&pts);
+    c.scene.line(pts, Stroke::solid(AXIS, 1.0));
+}
+
 fn curve_stroke(cv: &Curve, w: f64) -> Stroke {
     if cv.dashed {
         Stroke::dashed(colour(cv.colour), w, (6.0, 4.0))
@@ -692,17 +700,11 @@ fn root_locus(c: &mut Canvas, d: &RootLocus, reserve: Option<Reserve>) -> Pass {
     let mut ink = Occupancy::new(a.area);
     if xr.0 < 0.0 && xr.1 > 0.0 {
         let p = a.x.map(0.0);
-        c.scene.line(
-            vec![(p, a.area.y0), (p, a.area.y1)],
-            Stroke::solid(AXIS, 1.0),
-        );
+        axis_line(c, &mut ink, vec![(p, a.area.y0), (p, a.area.y1)]);
     }
     if yr.0 < 0.0 && yr.1 > 0.0 {
         let p = a.y.map(0.0);
-        c.scene.line(
-            vec![(a.area.x0, p), (a.area.x1, p)],
-            Stroke::solid(AXIS, 1.0),
-        );
+        axis_line(c, &mut ink, vec![(a.area.x0, p), (a.area.x1, p)]);
     }
     for t in &d.tracks {
         for run in a.runs(&t.points) {
@@ -880,10 +882,7 @@ fn eigenvalues(c: &mut Canvas, d: &Eigenvalues, reserve: Option<Reserve>) -> Pas
         let mut ink = Occupancy::new(a.area);
         if ys.range.0 < 0.0 && ys.range.1 > 0.0 {
             let p = a.y.map(0.0);
-            c.scene.line(
-                vec![(a.area.x0, p), (a.area.x1, p)],
-                Stroke::solid(AXIS, 1.0),
-            );
+            axis_line(c, &mut ink, vec![(a.area.x0, p), (a.area.x1, p)]);
         }
         for m in d
             .marks
@@ -1124,10 +1123,7 @@ fn response(c: &mut Canvas, d: &Response, notes: &Annotations, reserve: Option<R
         let mut ink = Occupancy::new(a.area);
         if yr.0 < 0.0 && yr.1 > 0.0 {
             let z = a.y.map(0.0);
-            c.scene.line(
-                vec![(a.area.x0, z), (a.area.x1, z)],
-                Stroke::solid(AXIS, 1.0),
-            );
+            axis_line(c, &mut ink, vec![(a.area.x0, z), (a.area.x1, z)]);
         }
         let mut legend = Legend {
             entries: Vec::new(),

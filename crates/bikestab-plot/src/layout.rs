@@ -427,7 +427,7 @@ pub(crate) struct Placed {
 
 impl Placed {
     pub fn free(&self, r: &Rect) -> bool {
-        let g = r.grow(1.0);
+        let g = r.grow(3.0);
         self.boxes.iter().all(|b| !b.rect.overlaps(&g))
             && self.keep_out.iter().all(|b| !b.overlaps(&g))
     }

@@ -15,7 +15,9 @@ pub fn curve(label: &str, pts: &[(f64, f64)], colour: usize) -> Curve {
 }
 
 fn speeds(a: f64, b: f64, n: usize) -> Vec<f64> {
-    (0..n).map(|k| a + (b - a) * k as f64 / (n - 1) as f64).collect()
+    (0..n)
+        .map(|k| a + (b - a) * k as f64 / (n - 1) as f64)
+        .collect()
 }
 
 /// Eigenvalues against speed with the stable band's three marks close together
@@ -34,7 +36,14 @@ pub fn eigenvalues() -> Figure {
         .collect();
     let capsize: Vec<(f64, f64)> = v
         .iter()
-        .map(|&s| (s, -3.0 * (-(s - 0.5) / 9.0).exp() + 0.03 * (s - 16.9).min(0.0).abs() * 0.0 + 0.012 * (s - 16.9)))
+        .map(|&s| {
+            (
+                s,
+                -3.0 * (-(s - 0.5) / 9.0).exp()
+                    + 0.03 * (s - 16.9).min(0.0).abs() * 0.0
+                    + 0.012 * (s - 16.9),
+            )
+        })
         .collect();
     let fast: Vec<(f64, f64)> = v
         .iter()
@@ -49,7 +58,13 @@ pub fn eigenvalues() -> Figure {
     let weave_f: Vec<(f64, f64)> = v
         .iter()
         .filter(|s| **s >= 2.3)
-        .map(|&s| (s, 0.55 + 0.0021 * (s - 8.0).powi(2) * (s - 8.0).signum() * (s > 8.0) as i32 as f64 + 0.002 * s))
+        .map(|&s| {
+            (
+                s,
+                0.55 + 0.0021 * (s - 8.0).powi(2) * (s - 8.0).signum() * (s > 8.0) as i32 as f64
+                    + 0.002 * s,
+            )
+        })
         .collect();
     let second_f: Vec<(f64, f64)> = v
         .iter()
@@ -102,11 +117,23 @@ pub fn root_locus() -> Figure {
         let weave = |s: f64| (3.0 - 0.45 * k * s + 0.004 * s * s, 1.2 + 0.55 * s / k);
         let capsize = |s: f64| (-2.5 * (-(s) / (3.0 * k)).exp() + 0.002 * s, 0.0);
         let v = speeds(2.0, 40.0, 120);
-        tracks.push(curve(name, &v.iter().map(|s| weave(*s)).collect::<Vec<_>>(), b));
-        tracks.push(curve(name, &v.iter().map(|s| capsize(*s)).collect::<Vec<_>>(), b));
+        tracks.push(curve(
+            name,
+            &v.iter().map(|s| weave(*s)).collect::<Vec<_>>(),
+            b,
+        ));
+        tracks.push(curve(
+            name,
+            &v.iter().map(|s| capsize(*s)).collect::<Vec<_>>(),
+            b,
+        ));
         for s in [10.0, 20.0, 30.0] {
             for p in [weave(s), capsize(s)] {
-                markers.push(Marker { at: p, label: format!("{s:.0}"), colour: b });
+                markers.push(Marker {
+                    at: p,
+                    label: format!("{s:.0}"),
+                    colour: b,
+                });
             }
         }
     }
@@ -122,18 +149,27 @@ pub fn root_locus() -> Figure {
 /// A step response that diverges: ±4e7 deg after 10 s unless a readable window is drawn.
 pub fn diverging_response() -> Figure {
     let t = speeds(0.0, 10.0, 500);
-    let panels = [("steer angle δ", "deg", 3), ("roll angle φ", "deg", 4), ("yaw rate r", "deg/s", 2), ("sideslip β", "deg", 5)]
-        .iter()
-        .enumerate()
-        .map(|(k, (name, unit, c))| {
-            let a = 0.4 * (k as f64 + 1.0);
-            let pts: Vec<(f64, f64)> = t
-                .iter()
-                .map(|&s| (s, a * (1.0 - (1.75 * s).exp() * (3.2 * s + k as f64).cos())))
-                .collect();
-            ResponsePanel { label: format!("{name} ({unit})"), curve: curve(name, &pts, *c), steady_state: None }
-        })
-        .collect();
+    let panels = [
+        ("steer angle δ", "deg", 3),
+        ("roll angle φ", "deg", 4),
+        ("yaw rate r", "deg/s", 2),
+        ("sideslip β", "deg", 5),
+    ]
+    .iter()
+    .enumerate()
+    .map(|(k, (name, unit, c))| {
+        let a = 0.4 * (k as f64 + 1.0);
+        let pts: Vec<(f64, f64)> = t
+            .iter()
+            .map(|&s| (s, a * (1.0 - (1.75 * s).exp() * (3.2 * s + k as f64).cos())))
+            .collect();
+        ResponsePanel {
+            label: format!("{name} ({unit})"),
+            curve: curve(name, &pts, *c),
+            steady_state: None,
+        }
+    })
+    .collect();
     Figure::Response(Response {
         title: "Response to a step of 1 N*m steer torque — Schwinn Suburban, 22 in (Calspan Table 6) at 8.00 mph — model calspan-full".into(),
         panels,
@@ -144,7 +180,11 @@ pub fn diverging_response() -> Figure {
 
 /// The doubling time of [`diverging_response`]: ln 2 / 1.75 s.
 pub fn diverging_annotations() -> Annotations {
-    Annotations { divergence: Some(Divergence { doubling_time: std::f64::consts::LN_2 / 1.75 }) }
+    Annotations {
+        divergence: Some(Divergence {
+            doubling_time: std::f64::consts::LN_2 / 1.75,
+        }),
+    }
 }
 
 /// A stable step response with a steady state.
@@ -163,7 +203,9 @@ pub fn stable_response() -> Figure {
 }
 
 pub fn bode() -> Figure {
-    let f: Vec<f64> = (0..200).map(|k| 0.05 * (400.0f64).powf(k as f64 / 199.0)).collect();
+    let f: Vec<f64> = (0..200)
+        .map(|k| 0.05 * (400.0f64).powf(k as f64 / 199.0))
+        .collect();
     let mut magnitude = Vec::new();
     let mut phase = Vec::new();
     for (k, v) in [8.0, 12.0, 16.0].iter().enumerate() {
@@ -173,7 +215,10 @@ pub fn bode() -> Figure {
             .iter()
             .map(|&x| {
                 let r = x / f0;
-                (x, 20.0 - 10.0 * ((1.0 - r * r).powi(2) + (2.0 * z * r).powi(2)).log10())
+                (
+                    x,
+                    20.0 - 10.0 * ((1.0 - r * r).powi(2) + (2.0 * z * r).powi(2)).log10(),
+                )
             })
             .collect();
         let p: Vec<(f64, f64)> = f
@@ -198,7 +243,11 @@ pub fn bode() -> Figure {
 
 /// The design chart with five bicycles close together.
 pub fn design_chart() -> Figure {
-    let b = |l: &str, h: f64, t: f64, pass: bool| PlacedBicycle { label: l.into(), at: (h, t), pass };
+    let b = |l: &str, h: f64, t: f64, pass: bool| PlacedBicycle {
+        label: l.into(),
+        at: (h, t),
+        pass,
+    };
     Figure::DesignChart(DesignChart {
         title: "Design-rule check: head angle × trail".into(),
         trail_label: "mechanical trail (in)".into(),
@@ -240,7 +289,9 @@ pub fn map() -> Figure {
         .iter()
         .flatten()
         .flatten()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |a, v| (a.0.min(*v), a.1.max(*v)));
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |a, v| {
+            (a.0.min(*v), a.1.max(*v))
+        });
     Figure::Map(Map {
         title: "Width of the stable speed range over trail × head angle — Schwinn Suburban, 22 in (Calspan Table 6) — model calspan-reduced".into(),
         x_label: "trail (in)".into(),
@@ -264,7 +315,11 @@ pub fn all() -> Vec<(&'static str, Figure, Annotations)> {
     vec![
         ("eigenvalues", eigenvalues(), Annotations::default()),
         ("root-locus", root_locus(), Annotations::default()),
-        ("response-diverging", diverging_response(), diverging_annotations()),
+        (
+            "response-diverging",
+            diverging_response(),
+            diverging_annotations(),
+        ),
         ("response-stable", stable_response(), Annotations::default()),
         ("bode", bode(), Annotations::default()),
         ("design-chart", design_chart(), Annotations::default()),
