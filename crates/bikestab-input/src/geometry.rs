@@ -377,7 +377,7 @@ impl Reader<'_> {
                 })
             }
         };
-        let mass = self.req(t, key, "mass", Kind::Mass, "the wheel's mass (with tyre)")?;
+        let mass = self.mass(t, key, "the wheel's mass (with tyre)", true)?;
         let spin = match self.q(t, key, "spin_inertia", Kind::Inertia)? {
             Some(i) => i,
             None => {
@@ -403,8 +403,32 @@ impl Reader<'_> {
     }
 
     /// mass, cg_forward, cg_height and an optional inertia.
+    fn mass(
+        &self,
+        t: &toml::Table,
+        prefix: &str,
+        meaning: &'static str,
+        allow_zero: bool,
+    ) -> Result<f64, InputError> {
+        let m = self.req(t, prefix, "mass", Kind::Mass, meaning)?;
+        if m < 0.0 || (!allow_zero && m == 0.0) {
+            return Err(InputError::Parameter {
+                origin: self.origin.to_string(),
+                key: path(prefix, "mass"),
+                raw: format!("{m} kg"),
+                si: format!("{m} kg"),
+                allowed: if allow_zero {
+                    "a mass of zero or more".into()
+                } else {
+                    "a mass greater than zero".into()
+                },
+            });
+        }
+        Ok(m)
+    }
+
     fn body(&self, t: &toml::Table, prefix: &str) -> Result<(RigidBody, bool), InputError> {
-        let mass = self.req(t, prefix, "mass", Kind::Mass, "the body's mass")?;
+        let mass = self.mass(t, prefix, "the body's mass", true)?;
         let x = self.req(
             t,
             prefix,
@@ -434,7 +458,7 @@ impl Reader<'_> {
     fn rider(&mut self, t: &toml::Table, rear_radius: f64) -> Result<RigidBody, InputError> {
         const P: &str = "rider";
         self.check_keys(t, P, RIDER_KEYS)?;
-        let mass = self.req(t, P, "mass", Kind::Mass, "the rider's mass")?;
+        let mass = self.mass(t, P, "the rider's mass", false)?;
         let cg = self.pair(
             t,
             P,

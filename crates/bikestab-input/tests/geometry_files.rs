@@ -237,6 +237,14 @@ fn refusals_name_the_key() {
             "rear_frame.cg_hieght",
         ),
         (ROAD.replace("fork_offset = \"45 mm\"", ""), "fork_offset"),
+        (
+            ROAD.replace("mass = \"75 kg\"", "mass = \"0 kg\""),
+            "rider.mass",
+        ),
+        (
+            ROAD.replace("mass = \"1.5 kg\"", "mass = \"-1.5 kg\""),
+            "body[0].mass",
+        ),
     ];
     for (text, key) in cases {
         let e = parse_any(&text, "road.toml").unwrap_err();
