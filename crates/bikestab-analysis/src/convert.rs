@@ -14,6 +14,10 @@ pub enum ConvertTo {
     Calspan,
     /// The benchmark parameterisation (a bikestab TOML file).
     Benchmark,
+    /// The geometry form (a bicycle as built: wheels, bodies, every estimate explicit).
+    Geometry,
+    /// A JBike6 `JBini_*.m` parameter file.
+    Jbike6,
 }
 
 /// `convert`: the request.
@@ -74,7 +78,12 @@ pub fn convert(req: &ConvertRequest) -> Result<ConvertResult> {
             }
             (benchmark_to_toml(&b), Vec::new())
         }
-        (AnyBicycle::Calspan(_), ConvertTo::Benchmark) => {
+        (AnyBicycle::Benchmark(b), ConvertTo::Geometry) => (
+            bikestab_input::geometry::geometry_to_toml(b).unwrap_or_else(|| bikestab_input::geometry::benchmark_to_geometry_toml(b)),
+            Vec::new(),
+        ),
+        (AnyBicycle::Benchmark(b), ConvertTo::Jbike6) => (bikestab_input::jbike6::to_jbike6(&b.bike, &b.name), Vec::new()),
+        (AnyBicycle::Calspan(_), ConvertTo::Benchmark | ConvertTo::Geometry | ConvertTo::Jbike6) => {
             return Err(Error::Unsupported(format!(
                 "{}: a Calspan bicycle cannot be converted to the benchmark parameterisation: it lacks the separate frame and wheel masses, positions and inertia tensors the Whipple model needs",
                 subject.any.origin()
@@ -83,15 +92,11 @@ pub fn convert(req: &ConvertRequest) -> Result<ConvertResult> {
         (AnyBicycle::Calspan(b), ConvertTo::Calspan) => (to_toml(b, req.units.unwrap_or(b.units)), Vec::new()),
     };
     // The file written must be one that loads: validate it before handing it out.
-    let origin = format!(
-        "{} converted to {}",
-        subject.any.origin(),
-        if req.to == ConvertTo::Calspan {
-            "calspan"
-        } else {
-            "benchmark"
-        }
-    );
+    // The origin's extension picks the reader, as it does for a file of that name.
+    let origin = match req.to {
+        ConvertTo::Jbike6 => format!("{} converted.m", subject.any.origin()),
+        _ => format!("{} converted", subject.any.origin()),
+    };
     bikestab_input::parse_any(&text, &origin).map_err(|e| {
         Error::Unsupported(format!(
             "{}: the converted bicycle is not valid, so no file is written: {e}",

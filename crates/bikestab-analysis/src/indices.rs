@@ -376,8 +376,13 @@ pub struct IndicesResult {
     pub stable_speed_range_m_per_s: Option<[f64; 2]>,
     /// Whether each end of that range is a crossing or the end of the search.
     pub stable_speed_range_limits: Option<[LimitKind; 2]>,
-    /// Every stable interval, in increasing order.
+    /// Every stable interval, in increasing order (an open upper end as the top of the
+    /// search).
     pub stable_intervals_m_per_s: Vec<[f64; 2]>,
+    /// Every window of unconditional stability in the searched range, in increasing order,
+    /// from the exact boundaries; the upper end is `null` when the window is still open at
+    /// the top of the range. `stable_speed_range_m_per_s` is the widest of them.
+    pub stable_speed_windows_m_per_s: Vec<(f64, Option<f64>)>,
     /// Where the oscillatory pair becomes stable.
     pub weave_speed_m_per_s: Option<f64>,
     /// Where a real root becomes unstable.
@@ -476,6 +481,11 @@ impl IndicesResult {
                 .stable_range
                 .map(|r| [limit_kind(r.lo), limit_kind(r.hi)]),
             stable_intervals_m_per_s: ix.stable_intervals.iter().map(interval).collect(),
+            stable_speed_windows_m_per_s: ix
+                .stable_speed_windows
+                .iter()
+                .map(|w| (w.lo.speed(), w.hi))
+                .collect(),
             weave_speed_m_per_s: ix.weave_speed,
             capsize_speed_m_per_s: ix.capsize_speed,
             capsize_speed_mode: ix.capsize_crossing_mode.map(|m| m.key_for(id).to_string()),

@@ -5,7 +5,6 @@ use crate::units::{Defaults, SpeedUnit};
 use bikestab_input::{load_any, parse_any, AnyBicycle, UnitSystem};
 use bikestab_model::calspan::CalspanBicycle;
 use bikestab_model::model::{Model, ModelId};
-use bikestab_model::whipple::to_calspan;
 
 /// A bicycle as the user gave it: `spec` is the path or preset name it was loaded from.
 #[derive(Clone, Debug)]
@@ -107,12 +106,9 @@ impl Subject {
         match &self.any {
             AnyBicycle::Calspan(b) => Ok((b.bike, Vec::new())),
             AnyBicycle::Benchmark(b) => {
-                let (f, r) = match b.cornering_stiffness {
-                    Some((f, r)) => (Some(f), Some(r)),
-                    None => (None, None),
-                };
-                let c = to_calspan(&b.bike, f, r);
-                let mut notes = vec!["converted from the benchmark parameterisation (`bikestab convert --to calspan` shows the file)".to_string()];
+                let c = b.to_calspan();
+                let mut notes = b.remark_lines();
+                notes.push("converted from the benchmark parameterisation (`bikestab convert --to calspan` shows the file)".to_string());
                 notes.extend(c.losses.iter().map(|l| l.to_string()));
                 Ok((c.bike, notes))
             }
@@ -125,7 +121,9 @@ impl Subject {
         match (&self.any, id) {
             (AnyBicycle::Benchmark(b), ModelId::Whipple) => Ok(Built {
                 model: Model::whipple(b.bike).context_with(ctx)?,
-                notes: Vec::new(),
+                // What the file's form estimated, computed or ignored (geometry, JBike6 and
+                // BicycleParameters files), one note each.
+                notes: b.remark_lines(),
             }),
             (_, ModelId::Whipple) => Err(Error::Unsupported(format!(
                 "{}: the whipple model needs a bicycle in the benchmark parameterisation (Meijaard et al. 2007: rear frame, front frame and wheel masses and inertia tensors); a Calspan file does not hold them. Try the `benchmark` preset or a BicycleParameters file",

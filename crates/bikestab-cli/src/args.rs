@@ -8,7 +8,9 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 ///
 /// BIKE is a bicycle file or a preset name (`bikestab presets`): a Calspan file (TOML, every
 /// value a string with its unit), a benchmark-parameterisation file (TOML with
-/// `parameterization = "benchmark"`), or a BicycleParameters file (`*Benchmark.txt`, `.yml`).
+/// `parameterization = "benchmark"`), a bicycle as built (`parameterization = "geometry"`;
+/// `bikestab new --template road` writes one), a BicycleParameters file (`*Benchmark.txt`,
+/// `.yml`) or a JBike6 file (`JBini_*.m`).
 /// Speeds carry a unit: "12 mph", "19 km/h", "5.4 m/s".
 #[derive(Debug, Parser)]
 #[command(
@@ -68,8 +70,9 @@ pub enum Command {
         after_help = "Examples:\n  bikestab compare baseline short-trail long-trail\n  bikestab compare benchmark --model whipple,calspan-full,calspan-reduced"
     )]
     Compare(CompareArgs),
-    /// Convert a bicycle to another parameterisation (benchmark → Calspan, or a
-    /// BicycleParameters file → a benchmark TOML file), saying what is lost.
+    /// Convert a bicycle to another parameterisation (benchmark → Calspan; any benchmark,
+    /// BicycleParameters, JBike6 or geometry file → benchmark TOML, geometry form or JBike6),
+    /// saying what is lost.
     #[command(
         after_help = "Examples:\n  bikestab convert benchmark --to calspan\n  bikestab convert BrowserBenchmark.txt --to benchmark -o browser.toml"
     )]
@@ -85,6 +88,12 @@ pub enum Command {
         after_help = "Examples:\n  bikestab simulate baseline --speed \"14 mph\" --model calspan-full\n  bikestab simulate baseline --speed \"14 mph\" --input lean --format json"
     )]
     Simulate(SimulateArgs),
+    /// A commented geometry file to start a design from: a bicycle as built (head angle,
+    /// fork offset, wheels, bodies, rider), with typical values and what each key means.
+    #[command(
+        after_help = "Examples:\n  bikestab new --template road -o my-road-bike.toml\n  bikestab indices my-road-bike.toml"
+    )]
+    New(NewArgs),
     /// The whole evaluation of one or more bicycles as one self-contained HTML file.
     #[command(after_help = "Examples:\n  bikestab report baseline short-trail -o report.html")]
     Report(ReportArgs),
@@ -527,6 +536,37 @@ pub enum ConvertTo {
     Calspan,
     /// The benchmark parameterisation as a bikestab TOML file.
     Benchmark,
+    /// The geometry form: the bicycle as built, every estimate written out.
+    Geometry,
+    /// A JBike6 `JBini_*.m` parameter file.
+    Jbike6,
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum, PartialEq, Eq)]
+pub enum TemplateArg {
+    /// A road bicycle on the hoods.
+    Road,
+    /// An upright city bicycle.
+    City,
+    /// A mountain bicycle.
+    Mtb,
+    /// A long cargo bicycle with a load.
+    Cargo,
+    /// A child's bicycle.
+    Kids,
+}
+
+#[derive(Debug, Args)]
+pub struct NewArgs {
+    /// What kind of bicycle to start from.
+    #[arg(long, value_enum)]
+    pub template: TemplateArg,
+    /// Write to this file instead of standard output (not overwritten unless --force).
+    #[arg(short, long)]
+    pub output: Option<std::path::PathBuf>,
+    /// Overwrite the output file.
+    #[arg(long)]
+    pub force: bool,
 }
 
 #[derive(Debug, Args)]

@@ -95,7 +95,34 @@ pub fn run(cli: &Cli, out: &mut dyn Write) -> Result<i32> {
             out,
         ),
         Report(a) => report(a, out),
+        New(a) => new(a, out),
     }
+}
+
+fn new(a: &NewArgs, out: &mut dyn Write) -> Result<i32> {
+    use bikestab_input::templates::{template, Template};
+    let t = match a.template {
+        TemplateArg::Road => Template::Road,
+        TemplateArg::City => Template::City,
+        TemplateArg::Mtb => Template::Mtb,
+        TemplateArg::Cargo => Template::Cargo,
+        TemplateArg::Kids => Template::Kids,
+    };
+    let text = template(t);
+    match &a.output {
+        None => out.write_all(text.as_bytes())?,
+        Some(path) => {
+            WritePlan {
+                outputs: vec![path.clone()],
+                inputs: Vec::new(),
+                force: a.force,
+            }
+            .check()?;
+            write_whole(path, text.as_bytes())?;
+            writeln!(out, "wrote {}", path.display())?;
+        }
+    }
+    Ok(0)
 }
 
 fn emit<O: export::Output>(result: &O, f: Format, out: &mut dyn Write) -> Result<i32> {
@@ -268,6 +295,8 @@ fn convert(a: &ConvertArgs, out: &mut dyn Write) -> Result<i32> {
         to: match a.to {
             ConvertTo::Calspan => an::convert::ConvertTo::Calspan,
             ConvertTo::Benchmark => an::convert::ConvertTo::Benchmark,
+            ConvertTo::Geometry => an::convert::ConvertTo::Geometry,
+            ConvertTo::Jbike6 => an::convert::ConvertTo::Jbike6,
         },
         cornering_stiffness: cs,
         units: units(a.units),

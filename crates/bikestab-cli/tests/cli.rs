@@ -1282,3 +1282,41 @@ fn a_large_sweep_streams() {
     assert_eq!(v["points"].as_array().unwrap().len(), 40_000);
     assert_eq!(v["point_count"], 40_000);
 }
+
+#[test]
+fn a_bicycle_as_built_end_to_end() {
+    let dir = tempdir();
+    let road = dir.join("road.toml");
+    let r = road.to_str().unwrap();
+    ok(&["new", "--template", "road", "-o", r]);
+    // Refuses to overwrite; the estimates are listed wherever the bicycle is used.
+    assert!(fails(&["new", "--template", "road", "-o", r]).contains("--force"));
+    let t = ok(&["indices", r]);
+    assert!(
+        t.contains("note: estimated rider.cg_height") && t.contains("note: trail"),
+        "{t}"
+    );
+    // Every model runs; JSON has the exact windows.
+    for m in ["whipple", "calspan-full", "calspan-reduced"] {
+        let v = json(&["indices", r, "--model", m, "--format", "json"]);
+        assert!(v["stable_speed_windows_m_per_s"].is_array(), "{m}: {v}");
+    }
+    // JBike6 out and back: the same weave and capsize speeds (12 significant digits in the
+    // written file: 1e-9 relative).
+    let m = dir.join("JBini_road.m");
+    ok(&["convert", r, "--to", "jbike6", "-o", m.to_str().unwrap()]);
+    let a = json(&["indices", r, "--format", "json"]);
+    let b = json(&["indices", m.to_str().unwrap(), "--format", "json"]);
+    for key in ["weave_speed_m_per_s", "capsize_speed_m_per_s"] {
+        let (x, y) = (a[key].as_f64().unwrap(), b[key].as_f64().unwrap());
+        assert!((x - y).abs() <= 1e-9 * x, "{key}: {x} vs {y}");
+    }
+    // JBike6's example file reproduces its stated speeds (stated to 4 decimals).
+    let ex = "../../../shared/data/jbike6/JBini_Benchmark_Paper.m";
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(ex);
+    if path.exists() {
+        let v = json(&["indices", path.to_str().unwrap(), "--format", "json"]);
+        assert!((v["weave_speed_m_per_s"].as_f64().unwrap() - 4.2924).abs() < 5e-5);
+        assert!((v["capsize_speed_m_per_s"].as_f64().unwrap() - 6.0243).abs() < 5e-5);
+    }
+}
