@@ -25,8 +25,12 @@ pub struct Built {
 }
 
 impl Subject {
-    /// Loads a file of any supported format or a preset (`bikestab presets`).
+    /// Loads a file of any supported format or a preset (`bikestab presets`). Inside
+    /// [`without_files`], a bicycle given as text or a preset, and never a file.
     pub fn load(spec: &str) -> Result<Subject> {
+        if let Some(r) = SCOPE.with(|s| s.borrow().as_ref().map(|t| t.load(spec))) {
+            return r;
+        }
         Ok(Subject {
             spec: spec.to_string(),
             any: load_any(spec)?,
@@ -47,10 +51,11 @@ impl Subject {
         self.any.name()
     }
 
-    /// A short label for columns and legends: the preset name, or the file's stem.
+    /// A short label for columns and legends: the preset name, or the file's stem (also
+    /// of a bicycle given as text, whose spec is the name of the file it came from).
     pub fn label(&self) -> String {
         let p = std::path::Path::new(&self.spec);
-        if p.exists() {
+        if p.exists() || !is_preset_name(&self.spec) {
             p.file_stem()
                 .map(|x| x.to_string_lossy().into_owned())
                 .unwrap_or_else(|| self.name().to_string())
@@ -144,5 +149,117 @@ impl Subject {
         let s = Subject::load(spec)?;
         let b = s.build(s.model_or_default(model))?;
         Ok((s, b))
+    }
+}
+
+/// `spec` names a preset (`bikestab presets`), or an alias of one.
+pub fn is_preset_name(spec: &str) -> bool {
+    bikestab_input::presets::find(spec).is_some()
+        || matches!(spec, "benchmark" | "meijaard2007" | "benchmark-geometry")
+}
+
+/// A preset by name, never a file (the presets `load_any` knows, with its origins).
+fn load_preset(spec: &str, why: &str) -> Result<AnyBicycle> {
+    use bikestab_input::presets::{self, BENCHMARK_GEOMETRY_PRESET, BENCHMARK_PRESET};
+    use bikestab_input::InputError;
+    Ok(match spec {
+        "benchmark" | "meijaard2007" => AnyBicycle::Benchmark(
+            bikestab_input::benchmark::parse_benchmark_toml(BENCHMARK_PRESET, "preset:benchmark")?,
+        ),
+        "benchmark-geometry" => AnyBicycle::Benchmark(bikestab_input::parse_geometry_toml(
+            BENCHMARK_GEOMETRY_PRESET,
+            "preset:benchmark-geometry",
+        )?),
+        _ => match presets::find(spec) {
+            Some(p) => AnyBicycle::Calspan(presets::load(p)?),
+            None => {
+                return Err(InputError::NotFound {
+                    name: crate::options::echo(spec),
+                    why: why.to_string(),
+                    presets: format!("{}, benchmark, benchmark-geometry", presets::names()),
+                }
+                .into())
+            }
+        },
+    })
+}
+
+/// Bicycles given as text, by the name of the file each came from (its extension decides
+/// the format, as [`Subject::from_text`]).
+#[derive(Clone, Debug, Default)]
+pub struct TextBicycles {
+    /// (file name, text) pairs. A file name is only a label: nothing is opened.
+    pub texts: Vec<(String, String)>,
+    /// Appended to the message when a spec is neither one of `texts` nor a preset.
+    pub not_found_why: String,
+}
+
+impl TextBicycles {
+    fn load(&self, spec: &str) -> Result<Subject> {
+        if let Some((name, text)) = self.texts.iter().find(|(n, _)| n == spec) {
+            return Subject::from_text(text, name);
+        }
+        Ok(Subject {
+            spec: spec.to_string(),
+            any: load_preset(spec, &self.not_found_why)?,
+        })
+    }
+}
+
+thread_local! {
+    static SCOPE: std::cell::RefCell<Option<TextBicycles>> = const { std::cell::RefCell::new(None) };
+}
+
+/// Runs `f` (an analysis, on this thread) with [`Subject::load`] resolving every spec to
+/// one of `bicycles` or a preset, and never to a file: what a server needs, whose requests
+/// carry the files' text and must not name files on its disk. The previous scope is
+/// restored afterwards, also when `f` panics.
+pub fn without_files<R>(bicycles: TextBicycles, f: impl FnOnce() -> R) -> R {
+    struct Restore(Option<TextBicycles>);
+    impl Drop for Restore {
+        fn drop(&mut self) {
+            let old = self.0.take();
+            SCOPE.with(|s| *s.borrow_mut() = old);
+        }
+    }
+    let old = SCOPE.with(|s| s.borrow_mut().replace(bicycles));
+    let _restore = Restore(old);
+    f()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A server's scope: texts and presets load, a path to a real file does not (its
+    /// content is never read), and the scope ends with the call.
+    #[test]
+    fn without_files_reads_no_file() {
+        let here = concat!(env!("CARGO_MANIFEST_DIR"), "/Cargo.toml");
+        assert!(std::path::Path::new(here).exists());
+        let text = bikestab_input::presets::find("long-trail").unwrap().text;
+        let scope = TextBicycles {
+            texts: vec![("my-bike.toml".into(), text.into())],
+            not_found_why: " (no files here)".into(),
+        };
+        without_files(scope, || {
+            let s = Subject::load("my-bike.toml").unwrap();
+            assert_eq!(s.label(), "my-bike");
+            assert_eq!(s.any.origin(), "my-bike.toml");
+            let b = Subject::load("baseline").unwrap();
+            assert_eq!(b.label(), "baseline");
+            let e = Subject::load(here).unwrap_err().to_string();
+            assert!(
+                e.contains("no bicycle file or preset named") && e.contains("(no files here)"),
+                "{e}"
+            );
+            assert!(Subject::load("benchmark").is_ok());
+        });
+        // Outside the scope the file is a file again (and not a bicycle).
+        assert!(Subject::load(here)
+            .unwrap_err()
+            .to_string()
+            .contains("Cargo.toml"));
+        assert!(Subject::load("my-bike.toml").is_err());
     }
 }

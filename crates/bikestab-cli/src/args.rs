@@ -97,6 +97,29 @@ pub enum Command {
     /// The whole evaluation of one or more bicycles as one self-contained HTML file.
     #[command(after_help = "Examples:\n  bikestab report baseline short-trail -o report.html")]
     Report(ReportArgs),
+    /// The design workbench in the browser: a local server (127.0.0.1) with the page and
+    /// a JSON API that answers what the commands print. Ctrl-C stops it.
+    #[command(
+        after_help = "Examples:\n  bikestab serve\n  bikestab serve my-bike.toml short-trail --port 8700 --open\n  curl -s localhost:8700/api/indices -d '{\"bicycle\": \"baseline\"}'"
+    )]
+    Serve(ServeArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct ServeArgs {
+    /// Bicycle files or presets the page opens with (default: the Table 6 baseline); the
+    /// files are read once, now.
+    pub bikes: Vec<String>,
+    /// Port on 127.0.0.1 (0: any free port).
+    #[arg(long, default_value_t = 8700)]
+    pub port: u16,
+    /// Open the page in the default browser.
+    #[arg(long)]
+    pub open: bool,
+    /// Listen on this address instead of 127.0.0.1 (anyone who reaches it can use the
+    /// server: a warning is printed).
+    #[arg(long)]
+    pub listen: Option<std::net::IpAddr>,
 }
 
 #[derive(Debug, Clone, Copy, ValueEnum, PartialEq, Eq)]

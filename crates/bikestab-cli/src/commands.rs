@@ -96,7 +96,67 @@ pub fn run(cli: &Cli, out: &mut dyn Write) -> Result<i32> {
         ),
         Report(a) => report(a, out),
         New(a) => new(a, out),
+        Serve(a) => serve(a, out),
     }
+}
+
+fn serve(a: &ServeArgs, out: &mut dyn Write) -> Result<i32> {
+    use bikestab_web::{Initial, ServeOptions};
+    let mut initial = Vec::new();
+    for spec in &a.bikes {
+        // Each loads now, so that a bad file is reported before the server starts.
+        an::Subject::load(spec)?;
+        let path = std::path::Path::new(spec);
+        initial.push(if path.is_file() {
+            let bytes = std::fs::read(path)
+                .map_err(|e| anyhow::anyhow!("cannot read bicycle file {spec}: {e}"))?;
+            Initial {
+                name: path
+                    .file_name()
+                    .map(|n| n.to_string_lossy().into_owned())
+                    .unwrap_or_else(|| spec.clone()),
+                // As the loader: JBike6 files are often Latin-1.
+                text: Some(
+                    String::from_utf8(bytes)
+                        .unwrap_or_else(|e| e.into_bytes().into_iter().map(char::from).collect()),
+                ),
+            }
+        } else {
+            Initial {
+                name: spec.clone(),
+                text: None,
+            }
+        });
+    }
+    let ip = a
+        .listen
+        .unwrap_or(std::net::IpAddr::V4(std::net::Ipv4Addr::LOCALHOST));
+    if !ip.is_loopback() {
+        eprintln!("warning: listening on {ip}, not 127.0.0.1: anyone who can reach this address can use the server");
+    }
+    let open = a.open;
+    bikestab_web::run(
+        ServeOptions {
+            addr: std::net::SocketAddr::new(ip, a.port),
+            initial,
+        },
+        |url| {
+            let _ = writeln!(out, "bikestab workbench on {url} (Ctrl-C stops it)");
+            let _ = out.flush();
+            if open {
+                let opener = if cfg!(target_os = "macos") {
+                    "open"
+                } else {
+                    "xdg-open"
+                };
+                if std::process::Command::new(opener).arg(url).spawn().is_err() {
+                    eprintln!("could not start {opener}: open {url} in a browser");
+                }
+            }
+        },
+    )?;
+    writeln!(out, "stopped")?;
+    Ok(0)
 }
 
 fn new(a: &NewArgs, out: &mut dyn Write) -> Result<i32> {

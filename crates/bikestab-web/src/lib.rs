@@ -1,0 +1,246 @@
+//! # bikestab-web
+//!
+//! `bikestab serve`: the design workbench in the browser. A local HTTP server (axum on
+//! tokio, bound to 127.0.0.1 unless told otherwise) serving one page — its script, style
+//! and fonts are inside the binary, nothing comes from the network — and a JSON API that
+//! is the command line ([`api`]): `POST /api/<command>` answers what
+//! `bikestab <command> … --format json` prints for the same request.
+//!
+//! Every request's work runs off the async threads (`spawn_blocking`; a design map on
+//! the rayon pool as a job that reports progress and can be cancelled: [`jobs`]), is
+//! capped (points, grid cells, bicycles, body size), and reads no file named by the
+//! request. The server stops cleanly on Ctrl-C.
+#![warn(missing_docs)]
+
+pub mod api;
+pub mod jobs;
+
+use axum::body::Bytes;
+use axum::extract::rejection::BytesRejection;
+use axum::extract::{DefaultBodyLimit, Path, State};
+use axum::http::{header, HeaderValue, StatusCode};
+use axum::response::{IntoResponse, Response};
+use axum::routing::{get, post};
+use axum::Router;
+use std::net::SocketAddr;
+use std::sync::Arc;
+
+/// The page and its assets, embedded.
+mod assets {
+    pub const INDEX: &str = include_str!("../assets/index.html");
+    pub const APP_JS: &str = include_str!("../assets/app.js");
+    pub const APP_CSS: &str = include_str!("../assets/app.css");
+}
+
+/// A bicycle the page opens with (from the command line: the user's own files, read by
+/// the CLI before the server starts).
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct Initial {
+    /// A preset name, or the file's name.
+    pub name: String,
+    /// The file's text (`None` for a preset).
+    pub text: Option<String>,
+}
+
+/// What the server knows besides its requests.
+pub struct AppState {
+    initial: Vec<Initial>,
+    /// Running and finished map jobs.
+    pub jobs: jobs::Jobs,
+}
+
+impl AppState {
+    /// A state opening on `initial` (the Table 6 baseline when empty).
+    pub fn new(initial: Vec<Initial>) -> Arc<AppState> {
+        let initial = if initial.is_empty() {
+            vec![Initial {
+                name: "baseline".into(),
+                text: None,
+            }]
+        } else {
+            initial
+        };
+        Arc::new(AppState {
+            initial,
+            jobs: jobs::Jobs::default(),
+        })
+    }
+}
+
+/// Why the server could not start or stopped with an error.
+#[derive(Debug, thiserror::Error)]
+pub enum ServeError {
+    /// The address could not be bound.
+    #[error("cannot listen on {addr}: {source}")]
+    Bind {
+        /// The address.
+        addr: SocketAddr,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// The runtime or the server failed.
+    #[error("the server failed: {0}")]
+    Io(#[from] std::io::Error),
+}
+
+/// The whole application: the page, its assets and the API.
+pub fn router(state: Arc<AppState>) -> Router {
+    Router::new()
+        .route(
+            "/",
+            get(|| async { page(assets::INDEX, "text/html; charset=utf-8") }),
+        )
+        .route(
+            "/app.js",
+            get(|| async { page(assets::APP_JS, "text/javascript; charset=utf-8") }),
+        )
+        .route(
+            "/app.css",
+            get(|| async { page(assets::APP_CSS, "text/css; charset=utf-8") }),
+        )
+        .route("/api/initial", get(initial))
+        .route("/api/workbench/table", post(table_route))
+        .route("/api/jobs/map", post(jobs::start))
+        .route("/api/jobs/{id}", get(jobs::status).delete(jobs::cancel))
+        .route("/api/{command}", post(api_route))
+        .fallback(not_found)
+        .layer(DefaultBodyLimit::max(api::MAX_BODY_BYTES))
+        .with_state(state)
+}
+
+fn page(body: &'static str, content_type: &'static str) -> Response {
+    (
+        [
+            (header::CONTENT_TYPE, HeaderValue::from_static(content_type)),
+            (header::CACHE_CONTROL, HeaderValue::from_static("no-cache")),
+        ],
+        body,
+    )
+        .into_response()
+}
+
+async fn not_found() -> Response {
+    reply(
+        api::ApiError::NotFound(
+            "no such page or route; the API is POST /api/<command> (presets, show, roots, sweep, indices, gains, tf, compare, convert, simulate, plot, report, new)".into(),
+        )
+        .reply(),
+    )
+}
+
+async fn initial(State(s): State<Arc<AppState>>) -> Response {
+    axum::Json(serde_json::json!({ "bicycles": s.initial })).into_response()
+}
+
+/// An [`api::Reply`] as a response.
+pub fn reply(r: api::Reply) -> Response {
+    let status = StatusCode::from_u16(r.status).unwrap_or(StatusCode::INTERNAL_SERVER_ERROR);
+    (
+        status,
+        [(
+            header::CONTENT_TYPE,
+            HeaderValue::from_static(r.content_type),
+        )],
+        r.body,
+    )
+        .into_response()
+}
+
+/// The body, or the 413/400 answer for one that is too large or unreadable.
+pub fn body_or_error(body: Result<Bytes, BytesRejection>) -> Result<Bytes, Response> {
+    body.map_err(|e| {
+        let err = if e.status() == StatusCode::PAYLOAD_TOO_LARGE {
+            api::ApiError::TooLarge(format!(
+                "the request body is over {} bytes (1 MB), the most the server reads",
+                api::MAX_BODY_BYTES
+            ))
+        } else {
+            api::ApiError::BadRequest(format!("cannot read the request body: {}", e.body_text()))
+        };
+        reply(err.reply())
+    })
+}
+
+async fn api_route(Path(command): Path<String>, body: Result<Bytes, BytesRejection>) -> Response {
+    let Some(cmd) = api::Command::from_name(&command) else {
+        return reply(
+            api::ApiError::NotFound(format!(
+                "no command `{}` (the API has: {})",
+                bikestab_analysis::options::echo(&command),
+                api::Command::ALL.map(|c| c.name()).join(", ")
+            ))
+            .reply(),
+        );
+    };
+    let body = match body_or_error(body) {
+        Ok(b) => b,
+        Err(r) => return r,
+    };
+    match tokio::task::spawn_blocking(move || api::handle(cmd, &body)).await {
+        Ok(r) => reply(r),
+        Err(e) => reply(api::ApiError::Internal(format!("the analysis failed: {e}")).reply()),
+    }
+}
+
+async fn table_route(body: Result<Bytes, BytesRejection>) -> Response {
+    let body = match body_or_error(body) {
+        Ok(b) => b,
+        Err(r) => return r,
+    };
+    match tokio::task::spawn_blocking(move || api::workbench_table(&body)).await {
+        Ok(r) => reply(r),
+        Err(e) => reply(api::ApiError::Internal(format!("the analysis failed: {e}")).reply()),
+    }
+}
+
+/// Options of [`run`].
+#[derive(Clone, Debug)]
+pub struct ServeOptions {
+    /// The address to listen on (127.0.0.1 by default).
+    pub addr: SocketAddr,
+    /// The bicycles the page opens with.
+    pub initial: Vec<Initial>,
+}
+
+/// Serves on an already bound listener until `shutdown` completes; running jobs are
+/// cancelled then.
+pub async fn serve_on(
+    listener: tokio::net::TcpListener,
+    state: Arc<AppState>,
+    shutdown: impl std::future::Future<Output = ()> + Send + 'static,
+) -> std::io::Result<()> {
+    let app = router(state.clone());
+    let r = axum::serve(listener, app)
+        .with_graceful_shutdown(shutdown)
+        .await;
+    state.jobs.cancel_all();
+    r
+}
+
+/// Runs the server until Ctrl-C: binds `opts.addr`, calls `ready` with the page's URL,
+/// serves, and on Ctrl-C stops taking requests, cancels running maps and returns.
+pub fn run(opts: ServeOptions, ready: impl FnOnce(&str)) -> Result<(), ServeError> {
+    let rt = tokio::runtime::Builder::new_multi_thread()
+        .worker_threads(2)
+        .max_blocking_threads(8)
+        .enable_all()
+        .build()?;
+    let r = rt.block_on(async {
+        let listener = tokio::net::TcpListener::bind(opts.addr)
+            .await
+            .map_err(|source| ServeError::Bind {
+                addr: opts.addr,
+                source,
+            })?;
+        let addr = listener.local_addr()?;
+        ready(&format!("http://{addr}/"));
+        let state = AppState::new(opts.initial);
+        serve_on(listener, state, async {
+            let _ = tokio::signal::ctrl_c().await;
+        })
+        .await?;
+        Ok(())
+    });
+    rt.shutdown_timeout(std::time::Duration::from_secs(2));
+    r
+}
