@@ -215,6 +215,7 @@ async function openFile(name, text) {
   } else {
     await api('show', { bicycle_toml: text, bicycle_name: stem + '.toml' }); // loads and validates, or says why
   }
+  $('preset').value = '';
   setDesign(stem, toml);
   status('opened ' + name);
 }

@@ -1,0 +1,309 @@
+//! The workbench in a real browser: headless Chromium driven through chromedriver
+//! (WebDriver, fantoccini). Needs Debian's `chromium` and `chromium-driver`; `.ci/run`
+//! installs them and runs this with `--ignored`. A screenshot of each state is written to
+//! `target/screenshots/`.
+//!
+//! The scenario: load the page (the indices table shows the baseline's Table 7 values),
+//! move the trail slider with the keyboard, type a trail and check the table and the
+//! plot's stable band are what `/api/indices` gives for that trail, pin and compare,
+//! reset to the pin, open a file with the file picker and another by drag-and-drop,
+//! download the TOML and read it back, reload from the URL, draw a design map.
+
+use bikestab_web::api::{handle, workbench_table, Command};
+use fantoccini::{Client, ClientBuilder, Locator};
+use serde_json::{json, Value};
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+const CHROMEDRIVER: &str = "/usr/bin/chromedriver";
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../..")
+        .canonicalize()
+        .unwrap()
+}
+
+fn shots() -> PathBuf {
+    let d = root().join("target/screenshots");
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// A chromedriver on a free port, killed when dropped.
+struct Driver {
+    child: std::process::Child,
+    url: String,
+}
+
+impl Drop for Driver {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+fn free_port() -> u16 {
+    std::net::TcpListener::bind("127.0.0.1:0")
+        .unwrap()
+        .local_addr()
+        .unwrap()
+        .port()
+}
+
+fn driver() -> Driver {
+    assert!(
+        Path::new(CHROMEDRIVER).exists(),
+        "{CHROMEDRIVER} is missing: apt-get install chromium chromium-driver (.ci/run does)"
+    );
+    let port = free_port();
+    let child = std::process::Command::new(CHROMEDRIVER)
+        .arg(format!("--port={port}"))
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let t = Instant::now();
+    while std::net::TcpStream::connect(("127.0.0.1", port)).is_err() {
+        assert!(t.elapsed() < Duration::from_secs(20), "chromedriver did not start");
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    Driver {
+        child,
+        url: format!("http://127.0.0.1:{port}"),
+    }
+}
+
+async fn browser(driver: &Driver, downloads: &Path) -> Client {
+    let profile = std::env::temp_dir().join(format!("bikestab-chromium-{}", std::process::id()));
+    let caps = json!({
+        "browserName": "chrome",
+        "goog:chromeOptions": {
+            "binary": "/usr/bin/chromium",
+            "args": [
+                "--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
+                "--disable-component-update", "--disable-sync", "--no-first-run",
+                "--window-size=1400,1000", format!("--user-data-dir={}", profile.display()),
+            ],
+            "prefs": {
+                "download.default_directory": downloads.to_string_lossy(),
+                "download.prompt_for_download": false,
+            },
+        },
+    });
+    let Value::Object(caps) = caps else { unreachable!() };
+    let connector = hyper_util::client::legacy::connect::HttpConnector::new();
+    ClientBuilder::new(connector)
+        .capabilities(caps)
+        .connect(&driver.url)
+        .await
+        .expect("a chromium session")
+}
+
+async fn shot(c: &Client, name: &str) {
+    let png = c.screenshot().await.unwrap();
+    std::fs::write(shots().join(name), png).unwrap();
+}
+
+async fn js(c: &Client, script: &str) -> Value {
+    c.execute(script, vec![]).await.unwrap()
+}
+
+/// Waits until the page has drawn a result newer than `after` (its `data-updated`).
+async fn updated_after(c: &Client, after: &str) -> String {
+    let t = Instant::now();
+    loop {
+        let v = js(c, "return document.body.dataset.updated || ''").await;
+        let v = v.as_str().unwrap_or("").to_string();
+        if !v.is_empty() && v != after {
+            // Let a debounced update that is still pending land too.
+            tokio::time::sleep(Duration::from_millis(400)).await;
+            let v2 = js(c, "return document.body.dataset.updated || ''").await;
+            if v2.as_str() == Some(v.as_str()) {
+                return v;
+            }
+            continue;
+        }
+        assert!(t.elapsed() < Duration::from_secs(30), "the page did not update");
+        tokio::time::sleep(Duration::from_millis(50)).await;
+    }
+}
+
+async fn indices_rows(c: &Client) -> Vec<(String, String)> {
+    let v = js(c, "return [...document.querySelectorAll('#indices tbody tr')].map(r => [r.cells[0].textContent, r.cells[1].textContent])").await;
+    v.as_array()
+        .unwrap()
+        .iter()
+        .map(|r| (r[0].as_str().unwrap().to_string(), r[1].as_str().unwrap().to_string()))
+        .collect()
+}
+
+/// The rows the server gives for `toml` (the same function the page's table calls).
+fn rows_for(toml: &str) -> Vec<(String, String)> {
+    let r = workbench_table(
+        json!({"bicycles": [{"bicycle_toml": toml, "bicycle_name": "baseline.toml"}]})
+            .to_string()
+            .as_bytes(),
+    );
+    assert_eq!(r.status, 200, "{}", String::from_utf8_lossy(&r.body));
+    let v: Value = serde_json::from_slice(&r.body).unwrap();
+    v["rows"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| (r[0].as_str().unwrap().to_string(), r[1][0].as_str().unwrap().to_string()))
+        .collect()
+}
+
+fn indices_json(toml: &str) -> Value {
+    let r = handle(
+        Command::Indices,
+        json!({"bicycle_toml": toml, "bicycle_name": "baseline.toml"})
+            .to_string()
+            .as_bytes(),
+    );
+    assert_eq!(r.status, 200, "{}", String::from_utf8_lossy(&r.body));
+    serde_json::from_slice(&r.body).unwrap()
+}
+
+async fn wait_for<F: Fn(&Value) -> bool>(c: &Client, script: &str, ok: F, what: &str) -> Value {
+    let t = Instant::now();
+    loop {
+        let v = js(c, script).await;
+        if ok(&v) {
+            return v;
+        }
+        assert!(t.elapsed() < Duration::from_secs(60), "timed out waiting for {what}: {v}");
+        tokio::time::sleep(Duration::from_millis(100)).await;
+    }
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+#[ignore = "needs chromium and chromium-driver: .ci/run installs them and runs this"]
+async fn workbench_in_headless_chromium() {
+    let listener = tokio::net::TcpListener::bind("127.0.0.1:0").await.unwrap();
+    let addr = listener.local_addr().unwrap();
+    let (stop, stopped) = tokio::sync::oneshot::channel::<()>();
+    let server = tokio::spawn(bikestab_web::serve_on(
+        listener,
+        bikestab_web::AppState::new(vec![]),
+        async {
+            let _ = stopped.await;
+        },
+    ));
+    let downloads = std::env::temp_dir().join(format!("bikestab-downloads-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&downloads);
+    std::fs::create_dir_all(&downloads).unwrap();
+    let d = driver();
+    let c = browser(&d, &downloads).await;
+    let url = format!("http://{addr}/");
+
+    // 1. The page opens on the Table 6 baseline; the table shows its indices.
+    c.goto(&url).await.unwrap();
+    let mut seen = updated_after(&c, "").await;
+    let baseline = bikestab_input::presets::find("baseline").unwrap().text;
+    let rows = indices_rows(&c).await;
+    assert_eq!(rows, rows_for(baseline));
+    let range = rows.iter().find(|r| r.0.starts_with("speed range for unconditional stability")).unwrap();
+    assert_eq!(range.1, "10.72–16.90", "Table 7, configuration 1");
+    let n_inputs = js(&c, "return [...document.querySelectorAll('input, select')].filter(e => e.type !== 'file' && !e.dataset.key).length").await;
+    assert_eq!(n_inputs, json!(0), "every input carries data-key");
+    let unlabelled = js(&c, "return [...document.querySelectorAll('input, select, button')].filter(e => !(e.labels && e.labels.length) && !e.getAttribute('aria-label') && !e.textContent.trim()).map(e => e.id)").await;
+    assert_eq!(unlabelled, json!([]), "every control has a label");
+    shot(&c, "1-baseline.png").await;
+
+    // 2. The trail slider, moved with the keyboard: the table changes.
+    let slider = c.find(Locator::Css("input[type=range][data-key=\"trail\"]")).await.unwrap();
+    let right: String = std::iter::repeat_n(char::from(fantoccini::key::Key::Right), 30).collect();
+    slider.send_keys(&right).await.unwrap();
+    seen = updated_after(&c, &seen).await;
+    let moved = indices_rows(&c).await;
+    assert_ne!(moved, rows, "the indices follow the slider");
+    let text = js(&c, "return window.workbench.text").await;
+    assert_eq!(indices_rows(&c).await, rows_for(text.as_str().unwrap()));
+
+    // 3. A trail typed into its box: table and stable band are the API's for that trail.
+    let num = c.find(Locator::Css("input[type=number][data-key=\"trail\"]")).await.unwrap();
+    num.clear().await.unwrap();
+    num.send_keys("2\t").await.unwrap();
+    seen = updated_after(&c, &seen).await;
+    let two = baseline.replace("trail = \"3.0 in\"", "trail = \"2 in\"");
+    assert_ne!(two, baseline);
+    assert_eq!(indices_rows(&c).await, rows_for(&two));
+    let windows = js(&c, "return window.workbench.table.compare.columns[0].stable_speed_windows_m_per_s").await;
+    assert_eq!(windows, indices_json(&two)["stable_speed_windows_m_per_s"]);
+    let band = js(&c, "const r = document.querySelector('#eig-re .stable-band'); return r ? [+r.getAttribute('x'), +r.getAttribute('width')] : null").await;
+    let w = &indices_json(&two)["stable_speed_windows_m_per_s"][0];
+    let (lo, hi) = (w[0].as_f64().unwrap() / 0.44704, w[1].as_f64().unwrap() / 0.44704);
+    // The chart maps 1 mph (first sweep speed) .. 40 mph onto x = 52 .. 548 (viewBox 560).
+    let x = |v: f64| 52.0 + (v - 1.0) / 39.0 * 496.0;
+    let b = band.as_array().expect("a shaded stable band");
+    assert!((b[0].as_f64().unwrap() - x(lo)).abs() < 0.01, "{band} vs {lo}");
+    assert!((b[1].as_f64().unwrap() - (x(hi) - x(lo))).abs() < 0.01, "{band} vs {hi}");
+    shot(&c, "2-trail-2in.png").await;
+
+    // 4. Pin, change, compare (Table 7 layout with differences), reset to the pin.
+    c.find(Locator::Id("pin")).await.unwrap().click().await.unwrap();
+    num.clear().await.unwrap();
+    num.send_keys("4\t").await.unwrap();
+    let _ = updated_after(&c, &seen).await;
+    let head = wait_for(&c, "return [...document.querySelectorAll('#compare thead th')].map(t => t.textContent)", |v| v.as_array().is_some_and(|a| a.len() == 3), "the comparison").await;
+    assert_eq!(head[2], "baseline-pin1");
+    let diffs = js(&c, "return document.querySelectorAll('#compare .diff').length").await;
+    assert!(diffs.as_u64().unwrap() > 5, "differences shown: {diffs}");
+    shot(&c, "3-pinned-compare.png").await;
+    c.find(Locator::Css("#pins button")).await.unwrap().click().await.unwrap();
+    wait_for(&c, "return document.querySelector('input[type=number][data-key=\"trail\"]').value", |v| v == "2", "the reset").await;
+
+    // 5. A file by the file picker (BicycleParameters), then one dropped (a Calspan TOML).
+    let txt = root().join("crates/bikestab-input/tests/data/bicycleparameters/BrowserBenchmark.txt");
+    let picker = c.find(Locator::Id("file")).await.unwrap();
+    picker.send_keys(&txt.to_string_lossy()).await.unwrap();
+    wait_for(&c, "return !!document.querySelector('input[data-key=\"IBxx\"]') && !!document.querySelector('#indices caption') && document.querySelector('#indices caption').textContent", |v| v.as_str().is_some_and(|s| s.contains("BrowserBenchmark")), "the opened file").await;
+    shot(&c, "4-file-picker.png").await;
+    let long = bikestab_input::presets::find("long-trail").unwrap().text;
+    c.execute(
+        "const dt = new DataTransfer(); dt.items.add(new File([arguments[0]], 'dropped.toml'));
+         document.dispatchEvent(new DragEvent('drop', { dataTransfer: dt, bubbles: true }));",
+        vec![json!(long)],
+    )
+    .await
+    .unwrap();
+    wait_for(&c, "const c = document.querySelector('#indices caption'); return c && c.textContent", |v| v.as_str().is_some_and(|s| s.starts_with("dropped")), "the dropped file").await;
+    let _ = updated_after(&c, "").await;
+    assert_eq!(indices_rows(&c).await, rows_for(long));
+    shot(&c, "5-dropped.png").await;
+
+    // 6. Download the TOML and read it back: the same bicycle, the same indices.
+    c.find(Locator::Id("dl-toml")).await.unwrap().click().await.unwrap();
+    let file = downloads.join("dropped.toml");
+    let t = Instant::now();
+    while !file.exists() {
+        assert!(t.elapsed() < Duration::from_secs(20), "no download in {}", downloads.display());
+        tokio::time::sleep(Duration::from_millis(100)).await;
+    }
+    tokio::time::sleep(Duration::from_millis(300)).await;
+    let back = std::fs::read_to_string(&file).unwrap();
+    assert_eq!(back, long);
+    assert_eq!(indices_json(&back), indices_json(long));
+
+    // 7. The URL holds the design: a fresh page on the same URL opens it.
+    let here = c.current_url().await.unwrap();
+    assert!(here.fragment().is_some_and(|f| f.contains("design=")));
+    c.goto("about:blank").await.unwrap();
+    c.goto(here.as_str()).await.unwrap();
+    let _ = updated_after(&c, "").await;
+    assert_eq!(js(&c, "return window.workbench.text").await, json!(long));
+    assert_eq!(indices_rows(&c).await, rows_for(long));
+
+    // 8. A design map, with its progress, to the end.
+    c.execute("document.getElementById('map-steps').value = '8'", vec![]).await.unwrap();
+    c.find(Locator::Id("map-go")).await.unwrap().click().await.unwrap();
+    wait_for(&c, "return !!document.querySelector('#map svg')", |v| v == &json!(true), "the map").await;
+    c.execute("document.getElementById('map-h').scrollIntoView()", vec![]).await.unwrap();
+    shot(&c, "6-map.png").await;
+
+    c.close().await.unwrap();
+    let _ = stop.send(());
+    server.await.unwrap().unwrap();
+}
