@@ -36,6 +36,7 @@ pub mod files;
 pub mod fmt;
 pub mod gains;
 pub mod indices;
+pub mod modes;
 pub mod options;
 pub mod plots;
 pub mod report;

@@ -35,5 +35,6 @@ pub fn all() -> Vec<(&'static str, Value)> {
         ("tf", schema_of::<crate::tf::TfResult>()),
         ("convert", schema_of::<crate::convert::ConvertResult>()),
         ("simulate", schema_of::<crate::simulate::SimulateResult>()),
+        ("modes", schema_of::<crate::modes::ModesResult>()),
     ]
 }

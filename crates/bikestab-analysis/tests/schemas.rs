@@ -238,6 +238,30 @@ fn real_output_of_every_command_matches_its_schema() {
         .unwrap();
         check("sweep", std::str::from_utf8(&out).unwrap());
     }
+    let mut full = t("baseline");
+    full.model = Some(bikestab_model::model::ModelId::CalspanFull);
+    check(
+        "modes",
+        &json(
+            &modes::modes(&modes::ModesRequest {
+                target: full,
+                speed: mph(14.0),
+            })
+            .unwrap(),
+        )
+        .unwrap(),
+    );
+    check(
+        "modes",
+        &json(
+            &modes::modes(&modes::ModesRequest {
+                target: t("benchmark"),
+                speed: Speed::si(5.0),
+            })
+            .unwrap(),
+        )
+        .unwrap(),
+    );
     let mut whipple = t("benchmark");
     whipple.model = Some(bikestab_model::model::ModelId::Whipple);
     check(

@@ -94,6 +94,12 @@ pub enum Command {
         after_help = "Examples:\n  bikestab new --template road -o my-road-bike.toml\n  bikestab indices my-road-bike.toml"
     )]
     New(NewArgs),
+    /// Mode shapes at one speed: each mode's eigenvector (amplitude and phase of roll, steer,
+    /// yaw rate and lateral motion, the states the model has), normalised to roll.
+    #[command(
+        after_help = "Examples:\n  bikestab modes baseline --speed \"14 mph\" --model calspan-full\n  bikestab modes benchmark --speed \"5 m/s\" --format json"
+    )]
+    Modes(RootsArgs),
     /// The whole evaluation of one or more bicycles as one self-contained HTML file.
     #[command(after_help = "Examples:\n  bikestab report baseline short-trail -o report.html")]
     Report(ReportArgs),

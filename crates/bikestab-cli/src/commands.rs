@@ -78,6 +78,14 @@ pub fn run(cli: &Cli, out: &mut dyn Write) -> Result<i32> {
             a.common.format,
             out,
         ),
+        Modes(a) => emit(
+            &an::modes::modes(&an::modes::ModesRequest {
+                target: target(&a.bike, &a.common),
+                speed: options::speed("--speed", &a.speed)?,
+            })?,
+            a.common.format,
+            out,
+        ),
         Compare(a) => compare(a, out),
         Convert(a) => convert(a, out),
         Plot(a) => plot(a, out),
