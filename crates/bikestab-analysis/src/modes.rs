@@ -142,11 +142,11 @@ fn null_vector_4(m: &bikestab_model::poly::PolyMatrix4, s: C) -> ([C; 4], f64) {
     let x = best.0;
     let mut r = [C::new(0.0, 0.0); 4];
     let mut mnorm = 0.0f64;
-    for i in 0..4 {
-        for j in 0..4 {
-            let e = m.m[i][j].eval_complex(s);
+    for (ri, row) in r.iter_mut().zip(&m.m) {
+        for (e, xj) in row.iter().zip(&x) {
+            let e = e.eval_complex(s);
             mnorm += e.norm_sqr();
-            r[i] += e * x[j];
+            *ri += e * xj;
         }
     }
     let res = norm(&r) / (mnorm.sqrt() * norm(&x)).max(f64::MIN_POSITIVE);
@@ -185,7 +185,7 @@ fn shape(root: &ModalRoot, id: ModelId, states: &[(State, C)], residual: f64) ->
                 .unwrap_or(C::new(1.0, 0.0)),
         )
     };
-    if !(base.norm() > 0.0) || !residual.is_finite() {
+    if base.norm() <= 0.0 || base.norm().is_nan() || !residual.is_finite() {
         return Err(Error::Unsupported(format!(
             "the {} mode's eigenvector at λ = {} could not be computed (a zero null vector)",
             root.mode.key_for(id),
