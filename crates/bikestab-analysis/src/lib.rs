@@ -29,6 +29,7 @@ macro_rules! bail {
 }
 
 pub mod bicycles;
+pub mod check;
 pub mod convert;
 pub mod error;
 pub mod export;

@@ -36,5 +36,6 @@ pub fn all() -> Vec<(&'static str, Value)> {
         ("convert", schema_of::<crate::convert::ConvertResult>()),
         ("simulate", schema_of::<crate::simulate::SimulateResult>()),
         ("modes", schema_of::<crate::modes::ModesResult>()),
+        ("check", schema_of::<crate::check::CheckResult>()),
     ]
 }

@@ -262,6 +262,19 @@ fn real_output_of_every_command_matches_its_schema() {
         )
         .unwrap(),
     );
+    for b in ["baseline", "short-trail", "benchmark"] {
+        check(
+            "check",
+            &json(
+                &check::check(&check::CheckRequest {
+                    target: t(b),
+                    criteria: None,
+                })
+                .unwrap(),
+            )
+            .unwrap(),
+        );
+    }
     let mut whipple = t("benchmark");
     whipple.model = Some(bikestab_model::model::ModelId::Whipple);
     check(

@@ -94,6 +94,12 @@ pub enum Command {
         after_help = "Examples:\n  bikestab new --template road -o my-road-bike.toml\n  bikestab indices my-road-bike.toml"
     )]
     New(NewArgs),
+    /// Acceptance criteria evaluated with margins: exit status 0 when all pass, 1 when any
+    /// fails, 2 for an error (so it can gate a design in a script or CI).
+    #[command(
+        after_help = "Examples:\n  bikestab check baseline\n  bikestab check my-bike.toml --criteria my-criteria.toml --format json\n\nWithout --criteria, bikestab's default set is used: the report's section 3 qualities, each with its source and the numbers bikestab assumed (`bikestab check --print-default-criteria`)."
+    )]
+    Check(CheckArgs),
     /// Mode shapes at one speed: each mode's eigenvector (amplitude and phase of roll, steer,
     /// yaw rate and lateral motion, the states the model has), normalised to roll.
     #[command(
@@ -560,6 +566,21 @@ pub enum TemplateArg {
     Cargo,
     /// A child's bicycle.
     Kids,
+}
+
+#[derive(Debug, Args)]
+pub struct CheckArgs {
+    /// Bicycle file or preset.
+    #[arg(required_unless_present = "print_default_criteria")]
+    pub bike: Option<String>,
+    /// A criteria file (TOML, `[[criterion]]` tables); default: bikestab's default set.
+    #[arg(long)]
+    pub criteria: Option<std::path::PathBuf>,
+    /// Print the default criteria file (with the source of each number) and exit.
+    #[arg(long)]
+    pub print_default_criteria: bool,
+    #[command(flatten)]
+    pub common: Common,
 }
 
 #[derive(Debug, Args)]

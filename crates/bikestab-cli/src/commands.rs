@@ -86,6 +86,23 @@ pub fn run(cli: &Cli, out: &mut dyn Write) -> Result<i32> {
             a.common.format,
             out,
         ),
+        Check(a) => {
+            if a.print_default_criteria {
+                out.write_all(an::check::DEFAULT_CRITERIA.as_bytes())?;
+                return Ok(0);
+            }
+            let bike = a.bike.clone().unwrap_or_default();
+            let r = an::check::check(&an::check::CheckRequest {
+                target: target(&bike, &a.common),
+                criteria: a
+                    .criteria
+                    .as_ref()
+                    .map(|p| an::check::read_criteria(p))
+                    .transpose()?,
+            })?;
+            emit(&r, a.common.format, out)?;
+            Ok(if r.pass { 0 } else { 1 })
+        }
         Compare(a) => compare(a, out),
         Convert(a) => convert(a, out),
         Plot(a) => plot(a, out),

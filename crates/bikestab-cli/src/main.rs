@@ -25,7 +25,8 @@ fn main() {
             }
             drop(out);
             eprintln!("error: {e}");
-            std::process::exit(1);
+            // 2 for an error (`check` uses 1 for a failed criterion).
+            std::process::exit(2);
         }
     }
 }

@@ -1320,3 +1320,81 @@ fn a_bicycle_as_built_end_to_end() {
         assert!((v["capsize_speed_m_per_s"].as_f64().unwrap() - 6.0243).abs() < 5e-5);
     }
 }
+
+#[test]
+fn check_gates_a_design_with_margins_and_exit_codes() {
+    // Table 6 passes the default criteria (exit 0); the short-trail design fails (exit 1).
+    assert_eq!(bikestab(&["check", "baseline"]).status.code(), Some(0));
+    let out = bikestab(&["check", "short-trail", "--format", "json"]);
+    assert_eq!(out.status.code(), Some(1));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["pass"], false);
+    for c in v["criteria"].as_array().unwrap() {
+        for k in ["index", "pass", "value", "limit", "margin", "unit"] {
+            assert!(c.get(k).is_some(), "{k} missing in {c}");
+        }
+    }
+    // The margins are the indices' own numbers minus the limits, in the criterion's unit:
+    // onset 14.05 mph against 25 mph (indices' value, independent of check).
+    let ix = json(&["indices", "short-trail", "--format", "json"]);
+    let onset_mph = ix["oscillatory_onset_speed_m_per_s"].as_f64().unwrap() / 0.44704;
+    let c = v["criteria"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|c| c["index"] == "oscillatory_onset_speed")
+        .unwrap();
+    assert_eq!(c["unit"], "mph");
+    assert!(
+        (c["margin"].as_f64().unwrap() - (onset_mph - 25.0)).abs() < 1e-9,
+        "{c}"
+    );
+    // A user's file: the yaw-rate band of the report and the ISO rule, in any unit.
+    let dir = tempdir();
+    let f = dir.join("c.toml");
+    std::fs::write(
+        &f,
+        "[[criterion]]\nindex = \"capsize_time_constant\"\nmax = \"100 s\"\n\n[[criterion]]\nindex = \"stable_speed_range\"\ncontains = [\"18 km/h\", \"25 km/h\"]\n\n[[criterion]]\ngain = \"yaw_rate_per_torque\"\nspeed = \"10 mph\"\nmin = 0.5\nmax = 1.0\n\n[[criterion]]\nrule = \"iso4210\"\n",
+    )
+    .unwrap();
+    let out = bikestab(&[
+        "check",
+        "baseline",
+        "--criteria",
+        f.to_str().unwrap(),
+        "--format",
+        "json",
+    ]);
+    assert_eq!(
+        out.status.code(),
+        Some(1),
+        "the report's band fails (|r/T| = 49.5)"
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let by = |i: &str, b: &str| {
+        v["criteria"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|c| c["index"] == i && c["bound"] == b)
+            .cloned()
+            .unwrap()
+    };
+    assert_eq!(by("capsize_time_constant", "max")["pass"], true);
+    assert_eq!(by("stable_speed_range", "contains")["unit"], "km/h");
+    assert_eq!(by("stable_speed_range", "contains")["pass"], true);
+    assert_eq!(by("yaw_rate_per_torque", "max")["pass"], false);
+    assert!((by("yaw_rate_per_torque", "min")["value"].as_f64().unwrap() - 49.5).abs() < 0.1);
+    // Errors exit 2 and name the criterion and the key.
+    std::fs::write(&f, "[[criterion]]\nindex = \"beauty\"\nmin = 1\n").unwrap();
+    let out = bikestab(&["check", "baseline", "--criteria", f.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("criterion 1: unknown index `beauty`")
+            && err.contains("capsize_time_constant"),
+        "{err}"
+    );
+    // The default set prints with its sources.
+    assert!(ok(&["check", "--print-default-criteria"]).contains("source = \"report section 3"));
+}

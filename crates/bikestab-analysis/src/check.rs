@@ -1,0 +1,705 @@
+//! `check`: acceptance criteria evaluated with margins (the report's section 4: judge a
+//! bicycle by its performance, not by design rules).
+//!
+//! A criteria file (TOML) holds any number of `[[criterion]]` tables:
+//!
+//! * on an index of `indices` — `index` is its JSON key without the unit suffix
+//!   (`stable_speed_range`, `oscillatory_damping_ratio`, `capsize_time_constant`, …) —
+//!   with `min` and/or `max` (a number for a ratio, else a string with its unit:
+//!   `"5 s"`, `"25 mph"`, `"1.5 Hz"`), or for the stable range `contains = [lo, hi]` and
+//!   `min_width`;
+//! * `rule = "iso4210"`: the ISO 4210-2 Annex A geometric rule (the report's Figure 4);
+//! * `gain = "yaw_rate_per_torque"` with `speed` and `min`/`max` in deg/s per ft·lbf on
+//!   |r/T|: the report's tentative yaw-rate band (section 2.3: 0.5 to 1.0 up to 10 mph).
+//!
+//! Each may carry `source` (printed with it). The margin is in the criterion's unit,
+//! positive when it passes: value − min, max − value, the smaller end margin of `contains`.
+
+use crate::error::{Error, Result};
+use crate::export::{Format, Output};
+use crate::fmt::{opt, sig, table};
+use crate::indices::{indices_of, IndexOptions};
+use crate::roots::Target;
+use crate::subject::Subject;
+use crate::units::SpeedUnit;
+use bikestab_input::units::{parse_quantity, unit_of, Kind};
+use serde::Serialize;
+
+/// The default criteria, with the source of each number (`criteria/default.toml`).
+pub const DEFAULT_CRITERIA: &str = include_str!("../criteria/default.toml");
+
+/// Most criteria in one file.
+pub const MAX_CRITERIA: usize = 200;
+
+/// What a criterion bounds.
+#[derive(Clone, Debug, PartialEq)]
+enum Bound {
+    Min(f64),
+    Max(f64),
+    Contains(f64, f64),
+    MinWidth(f64),
+}
+
+#[derive(Clone, Debug, PartialEq)]
+enum Subjectum {
+    /// An index by its JSON key without the suffix, and the suffix.
+    Index {
+        name: String,
+        key: String,
+        kind: Kind,
+        unit: String,
+    },
+    Rule,
+    YawRateBand {
+        speed: f64,
+    },
+}
+
+/// One criterion as read.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Criterion {
+    what: Subjectum,
+    bound: Bound,
+    text_unit: String,
+    source: Option<String>,
+}
+
+/// Criteria read from a file.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Criteria {
+    /// Where they came from.
+    pub origin: String,
+    items: Vec<Criterion>,
+}
+
+/// The index keys of `indices` that a criterion may name: (name, JSON key, kind).
+fn index_key(name: &str) -> Option<(String, Kind)> {
+    let keys: Vec<String> = index_names();
+    for suffix in ["_m_per_s", "_hz", "_s", ""] {
+        let key = format!("{name}{suffix}");
+        if keys.contains(&key) {
+            let kind = match suffix {
+                "_m_per_s" => Kind::Speed,
+                "_hz" => Kind::Frequency,
+                "_s" => Kind::Time,
+                _ => Kind::Ratio,
+            };
+            return Some((key, kind));
+        }
+    }
+    None
+}
+
+fn index_names() -> Vec<String> {
+    let schema = serde_json::to_value(schemars::schema_for!(crate::indices::IndicesResult))
+        .unwrap_or_default();
+    schema["properties"]
+        .as_object()
+        .map(|p| {
+            p.iter()
+                .filter(|(_, v)| {
+                    let t = v.to_string();
+                    t.contains("number") || t.contains("prefixItems")
+                })
+                .map(|(k, _)| k.clone())
+                .filter(|k| {
+                    !k.starts_with("search")
+                        && !k.starts_with("eval_speed")
+                        && !k.starts_with("capsize_eval")
+                        && k != "stable_intervals_m_per_s"
+                        && k != "stable_speed_windows_m_per_s"
+                })
+                .collect()
+        })
+        .unwrap_or_default()
+}
+
+fn strip(key: &str) -> String {
+    for s in ["_m_per_s", "_hz", "_s"] {
+        if let Some(x) = key.strip_suffix(s) {
+            return x.to_string();
+        }
+    }
+    key.to_string()
+}
+
+fn err(origin: &str, k: usize, msg: impl Into<String>) -> Error {
+    Error::File {
+        path: origin.to_string(),
+        message: format!("criterion {}: {}", k + 1, msg.into()),
+    }
+}
+
+/// Reads a criteria file's text.
+pub fn parse_criteria(text: &str, origin: &str) -> Result<Criteria> {
+    let t: toml::Table = text.parse().map_err(|e: toml::de::Error| Error::File {
+        path: origin.into(),
+        message: format!("not valid TOML: {e}"),
+    })?;
+    for k in t.keys() {
+        if k != "criterion" {
+            return Err(Error::File {
+                path: origin.into(),
+                message: format!("unknown key `{k}` (a criteria file holds [[criterion]] tables)"),
+            });
+        }
+    }
+    let list = t
+        .get("criterion")
+        .and_then(|v| v.as_array())
+        .ok_or_else(|| Error::File {
+            path: origin.into(),
+            message: "no [[criterion]] tables".into(),
+        })?;
+    if list.len() > MAX_CRITERIA {
+        return Err(Error::File {
+            path: origin.into(),
+            message: format!("{} criteria; at most {MAX_CRITERIA}", list.len()),
+        });
+    }
+    let mut items = Vec::new();
+    for (k, c) in list.iter().enumerate() {
+        let c = c
+            .as_table()
+            .ok_or_else(|| err(origin, k, "is not a table"))?;
+        for key in c.keys() {
+            if ![
+                "index",
+                "rule",
+                "gain",
+                "speed",
+                "min",
+                "max",
+                "contains",
+                "min_width",
+                "source",
+            ]
+            .contains(&key.as_str())
+            {
+                return Err(err(origin, k, format!("unknown key `{key}` (allowed: index, rule, gain, speed, min, max, contains, min_width, source)")));
+            }
+        }
+        let source = c.get("source").and_then(|v| v.as_str()).map(str::to_string);
+        let value = |key: &str, kind: Kind| -> Result<Option<(f64, String)>> {
+            match c.get(key) {
+                None => Ok(None),
+                Some(toml::Value::Float(x)) if kind == Kind::Ratio => Ok(Some((*x, String::new()))),
+                Some(toml::Value::Integer(x)) if kind == Kind::Ratio => {
+                    Ok(Some((*x as f64, String::new())))
+                }
+                Some(toml::Value::String(s)) => {
+                    let v = parse_quantity(s, kind)
+                        .map_err(|e| err(origin, k, format!("`{key}`: {e}")))?;
+                    Ok(Some((v, unit_of(s).unwrap_or("").trim().to_string())))
+                }
+                Some(other) => Err(err(
+                    origin,
+                    k,
+                    format!(
+                        "`{key}` = {other}: give {}",
+                        if kind == Kind::Ratio {
+                            "a number".to_string()
+                        } else {
+                            format!("a string with its unit ({})", kind.describe())
+                        }
+                    ),
+                )),
+            }
+        };
+        let mut bounds = Vec::new();
+        let what = match (c.get("index"), c.get("rule"), c.get("gain")) {
+            (Some(i), None, None) => {
+                let name = i
+                    .as_str()
+                    .ok_or_else(|| err(origin, k, "`index` is a string"))?;
+                let (key, kind) = index_key(name).ok_or_else(|| {
+                    err(
+                        origin,
+                        k,
+                        format!(
+                            "unknown index `{}`; use one of {}",
+                            crate::options::echo(name),
+                            index_names()
+                                .iter()
+                                .map(|n| strip(n))
+                                .collect::<Vec<_>>()
+                                .join(", ")
+                        ),
+                    )
+                })?;
+                if let Some(arr) = c.get("contains") {
+                    let a = arr
+                        .as_array()
+                        .filter(|a| a.len() == 2)
+                        .ok_or_else(|| err(origin, k, "`contains` is [lo, hi] with units"))?;
+                    let p = |v: &toml::Value| -> Result<(f64, String)> {
+                        let s = v.as_str().ok_or_else(|| {
+                            err(origin, k, "`contains` values are strings with units")
+                        })?;
+                        Ok((
+                            parse_quantity(s, kind)
+                                .map_err(|e| err(origin, k, format!("`contains`: {e}")))?,
+                            unit_of(s).unwrap_or("").trim().to_string(),
+                        ))
+                    };
+                    let (lo, u) = p(&a[0])?;
+                    let (hi, _) = p(&a[1])?;
+                    if hi < lo {
+                        return Err(err(origin, k, "`contains` is [lo, hi] with lo ≤ hi"));
+                    }
+                    bounds.push((Bound::Contains(lo, hi), u));
+                }
+                if let Some((w, u)) = value("min_width", kind)? {
+                    bounds.push((Bound::MinWidth(w), u));
+                }
+                if (c.contains_key("contains") || c.contains_key("min_width"))
+                    && key != "stable_speed_range_m_per_s"
+                {
+                    return Err(err(
+                        origin,
+                        k,
+                        "`contains` and `min_width` are for the stable_speed_range",
+                    ));
+                }
+                Subjectum::Index {
+                    name: strip(&key),
+                    key,
+                    kind,
+                    unit: String::new(),
+                }
+            }
+            (None, Some(r), None) => {
+                match r.as_str() {
+                    Some("iso4210") | Some("iso4210-annex-a") => {}
+                    _ => {
+                        return Err(err(
+                            origin,
+                            k,
+                            "`rule`: the rule is \"iso4210\" (ISO 4210-2 Annex A)",
+                        ))
+                    }
+                }
+                bounds.push((Bound::Min(0.0), String::new()));
+                Subjectum::Rule
+            }
+            (None, None, Some(g)) => {
+                if g.as_str() != Some("yaw_rate_per_torque") {
+                    return Err(err(origin, k, "`gain`: the gain criterion is \"yaw_rate_per_torque\" (the report's tentative band, section 2.3)"));
+                }
+                let (speed, _) = value("speed", Kind::Speed)?
+                    .unwrap_or((10.0 * bikestab_input::units::factor::MPH, "mph".into()));
+                Subjectum::YawRateBand { speed }
+            }
+            _ => {
+                return Err(err(
+                    origin,
+                    k,
+                    "give exactly one of `index`, `rule` or `gain`",
+                ))
+            }
+        };
+        let kind = match &what {
+            Subjectum::Index { kind, .. } => *kind,
+            _ => Kind::Ratio,
+        };
+        if !matches!(what, Subjectum::Rule) {
+            if let Some((v, u)) = value("min", kind)? {
+                bounds.push((Bound::Min(v), u));
+            }
+            if let Some((v, u)) = value("max", kind)? {
+                bounds.push((Bound::Max(v), u));
+            }
+        }
+        if bounds.is_empty() {
+            return Err(err(
+                origin,
+                k,
+                "give a limit: min, max (or contains, min_width for the stable range)",
+            ));
+        }
+        for (b, u) in bounds {
+            items.push(Criterion {
+                what: what.clone(),
+                bound: b,
+                text_unit: u,
+                source: source.clone(),
+            });
+        }
+    }
+    Ok(Criteria {
+        origin: origin.to_string(),
+        items,
+    })
+}
+
+/// Reads a criteria file (a regular file of at most 1 MB).
+pub fn read_criteria(path: &std::path::Path) -> Result<Criteria> {
+    let meta = std::fs::metadata(path).map_err(|e| Error::File {
+        path: path.display().to_string(),
+        message: format!("cannot read the criteria file: {e}"),
+    })?;
+    if !meta.is_file() || meta.len() > 1 << 20 {
+        return Err(Error::File {
+            path: path.display().to_string(),
+            message: "a criteria file is a regular file of at most 1 MB".into(),
+        });
+    }
+    let text = std::fs::read_to_string(path).map_err(|e| Error::File {
+        path: path.display().to_string(),
+        message: format!("cannot read the criteria file: {e}"),
+    })?;
+    parse_criteria(&text, &path.display().to_string())
+}
+
+/// The default criteria.
+pub fn default_criteria() -> Criteria {
+    parse_criteria(DEFAULT_CRITERIA, "default criteria")
+        .expect("the shipped criteria parse (tested)")
+}
+
+/// One criterion's verdict.
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
+pub struct Verdict {
+    /// The index (or `iso4210`, `yaw_rate_per_torque`).
+    pub index: String,
+    /// `min`, `max`, `contains`, `min_width` or `rule`.
+    pub bound: String,
+    /// Whether it passes.
+    pub pass: bool,
+    /// The value, in `unit` (null when the index does not exist for this bicycle).
+    pub value: Option<f64>,
+    /// The limit, in `unit` (two numbers for `contains`).
+    pub limit: Vec<f64>,
+    /// value − min, max − value, or the smaller end margin of `contains`, in `unit`;
+    /// positive when it passes.
+    pub margin: Option<f64>,
+    /// The unit of value, limit and margin (the criterion's own).
+    pub unit: String,
+    /// Why it fails when the value does not exist, or the rule's reasons.
+    pub why: Option<String>,
+    /// Where the limit comes from.
+    pub source: Option<String>,
+}
+
+/// `check`: the result.
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
+pub struct CheckResult {
+    /// The bicycle's name.
+    pub bicycle: String,
+    /// The model.
+    pub model: String,
+    /// Every criterion passes.
+    pub pass: bool,
+    /// Where the criteria came from.
+    pub criteria_origin: String,
+    /// One verdict per criterion (a criterion with two limits gives two).
+    pub criteria: Vec<Verdict>,
+    /// What building the model converted or assumed.
+    pub notes: Vec<String>,
+}
+
+/// `check`: the request.
+#[derive(Clone, Debug)]
+pub struct CheckRequest {
+    /// Bicycle, model, unit.
+    pub target: Target,
+    /// The criteria (default: [`default_criteria`]).
+    pub criteria: Option<Criteria>,
+}
+
+/// A display unit for a criterion: the one it was written in when known, else SI.
+fn display(kind: Kind, written: &str) -> (String, f64) {
+    if written.is_empty() {
+        return (
+            match kind {
+                Kind::Speed => "m/s",
+                Kind::Time => "s",
+                Kind::Frequency => "Hz",
+                _ => "",
+            }
+            .to_string(),
+            1.0,
+        );
+    }
+    match parse_quantity(&format!("1 {written}"), kind) {
+        Ok(f) if f > 0.0 => (written.to_string(), f),
+        _ => (String::new(), 1.0),
+    }
+}
+
+/// Evaluates criteria for one subject in one built model (used by `check` and `improve`).
+pub fn evaluate(
+    subject: &Subject,
+    built: crate::subject::Built,
+    unit: SpeedUnit,
+    criteria: &Criteria,
+) -> Result<CheckResult> {
+    let model = built.model.id();
+    let notes = built.notes.clone();
+    let ix = indices_of(subject, built, unit, &IndexOptions::default())?;
+    let json = serde_json::to_value(&ix).unwrap_or_default();
+    let mut out = Vec::new();
+    for c in &criteria.items {
+        let v = match &c.what {
+            Subjectum::Index {
+                name, key, kind, ..
+            } => {
+                let (u, f) = display(*kind, &c.text_unit);
+                let raw = &json[key];
+                let why = || {
+                    ix.blank
+                        .iter()
+                        .find(|b| {
+                            serde_json::to_value(b.index)
+                                .ok()
+                                .and_then(|v| v.as_str().map(|s| s == name.as_str()))
+                                .unwrap_or(false)
+                        })
+                        .map(|b| b.why.clone())
+                        .or(Some(format!("{name} does not exist for this bicycle")))
+                };
+                match &c.bound {
+                    Bound::Contains(lo, hi) => {
+                        let r = raw.as_array().map(|a| {
+                            (
+                                a[0].as_f64().unwrap_or(f64::NAN),
+                                a[1].as_f64().unwrap_or(f64::NAN),
+                            )
+                        });
+                        let margin = r.map(|(a, b)| (lo - a).min(b - hi) / f);
+                        Verdict {
+                            index: name.clone(),
+                            bound: "contains".into(),
+                            pass: margin.is_some_and(|m| m >= 0.0),
+                            value: None,
+                            limit: vec![lo / f, hi / f],
+                            margin,
+                            why: if r.is_none() {
+                                why()
+                            } else {
+                                r.map(|(a, b)| {
+                                    format!("range {}–{} {u}", sig(a / f, 4), sig(b / f, 4))
+                                })
+                            },
+                            unit: u,
+                            source: c.source.clone(),
+                        }
+                    }
+                    Bound::MinWidth(w) => {
+                        let width = raw.as_array().map(|a| {
+                            a[1].as_f64().unwrap_or(f64::NAN) - a[0].as_f64().unwrap_or(f64::NAN)
+                        });
+                        let margin = width.map(|x| (x - w) / f);
+                        Verdict {
+                            index: name.clone(),
+                            bound: "min_width".into(),
+                            pass: margin.is_some_and(|m| m >= 0.0),
+                            value: width.map(|x| x / f),
+                            limit: vec![w / f],
+                            margin,
+                            unit: u,
+                            why: if width.is_none() { why() } else { None },
+                            source: c.source.clone(),
+                        }
+                    }
+                    Bound::Min(m) | Bound::Max(m) => {
+                        let x = raw.as_f64();
+                        let is_min = matches!(c.bound, Bound::Min(_));
+                        let margin = x.map(|x| if is_min { (x - m) / f } else { (m - x) / f });
+                        // No unstable capsize root: no divergence at all, an infinite time
+                        // constant, which passes a minimum and fails a maximum.
+                        let infinite = x.is_none() && key == "capsize_time_constant_s";
+                        Verdict {
+                            index: name.clone(),
+                            bound: if is_min { "min" } else { "max" }.into(),
+                            pass: margin.is_some_and(|g| g >= 0.0) || (infinite && is_min),
+                            value: x.map(|x| x / f),
+                            limit: vec![m / f],
+                            margin,
+                            unit: u,
+                            why: if infinite {
+                                why().map(|w| {
+                                    format!("{w}: no divergence (an infinite time constant)")
+                                })
+                            } else if x.is_none() {
+                                why()
+                            } else {
+                                None
+                            },
+                            source: c.source.clone(),
+                        }
+                    }
+                }
+            }
+            Subjectum::Rule => {
+                let (b, _) = subject.calspan()?;
+                let r = bikestab_model::rules::DesignRule::Iso4210Annex.check(&b);
+                Verdict {
+                    index: "iso4210".into(),
+                    bound: "rule".into(),
+                    pass: r.pass,
+                    value: None,
+                    limit: vec![],
+                    margin: None,
+                    unit: String::new(),
+                    why: Some(if r.pass {
+                        "inside the region".into()
+                    } else {
+                        r.reasons.join("; ")
+                    }),
+                    source: c
+                        .source
+                        .clone()
+                        .or(Some("ISO 4210-2 Annex A (the report's Figure 4)".into())),
+                }
+            }
+            Subjectum::YawRateBand { speed } => {
+                let g = crate::gains::gains(&crate::gains::GainsRequest {
+                    target: Target {
+                        bike: subject.spec.clone(),
+                        model: None,
+                        speed_unit: Some(unit),
+                    },
+                    speed: crate::options::Speed::si(*speed),
+                })?;
+                let per = 180.0 / std::f64::consts::PI
+                    * bikestab_input::units::factor::POUND_FORCE
+                    * bikestab_input::units::factor::FOOT;
+                let x = g
+                    .gains
+                    .iter()
+                    .find(|x| x.gain == crate::gains::GainId::YawRatePerTorque)
+                    .and_then(|x| x.exact)
+                    .map(|x| x.abs() * per);
+                let is_min = matches!(c.bound, Bound::Min(_));
+                let m = match c.bound {
+                    Bound::Min(m) | Bound::Max(m) => m,
+                    _ => f64::NAN,
+                };
+                let margin = x.map(|x| if is_min { x - m } else { m - x });
+                Verdict {
+                    index: "yaw_rate_per_torque".into(),
+                    bound: if is_min { "min" } else { "max" }.into(),
+                    pass: margin.is_some_and(|g| g >= 0.0),
+                    value: x,
+                    limit: vec![m],
+                    margin,
+                    unit: "(deg/s)/(lbf*ft)".into(),
+                    why: Some(format!("|r/T| at {}", unit.fmt(*speed))),
+                    source: c
+                        .source
+                        .clone()
+                        .or(Some("report section 2.3 (tentative)".into())),
+                }
+            }
+        };
+        out.push(v);
+    }
+    Ok(CheckResult {
+        bicycle: subject.name().to_string(),
+        model: model.name().to_string(),
+        pass: out.iter().all(|v| v.pass),
+        criteria_origin: criteria.origin.clone(),
+        criteria: out,
+        notes,
+    })
+}
+
+/// `check`: evaluates the criteria.
+pub fn check(req: &CheckRequest) -> Result<CheckResult> {
+    let (subject, built, unit) = req.target.load()?;
+    let criteria = req.criteria.clone().unwrap_or_else(default_criteria);
+    evaluate(&subject, built, unit, &criteria)
+}
+
+impl Output for CheckResult {
+    const COMMAND: &'static str = "check";
+    const FORMATS: &'static [Format] = &[Format::Table, Format::Json, Format::Csv];
+    fn table(&self) -> String {
+        let mut t = table(vec![
+            "criterion".into(),
+            "value".into(),
+            "limit".into(),
+            "margin".into(),
+            "".into(),
+        ]);
+        let num = |x: f64| sig(x, 4);
+        for v in &self.criteria {
+            let u = if v.unit.is_empty() {
+                String::new()
+            } else {
+                format!(" {}", v.unit)
+            };
+            let limit = match v.bound.as_str() {
+                "contains" => format!("contains {}–{}{u}", num(v.limit[0]), num(v.limit[1])),
+                "rule" => "inside".into(),
+                b => format!(
+                    "{} {}{u}",
+                    if b == "max" { "≤" } else { "≥" },
+                    v.limit.first().map(|x| num(*x)).unwrap_or_default()
+                ),
+            };
+            let value = match v.bound.as_str() {
+                "contains" | "rule" => v.why.clone().unwrap_or_default(),
+                _ => match (v.value, v.pass) {
+                    (Some(x), _) => format!("{}{u}", num(x)),
+                    (None, true) => "∞ (stable)".into(),
+                    (None, false) => "—".into(),
+                },
+            };
+            t.add_row(vec![
+                format!(
+                    "{}{}",
+                    v.index,
+                    if v.bound == "min_width" {
+                        " (width)"
+                    } else {
+                        ""
+                    }
+                ),
+                value,
+                limit,
+                opt(v.margin, |m| format!("{:+}{u}", sig(m, 3))),
+                if v.pass { "pass".into() } else { "FAIL".into() },
+            ]);
+        }
+        let mut notes = String::new();
+        for v in self.criteria.iter().filter(|v| {
+            v.value.is_none() && v.margin.is_none() && v.bound != "rule" && v.bound != "contains"
+        }) {
+            notes += &format!("{}: {}.\n", v.index, v.why.clone().unwrap_or_default());
+        }
+        for (k, v) in self.criteria.iter().enumerate() {
+            if let Some(s) = &v.source {
+                notes += &format!("[{}] {}: {s}\n", k + 1, v.index);
+            }
+        }
+        format!(
+            "{} — model {} — criteria: {}\n{t}\n{}: {} of {} criteria pass.\n{notes}{}",
+            self.bicycle,
+            self.model,
+            self.criteria_origin,
+            if self.pass { "PASS" } else { "FAIL" },
+            self.criteria.iter().filter(|v| v.pass).count(),
+            self.criteria.len(),
+            crate::fmt::notes_text(&self.notes)
+        )
+    }
+    fn csv(&self) -> String {
+        let mut s = String::from("index,bound,pass,value,limit_low,limit_high,margin,unit\n");
+        for v in &self.criteria {
+            s += &format!(
+                "{},{},{},{},{},{},{},{}\n",
+                v.index,
+                v.bound,
+                v.pass,
+                crate::fmt::opt_num(v.value),
+                crate::fmt::opt_num(v.limit.first().copied()),
+                crate::fmt::opt_num(v.limit.get(1).copied()),
+                crate::fmt::opt_num(v.margin),
+                crate::fmt::csv_field(&v.unit)
+            );
+        }
+        s
+    }
+}
