@@ -37,5 +37,9 @@ pub fn all() -> Vec<(&'static str, Value)> {
         ("simulate", schema_of::<crate::simulate::SimulateResult>()),
         ("modes", schema_of::<crate::modes::ModesResult>()),
         ("check", schema_of::<crate::check::CheckResult>()),
+        (
+            "sensitivity",
+            schema_of::<crate::sensitivity::SensitivityResult>(),
+        ),
     ]
 }

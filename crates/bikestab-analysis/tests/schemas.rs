@@ -275,6 +275,18 @@ fn real_output_of_every_command_matches_its_schema() {
             .unwrap(),
         );
     }
+    check(
+        "sensitivity",
+        &json(
+            &sensitivity::sensitivity(&sensitivity::SensitivityRequest {
+                target: t("benchmark"),
+                options: Default::default(),
+                index: Some("weave_speed".into()),
+            })
+            .unwrap(),
+        )
+        .unwrap(),
+    );
     let mut whipple = t("benchmark");
     whipple.model = Some(bikestab_model::model::ModelId::Whipple);
     check(

@@ -100,6 +100,13 @@ pub enum Command {
         after_help = "Examples:\n  bikestab check baseline\n  bikestab check my-bike.toml --criteria my-criteria.toml --format json\n\nWithout --criteria, bikestab's default set is used: the report's section 3 qualities, each with its source and the numbers bikestab assumed (`bikestab check --print-default-criteria`)."
     )]
     Check(CheckArgs),
+    /// Sensitivities: for every index and every parameter, the derivative (SI) and the
+    /// elasticity (% change of the index per 1 % of the parameter). Crossing speeds by the
+    /// implicit function theorem on their criterion polynomial.
+    #[command(
+        after_help = "Examples:\n  bikestab sensitivity baseline\n  bikestab sensitivity benchmark --index weave_speed --format csv"
+    )]
+    Sensitivity(SensitivityArgs),
     /// Mode shapes at one speed: each mode's eigenvector (amplitude and phase of roll, steer,
     /// yaw rate and lateral motion, the states the model has), normalised to roll.
     #[command(
@@ -579,6 +586,19 @@ pub struct CheckArgs {
     /// Print the default criteria file (with the source of each number) and exit.
     #[arg(long)]
     pub print_default_criteria: bool,
+    #[command(flatten)]
+    pub common: Common,
+}
+
+#[derive(Debug, Args)]
+pub struct SensitivityArgs {
+    /// Bicycle file or preset.
+    pub bike: String,
+    /// Only this index (e.g. weave_speed, capsize_speed, oscillatory_damping_ratio).
+    #[arg(long)]
+    pub index: Option<String>,
+    #[command(flatten)]
+    pub index_options: IndexOptions,
     #[command(flatten)]
     pub common: Common,
 }

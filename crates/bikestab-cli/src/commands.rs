@@ -103,6 +103,15 @@ pub fn run(cli: &Cli, out: &mut dyn Write) -> Result<i32> {
             emit(&r, a.common.format, out)?;
             Ok(if r.pass { 0 } else { 1 })
         }
+        Sensitivity(a) => emit(
+            &an::sensitivity::sensitivity(&an::sensitivity::SensitivityRequest {
+                target: target(&a.bike, &a.common),
+                options: index_options(&a.index_options)?,
+                index: a.index.clone(),
+            })?,
+            a.common.format,
+            out,
+        ),
         Compare(a) => compare(a, out),
         Convert(a) => convert(a, out),
         Plot(a) => plot(a, out),
