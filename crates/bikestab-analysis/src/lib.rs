@@ -48,6 +48,7 @@ pub mod sensitivity;
 pub mod simulate;
 pub mod subject;
 pub mod tf;
+pub mod uncertainty;
 pub mod units;
 
 pub use error::{Error, Result};

@@ -107,6 +107,12 @@ pub enum Command {
         after_help = "Examples:\n  bikestab sensitivity baseline\n  bikestab sensitivity benchmark --index weave_speed --format csv"
     )]
     Sensitivity(SensitivityArgs),
+    /// Uncertainty: parameters with uncertainties (BicycleParameters' ± values, or --sigma)
+    /// give each index as a distribution, first order and Monte Carlo (seeded, parallel).
+    #[command(
+        after_help = "Examples:\n  bikestab uncertainty BrowserBenchmark.txt --samples 2000\n  bikestab uncertainty baseline --sigma \"trail=0.1 in\" --sigma \"yaw_inertia=2 lbf*in*s^2\" --format json"
+    )]
+    Uncertainty(UncertaintyArgs),
     /// Mode shapes at one speed: each mode's eigenvector (amplitude and phase of roll, steer,
     /// yaw rate and lateral motion, the states the model has), normalised to roll.
     #[command(
@@ -597,6 +603,26 @@ pub struct SensitivityArgs {
     /// Only this index (e.g. weave_speed, capsize_speed, oscillatory_damping_ratio).
     #[arg(long)]
     pub index: Option<String>,
+    #[command(flatten)]
+    pub index_options: IndexOptions,
+    #[command(flatten)]
+    pub common: Common,
+}
+
+#[derive(Debug, Args)]
+pub struct UncertaintyArgs {
+    /// Bicycle file or preset.
+    pub bike: String,
+    /// An uncertainty: KEY=SD with its unit ("trail=2 mm"); repeat for several. Adds to (and
+    /// overrides) the file's own ± values.
+    #[arg(long = "sigma", allow_hyphen_values = true)]
+    pub sigmas: Vec<String>,
+    /// Monte Carlo samples (0 for first order only; at most 100000).
+    #[arg(long, default_value_t = 1000)]
+    pub samples: usize,
+    /// Seed of the Monte Carlo draws (the same seed gives the same numbers).
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
     #[command(flatten)]
     pub index_options: IndexOptions,
     #[command(flatten)]

@@ -112,6 +112,29 @@ pub fn run(cli: &Cli, out: &mut dyn Write) -> Result<i32> {
             a.common.format,
             out,
         ),
+        Uncertainty(a) => {
+            let sigmas = a
+                .sigmas
+                .iter()
+                .map(|t| match t.split_once('=') {
+                    Some((k, v)) => Ok((k.trim().to_string(), v.trim().to_string())),
+                    None => anyhow::bail!(
+                        "--sigma \"{t}\": write KEY=SD with its unit, e.g. --sigma \"trail=2 mm\""
+                    ),
+                })
+                .collect::<Result<Vec<_>>>()?;
+            emit(
+                &an::uncertainty::uncertainty(&an::uncertainty::UncertaintyRequest {
+                    target: target(&a.bike, &a.common),
+                    options: index_options(&a.index_options)?,
+                    sigmas,
+                    samples: a.samples,
+                    seed: a.seed,
+                })?,
+                a.common.format,
+                out,
+            )
+        }
         Compare(a) => compare(a, out),
         Convert(a) => convert(a, out),
         Plot(a) => plot(a, out),

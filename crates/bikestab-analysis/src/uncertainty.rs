@@ -1,0 +1,400 @@
+//! `uncertainty`: parameters with uncertainties give each index as a distribution — first
+//! order (from the sensitivities: `σ_I² = Σ (∂I/∂p σ_p)²`, parameters independent) and Monte
+//! Carlo (independent normal parameters, seeded, in parallel; the same seed gives the same
+//! numbers on any number of threads). Samples for which an index does not exist are counted
+//! and reported, not dropped silently; samples that are not valid bicycles are counted too.
+
+use crate::error::{Error, Result};
+use crate::export::{Format, Output};
+use crate::fmt::{opt, sig, table};
+use crate::indices::{settings, IndexOptions};
+use crate::params::Design;
+use crate::roots::Target;
+use crate::sensitivity::{derivatives, numeric};
+use bikestab_input::AnyBicycle;
+use bikestab_model::indices::stability_indices;
+use rayon::prelude::*;
+use serde::Serialize;
+
+/// Most Monte Carlo samples.
+pub const MAX_SAMPLES: usize = 100_000;
+
+/// One uncertain parameter: its key and one-sigma standard deviation (SI).
+#[derive(Clone, Debug, PartialEq, Serialize, schemars::JsonSchema)]
+pub struct Sigma {
+    /// The parameter (file key).
+    pub parameter: String,
+    /// Nominal value (SI).
+    pub value: f64,
+    /// Standard deviation (SI).
+    pub sigma: f64,
+    /// Where the uncertainty comes from (`file` or `option`).
+    pub source: String,
+}
+
+/// `uncertainty`: the request.
+#[derive(Clone, Debug)]
+pub struct UncertaintyRequest {
+    /// Bicycle, model, unit.
+    pub target: Target,
+    /// Evaluation speeds and search range.
+    pub options: IndexOptions,
+    /// Uncertainties given beside the file's own: (key, σ as text with its unit, e.g.
+    /// `"2 mm"`; a bare number is SI).
+    pub sigmas: Vec<(String, String)>,
+    /// Monte Carlo samples (0: first order only).
+    pub samples: usize,
+    /// The seed.
+    pub seed: u64,
+}
+
+/// One index as a distribution.
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
+pub struct Distribution {
+    /// The index.
+    pub index: String,
+    /// SI unit.
+    pub unit: String,
+    /// At the nominal parameters.
+    pub nominal: f64,
+    /// First-order standard deviation.
+    pub first_order_std: f64,
+    /// Monte Carlo mean (of the samples where the index exists).
+    pub mean: Option<f64>,
+    /// Monte Carlo standard deviation.
+    pub std: Option<f64>,
+    /// 2.5 % quantile.
+    pub q025: Option<f64>,
+    /// 97.5 % quantile.
+    pub q975: Option<f64>,
+    /// Samples where the index exists.
+    pub samples: usize,
+    /// Valid samples where the index does not exist.
+    pub absent: usize,
+    /// A histogram of the samples: 20 equal bins from the smallest to the largest.
+    pub histogram: Vec<(f64, f64, usize)>,
+}
+
+/// `uncertainty`: the result.
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
+pub struct UncertaintyResult {
+    /// The bicycle's name.
+    pub bicycle: String,
+    /// The model.
+    pub model: String,
+    /// The uncertain parameters.
+    pub parameters: Vec<Sigma>,
+    /// Monte Carlo samples drawn.
+    pub samples: usize,
+    /// The seed.
+    pub seed: u64,
+    /// Samples that were not valid bicycles (e.g. a negative mass), left out.
+    pub invalid_samples: usize,
+    /// Samples whose analysis failed, left out.
+    pub failed_samples: usize,
+    /// Each index.
+    pub indices: Vec<Distribution>,
+    /// What building the model converted or assumed.
+    pub notes: Vec<String>,
+}
+
+fn kind_of_unit(u: &str) -> bikestab_input::units::Kind {
+    use bikestab_input::units::Kind;
+    match u {
+        "m" => Kind::Length,
+        "rad" => Kind::Angle,
+        "kg" => Kind::Mass,
+        "N/rad" => Kind::CorneringStiffness,
+        "kg*m^2" => Kind::Inertia,
+        "N*m*s" => Kind::Damping,
+        "m/s^2" => Kind::Acceleration,
+        _ => Kind::Ratio,
+    }
+}
+
+/// SplitMix64: a small, well-mixed generator; each sample has its own stream.
+struct SplitMix(u64);
+
+impl SplitMix {
+    fn next(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+    fn uniform(&mut self) -> f64 {
+        ((self.next() >> 11) as f64 + 0.5) / (1u64 << 53) as f64
+    }
+    /// A standard normal (Box–Muller).
+    fn normal(&mut self) -> f64 {
+        let (u, v) = (self.uniform(), self.uniform());
+        (-2.0 * u.ln()).sqrt() * (std::f64::consts::TAU * v).cos()
+    }
+}
+
+fn quantile(sorted: &[f64], q: f64) -> f64 {
+    let x = q * (sorted.len() - 1) as f64;
+    let (i, f) = (x.floor() as usize, x - x.floor());
+    if i + 1 < sorted.len() {
+        sorted[i] * (1.0 - f) + sorted[i + 1] * f
+    } else {
+        sorted[i]
+    }
+}
+
+/// `uncertainty`: every index as a distribution.
+pub fn uncertainty(req: &UncertaintyRequest) -> Result<UncertaintyResult> {
+    if req.samples > MAX_SAMPLES {
+        return Err(Error::option_number(
+            "--samples",
+            req.samples,
+            format!("at most {MAX_SAMPLES}"),
+        ));
+    }
+    let (subject, built, _) = req.target.load()?;
+    let (s, _) = settings(&req.options, &subject.defaults())?;
+    let design = Design::of(&built.model)?;
+    let mut sigmas: Vec<Sigma> = Vec::new();
+    if let (AnyBicycle::Benchmark(b), Design::Benchmark(_)) = (&subject.any, &design) {
+        for (k, sd) in &b.uncertainties {
+            if *sd > 0.0 && *k != "g" {
+                sigmas.push(Sigma {
+                    parameter: k.to_string(),
+                    value: design.get(k)?,
+                    sigma: *sd,
+                    source: "file".into(),
+                });
+            }
+        }
+    }
+    for (k, text) in &req.sigmas {
+        let unit = design
+            .parameters()
+            .into_iter()
+            .find(|p| p.name == *k)
+            .map(|p| p.unit)
+            .ok_or_else(|| {
+                Error::option(
+                    "--sigma",
+                    k,
+                    format!(
+                        "unknown parameter; use one of {}",
+                        design
+                            .parameters()
+                            .iter()
+                            .map(|p| p.name.clone())
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    ),
+                )
+            })?;
+        let sd = match text.trim().parse::<f64>() {
+            Ok(x) => x,
+            Err(_) => crate::options::quantity(&format!("--sigma {k}"), text, kind_of_unit(unit))?,
+        };
+        let sd = &sd;
+        if !(sd.is_finite() && *sd > 0.0) {
+            return Err(Error::option(
+                "--sigma",
+                k,
+                format!("the standard deviation must be positive and finite (got {sd})"),
+            ));
+        }
+        let value = design.get(k)?;
+        sigmas.retain(|x| x.parameter != *k);
+        sigmas.push(Sigma {
+            parameter: k.clone(),
+            value,
+            sigma: *sd,
+            source: "option".into(),
+        });
+    }
+    if sigmas.is_empty() {
+        return Err(Error::Unsupported(format!(
+            "{}: no parameter has an uncertainty; give some with --sigma KEY=SD (e.g. --sigma \"trail=2 mm\"), or use a BicycleParameters file with ± values",
+            subject.any.origin()
+        )));
+    }
+    let base = stability_indices(&built.model, &s)?;
+    let values = numeric(&base);
+    // First order.
+    let mut var = vec![0.0f64; values.len()];
+    for sg in &sigmas {
+        for (name, d, _) in derivatives(&design, &s, &base, &sg.parameter)? {
+            if let Some(k) = values.iter().position(|v| v.0 == name) {
+                var[k] += (d * sg.sigma).powi(2);
+            }
+        }
+    }
+    // Monte Carlo, one generator stream per sample.
+    enum Sample {
+        Invalid,
+        Failed,
+        Values(Vec<Option<f64>>),
+    }
+    let samples: Vec<Sample> = (0..req.samples)
+        .into_par_iter()
+        .map(|i| {
+            let mut rng = SplitMix(req.seed ^ (i as u64).wrapping_mul(0xD1B5_4A32_D192_ED03));
+            let mut d = design.clone();
+            for sg in &sigmas {
+                match d.with(&sg.parameter, sg.value + sg.sigma * rng.normal()) {
+                    Ok(x) => d = x,
+                    Err(_) => return Sample::Invalid,
+                }
+            }
+            let Ok(m) = d.model() else {
+                return Sample::Invalid;
+            };
+            match stability_indices(&m, &s) {
+                Ok(ix) => Sample::Values(numeric(&ix).into_iter().map(|v| v.2).collect()),
+                Err(_) => Sample::Failed,
+            }
+        })
+        .collect();
+    let invalid = samples
+        .iter()
+        .filter(|x| matches!(x, Sample::Invalid))
+        .count();
+    let failed = samples
+        .iter()
+        .filter(|x| matches!(x, Sample::Failed))
+        .count();
+    let mut out = Vec::new();
+    for (k, (name, unit, nominal, _)) in values.iter().enumerate() {
+        let Some(nominal) = nominal else { continue };
+        let mut xs: Vec<f64> = Vec::new();
+        let mut absent = 0;
+        for smp in &samples {
+            if let Sample::Values(v) = smp {
+                match v[k] {
+                    Some(x) if x.is_finite() => xs.push(x),
+                    _ => absent += 1,
+                }
+            }
+        }
+        xs.sort_by(f64::total_cmp);
+        let n = xs.len();
+        let mean = (n > 0).then(|| xs.iter().sum::<f64>() / n as f64);
+        let std = mean
+            .filter(|_| n > 1)
+            .map(|m| (xs.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (n - 1) as f64).sqrt());
+        let histogram = if n > 1 && xs[n - 1] > xs[0] {
+            let (lo, hi) = (xs[0], xs[n - 1]);
+            let w = (hi - lo) / 20.0;
+            let mut bins = [0usize; 20];
+            for x in &xs {
+                bins[(((x - lo) / w) as usize).min(19)] += 1;
+            }
+            bins.iter()
+                .enumerate()
+                .map(|(b, c)| (lo + w * b as f64, lo + w * (b + 1) as f64, *c))
+                .collect()
+        } else {
+            Vec::new()
+        };
+        out.push(Distribution {
+            index: name.to_string(),
+            unit: unit.to_string(),
+            nominal: *nominal,
+            first_order_std: var[k].sqrt(),
+            mean,
+            std,
+            q025: (n > 0).then(|| quantile(&xs, 0.025)),
+            q975: (n > 0).then(|| quantile(&xs, 0.975)),
+            samples: n,
+            absent,
+            histogram,
+        });
+    }
+    Ok(UncertaintyResult {
+        bicycle: subject.name().to_string(),
+        model: built.model.id().name().to_string(),
+        parameters: sigmas,
+        samples: req.samples,
+        seed: req.seed,
+        invalid_samples: invalid,
+        failed_samples: failed,
+        indices: out,
+        notes: built.notes,
+    })
+}
+
+impl Output for UncertaintyResult {
+    const COMMAND: &'static str = "uncertainty";
+    const FORMATS: &'static [Format] = &[Format::Table, Format::Json, Format::Csv];
+    fn table(&self) -> String {
+        let mut t = table(vec![
+            "index (SI)".into(),
+            "nominal".into(),
+            "σ first order".into(),
+            "MC mean".into(),
+            "MC σ".into(),
+            "2.5 %–97.5 %".into(),
+            "absent".into(),
+        ]);
+        for d in &self.indices {
+            t.add_row(vec![
+                if d.unit.is_empty() {
+                    d.index.clone()
+                } else {
+                    format!("{} ({})", d.index, d.unit)
+                },
+                sig(d.nominal, 5),
+                sig(d.first_order_std, 3),
+                opt(d.mean, |x| sig(x, 5)),
+                opt(d.std, |x| sig(x, 3)),
+                match (d.q025, d.q975) {
+                    (Some(a), Some(b)) => format!("{}–{}", sig(a, 4), sig(b, 4)),
+                    _ => "—".into(),
+                },
+                format!("{} of {}", d.absent, d.absent + d.samples),
+            ]);
+        }
+        let params: Vec<String> = self
+            .parameters
+            .iter()
+            .map(|p| {
+                format!(
+                    "{} = {} ± {} ({})",
+                    p.parameter,
+                    sig(p.value, 5),
+                    sig(p.sigma, 3),
+                    p.source
+                )
+            })
+            .collect();
+        format!(
+            "{} — model {} — {} Monte Carlo samples, seed {}\nuncertain parameters (SI): {}\n{t}\nFirst order: σ² = Σ (∂I/∂p σ_p)², independent parameters. Monte Carlo: independent normal parameters; \"absent\" counts valid samples where the index does not exist. {} samples were not valid bicycles and {} failed; both are left out.\n{}",
+            self.bicycle,
+            self.model,
+            self.samples,
+            self.seed,
+            params.join("; "),
+            self.invalid_samples,
+            self.failed_samples,
+            crate::fmt::notes_text(&self.notes)
+        )
+    }
+    fn csv(&self) -> String {
+        let mut s =
+            String::from("index,unit,nominal,first_order_std,mean,std,q025,q975,samples,absent\n");
+        for d in &self.indices {
+            s += &format!(
+                "{},{},{},{},{},{},{},{},{},{}\n",
+                d.index,
+                d.unit,
+                crate::fmt::num(d.nominal),
+                crate::fmt::num(d.first_order_std),
+                crate::fmt::opt_num(d.mean),
+                crate::fmt::opt_num(d.std),
+                crate::fmt::opt_num(d.q025),
+                crate::fmt::opt_num(d.q975),
+                d.samples,
+                d.absent
+            );
+        }
+        s
+    }
+}
