@@ -203,7 +203,16 @@ pub fn gains(req: &GainsRequest) -> Result<GainsResult> {
     let mut target = req.target.clone();
     target.model = Some(target.model.unwrap_or(ModelId::CalspanFull));
     let (subject, built, unit) = target.load()?;
-    let v = req.speed.si;
+    gains_of(&subject, built, unit, req.speed.si)
+}
+
+/// The gains of a built model at speed `v` (m/s).
+pub fn gains_of(
+    subject: &crate::subject::Subject,
+    built: crate::subject::Built,
+    unit: crate::units::SpeedUnit,
+    v: f64,
+) -> Result<GainsResult> {
     built.model.check_speed(v)?;
     let id = built.model.id();
     let no_lean = "the bicycle has no rider-lean parameters (rider_upper_body_*)";
@@ -330,7 +339,7 @@ pub fn gains(req: &GainsRequest) -> Result<GainsResult> {
             reduced_meets: meets(crit_reduced),
         },
         notes: built.notes,
-        heading: heading(&subject, id, &format!("steady state at {}", unit.fmt(v))),
+        heading: heading(subject, id, &format!("steady state at {}", unit.fmt(v))),
         system: Some(subject.system()),
         assumed_rider,
     })

@@ -36,6 +36,7 @@ pub mod export;
 pub mod files;
 pub mod fmt;
 pub mod gains;
+pub mod improve;
 pub mod indices;
 pub mod modes;
 pub mod options;

@@ -98,7 +98,8 @@ pub struct UncertaintyResult {
     pub notes: Vec<String>,
 }
 
-fn kind_of_unit(u: &str) -> bikestab_input::units::Kind {
+/// The kind of quantity of an SI unit string (`m`, `kg*m^2`, …).
+pub fn kind_of_unit(u: &str) -> bikestab_input::units::Kind {
     use bikestab_input::units::Kind;
     match u {
         "m" => Kind::Length,

@@ -113,6 +113,12 @@ pub enum Command {
         after_help = "Examples:\n  bikestab uncertainty BrowserBenchmark.txt --samples 2000\n  bikestab uncertainty baseline --sigma \"trail=0.1 in\" --sigma \"yaw_inertia=2 lbf*in*s^2\" --format json"
     )]
     Uncertainty(UncertaintyArgs),
+    /// The smallest change of chosen parameters (within bounds) that makes every criterion
+    /// pass, or the design that fails least; writes the new design.
+    #[command(
+        after_help = "Examples:\n  bikestab improve short-trail --vary trail -o better.toml\n  bikestab improve short-trail --vary trail,steer_axis_tilt --within \"trail=1 in..4 in\" --criteria my-criteria.toml -o better.toml"
+    )]
+    Improve(ImproveArgs),
     /// Mode shapes at one speed: each mode's eigenvector (amplitude and phase of roll, steer,
     /// yaw rate and lateral motion, the states the model has), normalised to roll.
     #[command(
@@ -625,6 +631,30 @@ pub struct UncertaintyArgs {
     pub seed: u64,
     #[command(flatten)]
     pub index_options: IndexOptions,
+    #[command(flatten)]
+    pub common: Common,
+}
+
+#[derive(Debug, Args)]
+pub struct ImproveArgs {
+    /// Bicycle file or preset.
+    pub bike: String,
+    /// Parameters to vary, comma-separated (file keys, e.g. trail,steer_axis_tilt).
+    #[arg(long, value_delimiter = ',', required = true)]
+    pub vary: Vec<String>,
+    /// Bounds of a varied parameter, KEY=lo..hi with units; repeat for several (default
+    /// ±30 % of the value).
+    #[arg(long, allow_hyphen_values = true)]
+    pub within: Vec<String>,
+    /// A criteria file (default: bikestab's default set).
+    #[arg(long)]
+    pub criteria: Option<std::path::PathBuf>,
+    /// The new bicycle file.
+    #[arg(short, long)]
+    pub output: std::path::PathBuf,
+    /// Overwrite the output file.
+    #[arg(long)]
+    pub force: bool,
     #[command(flatten)]
     pub common: Common,
 }

@@ -135,6 +135,40 @@ pub fn run(cli: &Cli, out: &mut dyn Write) -> Result<i32> {
                 out,
             )
         }
+        Improve(a) => {
+            let mut inputs = input_files(std::slice::from_ref(&a.bike));
+            inputs.extend(a.criteria.clone());
+            WritePlan {
+                outputs: vec![a.output.clone()],
+                inputs,
+                force: a.force,
+            }
+            .check()?;
+            let within = a
+                .within
+                .iter()
+                .map(|t| match t.split_once('=') {
+                    Some((k, v)) => Ok((k.trim().to_string(), v.trim().to_string())),
+                    None => anyhow::bail!("--within \"{t}\": write KEY=lo..hi with units, e.g. --within \"trail=1 in..4 in\""),
+                })
+                .collect::<Result<Vec<_>>>()?;
+            let r = an::improve::improve(&an::improve::ImproveRequest {
+                target: target(&a.bike, &a.common),
+                vary: a.vary.clone(),
+                within,
+                criteria: a
+                    .criteria
+                    .as_ref()
+                    .map(|p| an::check::read_criteria(p))
+                    .transpose()?,
+            })?;
+            write_whole(&a.output, r.file.as_bytes())?;
+            emit(&r, a.common.format, out)?;
+            if a.common.format == Format::Table {
+                writeln!(out, "wrote {}", a.output.display())?;
+            }
+            Ok(if r.pass { 0 } else { 1 })
+        }
         Compare(a) => compare(a, out),
         Convert(a) => convert(a, out),
         Plot(a) => plot(a, out),
