@@ -1398,3 +1398,24 @@ fn check_gates_a_design_with_margins_and_exit_codes() {
     // The default set prints with its sources.
     assert!(ok(&["check", "--print-default-criteria"]).contains("source = \"report section 3"));
 }
+
+#[test]
+fn files_written_and_errors_read_as_people_write_them() {
+    // Plain decimals in a converted benchmark file, and the round trip is exact.
+    let t = ok(&["convert", "benchmark", "--to", "benchmark"]);
+    assert!(
+        t.contains("w = \"1.02 m\"") && t.contains("rR = \"0.3 m\"") && !t.contains("e0 m"),
+        "{t}"
+    );
+    // A TOML syntax error keeps the parser's caret layout.
+    let dir = tempdir();
+    let f = dir.join("broken.toml");
+    std::fs::write(&f, "name = \"x\"\nwheelbase = \"41 in\n").unwrap();
+    let err = fails(&["indices", f.to_str().unwrap()]);
+    assert!(
+        err.contains("line 2, column 19")
+            && err.contains("\n2 | wheelbase = \"41 in")
+            && err.contains('^'),
+        "{err}"
+    );
+}

@@ -613,6 +613,16 @@ pub fn parse_bicycleparameters_yaml(
     })
 }
 
+/// The shortest decimal that reads back as `x`: plain (`1.02`, `0.3`) for ordinary
+/// magnitudes, with an exponent only for the very small or large.
+fn decimal(x: f64) -> String {
+    if x == 0.0 || (1e-6..1e15).contains(&x.abs()) {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
+    }
+}
+
 /// Writes a benchmark bicycle as a bikestab TOML file (SI, every value with its unit, in
 /// the shortest form that reads back to the same double: the round trip is exact).
 pub fn benchmark_to_toml(b: &LoadedBenchmark) -> String {
@@ -622,10 +632,14 @@ pub fn benchmark_to_toml(b: &LoadedBenchmark) -> String {
         s += &format!("notes = {}\n", toml::Value::String(n.clone()));
     }
     for ((key, kind, _), (_, value)) in BENCHMARK_KEYS.iter().zip(b.bike.named()) {
-        s += &format!("{key} = \"{value:e} {}\"\n", kind.si_unit());
+        s += &format!("{key} = \"{} {}\"\n", decimal(value), kind.si_unit());
     }
     if let Some((f, r)) = b.cornering_stiffness {
-        s += &format!("front_cornering_stiffness = \"{f:e} N/rad\"\nrear_cornering_stiffness = \"{r:e} N/rad\"\n");
+        s += &format!(
+            "front_cornering_stiffness = \"{} N/rad\"\nrear_cornering_stiffness = \"{} N/rad\"\n",
+            decimal(f),
+            decimal(r)
+        );
     }
     s
 }

@@ -364,7 +364,8 @@ fn example_for(kind: Kind) -> &'static str {
 pub(crate) fn parse_toml(text: &str, origin: &str) -> Result<toml::Table, InputError> {
     text.parse().map_err(|e: toml::de::Error| InputError::Toml {
         origin: origin.to_string(),
-        message: e.to_string().trim().replace('\n', " "),
+        // Keep the parser's caret layout (line, column, the line and a caret under the spot).
+        message: format!("\n{}", e.to_string().trim_end()),
     })
 }
 
