@@ -358,24 +358,25 @@ pub fn report(req: &ReportRequest) -> Result<ReportResult> {
 
     // Design rule.
     let rule = DesignRule::Iso4210Annex;
-    let mut rows = Vec::new();
+    let mut body = format!(
+        "<p>{}</p><table><tr><th>bicycle</th><th>result</th><th>why</th></tr>",
+        esc(&rule.name())
+    );
     for (s, _) in &subjects {
         let (b, _) = s.calspan()?;
         let c = rule.check(&b);
-        rows.push(vec![
-            s.label(),
-            if c.pass {
-                "passes".into()
-            } else {
-                "fails".into()
-            },
-            c.reasons.join("; "),
-        ]);
+        let (class, word) = if c.pass {
+            ("pass", "passes")
+        } else {
+            ("fail", "fails")
+        };
+        body += &format!(
+            "<tr><td>{}</td><td class=\"{class}\">{word}</td><td>{}</td></tr>",
+            esc(&s.label()),
+            esc(&c.reasons.join("; "))
+        );
     }
-    let mut body = format!("<p>{}</p>", esc(&rule.name()));
-    body += &table(&["bicycle".into(), "result".into(), "why".into()], &rows)
-        .replace("<td>passes</td>", "<td class=\"pass\">passes</td>")
-        .replace("<td>fails</td>", "<td class=\"fail\">fails</td>");
+    body += "</table>";
     body += &svg(
         &figures::design_chart(&subjects, &rule, TrailKind::Mechanical, system)?,
         "The design-rule region (the report's Figure 4) with each bicycle placed.",
@@ -384,6 +385,167 @@ pub fn report(req: &ReportRequest) -> Result<ReportResult> {
     sections.push(Section {
         id: "design-rule",
         title: "Design-rule check",
+        body,
+    });
+
+    // The design assistant: criteria with margins, what moves the indices most, the
+    // smallest passing change, and the mode shapes.
+    let target = crate::roots::Target {
+        bike: first.spec.clone(),
+        model: Some(main.model.id()),
+        speed_unit: Some(unit),
+    };
+    let checked = crate::check::check(&crate::check::CheckRequest {
+        target: target.clone(),
+        criteria: None,
+    })?;
+    let mut body = format!(
+        "<p>bikestab's default criteria (drawn from the report's section 3; each number's source below): <b class=\"{}\">{}</b>, {} of {} pass.</p><table><tr><th>criterion</th><th>value</th><th>limit</th><th>margin</th><th></th></tr>",
+        if checked.pass { "pass" } else { "fail" },
+        if checked.pass { "PASS" } else { "FAIL" },
+        checked.criteria.iter().filter(|v| v.pass).count(),
+        checked.criteria.len()
+    );
+    for v in &checked.criteria {
+        let u = if v.unit.is_empty() {
+            String::new()
+        } else {
+            format!(" {}", v.unit)
+        };
+        body += &format!(
+            "<tr><td>{} {}</td><td class=\"n\">{}</td><td class=\"n\">{}{u}</td><td class=\"n\">{}</td><td class=\"{}\">{}</td></tr>",
+            esc(&v.index),
+            esc(&v.bound),
+            esc(&v.value.map(|x| format!("{}{u}", sig(x, 4))).or(v.why.clone()).unwrap_or_default()),
+            v.limit.iter().map(|l| sig(*l, 4)).collect::<Vec<_>>().join("–"),
+            v.margin.map(|m| format!("{:+}{u}", sig(m, 3))).unwrap_or_else(|| "—".into()),
+            if v.pass { "pass" } else { "fail" },
+            if v.pass { "pass" } else { "FAIL" }
+        );
+    }
+    body += "</table><p class=\"note\">";
+    for v in &checked.criteria {
+        if let Some(src) = &v.source {
+            body += &format!("{}: {}<br>", esc(&v.index), esc(src));
+        }
+    }
+    body += "</p>";
+    if !checked.pass {
+        let vary: Vec<String> = match main.model.id() {
+            ModelId::Whipple => vec!["c".into(), "lam".into()],
+            _ => vec!["trail".into(), "steer_axis_tilt".into()],
+        };
+        match crate::improve::improve(&crate::improve::ImproveRequest {
+            target: target.clone(),
+            vary: vary.clone(),
+            within: Vec::new(),
+            criteria: None,
+        }) {
+            Ok(r) => {
+                body += &format!(
+                    "<h3>The smallest change of {} (each within ±30 %)</h3><p>{}</p><table><tr><th>parameter</th><th>from</th><th>to</th></tr>",
+                    esc(&vary.join(" and ")),
+                    if r.pass { format!("passes every criterion with a change of size {:.3} (relative to the searched ranges); `bikestab improve` writes the file.", r.norm) } else { "no design within the bounds passes; this is the one that fails least.".to_string() }
+                );
+                for c in &r.changes {
+                    body += &format!(
+                        "<tr><td>{}</td><td class=\"n\">{} {}</td><td class=\"n\">{} {}</td></tr>",
+                        esc(&c.parameter),
+                        sig(c.from, 5),
+                        esc(&c.unit),
+                        sig(c.to, 5),
+                        esc(&c.unit)
+                    );
+                }
+                body += "</table>";
+            }
+            Err(e) => {
+                body += &format!(
+                    "<p class=\"note\">No improvement: {}</p>",
+                    esc(&e.to_string())
+                )
+            }
+        }
+    }
+    let sens = crate::sensitivity::sensitivity(&crate::sensitivity::SensitivityRequest {
+        target: target.clone(),
+        options: IndexOptions::default(),
+        index: None,
+    })?;
+    body += "<h3>What moves the indices most</h3><table><tr><th>index</th><th>parameter</th><th>elasticity</th></tr>";
+    for iv in &sens.indices {
+        let mut rows: Vec<&crate::sensitivity::Sensitivity> = sens
+            .sensitivities
+            .iter()
+            .filter(|x| x.index == iv.index)
+            .collect();
+        rows.sort_by(|a, b| {
+            b.elasticity
+                .unwrap_or(0.0)
+                .abs()
+                .total_cmp(&a.elasticity.unwrap_or(0.0).abs())
+        });
+        for (k, x) in rows.iter().take(3).enumerate() {
+            body += &format!(
+                "<tr><td>{}</td><td>{}</td><td class=\"n\">{}</td></tr>",
+                if k == 0 {
+                    esc(&iv.index)
+                } else {
+                    String::new()
+                },
+                esc(&x.parameter),
+                x.elasticity
+                    .map(|e| format!("{e:+.3}"))
+                    .unwrap_or_else(|| "—".into())
+            );
+        }
+    }
+    body += "</table><p class=\"note\">Elasticity: the % change of the index per 1 % change of the parameter; crossing speeds by the implicit function theorem on their criterion polynomial.</p>";
+    sections.push(Section {
+        id: "assistant",
+        title: "Acceptance criteria, sensitivities and the smallest passing change",
+        body,
+    });
+    let shape_model = if main.model.id() == ModelId::Whipple {
+        ModelId::Whipple
+    } else {
+        ModelId::CalspanFull
+    };
+    let mut mt = target.clone();
+    mt.model = Some(shape_model);
+    let vm = figures::stable_middle(&first.build(shape_model)?, d.si(d.eval_speed))?;
+    let mut body = String::new();
+    match crate::modes::modes(&crate::modes::ModesRequest {
+        target: mt,
+        speed: Speed::si(vm),
+    }) {
+        Ok(m) => {
+            body += &format!("<p>Model {}, at {} (the middle of its stable range): each mode's eigenvector relative to its roll angle.</p><table><tr><th>mode</th><th>λ (1/s)</th><th>state</th><th>amplitude</th><th>phase (deg)</th></tr>", shape_model.name(), unit.fmt(vm));
+            for s in &m.modes {
+                for (k, c) in s.components.iter().enumerate() {
+                    body += &format!(
+                        "<tr><td>{}</td><td class=\"n\">{}</td><td>{}</td><td class=\"n\">{} {}</td><td class=\"n\">{:.1}</td></tr>",
+                        if k == 0 { esc(&s.mode) } else { String::new() },
+                        if k == 0 { if s.eigenvalue.im > 0.0 { format!("{} ± {}i", sig(s.eigenvalue.re, 4), sig(s.eigenvalue.im, 4)) } else { sig(s.eigenvalue.re, 4) } } else { String::new() },
+                        esc(&serde_json::to_value(c.state).ok().and_then(|v| v.as_str().map(str::to_string)).unwrap_or_default()),
+                        sig(c.amplitude, 4),
+                        esc(&c.unit),
+                        c.phase_deg
+                    );
+                }
+            }
+            body += "</table>";
+        }
+        Err(e) => {
+            body += &format!(
+                "<p class=\"note\">No mode shapes: {}</p>",
+                esc(&e.to_string())
+            )
+        }
+    }
+    sections.push(Section {
+        id: "modes",
+        title: "Mode shapes",
         body,
     });
 
