@@ -943,6 +943,8 @@ fn the_report_has_every_section_and_no_external_resources() {
         "gains",
         "pictures",
         "design-rule",
+        "assistant",
+        "modes",
     ] {
         assert!(
             html.contains(&format!("<section id=\"{id}\">")),
