@@ -29,21 +29,27 @@ macro_rules! bail {
 }
 
 pub mod bicycles;
+pub mod check;
 pub mod convert;
 pub mod error;
 pub mod export;
 pub mod files;
 pub mod fmt;
 pub mod gains;
+pub mod improve;
 pub mod indices;
+pub mod modes;
 pub mod options;
+pub mod params;
 pub mod plots;
 pub mod report;
 pub mod roots;
 pub mod schema;
+pub mod sensitivity;
 pub mod simulate;
 pub mod subject;
 pub mod tf;
+pub mod uncertainty;
 pub mod units;
 
 pub use error::{Error, Result};

@@ -35,5 +35,11 @@ pub fn all() -> Vec<(&'static str, Value)> {
         ("tf", schema_of::<crate::tf::TfResult>()),
         ("convert", schema_of::<crate::convert::ConvertResult>()),
         ("simulate", schema_of::<crate::simulate::SimulateResult>()),
+        ("modes", schema_of::<crate::modes::ModesResult>()),
+        ("check", schema_of::<crate::check::CheckResult>()),
+        (
+            "sensitivity",
+            schema_of::<crate::sensitivity::SensitivityResult>(),
+        ),
     ]
 }

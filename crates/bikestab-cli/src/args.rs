@@ -94,6 +94,37 @@ pub enum Command {
         after_help = "Examples:\n  bikestab new --template road -o my-road-bike.toml\n  bikestab indices my-road-bike.toml"
     )]
     New(NewArgs),
+    /// Acceptance criteria evaluated with margins: exit status 0 when all pass, 1 when any
+    /// fails, 2 for an error (so it can gate a design in a script or CI).
+    #[command(
+        after_help = "Examples:\n  bikestab check baseline\n  bikestab check my-bike.toml --criteria my-criteria.toml --format json\n\nWithout --criteria, bikestab's default set is used: the report's section 3 qualities, each with its source and the numbers bikestab assumed (`bikestab check --print-default-criteria`)."
+    )]
+    Check(CheckArgs),
+    /// Sensitivities: for every index and every parameter, the derivative (SI) and the
+    /// elasticity (% change of the index per 1 % of the parameter). Crossing speeds by the
+    /// implicit function theorem on their criterion polynomial.
+    #[command(
+        after_help = "Examples:\n  bikestab sensitivity baseline\n  bikestab sensitivity benchmark --index weave_speed --format csv"
+    )]
+    Sensitivity(SensitivityArgs),
+    /// Uncertainty: parameters with uncertainties (BicycleParameters' ± values, or --sigma)
+    /// give each index as a distribution, first order and Monte Carlo (seeded, parallel).
+    #[command(
+        after_help = "Examples:\n  bikestab uncertainty BrowserBenchmark.txt --samples 2000\n  bikestab uncertainty baseline --sigma \"trail=0.1 in\" --sigma \"yaw_inertia=2 lbf*in*s^2\" --format json"
+    )]
+    Uncertainty(UncertaintyArgs),
+    /// The smallest change of chosen parameters (within bounds) that makes every criterion
+    /// pass, or the design that fails least; writes the new design.
+    #[command(
+        after_help = "Examples:\n  bikestab improve short-trail --vary trail -o better.toml\n  bikestab improve short-trail --vary trail,steer_axis_tilt --within \"trail=1 in..4 in\" --criteria my-criteria.toml -o better.toml"
+    )]
+    Improve(ImproveArgs),
+    /// Mode shapes at one speed: each mode's eigenvector (amplitude and phase of roll, steer,
+    /// yaw rate and lateral motion, the states the model has), normalised to roll.
+    #[command(
+        after_help = "Examples:\n  bikestab modes baseline --speed \"14 mph\" --model calspan-full\n  bikestab modes benchmark --speed \"5 m/s\" --format json"
+    )]
+    Modes(RootsArgs),
     /// The whole evaluation of one or more bicycles as one self-contained HTML file.
     #[command(after_help = "Examples:\n  bikestab report baseline short-trail -o report.html")]
     Report(ReportArgs),
@@ -577,6 +608,78 @@ pub enum TemplateArg {
     Cargo,
     /// A child's bicycle.
     Kids,
+}
+
+#[derive(Debug, Args)]
+pub struct CheckArgs {
+    /// Bicycle file or preset.
+    #[arg(required_unless_present = "print_default_criteria")]
+    pub bike: Option<String>,
+    /// A criteria file (TOML, `[[criterion]]` tables); default: bikestab's default set.
+    #[arg(long)]
+    pub criteria: Option<std::path::PathBuf>,
+    /// Print the default criteria file (with the source of each number) and exit.
+    #[arg(long)]
+    pub print_default_criteria: bool,
+    #[command(flatten)]
+    pub common: Common,
+}
+
+#[derive(Debug, Args)]
+pub struct SensitivityArgs {
+    /// Bicycle file or preset.
+    pub bike: String,
+    /// Only this index (e.g. weave_speed, capsize_speed, oscillatory_damping_ratio).
+    #[arg(long)]
+    pub index: Option<String>,
+    #[command(flatten)]
+    pub index_options: IndexOptions,
+    #[command(flatten)]
+    pub common: Common,
+}
+
+#[derive(Debug, Args)]
+pub struct UncertaintyArgs {
+    /// Bicycle file or preset.
+    pub bike: String,
+    /// An uncertainty: KEY=SD with its unit ("trail=2 mm"); repeat for several. Adds to (and
+    /// overrides) the file's own ± values.
+    #[arg(long = "sigma", allow_hyphen_values = true)]
+    pub sigmas: Vec<String>,
+    /// Monte Carlo samples (0 for first order only; at most 100000).
+    #[arg(long, default_value_t = 1000)]
+    pub samples: usize,
+    /// Seed of the Monte Carlo draws (the same seed gives the same numbers).
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    #[command(flatten)]
+    pub index_options: IndexOptions,
+    #[command(flatten)]
+    pub common: Common,
+}
+
+#[derive(Debug, Args)]
+pub struct ImproveArgs {
+    /// Bicycle file or preset.
+    pub bike: String,
+    /// Parameters to vary, comma-separated (file keys, e.g. trail,steer_axis_tilt).
+    #[arg(long, value_delimiter = ',', required = true)]
+    pub vary: Vec<String>,
+    /// Bounds of a varied parameter, KEY=lo..hi with units; repeat for several (default
+    /// ±30 % of the value).
+    #[arg(long, allow_hyphen_values = true)]
+    pub within: Vec<String>,
+    /// A criteria file (default: bikestab's default set).
+    #[arg(long)]
+    pub criteria: Option<std::path::PathBuf>,
+    /// The new bicycle file.
+    #[arg(short, long)]
+    pub output: std::path::PathBuf,
+    /// Overwrite the output file.
+    #[arg(long)]
+    pub force: bool,
+    #[command(flatten)]
+    pub common: Common,
 }
 
 #[derive(Debug, Args)]

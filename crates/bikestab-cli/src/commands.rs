@@ -78,6 +78,97 @@ pub fn run(cli: &Cli, out: &mut dyn Write) -> Result<i32> {
             a.common.format,
             out,
         ),
+        Modes(a) => emit(
+            &an::modes::modes(&an::modes::ModesRequest {
+                target: target(&a.bike, &a.common),
+                speed: options::speed("--speed", &a.speed)?,
+            })?,
+            a.common.format,
+            out,
+        ),
+        Check(a) => {
+            if a.print_default_criteria {
+                out.write_all(an::check::DEFAULT_CRITERIA.as_bytes())?;
+                return Ok(0);
+            }
+            let bike = a.bike.clone().unwrap_or_default();
+            let r = an::check::check(&an::check::CheckRequest {
+                target: target(&bike, &a.common),
+                criteria: a
+                    .criteria
+                    .as_ref()
+                    .map(|p| an::check::read_criteria(p))
+                    .transpose()?,
+            })?;
+            emit(&r, a.common.format, out)?;
+            Ok(if r.pass { 0 } else { 1 })
+        }
+        Sensitivity(a) => emit(
+            &an::sensitivity::sensitivity(&an::sensitivity::SensitivityRequest {
+                target: target(&a.bike, &a.common),
+                options: index_options(&a.index_options)?,
+                index: a.index.clone(),
+            })?,
+            a.common.format,
+            out,
+        ),
+        Uncertainty(a) => {
+            let sigmas = a
+                .sigmas
+                .iter()
+                .map(|t| match t.split_once('=') {
+                    Some((k, v)) => Ok((k.trim().to_string(), v.trim().to_string())),
+                    None => anyhow::bail!(
+                        "--sigma \"{t}\": write KEY=SD with its unit, e.g. --sigma \"trail=2 mm\""
+                    ),
+                })
+                .collect::<Result<Vec<_>>>()?;
+            emit(
+                &an::uncertainty::uncertainty(&an::uncertainty::UncertaintyRequest {
+                    target: target(&a.bike, &a.common),
+                    options: index_options(&a.index_options)?,
+                    sigmas,
+                    samples: a.samples,
+                    seed: a.seed,
+                })?,
+                a.common.format,
+                out,
+            )
+        }
+        Improve(a) => {
+            let mut inputs = input_files(std::slice::from_ref(&a.bike));
+            inputs.extend(a.criteria.clone());
+            WritePlan {
+                outputs: vec![a.output.clone()],
+                inputs,
+                force: a.force,
+            }
+            .check()?;
+            let within = a
+                .within
+                .iter()
+                .map(|t| match t.split_once('=') {
+                    Some((k, v)) => Ok((k.trim().to_string(), v.trim().to_string())),
+                    None => anyhow::bail!("--within \"{t}\": write KEY=lo..hi with units, e.g. --within \"trail=1 in..4 in\""),
+                })
+                .collect::<Result<Vec<_>>>()?;
+            let r = an::improve::improve(&an::improve::ImproveRequest {
+                target: target(&a.bike, &a.common),
+                vary: a.vary.clone(),
+                within,
+                criteria: a
+                    .criteria
+                    .as_ref()
+                    .map(|p| an::check::read_criteria(p))
+                    .transpose()?,
+            })?;
+            write_whole(&a.output, r.file.as_bytes())?;
+            emit(&r, a.common.format, out)?;
+            if a.common.format == Format::Table {
+                writeln!(out, "wrote {}", a.output.display())?;
+            }
+            Ok(if r.pass { 0 } else { 1 })
+        }
         Compare(a) => compare(a, out),
         Convert(a) => convert(a, out),
         Plot(a) => plot(a, out),
