@@ -207,6 +207,55 @@ fn every_command_answers_what_the_cli_prints() {
     );
     same(
         &d,
+        Api::Modes,
+        json!({"bicycle": "baseline", "speed": "12 mph", "model": "calspan-full"}),
+        &[
+            "modes",
+            "baseline",
+            "--speed",
+            "12 mph",
+            "--model",
+            "calspan-full",
+            "--format",
+            "json",
+        ],
+    );
+    // `check` exits 1 when the design fails; its JSON is printed all the same.
+    let r = api(Api::Check, json!({"bicycle": "short-trail"}));
+    assert_eq!(r.status, 200);
+    let out = bikestab_in(&d, &["check", "short-trail", "--format", "json"]);
+    assert_eq!(
+        String::from_utf8_lossy(&r.body),
+        String::from_utf8_lossy(&out.stdout)
+    );
+    let criteria = "[[criterion]]\nindex = \"weave_speed\"\nmax = \"12 mph\"\n";
+    let dir = std::env::temp_dir().join(format!("bikestab-serve-crit-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("criteria.toml"), criteria).unwrap();
+    let r = api(
+        Api::Check,
+        json!({"bicycle": "baseline", "criteria_toml": criteria}),
+    );
+    let out = bikestab_in(
+        &dir,
+        &[
+            "check",
+            "baseline",
+            "--criteria",
+            "criteria.toml",
+            "--format",
+            "json",
+        ],
+    );
+    assert_eq!(
+        String::from_utf8_lossy(&r.body),
+        String::from_utf8_lossy(&out.stdout),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+    same(
+        &d,
         Api::New,
         json!({"template": "road"}),
         &["new", "--template", "road"],

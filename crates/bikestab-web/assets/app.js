@@ -597,6 +597,66 @@ function fillModes() {
   for (const [, tr] of tracks(state.sweep)) {
     if (!seen.has(tr.mode)) { seen.add(tr.mode); sel.add(new Option(tr.mode, tr.mode)); }
   }
+  if (!$('modes-speed').value) $('modes-speed').placeholder = (MARKS[unitOf(state.sweep)] || [12])[0] + ' ' + unitOf(state.sweep);
+}
+
+// The eigenvector of the chosen mode at the chosen speed (`bikestab modes`), as a phasor
+// plot: one arrow per state, its angle the phase, its length the amplitude relative to
+// the largest (the states have different units: the table gives each).
+async function showModes() {
+  const speed = $('modes-speed').value.trim() || $('modes-speed').placeholder;
+  let m = model();
+  // The reduced expression has no eigenvectors: its bicycles' shapes come from the full model.
+  if (!m || m === 'calspan-reduced') m = /^\s*parameterization\s*=/m.test(state.text) ? 'whipple' : 'calspan-full';
+  try {
+    const r = await api('modes', { ...current(), speed, model: m });
+    const want = $('modes-mode').value;
+    const shape = r.modes.find((x) => x.mode === want) || r.modes[0];
+    if (!shape) throw new Error('no modes at ' + speed);
+    if ($('modes-mode').value !== shape.mode) {
+      if (![...$('modes-mode').options].some((o) => o.value === shape.mode)) $('modes-mode').add(new Option(shape.mode, shape.mode));
+      $('modes-mode').value = shape.mode;
+    }
+    state.modes = r;
+    drawPhasors(shape, r);
+  } catch (e) { status('modes: ' + e.message, true); }
+}
+
+function drawPhasors(shape, r) {
+  const W = 340, H = 340, cx = W / 2, cy = H / 2, R = 105;
+  const svg = el('svg', { xmlns: SVGNS, viewBox: `0 0 ${W} ${H}`, role: 'img', 'aria-label': 'Mode shape phasors, ' + shape.mode, 'font-family': 'sans-serif', 'font-size': 11 });
+  el('rect', { x: 0, y: 0, width: W, height: H, fill: '#fff' }, svg);
+  for (const f of [0.5, 1]) el('circle', { cx, cy, r: R * f, fill: 'none', stroke: '#e3e7eb' }, svg);
+  el('line', { x1: cx - R - 8, x2: cx + R + 8, y1: cy, y2: cy, stroke: '#bbb' }, svg);
+  el('line', { x1: cx, x2: cx, y1: cy - R - 8, y2: cy + R + 8, stroke: '#bbb' }, svg);
+  // Angles (the unit of the normalising state) share one scale; a state of another unit
+  // (a rate) is drawn dashed on its own scale, reaching 0.9 of the circle.
+  const ref = (shape.components.find((c) => c.state === shape.normalised_to) || shape.components[0]).unit;
+  const amax = Math.max(...shape.components.filter((c) => c.unit === ref).map((c) => c.amplitude), 1e-300);
+  shape.components.forEach((c, k) => {
+    const same = c.unit === ref;
+    const a = (same ? c.amplitude / amax : 0.9) * R, th = c.phase_deg * Math.PI / 180;
+    const x = cx + a * Math.cos(th), y = cy - a * Math.sin(th);
+    const colour = PALETTE[k % PALETTE.length];
+    el('line', { x1: cx, y1: cy, x2: x, y2: y, stroke: colour, 'stroke-width': 2.5, 'stroke-dasharray': same ? '' : '6 3', class: 'phasor', 'data-state': c.state }, svg);
+    el('circle', { cx: x, cy: y, r: 3.5, fill: colour }, svg);
+    const left = x < cx - 1;
+    el('text', { x: x + (left ? -6 : 6), y: y + 4 + 12 * (k - 1.5) * (Math.abs(y - cy) < 20 ? 1 : 0), 'text-anchor': left ? 'end' : 'start', fill: colour }, svg).textContent = c.state;
+  });
+  el('text', { x: 8, y: 16, fill: '#333' }, svg).textContent = shape.mode + ', ' + r.model + ', ' + fmtNum(r.speed_m_per_s) + ' m/s';
+  el('text', { x: 8, y: H - 8, fill: '#666' }, svg).textContent = 'λ = ' + fmtNum(shape.eigenvalue.re) + (shape.eigenvalue.im >= 0 ? ' + ' : ' − ') + fmtNum(Math.abs(shape.eigenvalue.im)) + 'i 1/s';
+  const box = $('modes');
+  box.textContent = '';
+  box.appendChild(svg);
+  const tb = $('modes-table').tBodies[0];
+  tb.textContent = '';
+  for (const c of shape.components) {
+    const tr = tb.insertRow();
+    tr.insertCell().textContent = c.state;
+    const a = tr.insertCell(); a.className = 'num'; a.textContent = fmtNum(+c.amplitude.toPrecision(4)) + ' ' + c.unit;
+    const p = tr.insertCell(); p.className = 'num'; p.textContent = c.phase_deg.toFixed(1);
+  }
+  $('modes-note').textContent = 'Normalised to ' + shape.normalised_to + '; arrows in ' + ref + ' to scale; dashed arrows (other units) show phase only, their amplitude is in the table; residual ' + shape.residual.toExponential(1) + '.';
 }
 
 // ------------------------------------------------------------------ downloads
@@ -654,8 +714,8 @@ function pngOf(svgText, name) {
 
 async function downloadPlot(kind, fmt) {
   const name = state.base + '-' + kind + '.' + fmt;
-  if (kind === 'eig' || kind === 'locus') {
-    const text = svgOf($(kind === 'eig' ? 'fig-eig' : 'locus'));
+  if (kind === 'eig' || kind === 'locus' || kind === 'modes') {
+    const text = svgOf($(kind === 'eig' ? 'fig-eig' : kind));
     if (fmt === 'svg') save(name, new Blob([text], { type: 'image/svg+xml' }));
     else pngOf(text, name);
     return;
@@ -732,7 +792,7 @@ async function start() {
   $('bode-go').addEventListener('click', () => serverPlot('bode', 'bode'));
   $('map-go').addEventListener('click', startMap);
   $('map-cancel').addEventListener('click', cancelMap);
-  if (window.initModes) window.initModes();
+  $('modes-go').addEventListener('click', showModes);
   // Drag and drop anywhere.
   let depth = 0;
   document.addEventListener('dragenter', (e) => { e.preventDefault(); depth++; $('drop').hidden = false; });

@@ -180,11 +180,16 @@ pub enum Command {
     Report,
     /// `bikestab new` (answers the template).
     New,
+    /// `bikestab modes`.
+    Modes,
+    /// `bikestab check` (criteria as text: `"criteria_toml"`; the answer is 200 whether
+    /// the design passes or not: `"pass"` says).
+    Check,
 }
 
 impl Command {
     /// Every command.
-    pub const ALL: [Command; 13] = [
+    pub const ALL: [Command; 15] = [
         Command::Presets,
         Command::Show,
         Command::Roots,
@@ -198,6 +203,8 @@ impl Command {
         Command::Plot,
         Command::Report,
         Command::New,
+        Command::Modes,
+        Command::Check,
     ];
     /// The name in the route (`/api/indices`).
     pub fn name(self) -> &'static str {
@@ -215,6 +222,8 @@ impl Command {
             Command::Plot => "plot",
             Command::Report => "report",
             Command::New => "new",
+            Command::Modes => "modes",
+            Command::Check => "check",
         }
     }
     /// The command of a name.
@@ -301,6 +310,8 @@ impl Command {
             ],
             Command::Report => &["model", "speed-unit"],
             Command::New => &["template"],
+            Command::Modes => &["speed", "model", "format", "speed-unit"],
+            Command::Check => &["model", "format", "speed-unit", "criteria", "criteria-toml"],
         }
     }
     /// Whether it takes several bicycles (`"bicycles"`).
@@ -915,6 +926,33 @@ fn run(mut q: Request) -> R<Reply> {
             emit(&an::indices::compare(&req)?, f)?
         }
         C::Convert => convert(&mut q)?,
+        C::Modes => {
+            let f = q.format(Format::Json)?;
+            let req = an::modes::ModesRequest {
+                target: q.target()?,
+                speed: q.speed("speed")?,
+            };
+            emit(&an::modes::modes(&req)?, f)?
+        }
+        C::Check => {
+            let f = q.format(Format::Json)?;
+            if q.take("criteria").is_some() {
+                return Err(bad("--criteria names a file, and the server reads no files: send its text as \"criteria_toml\""));
+            }
+            let criteria = match q.text("criteria-toml")? {
+                // Criteria text is the request's, so any fault in it is the request's (400).
+                Some(t) => Some(
+                    an::check::parse_criteria(&t, "criteria.toml")
+                        .map_err(|e| bad(e.to_string()))?,
+                ),
+                None => None,
+            };
+            let req = an::check::CheckRequest {
+                target: q.target()?,
+                criteria,
+            };
+            emit(&an::check::check(&req)?, f)?
+        }
         C::Simulate => {
             let f = q.format(Format::Json)?;
             let req = an::simulate::SimulateRequest {

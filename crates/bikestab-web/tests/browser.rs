@@ -65,7 +65,10 @@ fn driver() -> Driver {
         .unwrap();
     let t = Instant::now();
     while std::net::TcpStream::connect(("127.0.0.1", port)).is_err() {
-        assert!(t.elapsed() < Duration::from_secs(20), "chromedriver did not start");
+        assert!(
+            t.elapsed() < Duration::from_secs(20),
+            "chromedriver did not start"
+        );
         std::thread::sleep(Duration::from_millis(50));
     }
     Driver {
@@ -91,7 +94,9 @@ async fn browser(driver: &Driver, downloads: &Path) -> Client {
             },
         },
     });
-    let Value::Object(caps) = caps else { unreachable!() };
+    let Value::Object(caps) = caps else {
+        unreachable!()
+    };
     let connector = hyper_util::client::legacy::connect::HttpConnector::new();
     ClientBuilder::new(connector)
         .capabilities(caps)
@@ -124,7 +129,10 @@ async fn updated_after(c: &Client, after: &str) -> String {
             }
             continue;
         }
-        assert!(t.elapsed() < Duration::from_secs(30), "the page did not update");
+        assert!(
+            t.elapsed() < Duration::from_secs(30),
+            "the page did not update"
+        );
         tokio::time::sleep(Duration::from_millis(50)).await;
     }
 }
@@ -134,7 +142,12 @@ async fn indices_rows(c: &Client) -> Vec<(String, String)> {
     v.as_array()
         .unwrap()
         .iter()
-        .map(|r| (r[0].as_str().unwrap().to_string(), r[1].as_str().unwrap().to_string()))
+        .map(|r| {
+            (
+                r[0].as_str().unwrap().to_string(),
+                r[1].as_str().unwrap().to_string(),
+            )
+        })
         .collect()
 }
 
@@ -151,7 +164,12 @@ fn rows_for(toml: &str) -> Vec<(String, String)> {
         .as_array()
         .unwrap()
         .iter()
-        .map(|r| (r[0].as_str().unwrap().to_string(), r[1][0].as_str().unwrap().to_string()))
+        .map(|r| {
+            (
+                r[0].as_str().unwrap().to_string(),
+                r[1][0].as_str().unwrap().to_string(),
+            )
+        })
         .collect()
 }
 
@@ -173,7 +191,10 @@ async fn wait_for<F: Fn(&Value) -> bool>(c: &Client, script: &str, ok: F, what: 
         if ok(&v) {
             return v;
         }
-        assert!(t.elapsed() < Duration::from_secs(60), "timed out waiting for {what}: {v}");
+        assert!(
+            t.elapsed() < Duration::from_secs(60),
+            "timed out waiting for {what}: {v}"
+        );
         tokio::time::sleep(Duration::from_millis(100)).await;
     }
 }
@@ -204,7 +225,10 @@ async fn workbench_in_headless_chromium() {
     let baseline = bikestab_input::presets::find("baseline").unwrap().text;
     let rows = indices_rows(&c).await;
     assert_eq!(rows, rows_for(baseline));
-    let range = rows.iter().find(|r| r.0.starts_with("speed range for unconditional stability")).unwrap();
+    let range = rows
+        .iter()
+        .find(|r| r.0.starts_with("speed range for unconditional stability"))
+        .unwrap();
     assert_eq!(range.1, "10.72–16.90", "Table 7, configuration 1");
     let n_inputs = js(&c, "return [...document.querySelectorAll('input, select')].filter(e => e.type !== 'file' && !e.dataset.key).length").await;
     assert_eq!(n_inputs, json!(0), "every input carries data-key");
@@ -213,7 +237,10 @@ async fn workbench_in_headless_chromium() {
     shot(&c, "1-baseline.png").await;
 
     // 2. The trail slider, moved with the keyboard: the table changes.
-    let slider = c.find(Locator::Css("input[type=range][data-key=\"trail\"]")).await.unwrap();
+    let slider = c
+        .find(Locator::Css("input[type=range][data-key=\"trail\"]"))
+        .await
+        .unwrap();
     let right: String = std::iter::repeat_n(char::from(fantoccini::key::Key::Right), 30).collect();
     slider.send_keys(&right).await.unwrap();
     seen = updated_after(&c, &seen).await;
@@ -223,40 +250,83 @@ async fn workbench_in_headless_chromium() {
     assert_eq!(indices_rows(&c).await, rows_for(text.as_str().unwrap()));
 
     // 3. A trail typed into its box: table and stable band are the API's for that trail.
-    let num = c.find(Locator::Css("input[type=number][data-key=\"trail\"]")).await.unwrap();
+    let num = c
+        .find(Locator::Css("input[type=number][data-key=\"trail\"]"))
+        .await
+        .unwrap();
     num.clear().await.unwrap();
     num.send_keys("2\t").await.unwrap();
     seen = updated_after(&c, &seen).await;
     let two = baseline.replace("trail = \"3.0 in\"", "trail = \"2 in\"");
     assert_ne!(two, baseline);
     assert_eq!(indices_rows(&c).await, rows_for(&two));
-    let windows = js(&c, "return window.workbench.table.compare.columns[0].stable_speed_windows_m_per_s").await;
+    let windows = js(
+        &c,
+        "return window.workbench.table.compare.columns[0].stable_speed_windows_m_per_s",
+    )
+    .await;
     assert_eq!(windows, indices_json(&two)["stable_speed_windows_m_per_s"]);
     let band = js(&c, "const r = document.querySelector('#eig-re .stable-band'); return r ? [+r.getAttribute('x'), +r.getAttribute('width')] : null").await;
     let w = &indices_json(&two)["stable_speed_windows_m_per_s"][0];
-    let (lo, hi) = (w[0].as_f64().unwrap() / 0.44704, w[1].as_f64().unwrap() / 0.44704);
+    let (lo, hi) = (
+        w[0].as_f64().unwrap() / 0.44704,
+        w[1].as_f64().unwrap() / 0.44704,
+    );
     // The chart maps 1 mph (first sweep speed) .. 40 mph onto x = 52 .. 548 (viewBox 560).
     let x = |v: f64| 52.0 + (v - 1.0) / 39.0 * 496.0;
     let b = band.as_array().expect("a shaded stable band");
-    assert!((b[0].as_f64().unwrap() - x(lo)).abs() < 0.01, "{band} vs {lo}");
-    assert!((b[1].as_f64().unwrap() - (x(hi) - x(lo))).abs() < 0.01, "{band} vs {hi}");
+    assert!(
+        (b[0].as_f64().unwrap() - x(lo)).abs() < 0.01,
+        "{band} vs {lo}"
+    );
+    assert!(
+        (b[1].as_f64().unwrap() - (x(hi) - x(lo))).abs() < 0.01,
+        "{band} vs {hi}"
+    );
     shot(&c, "2-trail-2in.png").await;
 
     // 4. Pin, change, compare (Table 7 layout with differences), reset to the pin.
-    c.find(Locator::Id("pin")).await.unwrap().click().await.unwrap();
+    c.find(Locator::Id("pin"))
+        .await
+        .unwrap()
+        .click()
+        .await
+        .unwrap();
     num.clear().await.unwrap();
     num.send_keys("4\t").await.unwrap();
     let _ = updated_after(&c, &seen).await;
-    let head = wait_for(&c, "return [...document.querySelectorAll('#compare thead th')].map(t => t.textContent)", |v| v.as_array().is_some_and(|a| a.len() == 3), "the comparison").await;
+    let head = wait_for(
+        &c,
+        "return [...document.querySelectorAll('#compare thead th')].map(t => t.textContent)",
+        |v| v.as_array().is_some_and(|a| a.len() == 3),
+        "the comparison",
+    )
+    .await;
     assert_eq!(head[2], "baseline-pin1");
-    let diffs = js(&c, "return document.querySelectorAll('#compare .diff').length").await;
+    let diffs = js(
+        &c,
+        "return document.querySelectorAll('#compare .diff').length",
+    )
+    .await;
     assert!(diffs.as_u64().unwrap() > 5, "differences shown: {diffs}");
     shot(&c, "3-pinned-compare.png").await;
-    c.find(Locator::Css("#pins button")).await.unwrap().click().await.unwrap();
-    wait_for(&c, "return document.querySelector('input[type=number][data-key=\"trail\"]').value", |v| v == "2", "the reset").await;
+    c.find(Locator::Css("#pins button"))
+        .await
+        .unwrap()
+        .click()
+        .await
+        .unwrap();
+    wait_for(
+        &c,
+        "return document.querySelector('input[type=number][data-key=\"trail\"]').value",
+        |v| v == "2",
+        "the reset",
+    )
+    .await;
 
     // 5. A file by the file picker (BicycleParameters), then one dropped (a Calspan TOML).
-    let txt = root().join("crates/bikestab-input/tests/data/bicycleparameters/BrowserBenchmark.txt");
+    let txt =
+        root().join("crates/bikestab-input/tests/data/bicycleparameters/BrowserBenchmark.txt");
     let picker = c.find(Locator::Id("file")).await.unwrap();
     picker.send_keys(&txt.to_string_lossy()).await.unwrap();
     wait_for(&c, "return !!document.querySelector('input[data-key=\"IBxx\"]') && !!document.querySelector('#indices caption') && document.querySelector('#indices caption').textContent", |v| v.as_str().is_some_and(|s| s.contains("BrowserBenchmark")), "the opened file").await;
@@ -269,17 +339,32 @@ async fn workbench_in_headless_chromium() {
     )
     .await
     .unwrap();
-    wait_for(&c, "const c = document.querySelector('#indices caption'); return c && c.textContent", |v| v.as_str().is_some_and(|s| s.starts_with("dropped")), "the dropped file").await;
+    wait_for(
+        &c,
+        "const c = document.querySelector('#indices caption'); return c && c.textContent",
+        |v| v.as_str().is_some_and(|s| s.starts_with("dropped")),
+        "the dropped file",
+    )
+    .await;
     let _ = updated_after(&c, "").await;
     assert_eq!(indices_rows(&c).await, rows_for(long));
     shot(&c, "5-dropped.png").await;
 
     // 6. Download the TOML and read it back: the same bicycle, the same indices.
-    c.find(Locator::Id("dl-toml")).await.unwrap().click().await.unwrap();
+    c.find(Locator::Id("dl-toml"))
+        .await
+        .unwrap()
+        .click()
+        .await
+        .unwrap();
     let file = downloads.join("dropped.toml");
     let t = Instant::now();
     while !file.exists() {
-        assert!(t.elapsed() < Duration::from_secs(20), "no download in {}", downloads.display());
+        assert!(
+            t.elapsed() < Duration::from_secs(20),
+            "no download in {}",
+            downloads.display()
+        );
         tokio::time::sleep(Duration::from_millis(100)).await;
     }
     tokio::time::sleep(Duration::from_millis(300)).await;
@@ -296,12 +381,73 @@ async fn workbench_in_headless_chromium() {
     assert_eq!(js(&c, "return window.workbench.text").await, json!(long));
     assert_eq!(indices_rows(&c).await, rows_for(long));
 
-    // 8. A design map, with its progress, to the end.
-    c.execute("document.getElementById('map-steps').value = '8'", vec![]).await.unwrap();
-    c.find(Locator::Id("map-go")).await.unwrap().click().await.unwrap();
-    wait_for(&c, "return !!document.querySelector('#map svg')", |v| v == &json!(true), "the map").await;
-    c.execute("document.getElementById('map-h').scrollIntoView()", vec![]).await.unwrap();
-    shot(&c, "6-map.png").await;
+    // 8. Mode shapes: the phasors are the eigenvector `/api/modes` gives.
+    c.execute("document.getElementById('modes-speed').value = '12 mph'; document.getElementById('modes-mode').value = 'oscillatory'", vec![]).await.unwrap();
+    c.find(Locator::Id("modes-go"))
+        .await
+        .unwrap()
+        .click()
+        .await
+        .unwrap();
+    let drawn = wait_for(&c, "return [...document.querySelectorAll('#modes line.phasor')].map(l => [l.dataset.state, +l.getAttribute('x2') - +l.getAttribute('x1'), +l.getAttribute('y1') - +l.getAttribute('y2')])", |v| v.as_array().is_some_and(|a| !a.is_empty()), "the phasors").await;
+    let r = handle(
+        Command::Modes,
+        json!({"bicycle_toml": long, "bicycle_name": "dropped.toml", "speed": "12 mph", "model": "calspan-full"}).to_string().as_bytes(),
+    );
+    let modes: Value = serde_json::from_slice(&r.body).unwrap();
+    let shape = modes["modes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|m| m["mode"] == "oscillatory")
+        .unwrap();
+    let comps = shape["components"].as_array().unwrap();
+    assert_eq!(drawn.as_array().unwrap().len(), comps.len());
+    for (d, c) in drawn.as_array().unwrap().iter().zip(comps) {
+        assert_eq!(d[0], c["state"]);
+        let phase = d[2]
+            .as_f64()
+            .unwrap()
+            .atan2(d[1].as_f64().unwrap())
+            .to_degrees();
+        let want = c["phase_deg"].as_f64().unwrap();
+        // Drawn to 0.1 px at up to 105 px: the angle to a few tenths of a degree.
+        let diff = ((phase - want + 540.0) % 360.0) - 180.0;
+        assert!(
+            diff.abs() < 0.5,
+            "{}: drawn {phase} deg, eigenvector {want} deg",
+            c["state"]
+        );
+    }
+    c.execute(
+        "document.getElementById('modes-h').scrollIntoView()",
+        vec![],
+    )
+    .await
+    .unwrap();
+    shot(&c, "6-modes.png").await;
+
+    // 9. A design map, with its progress, to the end.
+    c.execute("document.getElementById('map-steps').value = '8'", vec![])
+        .await
+        .unwrap();
+    c.find(Locator::Id("map-go"))
+        .await
+        .unwrap()
+        .click()
+        .await
+        .unwrap();
+    wait_for(
+        &c,
+        "return !!document.querySelector('#map svg')",
+        |v| v == &json!(true),
+        "the map",
+    )
+    .await;
+    c.execute("document.getElementById('map-h').scrollIntoView()", vec![])
+        .await
+        .unwrap();
+    shot(&c, "7-map.png").await;
 
     c.close().await.unwrap();
     let _ = stop.send(());
