@@ -520,6 +520,16 @@ fn serve_binds_loopback_and_stops_on_ctrl_c() {
     let (st, body) = http(addr, "POST", "/api/indices", &big);
     assert_eq!(st, 413);
     assert!(body.contains("1 MB"), "{body}");
+    // A page elsewhere whose name resolves here (DNS rebinding) is refused.
+    let mut s = std::net::TcpStream::connect(addr).unwrap();
+    write!(
+        s,
+        "GET /api/initial HTTP/1.1\r\nHost: evil.example:80\r\nConnection: close\r\n\r\n"
+    )
+    .unwrap();
+    let mut text = String::new();
+    s.read_to_string(&mut text).unwrap();
+    assert!(text.starts_with("HTTP/1.1 403"), "{text}");
     let (st, body) = http(addr, "GET", "/api/initial", "");
     assert_eq!(st, 200);
     assert!(body.contains("baseline"));

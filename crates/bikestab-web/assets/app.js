@@ -807,7 +807,12 @@ async function start() {
   if (loadHash()) return;
   const init = await api('initial', undefined, { method: 'GET' });
   const [first, ...rest] = init.bicycles;
-  const asDesign = async (b) => b.text !== null && b.text !== undefined ? b : { name: b.name, text: await api('show', { bicycle: b.name, format: 'toml' }), preset: true };
+  const formatOf = (name) => /\.txt$/i.test(name) ? 'bicycleparameters' : /\.ya?ml$/i.test(name) ? 'yaml' : /\.m$/i.test(name) ? 'jbike6' : null;
+  const asDesign = async (b) => {
+    if (b.text === null || b.text === undefined) return { name: b.name, text: await api('show', { bicycle: b.name, format: 'toml' }) };
+    const f = formatOf(b.name);
+    return f ? { name: b.name, text: await api('convert', { bicycle_text: b.text, bicycle_format: f, bicycle_name: b.name, to: 'benchmark' }) } : b;
+  };
   for (const b of rest) {
     const d = await asDesign(b);
     const base = d.name.replace(/\.(toml|txt|ya?ml|m)$/i, '');

@@ -72,6 +72,10 @@ pub enum ApiError {
     /// 400: the request is wrong (an option, an unknown preset, malformed JSON, a cap).
     #[error("{0}")]
     BadRequest(String),
+    /// 403: a request from a page that is not this machine's (its `Host` is not a
+    /// loopback name).
+    #[error("{0}")]
+    Forbidden(String),
     /// 404: no such command or job.
     #[error("{0}")]
     NotFound(String),
@@ -94,6 +98,7 @@ impl ApiError {
     pub fn status(&self) -> u16 {
         match self {
             ApiError::BadRequest(_) => 400,
+            ApiError::Forbidden(_) => 403,
             ApiError::NotFound(_) => 404,
             ApiError::TooLarge(_) => 413,
             ApiError::Invalid(_) => 422,

@@ -45,6 +45,9 @@ pub struct Initial {
 /// What the server knows besides its requests.
 pub struct AppState {
     initial: Vec<Initial>,
+    /// Answer only requests addressed to a loopback name (`Host: 127.0.0.1:…`,
+    /// `localhost:…`): true unless the server listens elsewhere on purpose.
+    pub loopback_only: bool,
     /// Running and finished map jobs.
     pub jobs: jobs::Jobs,
 }
@@ -62,6 +65,7 @@ impl AppState {
         };
         Arc::new(AppState {
             initial,
+            loopback_only: true,
             jobs: jobs::Jobs::default(),
         })
     }
@@ -105,7 +109,40 @@ pub fn router(state: Arc<AppState>) -> Router {
         .route("/api/{command}", post(api_route))
         .fallback(not_found)
         .layer(DefaultBodyLimit::max(api::MAX_BODY_BYTES))
+        .layer(axum::middleware::from_fn_with_state(
+            state.clone(),
+            loopback_host,
+        ))
         .with_state(state)
+}
+
+/// Refuses a request whose `Host` is not a loopback name: a page on another site whose
+/// name resolves to 127.0.0.1 (DNS rebinding) cannot use the server. A request without
+/// `Host` (not from a browser) passes.
+async fn loopback_host(
+    State(s): State<Arc<AppState>>,
+    req: axum::extract::Request,
+    next: axum::middleware::Next,
+) -> Response {
+    if s.loopback_only {
+        if let Some(h) = req.headers().get(header::HOST) {
+            let host = h.to_str().unwrap_or("");
+            let name = match host.rsplit_once(':') {
+                Some((n, port)) if port.chars().all(|c| c.is_ascii_digit()) => n,
+                _ => host,
+            };
+            if !matches!(name, "127.0.0.1" | "localhost" | "[::1]") {
+                return reply(
+                    api::ApiError::Forbidden(format!(
+                        "Host {}: this server answers only requests to 127.0.0.1 or localhost",
+                        bikestab_analysis::options::echo(host)
+                    ))
+                    .reply(),
+                );
+            }
+        }
+    }
+    next.run(req).await
 }
 
 fn page(body: &'static str, content_type: &'static str) -> Response {
@@ -234,7 +271,10 @@ pub fn run(opts: ServeOptions, ready: impl FnOnce(&str)) -> Result<(), ServeErro
             })?;
         let addr = listener.local_addr()?;
         ready(&format!("http://{addr}/"));
-        let state = AppState::new(opts.initial);
+        let mut state = AppState::new(opts.initial);
+        if let Some(s) = Arc::get_mut(&mut state) {
+            s.loopback_only = addr.ip().is_loopback();
+        }
         serve_on(listener, state, async {
             let _ = tokio::signal::ctrl_c().await;
         })

@@ -91,6 +91,8 @@ async fn browser(driver: &Driver, downloads: &Path) -> Client {
             "prefs": {
                 "download.default_directory": downloads.to_string_lossy(),
                 "download.prompt_for_download": false,
+                // Several downloads from one page without asking.
+                "profile.default_content_setting_values.automatic_downloads": 1,
             },
         },
     });
@@ -108,6 +110,18 @@ async fn browser(driver: &Driver, downloads: &Path) -> Client {
 async fn shot(c: &Client, name: &str) {
     let png = c.screenshot().await.unwrap();
     std::fs::write(shots().join(name), png).unwrap();
+}
+
+/// Clicks a button by script (the download buttons sit under the sticky header when
+/// WebDriver scrolls them to the top of the window).
+async fn click(c: &Client, css: &str) {
+    let e = c.find(Locator::Css(css)).await.unwrap();
+    c.execute(
+        "arguments[0].click()",
+        vec![serde_json::to_value(&e).unwrap()],
+    )
+    .await
+    .unwrap();
 }
 
 async fn js(c: &Client, script: &str) -> Value {
@@ -215,6 +229,12 @@ async fn workbench_in_headless_chromium() {
     let downloads = std::env::temp_dir().join(format!("bikestab-downloads-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&downloads);
     std::fs::create_dir_all(&downloads).unwrap();
+    // This run's screenshots only.
+    for f in std::fs::read_dir(shots()).unwrap().flatten() {
+        if f.path().extension().is_some_and(|e| e == "png") {
+            let _ = std::fs::remove_file(f.path());
+        }
+    }
     let d = driver();
     let c = browser(&d, &downloads).await;
     let url = format!("http://{addr}/");
@@ -427,8 +447,81 @@ async fn workbench_in_headless_chromium() {
     .unwrap();
     shot(&c, "6-modes.png").await;
 
-    // 9. A design map, with its progress, to the end.
-    c.execute("document.getElementById('map-steps').value = '8'", vec![])
+    // 9. Overlay of a second model: its sweep is drawn dashed beside the first.
+    let before = js(&c, "return document.body.dataset.updated").await;
+    c.execute("const s = document.getElementById('overlay'); s.value = 'calspan-full'; s.dispatchEvent(new Event('change'))", vec![]).await.unwrap();
+    let _ = updated_after(&c, before.as_str().unwrap()).await;
+    let dashed = js(
+        &c,
+        "return document.querySelectorAll('#eig-re path.series[stroke-dasharray=\"5 3\"]').length",
+    )
+    .await;
+    assert!(
+        dashed.as_u64().unwrap() >= 4,
+        "the overlay's tracks: {dashed}"
+    );
+    assert_eq!(
+        js(&c, "return window.workbench.overlay.model").await,
+        json!("calspan-full")
+    );
+
+    // 10. The design chart, a time response and a Bode plot, drawn by the server; plots
+    // downloaded as SVG (drawn here) and PNG (rendered by the server).
+    for (button, box_) in [
+        ("rule-go", "rule"),
+        ("resp-go", "response"),
+        ("bode-go", "bode"),
+    ] {
+        c.find(Locator::Id(button))
+            .await
+            .unwrap()
+            .click()
+            .await
+            .unwrap();
+        wait_for(
+            &c,
+            &format!("return !!document.querySelector('#{box_} svg')"),
+            |v| v == &json!(true),
+            box_,
+        )
+        .await;
+    }
+    let verdict = js(
+        &c,
+        "return document.getElementById('rule-messages').textContent",
+    )
+    .await;
+    // The long-trail configuration (3) is outside the rule, as the report says.
+    assert!(
+        verdict.as_str().unwrap().starts_with("dropped: fails"),
+        "{verdict}"
+    );
+    c.execute("document.getElementById('rule-h').scrollIntoView()", vec![])
+        .await
+        .unwrap();
+    shot(&c, "7-design-rule.png").await;
+    c.execute("document.getElementById('resp-h').scrollIntoView()", vec![])
+        .await
+        .unwrap();
+    shot(&c, "8-response-bode.png").await;
+    click(&c, "[aria-label='Download the locus plot as SVG']").await;
+    click(&c, "[aria-label='Download the bode plot as PNG']").await;
+    for (name, magic) in [
+        ("dropped-locus.svg", &b"<svg"[..]),
+        ("dropped-bode.png", &b"\x89PNG"[..]),
+    ] {
+        let f = downloads.join(name);
+        let t = Instant::now();
+        while !f.exists() || std::fs::metadata(&f).unwrap().len() == 0 {
+            assert!(t.elapsed() < Duration::from_secs(20), "no {name}");
+            tokio::time::sleep(Duration::from_millis(100)).await;
+        }
+        tokio::time::sleep(Duration::from_millis(300)).await;
+        assert!(std::fs::read(&f).unwrap().starts_with(magic), "{name}");
+    }
+
+    // 11. A design map, with its progress, to the end.
+    c.execute("document.getElementById('map-steps').value = '8'; document.getElementById('map-go').scrollIntoView({block: 'center'})", vec![])
         .await
         .unwrap();
     c.find(Locator::Id("map-go"))
@@ -447,7 +540,33 @@ async fn workbench_in_headless_chromium() {
     c.execute("document.getElementById('map-h').scrollIntoView()", vec![])
         .await
         .unwrap();
-    shot(&c, "7-map.png").await;
+    shot(&c, "9-map.png").await;
+
+    // 12. Imperial to metric: the keys of a metric file, the same bicycle (the indices'
+    // speeds agree to the rounding of the unit conversion, 1e-6 relative).
+    let imperial = js(
+        &c,
+        "return window.workbench.table.compare.columns[0].weave_speed_m_per_s",
+    )
+    .await;
+    let before = js(&c, "return document.body.dataset.updated").await;
+    c.execute("const s = document.getElementById('units'); s.value = 'metric'; s.dispatchEvent(new Event('change'))", vec![]).await.unwrap();
+    let _ = updated_after(&c, before.as_str().unwrap()).await;
+    assert_eq!(
+        js(
+            &c,
+            "return !!document.querySelector('input[data-key=\"total_mass\"]')"
+        )
+        .await,
+        json!(true)
+    );
+    let metric = js(
+        &c,
+        "return window.workbench.table.compare.columns[0].weave_speed_m_per_s",
+    )
+    .await;
+    let (a, b) = (imperial.as_f64().unwrap(), metric.as_f64().unwrap());
+    assert!(((a - b) / a).abs() < 1e-6, "{a} vs {b}");
 
     c.close().await.unwrap();
     let _ = stop.send(());
