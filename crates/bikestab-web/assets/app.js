@@ -312,7 +312,7 @@ function lineChart(o) {
   const W = o.width || 560, H = o.height || 250;
   const m = { l: 52, r: 12, t: 10, b: 38 };
   const svg = el('svg', { xmlns: SVGNS, viewBox: `0 0 ${W} ${H}`, role: 'img', 'aria-label': o.title, 'font-family': 'sans-serif', 'font-size': 11 });
-  el('rect', { x: 0, y: 0, width: W, height: H, fill: '#fff' }, svg);
+  const bg = el('rect', { x: 0, y: 0, width: W, height: H, fill: '#fff' }, svg);
   const [x0, x1] = o.xr, [y0, y1] = o.yr;
   const X = (x) => m.l + (x - x0) / (x1 - x0) * (W - m.l - m.r);
   const Y = (y) => H - m.b - (y - y0) / (y1 - y0) * (H - m.t - m.b);
@@ -351,15 +351,20 @@ function lineChart(o) {
     el('circle', { cx: X(mk.x), cy: Y(mk.y), r: 3.5, fill: '#fff', stroke: mk.colour, 'stroke-width': 1.5 }, plot);
     el('text', { x: X(mk.x) + 5, y: Y(mk.y) - 5, fill: '#333' }, plot).textContent = mk.label;
   }
-  // Legend, top right.
-  const names = (o.legend || []);
+  // Legend under the axes, in rows (it never covers a curve).
+  const names = o.legend || [];
   const lg = el('g', { class: 'legend' }, svg);
-  names.forEach((n, k) => {
-    const y = m.t + 12 + 14 * k;
-    el('rect', { x: W - m.r - 150, y: y - 10, width: 146, height: 14, fill: 'rgba(255,255,255,0.85)' }, lg);
-    el('line', { x1: W - m.r - 146, x2: W - m.r - 126, y1: y - 3, y2: y - 3, stroke: n.colour, 'stroke-width': 2, 'stroke-dasharray': n.dash || '' }, lg);
-    el('text', { x: W - m.r - 122, y, fill: '#333' }, lg).textContent = n.name;
-  });
+  let lx = m.l, ly = H + 12;
+  for (const n of names) {
+    const w = 34 + 6.2 * n.name.length;
+    if (lx + w > W - m.r) { lx = m.l; ly += 15; }
+    el('line', { x1: lx, x2: lx + 20, y1: ly - 4, y2: ly - 4, stroke: n.colour, 'stroke-width': 2, 'stroke-dasharray': n.dash || '' }, lg);
+    el('text', { x: lx + 24, y: ly, fill: '#333' }, lg).textContent = n.name;
+    lx += w;
+  }
+  const total = names.length ? ly + 8 : H;
+  svg.setAttribute('viewBox', `0 0 ${W} ${total}`);
+  bg.setAttribute('height', total);
   return svg;
 }
 
