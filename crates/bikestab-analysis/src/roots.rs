@@ -323,6 +323,8 @@ pub struct Sweep {
     from: (f64, f64),
     to: (f64, f64),
     points: u64,
+    /// The exact stable windows over the sweep's range: the stable flag of every point.
+    windows: Vec<bikestab_model::boundaries::StableWindow>,
     /// The header.
     pub header: SweepHeader,
 }
@@ -364,7 +366,16 @@ pub fn prepare_sweep(req: &SweepRequest) -> Result<Sweep> {
         point_count: req.points,
         notes: built.notes.clone(),
     };
+    // The stable flags come from the exact boundaries, the same as `indices`, maps and the
+    // report (a point exactly on a boundary is not stable).
+    let lo = from.si.max(1e-6);
+    let windows = if to.si > lo {
+        bikestab_model::boundaries::stable_windows(&built.model, lo, to.si)?
+    } else {
+        Vec::new()
+    };
     Ok(Sweep {
+        windows,
         from: (from.si, from.in_unit(unit)),
         to: (to.si, to.in_unit(unit)),
         subject,
@@ -407,12 +418,29 @@ impl Sweep {
     pub fn model(&self) -> ModelId {
         self.built.model.id()
     }
+
+    /// Whether every root is stable at `v`, by the exact windows (by the roots when the
+    /// sweep is a single speed).
+    pub fn is_stable(&self, r: &ModalRoots) -> bool {
+        if self.points <= 1 || self.to.0 <= self.from.0 {
+            return r.is_stable();
+        }
+        let v = r.speed;
+        self.windows.iter().any(|w| {
+            let lo = w.lo.speed();
+            let above = match w.lo {
+                bikestab_model::indices::Limit::Crossing(_) => v > lo,
+                bikestab_model::indices::Limit::SearchBound(_) => v >= lo,
+            };
+            above && w.hi.is_none_or(|h| v < h)
+        })
+    }
 }
 
-fn point(r: &ModalRoots, id: ModelId) -> SweepPoint {
+fn point(r: &ModalRoots, id: ModelId, stable: bool) -> SweepPoint {
     SweepPoint {
         speed_m_per_s: r.speed,
-        stable: r.is_stable(),
+        stable,
         max_re_per_s: r.max_real(),
         roots: r.roots.iter().map(|x| RootInfo::of(x, id)).collect(),
     }
@@ -452,7 +480,7 @@ pub fn write_sweep(req: &SweepRequest, format: Format, w: &mut dyn Write) -> Res
                     line.push('\n');
                     header_done = true;
                 }
-                csv_row(&mut line, x, r, id);
+                csv_row(&mut line, x, r, id, sweep.is_stable(r));
                 w.write_all(line.as_bytes()).map_err(io)
             })
         }
@@ -473,7 +501,7 @@ pub fn write_sweep(req: &SweepRequest, format: Format, w: &mut dyn Write) -> Res
                 buf.clear();
                 buf.extend_from_slice(if first { b"\n    " } else { b",\n    " });
                 first = false;
-                serde_json::to_writer(&mut buf, &point(r, id))
+                serde_json::to_writer(&mut buf, &point(r, id, sweep.is_stable(r)))
                     .map_err(|e| Error::Unsupported(e.to_string()))?;
                 w.write_all(&buf).map_err(io)
             })?;
@@ -494,13 +522,13 @@ pub fn write_sweep(req: &SweepRequest, format: Format, w: &mut dyn Write) -> Res
 
 /// One CSV row of a sweep: the speed in SI and in the display unit (as generated, no
 /// round trip), then each root by track: mode, re, im.
-pub fn csv_row(line: &mut String, x: f64, r: &ModalRoots, id: ModelId) {
+pub fn csv_row(line: &mut String, x: f64, r: &ModalRoots, id: ModelId, stable: bool) {
     push_num(line, r.speed);
     line.push(',');
     push_num(line, x);
     line.push(',');
     line.push_str(id.name());
-    line.push_str(if r.is_stable() { ",true," } else { ",false," });
+    line.push_str(if stable { ",true," } else { ",false," });
     push_num(line, r.max_real());
     let mut by_track: [Option<&ModalRoot>; 8] = [None; 8];
     for root in &r.roots {

@@ -1421,3 +1421,48 @@ fn files_written_and_errors_read_as_people_write_them() {
         "{err}"
     );
 }
+
+#[test]
+fn sweep_stable_flags_agree_with_the_exact_windows() {
+    // Every point of a sweep is flagged stable exactly when it lies inside a window of
+    // `indices` (the same exact boundaries).
+    let ix = json(&[
+        "indices",
+        "baseline",
+        "--format",
+        "json",
+        "--model",
+        "calspan-full",
+    ]);
+    let windows: Vec<(f64, Option<f64>)> = ix["stable_speed_windows_m_per_s"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|w| (w[0].as_f64().unwrap(), w[1].as_f64()))
+        .collect();
+    let csv = ok(&[
+        "sweep",
+        "baseline",
+        "--model",
+        "calspan-full",
+        "--from",
+        "1 mph",
+        "--to",
+        "40 mph",
+        "--points",
+        "391",
+        "--format",
+        "csv",
+    ]);
+    let mut seen_stable = 0;
+    for line in csv.lines().skip(1) {
+        let f: Vec<&str> = line.split(',').collect();
+        let v: f64 = f[0].parse().unwrap();
+        let inside = windows
+            .iter()
+            .any(|(lo, hi)| v > *lo && hi.is_none_or(|h| v < h));
+        assert_eq!(f[3] == "true", inside, "{v} m/s");
+        seen_stable += inside as usize;
+    }
+    assert!(seen_stable > 10);
+}
