@@ -98,6 +98,7 @@ fn main() {
                 1.0 + 39.0 * k as f64 / (n - 1) as f64,
                 r,
                 ModelId::CalspanReduced,
+                r.is_stable(),
             );
             bytes += line.len();
         }
