@@ -342,7 +342,7 @@ fn draw_axes(c: &mut Canvas, a: &Axes, x: &AxisSpec, y: &AxisSpec) {
                 HAlign::Right,
                 VAlign::Middle,
             );
-            if c.placed.free(&t.bounds()) {
+            if c.placed.free_by(&t.bounds(), 0.5) {
                 c.put(t, TextRole::TickLabel);
             }
         }

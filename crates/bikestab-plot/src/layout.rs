@@ -426,8 +426,13 @@ pub(crate) struct Placed {
 }
 
 impl Placed {
+    /// Free of other texts and kept-out boxes by a 3 px gap.
     pub fn free(&self, r: &Rect) -> bool {
-        let g = r.grow(3.0);
+        self.free_by(r, 3.0)
+    }
+    /// Free by a gap of `gap` px.
+    pub fn free_by(&self, r: &Rect, gap: f64) -> bool {
+        let g = r.grow(gap);
         self.boxes.iter().all(|b| !b.rect.overlaps(&g))
             && self.keep_out.iter().all(|b| !b.overlaps(&g))
     }

@@ -466,6 +466,14 @@ fn folder_of(target: &Path) -> std::io::Result<PathBuf> {
 /// permissions.
 pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), PlotError> {
     use std::io::Write;
+    write_with(path, |f| f.write_all(bytes))
+}
+
+/// [`write_atomically`] with the contents written by `fill`.
+fn write_with(
+    path: &Path,
+    fill: impl FnOnce(&mut std::fs::File) -> std::io::Result<()>,
+) -> Result<(), PlotError> {
     let err = |source| io_error(path, source);
     let target = resolve_links(path).map_err(err)?;
     let dir = folder_of(&target).map_err(err)?;
@@ -502,7 +510,7 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), PlotError> {
         )));
     };
     let result = (|| {
-        file.write_all(bytes)?;
+        fill(&mut file)?;
         file.sync_all()?;
         drop(file);
         if let Some(p) = old_permissions {
@@ -515,4 +523,42 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), PlotError> {
         return Err(err(e));
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn dir(name: &str) -> PathBuf {
+        let d =
+            std::env::temp_dir().join(format!("bikestab-plot-unit-{}-{name}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&d);
+        std::fs::create_dir_all(&d).unwrap();
+        d
+    }
+
+    #[test]
+    fn a_failed_write_leaves_the_old_file_and_no_temporary_file() {
+        // As a full disk would: part of the contents written, then an error.
+        let d = dir("fail");
+        let p = d.join("figure.svg");
+        std::fs::write(&p, "old").unwrap();
+        let r = write_with(&p, |f| {
+            use std::io::Write;
+            f.write_all(b"half of it")?;
+            Err(std::io::Error::other("No space left on device"))
+        });
+        let e = r.unwrap_err().to_string();
+        assert!(
+            e.starts_with("cannot write ") && e.ends_with("No space left on device"),
+            "{e}"
+        );
+        assert_eq!(std::fs::read_to_string(&p).unwrap(), "old");
+        let names: Vec<_> = std::fs::read_dir(&d)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        assert_eq!(names, ["figure.svg"], "only the file itself remains");
+        let _ = std::fs::remove_dir_all(&d);
+    }
 }

@@ -304,3 +304,185 @@ fn svg_snapshot_of_the_design_chart() {
         "SVG snapshot differs (BIKESTAB_UPDATE_SNAPSHOTS=1 to accept)"
     );
 }
+
+fn fresh_dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("bikestab-plot-files-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn listing(d: &std::path::Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(d)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    v.sort();
+    v
+}
+
+#[test]
+fn a_file_is_replaced_whole_and_keeps_its_permissions() {
+    let d = fresh_dir("replace");
+    let p = d.join("f.svg");
+    std::fs::write(&p, "old").unwrap();
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        std::fs::set_permissions(&p, std::fs::Permissions::from_mode(0o640)).unwrap();
+    }
+    let (_, fig, _) = figures().remove(0);
+    render_file(&fig, 500, 400, &p).unwrap();
+    assert!(std::fs::read_to_string(&p).unwrap().contains("<svg"));
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        assert_eq!(
+            std::fs::metadata(&p).unwrap().permissions().mode() & 0o777,
+            0o640
+        );
+    }
+    assert_eq!(listing(&d), ["f.svg"], "no temporary file left");
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[cfg(unix)]
+#[test]
+fn writing_through_a_symlink_writes_its_target_and_keeps_the_link() {
+    let d = fresh_dir("link");
+    std::fs::create_dir_all(d.join("real")).unwrap();
+    let target = d.join("real/figure.png");
+    std::fs::write(&target, "old").unwrap();
+    // A relative link, and a link to that link.
+    let link = d.join("link.png");
+    std::os::unix::fs::symlink("real/figure.png", &link).unwrap();
+    let link2 = d.join("link2.png");
+    std::os::unix::fs::symlink(&link, &link2).unwrap();
+    let (_, fig, _) = figures().remove(0);
+    render_file(&fig, 300, 200, &link2).unwrap();
+    assert!(std::fs::symlink_metadata(&link)
+        .unwrap()
+        .file_type()
+        .is_symlink());
+    assert!(std::fs::symlink_metadata(&link2)
+        .unwrap()
+        .file_type()
+        .is_symlink());
+    assert_eq!(
+        std::fs::read_link(&link).unwrap(),
+        PathBuf::from("real/figure.png")
+    );
+    let bytes = std::fs::read(&target).unwrap();
+    assert_eq!(&bytes[..4], b"\x89PNG", "the target holds the image");
+    assert_eq!(listing(&d.join("real")), ["figure.png"]);
+    assert_eq!(listing(&d), ["link.png", "link2.png", "real"]);
+    // A dangling link: its target is created.
+    let dangling = d.join("new.svg");
+    std::os::unix::fs::symlink("real/new-target.svg", &dangling).unwrap();
+    render_file(&fig, 300, 200, &dangling).unwrap();
+    assert!(std::fs::read_to_string(d.join("real/new-target.svg"))
+        .unwrap()
+        .contains("<svg"));
+    assert!(std::fs::symlink_metadata(&dangling)
+        .unwrap()
+        .file_type()
+        .is_symlink());
+    // A loop of links is an error, not a hang.
+    let (a, b) = (d.join("a.svg"), d.join("b.svg"));
+    std::os::unix::fs::symlink(&b, &a).unwrap();
+    std::os::unix::fs::symlink(&a, &b).unwrap();
+    let e = render_file(&fig, 300, 200, &a).unwrap_err().to_string();
+    assert!(e.contains("symbolic links"), "{e}");
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn a_folder_in_the_way_is_a_sentence_not_a_debug_dump() {
+    let d = fresh_dir("folder");
+    std::fs::create_dir_all(d.join("x.png")).unwrap();
+    let (_, fig, _) = figures().remove(0);
+    let e = render_file(&fig, 300, 200, &d.join("x.png"))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.starts_with("cannot write ") && e.ends_with("it is a folder"),
+        "{e}"
+    );
+    assert!(!e.contains("Error("), "{e}");
+    assert_eq!(listing(&d), ["x.png"]);
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+/// Issue 13's reproducers: ranges that made the old plot library loop for ever. Each is a
+/// typed error, returned at once (the test would hang otherwise), or a bounded drawing.
+#[test]
+fn hostile_ranges_are_errors_not_hangs() {
+    let base = || match figures().remove(0).1 {
+        Figure::RootLocus(r) => r,
+        _ => unreachable!(),
+    };
+    let invalid =
+        |f: &Figure| matches!(render_svg(f, 640, 480), Err(PlotError::InvalidRange { .. }));
+    // --xlim="-1e308,1e308" and --ylim alike.
+    let mut r = base();
+    r.view.0 = (-1e308, 1e308);
+    assert!(invalid(&Figure::RootLocus(r.clone())));
+    let msg = render_svg(&Figure::RootLocus(r), 640, 480)
+        .unwrap_err()
+        .to_string();
+    assert_eq!(
+        msg,
+        "cannot draw the root-locus view, real axis from -1e308 to 1e308: the ends must lie within ±1e15"
+    );
+    let mut r = base();
+    r.view.1 = (-1e308, 1e308);
+    assert!(invalid(&Figure::RootLocus(r)));
+    // Roots of 7e239 1/s (steer inertia 1e-80 kg*m^2): a view computed from them is refused…
+    let mut r = base();
+    r.tracks[0].points.push(Some((-7e239, 3e239)));
+    let mut r2 = r.clone();
+    r2.view = ((-7.7e239, 1.0), (-1.0, 3.3e239));
+    assert!(invalid(&Figure::RootLocus(r2)));
+    // …and a sane view of the same data draws, the far point clipped away.
+    assert!(render_svg(&Figure::RootLocus(r), 640, 480).is_ok());
+    // A view a million times wider than the data would show a dot.
+    let mut r = base();
+    r.view.0 = (-1e12, 1e12);
+    assert!(invalid(&Figure::RootLocus(r)));
+    // NaN and reversed views.
+    let mut r = base();
+    r.view.0 = (f64::NAN, 1.0);
+    assert!(invalid(&Figure::RootLocus(r)));
+    // Eigenvalues with real parts of 7e239 and a range taken from them.
+    let Figure::Eigenvalues(mut e) = figures().remove(1).1 else {
+        unreachable!()
+    };
+    e.real_range = (-7e239, 7e239);
+    assert!(invalid(&Figure::Eigenvalues(e)));
+    // A response reaching 1e300 without a readable window is refused with the panel named.
+    let Figure::Response(mut resp) = figures().remove(3).1 else {
+        unreachable!()
+    };
+    resp.panels[0].curve.points.push(Some((9.85, 1e300)));
+    let e = match render_svg(&Figure::Response(resp.clone()), 640, 480) {
+        Err(e) => e.to_string(),
+        Ok(_) => panic!("a response reaching 1e300 was drawn"),
+    };
+    assert!(e.contains("y range of steer angle δ (deg)"), "{e}");
+    // With its doubling time, a readable window of the same data draws.
+    let notes = Annotations {
+        divergence: Some(Divergence { doubling_time: 0.4 }),
+    };
+    assert!(render_svg_with(&Figure::Response(resp), &notes, 640, 480).is_ok());
+    // A map whose values reach 1e300, a Bode plot over 300 decades.
+    let Figure::Map(mut m) = figures().remove(5).1 else {
+        unreachable!()
+    };
+    m.values[2][3] = Some(1e300);
+    assert!(invalid(&Figure::Map(m)));
+    let Figure::Bode(mut b) = figures().remove(2).1 else {
+        unreachable!()
+    };
+    b.frequency_range = (1e-150, 1e150);
+    assert!(invalid(&Figure::Bode(b)));
+}

@@ -16,10 +16,12 @@ const H: u32 = 520;
 /// (a glyph edge shifted by a fraction of a pixel gives ΔE of a few units); 10 is a
 /// difference a reader sees at a glance.
 const DELTA_E: f64 = 10.0;
-/// The share of differing pixels allowed: 0.1 % (416 px of 800 × 520). Moving one short label
-/// by a few pixels changes more than that (checked below), so any layout regression fails;
-/// noise from rasteriser rounding stays far below it.
-const MAX_DIFFERING: f64 = 0.001;
+/// The share of differing pixels allowed: 0.01 % (42 px of 800 × 520). The renderer is
+/// deterministic (two runs give identical bytes: 0 px differ), so the allowance only absorbs
+/// rounding differences of another CPU or compiler at a few edges. Measured: one tick label
+/// added or lost changes 0.027 % of the pixels, a speed mark moved by 1.5 mph 0.48 %; every
+/// layout regression of that size or larger fails.
+const MAX_DIFFERING: f64 = 0.0001;
 
 fn lab(p: [u8; 3]) -> [f64; 3] {
     let lin = |c: u8| {
@@ -122,6 +124,7 @@ fn every_plot_kind_matches_its_reference_image() {
         let want =
             std::fs::read(&path).unwrap_or_else(|_| panic!("reference {} present", path.display()));
         let d = differing(&png, &want);
+        println!("{name}: {:.4} % of pixels differ", 100.0 * d);
         if d > MAX_DIFFERING {
             let got = std::env::temp_dir().join(format!("bikestab-plot-{name}-got.png"));
             std::fs::write(&got, &png).unwrap();
@@ -154,6 +157,7 @@ fn the_difference_catches_a_moved_label_and_ignores_nothing_else() {
     e.marks[3].at -= 1.5;
     let b = render_png(&Figure::Eigenvalues(e), &Annotations::default(), W, H).unwrap();
     let d = differing(&a, &b);
+    println!("moved mark: {:.4} % of pixels differ", 100.0 * d);
     assert!(
         d > 2.0 * MAX_DIFFERING,
         "a moved mark changes {:.4} % of pixels",
