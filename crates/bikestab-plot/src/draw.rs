@@ -158,6 +158,12 @@ struct Axes {
     yt: Ticks,
 }
 
+/// From the plot area's bottom edge to the top of the x tick labels: below the tick, and
+/// below the lowest y tick label (centred on the corner), so that the two never touch.
+fn x_gap(tfs: f64) -> f64 {
+    (0.52 * tfs + 2.0).max(7.0)
+}
+
 /// Space kept beside a plot area for a legend.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 struct Reserve {
@@ -207,7 +213,7 @@ fn layout_axes(
     let bottom = cell.y1
         - pad
         - if x.labelled {
-            tick + 3.0 + label_h + 0.5 * fs + title_h
+            x_gap(tfs) + label_h + 0.5 * fs + title_h
         } else {
             tick
         };
@@ -323,7 +329,13 @@ fn draw_axes(c: &mut Canvas, a: &Axes, x: &AxisSpec, y: &AxisSpec) {
             .line(vec![(p, r.y1), (p, r.y1 + 4.0)], Stroke::solid(FRAME, 1.0));
         if x.labelled {
             c.put(
-                Text::new(l.clone(), (p, r.y1 + 7.0), tfs, HAlign::Centre, VAlign::Top),
+                Text::new(
+                    l.clone(),
+                    (p, r.y1 + x_gap(tfs)),
+                    tfs,
+                    HAlign::Centre,
+                    VAlign::Top,
+                ),
                 TextRole::TickLabel,
             );
         }
@@ -352,7 +364,7 @@ fn draw_axes(c: &mut Canvas, a: &Axes, x: &AxisSpec, y: &AxisSpec) {
         c.put(
             Text::new(
                 x.title,
-                ((r.x0 + r.x1) / 2.0, r.y1 + 7.0 + label_h + 0.5 * fs),
+                ((r.x0 + r.x1) / 2.0, r.y1 + x_gap(tfs) + label_h + 0.5 * fs),
                 fs,
                 HAlign::Centre,
                 VAlign::Top,
@@ -563,20 +575,26 @@ fn around(text: &str, p: (f64, f64), r: f64, fs: f64) -> Vec<(Text, f64)> {
     out
 }
 
-/// Places a marker's label; a label set away from its marker gets a thin leader line.
-fn label_marker(
-    c: &mut Canvas,
-    text: &str,
-    p: (f64, f64),
-    r: f64,
-    within: &Rect,
-    ink: &Occupancy,
+/// A label to set beside a point marker.
+struct MarkerLabel<'a> {
+    text: &'a str,
+    /// The marker's centre (px).
+    at: (f64, f64),
+    /// The marker's radius (px).
+    radius: f64,
+    /// A white outline behind the text (over colour).
     halo: bool,
-) {
+    colour: Rgba,
+}
+
+/// Places a marker's label; a label set away from its marker gets a thin leader line.
+fn label_marker(c: &mut Canvas, m: &MarkerLabel, within: &Rect, ink: &Occupancy) {
     let fs = c.fs * 0.9;
-    let mut cands = around(text, p, r, fs);
+    let p = m.at;
+    let mut cands = around(m.text, p, m.radius, fs);
     for (t, _) in &mut cands {
-        t.halo = halo;
+        t.halo = m.halo;
+        t.colour = m.colour;
     }
     let far: Vec<bool> = cands.iter().map(|(_, pen)| *pen >= 40.0).collect();
     if let Some(k) = c.place(cands, TextRole::MarkerLabel, within, Some(ink)) {
@@ -594,6 +612,12 @@ fn label_marker(
 fn axis_line(c: &mut Canvas, ink: &mut Occupancy, pts: Vec<(f64, f64)>) {
     ink.line(&pts);
     c.scene.line(pts, Stroke::solid(AXIS, 1.0));
+}
+
+/// A colour darkened for text beside marks of that colour (legible on white).
+fn darker(c: Rgba) -> Rgba {
+    let d = |v: u8| (v as f64 * 0.62).round() as u8;
+    Rgba(d(c.0), d(c.1), d(c.2), 1.0)
 }
 
 fn curve_stroke(cv: &Curve, w: f64) -> Stroke {
@@ -739,8 +763,19 @@ fn root_locus(c: &mut Canvas, d: &RootLocus, reserve: Option<Reserve>) -> Pass {
     if let Some(r) = legend_place(c, &legend, &[(&a.area, &ink)], &a, &cell, reserve) {
         return Ok(Some(r));
     }
-    for (p, _, labels) in &groups {
-        label_marker(c, &labels.join(", "), *p, 5.0, &a.area, &ink, false);
+    for (p, col, labels) in &groups {
+        label_marker(
+            c,
+            &MarkerLabel {
+                text: &labels.join(", "),
+                at: *p,
+                radius: 5.0,
+                halo: false,
+                colour: darker(colour(*col)),
+            },
+            &a.area,
+            &ink,
+        );
     }
     Ok(None)
 }
@@ -1234,7 +1269,18 @@ fn design_chart(c: &mut Canvas, d: &DesignChart, reserve: Option<Reserve>) -> Pa
         return Ok(Some(r));
     }
     for (l, p) in labels {
-        label_marker(c, &l, p, 7.0, &a.area, &ink, true);
+        label_marker(
+            c,
+            &MarkerLabel {
+                text: &l,
+                at: p,
+                radius: 7.0,
+                halo: true,
+                colour: Rgba::BLACK,
+            },
+            &a.area,
+            &ink,
+        );
     }
     Ok(None)
 }
@@ -1410,6 +1456,7 @@ fn map(c: &mut Canvas, d: &Map) -> Pass {
     let blabels = tick_labels(bstep, &bticks);
     let bar_w = 1.5 * fs;
     let strip = (bar_w + 6.0 + max_width(&blabels, bfs) + fs)
+        .max(widest_word(&d.value_label, bfs) + 1.3 * fs)
         .max(8.0 * fs)
         .min(0.3 * cell.width());
     let plot_cell = Rect::new(cell.x0, cell.y0, cell.x1 - strip, cell.y1);
@@ -1509,25 +1556,26 @@ fn map(c: &mut Canvas, d: &Map) -> Pass {
         markers.push((m.label.clone(), p));
     }
     for (l, p) in markers {
-        label_marker(c, &l, p, 7.0, &a.area, &ink, true);
+        label_marker(
+            c,
+            &MarkerLabel {
+                text: &l,
+                at: p,
+                radius: 7.0,
+                halo: true,
+                colour: Rgba::BLACK,
+            },
+            &a.area,
+            &ink,
+        );
     }
     // Contour labels on their line, at the first place free of other text, from the middle
     // of the segment list outwards.
-    let step = d
-        .contours
-        .windows(2)
-        .map(|w| (w[1] - w[0]).abs())
-        .fold(f64::INFINITY, f64::min);
     for (level, segs) in contour_labels {
         if segs.is_empty() {
             continue;
         }
-        let text = if step.is_finite() && step > 0.0 {
-            let (s, _) = nice_ticks(0.0, step * 10.0, 10);
-            tick_labels(s.min(step), &[level]).remove(0)
-        } else {
-            short(level)
-        };
+        let text = level_label(level);
         let n = segs.len();
         let mut cands = Vec::new();
         let stride = (n / 40).max(1);

@@ -445,8 +445,8 @@ impl Placed {
     }
 }
 
-/// Wraps `text` into lines no wider than `width` px at `size`, at spaces (a word longer than
-/// the width stands alone on its line).
+/// Wraps `text` into lines no wider than `width` px at `size`, at spaces; a word wider than
+/// the width is broken between characters.
 pub(crate) fn wrap(text: &str, size: f64, width: f64) -> Vec<String> {
     let mut out = Vec::new();
     for para in text.lines() {
@@ -457,16 +457,47 @@ pub(crate) fn wrap(text: &str, size: f64, width: f64) -> Vec<String> {
             } else {
                 format!("{line} {word}")
             };
-            if !line.is_empty() && font::width(&cand, size) > width {
-                out.push(std::mem::take(&mut line));
-                line = word.to_string();
-            } else {
+            if font::width(&cand, size) <= width || (line.is_empty() && word.is_empty()) {
                 line = cand;
+                continue;
+            }
+            if !line.is_empty() {
+                out.push(std::mem::take(&mut line));
+            }
+            // The word alone, broken where it must be.
+            for ch in word.chars() {
+                line.push(ch);
+                if font::width(&line, size) > width && line.chars().count() > 1 {
+                    line.pop();
+                    out.push(std::mem::take(&mut line));
+                    line.push(ch);
+                }
             }
         }
         out.push(line);
     }
     out
+}
+
+/// The widest word of `text` at `size` (px).
+pub(crate) fn widest_word(text: &str, size: f64) -> f64 {
+    text.split_whitespace()
+        .map(|w| font::width(w, size))
+        .fold(0.0, f64::max)
+}
+
+/// A label for a level given by the caller: exact when the level is round (`2`, `0.5`),
+/// else four significant figures (`1.51`): never rounded to a different number.
+pub(crate) fn level_label(v: f64) -> String {
+    for d in 0..=6usize {
+        let s = format!("{v:.d$}");
+        if let Ok(r) = s.parse::<f64>() {
+            if (r - v).abs() <= 1e-9 * v.abs().max(1e-300) {
+                return s;
+            }
+        }
+    }
+    short(v)
 }
 
 /// Clips the segment a–b to `r` (Liang–Barsky); `None` when it lies outside.
@@ -601,6 +632,22 @@ mod tests {
                 assert!((2..=30).contains(&t.len()), "{lo} {hi}: {}", t.len());
             }
         }
+    }
+
+    #[test]
+    fn level_labels_are_never_rounded_to_another_number() {
+        assert_eq!(level_label(2.0), "2");
+        assert_eq!(level_label(0.5), "0.5");
+        assert_eq!(level_label(1.509_943_21), "1.51");
+        assert_eq!(level_label(10.57), "10.57");
+    }
+
+    #[test]
+    fn long_words_are_broken_to_fit() {
+        for l in wrap("stable-range-width (mph)", 11.0, 60.0) {
+            assert!(font::width(&l, 11.0) <= 60.0, "{l}");
+        }
+        assert_eq!(wrap("a b", 11.0, 1000.0), ["a b"]);
     }
 
     #[test]

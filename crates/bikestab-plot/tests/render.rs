@@ -299,10 +299,21 @@ fn svg_snapshot_of_the_design_chart() {
         std::fs::write(&path, &svg).unwrap();
     }
     let want = std::fs::read_to_string(&path).expect("snapshot present");
-    assert_eq!(
-        svg, want,
-        "SVG snapshot differs (BIKESTAB_UPDATE_SNAPSHOTS=1 to accept)"
-    );
+    if svg != want {
+        let (k, (a, b)) = svg
+            .lines()
+            .zip(want.lines())
+            .enumerate()
+            .find(|(_, (a, b))| a != b)
+            .unwrap_or((0, ("(length)", "(length)")));
+        let cut = |s: &str| s.chars().take(200).collect::<String>();
+        panic!(
+            "SVG snapshot differs at line {}:\n  now: {}\n  was: {}\n(BIKESTAB_UPDATE_SNAPSHOTS=1 to accept)",
+            k + 1,
+            cut(a),
+            cut(b)
+        );
+    }
 }
 
 fn fresh_dir(name: &str) -> PathBuf {
