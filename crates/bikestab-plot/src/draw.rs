@@ -328,16 +328,17 @@ fn draw_axes(c: &mut Canvas, a: &Axes, x: &AxisSpec, y: &AxisSpec) {
         c.scene
             .line(vec![(p, r.y1), (p, r.y1 + 4.0)], Stroke::solid(FRAME, 1.0));
         if x.labelled {
-            c.put(
-                Text::new(
-                    l.clone(),
-                    (p, r.y1 + x_gap(tfs)),
-                    tfs,
-                    HAlign::Centre,
-                    VAlign::Top,
-                ),
-                TextRole::TickLabel,
+            // On a narrow axis a label that would touch its neighbour is left out.
+            let t = Text::new(
+                l.clone(),
+                (p, r.y1 + x_gap(tfs)),
+                tfs,
+                HAlign::Centre,
+                VAlign::Top,
             );
+            if c.placed.free_by(&t.bounds(), 2.0) {
+                c.put(t, TextRole::TickLabel);
+            }
         }
     }
     for (v, l) in a.yt.values.iter().zip(&a.yt.labels) {
@@ -374,13 +375,15 @@ fn draw_axes(c: &mut Canvas, a: &Axes, x: &AxisSpec, y: &AxisSpec) {
     }
     if y.labelled {
         let ylw = max_width(&a.yt.labels, tfs);
+        // A title longer than the axis is set smaller, down to 80 %.
+        let ts = (fs * (r.height() / font::width(y.title, fs).max(1.0)).min(1.0)).max(0.8 * fs);
         let mut t = Text::new(
             y.title,
             (
                 r.x0 - 7.0 - ylw - 0.6 * fs - fs * font::DESCENT,
                 (r.y0 + r.y1) / 2.0,
             ),
-            fs,
+            ts,
             HAlign::Centre,
             VAlign::Bottom,
         );
@@ -520,7 +523,8 @@ fn outside_rect(l: &Legend, a: &Axes, cell: &Rect, fs: f64) -> (Rect, usize) {
     let y0 = cell.y0 + 0.2 * fs;
     // Centred over the plot area, within the cell.
     let x0 = ((a.area.x0 + a.area.x1 - w) / 2.0)
-        .clamp(cell.x0 + 0.5 * fs, (cell.x1 - 0.5 * fs - w).max(cell.x0));
+        .min(cell.x1 - 0.5 * fs - w)
+        .max(cell.x0 + 0.5 * fs);
     (Rect::new(x0, y0, x0 + w, y0 + h), cols)
 }
 
@@ -670,11 +674,38 @@ pub(crate) fn draw(fig: &Figure, notes: &Annotations, w: u32, h: u32) -> Result<
             Figure::Map(d) => map(&mut c, d)?,
         };
         match fit {
-            None => return Ok(c),
+            None => {
+                check_fit(&c)?;
+                return Ok(c);
+            }
             Some(r) => reserve = Some(r),
         }
     }
     Err(PlotError::Draw("the legend found no place".into()))
+}
+
+/// Refuses a picture whose texts overlap or leave the canvas (a canvas too small for them):
+/// a reader must be able to trust every figure this crate writes.
+fn check_fit(c: &Canvas) -> Result<(), PlotError> {
+    let canvas = Rect::new(0.0, 0.0, c.scene.width as f64, c.scene.height as f64);
+    let boxes = &c.placed.boxes;
+    let too_small = |reason: String| PlotError::TooSmall {
+        width: c.scene.width,
+        height: c.scene.height,
+        reason,
+    };
+    for (i, a) in boxes.iter().enumerate() {
+        if !canvas.contains(&a.rect) {
+            return Err(too_small(format!("\"{}\" would leave the canvas", a.text)));
+        }
+        if let Some(b) = boxes[i + 1..].iter().find(|b| b.rect.overlaps(&a.rect)) {
+            return Err(too_small(format!(
+                "\"{}\" would overlap \"{}\"",
+                a.text, b.text
+            )));
+        }
+    }
+    Ok(())
 }
 
 /// What a drawing pass reports: `None` when done, or the room its legend needs outside.
@@ -1452,7 +1483,10 @@ fn map(c: &mut Canvas, d: &Map) -> Pass {
     let fs = c.fs;
     // The colour bar's strip: as wide as its tick labels and wrapped titles need.
     let bfs = fs * 0.85;
-    let (bstep, bticks) = nice_ticks(vmin, vmax, 6);
+    let bar_target = ((cell.height() - 8.0 * fs) / (2.6 * bfs))
+        .floor()
+        .clamp(2.0, 6.0) as usize;
+    let (bstep, bticks) = nice_ticks(vmin, vmax, bar_target);
     let blabels = tick_labels(bstep, &bticks);
     let bar_w = 1.5 * fs;
     let strip = (bar_w + 6.0 + max_width(&blabels, bfs) + fs)
@@ -1651,16 +1685,16 @@ fn map(c: &mut Canvas, d: &Map) -> Pass {
         let yv = bscale.map(*v);
         c.scene
             .line(vec![(bx1, yv), (bx1 + 4.0, yv)], Stroke::solid(FRAME, 1.0));
-        c.put(
-            Text::new(
-                l.clone(),
-                (bx1 + 6.0, yv),
-                bfs,
-                HAlign::Left,
-                VAlign::Middle,
-            ),
-            TextRole::ColourBar,
+        let t = Text::new(
+            l.clone(),
+            (bx1 + 6.0, yv),
+            bfs,
+            HAlign::Left,
+            VAlign::Middle,
         );
+        if c.placed.free_by(&t.bounds(), 1.0) {
+            c.put(t, TextRole::ColourBar);
+        }
     }
     if undefined {
         let y0 = bbottom + 0.8 * fs;

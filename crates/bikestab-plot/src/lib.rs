@@ -66,6 +66,16 @@ pub enum PlotError {
         /// What is wrong and what is allowed.
         reason: String,
     },
+    /// The canvas is too small for the figure's text.
+    #[error("a {width} x {height} px image is too small for this figure: {reason}; make the image larger")]
+    TooSmall {
+        /// Width (px).
+        width: u32,
+        /// Height (px).
+        height: u32,
+        /// Which text does not fit.
+        reason: String,
+    },
     /// Nothing to draw.
     #[error("nothing to plot: {0}")]
     Empty(String),

@@ -290,3 +290,27 @@ fn the_svg_carries_its_glyphs_and_its_text() {
     assert!(!svg.contains("url("), "nothing fetched, no data URL");
     assert_eq!(svg.matches("<svg").count(), 1);
 }
+
+#[test]
+fn every_allowed_size_draws_cleanly_or_says_it_is_too_small() {
+    // 200 px to 8000 px a side are allowed; where the texts cannot fit, the answer is a
+    // sentence, never an overlapping picture or a panic.
+    for (w, h) in [(200, 200), (8000, 200), (200, 8000), (8000, 8000)] {
+        for (name, fig, notes) in all() {
+            match layout(&fig, &notes, w, h) {
+                Ok(l) => assert!(l
+                    .texts
+                    .iter()
+                    .all(|t| t.rect.x1 <= w as f64 && t.rect.y1 <= h as f64)),
+                Err(e @ PlotError::TooSmall { .. }) => {
+                    let m = e.to_string();
+                    assert!(
+                        m.starts_with(&format!("a {w} x {h} px image is too small")),
+                        "{m}"
+                    );
+                }
+                Err(e) => panic!("{name} {w}x{h}: {e}"),
+            }
+        }
+    }
+}
