@@ -946,6 +946,13 @@ fn eigenvalues(c: &mut Canvas, d: &Eigenvalues, reserve: Option<Reserve>) -> Pas
         }
         draw_axes(c, a, xs, ys);
         let mut ink = Occupancy::new(a.area);
+        // Legends keep off the shaded bands too (labels may lie over them).
+        for &(lo, hi) in &d.shaded {
+            let (lo, hi) = (lo.max(sx.0), hi.min(sx.1));
+            if hi > lo {
+                ink.rect(&Rect::new(a.x.map(lo), a.area.y0, a.x.map(hi), a.area.y1));
+            }
+        }
         if ys.range.0 < 0.0 && ys.range.1 > 0.0 {
             let p = a.y.map(0.0);
             axis_line(c, &mut ink, vec![(a.area.x0, p), (a.area.x1, p)]);
@@ -1255,6 +1262,7 @@ fn design_chart(c: &mut Canvas, d: &DesignChart, reserve: Option<Reserve>) -> Pa
     let mut legend = Legend {
         entries: Vec::new(),
     };
+    let mut region_px = Vec::new();
     if d.region.len() >= 3 {
         let mut closed: Vec<Option<(f64, f64)>> = d.region.iter().map(|p| Some(*p)).collect();
         closed.push(Some(d.region[0]));
@@ -1262,6 +1270,7 @@ fn design_chart(c: &mut Canvas, d: &DesignChart, reserve: Option<Reserve>) -> Pa
         // the box, Sutherland–Hodgman).
         let poly: Vec<(f64, f64)> = d.region.iter().map(|p| a.px(*p)).collect();
         let clipped = clip_polygon(&poly, &a.area);
+        region_px = clipped.clone();
         c.scene.polygon(clipped, green.alpha(0.18), None);
         for run in a.runs(&closed) {
             ink.line(&run);
@@ -1296,7 +1305,10 @@ fn design_chart(c: &mut Canvas, d: &DesignChart, reserve: Option<Reserve>) -> Pa
             .entries
             .push(("fails the rule".into(), Swatch::Cross(fail_c)));
     }
-    if let Some(r) = legend_place(c, &legend, &[(&a.area, &ink)], &a, &cell, reserve) {
+    // The legend keeps off the region's fill as well; labels may lie over it.
+    let mut legend_ink = ink.clone();
+    legend_ink.polygon(&region_px);
+    if let Some(r) = legend_place(c, &legend, &[(&a.area, &legend_ink)], &a, &cell, reserve) {
         return Ok(Some(r));
     }
     for (l, p) in labels {

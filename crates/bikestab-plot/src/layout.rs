@@ -332,6 +332,7 @@ pub struct TextBox {
 
 /// Cells of the plot area that drawn data cover, to find empty places for legends and
 /// labels.
+#[derive(Clone)]
 pub(crate) struct Occupancy {
     area: Rect,
     cell: f64,
@@ -396,6 +397,34 @@ impl Occupancy {
                 x += self.cell;
             }
             y += self.cell;
+        }
+    }
+    /// Marks the inside of a polygon (even–odd rule, cell centres).
+    pub fn polygon(&mut self, pts: &[(f64, f64)]) {
+        if pts.len() < 3 {
+            return;
+        }
+        for j in 0..self.ny {
+            let y = self.area.y0 + (j as f64 + 0.5) * self.cell;
+            // Crossings of the row with the edges, then fill between pairs.
+            let mut xs: Vec<f64> = Vec::new();
+            for k in 0..pts.len() {
+                let (a, b) = (pts[k], pts[(k + 1) % pts.len()]);
+                if (a.1 <= y) != (b.1 <= y) {
+                    xs.push(a.0 + (y - a.1) / (b.1 - a.1) * (b.0 - a.0));
+                }
+            }
+            xs.sort_by(|p, q| p.total_cmp(q));
+            for pair in xs.chunks(2) {
+                if let [x0, x1] = pair {
+                    let i0 = ((x0 - self.area.x0) / self.cell).ceil().max(0.0) as usize;
+                    let i1 =
+                        (((x1 - self.area.x0) / self.cell).floor().max(0.0) as usize).min(self.nx);
+                    for i in i0..i1 {
+                        self.hit[j * self.nx + i] = true;
+                    }
+                }
+            }
         }
     }
     /// Covered cells under a box (cells outside the area count as covered).

@@ -314,3 +314,45 @@ fn every_allowed_size_draws_cleanly_or_says_it_is_too_small() {
         }
     }
 }
+
+/// The largest colourfulness (max − min of R, G, B) of the pixels inside a box. Text is
+/// black on white, and every grey of the frame, grid and mark lines is neutral: only data
+/// drawn underneath (curves, fills, bands, through the legend's 92 % white) tints a pixel.
+fn max_chroma(px: &[[u8; 3]], w: usize, r: &Rect) -> u8 {
+    let mut m = 0;
+    for y in r.y0.ceil() as usize..r.y1.floor() as usize {
+        for x in r.x0.ceil() as usize..r.x1.floor() as usize {
+            let p = px[y * w + x];
+            m = m.max(p.iter().max().unwrap() - p.iter().min().unwrap());
+        }
+    }
+    m
+}
+
+#[test]
+fn legends_cover_no_data() {
+    for (name, fig, notes) in all() {
+        let png = render_png(&fig, &notes, W, H).unwrap();
+        let (w, _, px) = pixels(&png);
+        let l = layout(&fig, &notes, W, H).unwrap();
+        for t in l.texts.iter().filter(|t| t.role == TextRole::Legend) {
+            let c = max_chroma(&px, w as usize, &t.rect);
+            assert!(
+                c < 4,
+                "{name}: data show under the legend entry {:?} (chroma {c})",
+                t.text
+            );
+        }
+    }
+    // The check sees data under text: the label inside the shaded stable band is tinted.
+    let fig = eigenvalues();
+    let png = render_png(&fig, &Annotations::default(), W, H).unwrap();
+    let (w, _, px) = pixels(&png);
+    let l = layout(&fig, &Annotations::default(), W, H).unwrap();
+    let in_band = l
+        .texts
+        .iter()
+        .find(|t| t.text == "inversion 16.90 mph")
+        .unwrap();
+    assert!(max_chroma(&px, w as usize, &in_band.rect) >= 4);
+}
