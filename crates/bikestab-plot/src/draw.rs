@@ -1554,20 +1554,20 @@ fn map(c: &mut Canvas, d: &Map) -> Pass {
             }
             let (x0, _) = edge(&d.xs, i);
             let (_, x1) = edge(&d.xs, k - 1);
-            let r = Rect::new(a.x.map(x0), a.y.map(y1), a.x.map(x1), a.y.map(y0));
+            // Cell edges on whole pixels: neighbouring boxes then tile exactly, with no light
+            // seam where two anti-aliased edges share a pixel (in PNG and in SVG viewers).
+            let r = Rect::new(
+                a.x.map(x0).round(),
+                a.y.map(y1).round(),
+                a.x.map(x1).round(),
+                a.y.map(y0).round(),
+            );
+            if r.width() <= 0.0 || r.height() <= 0.0 {
+                i = k;
+                continue;
+            }
             match col {
-                // Each box overlaps its right and upper neighbours by a little, so that no
-                // light seam shows between anti-aliased edges.
-                Some(col) => c.scene.rect(
-                    Rect::new(
-                        r.x0,
-                        (r.y0 - 0.6).max(a.area.y0),
-                        (r.x1 + 0.6).min(a.area.x1),
-                        r.y1,
-                    ),
-                    Some(col),
-                    None,
-                ),
+                Some(col) => c.scene.rect(r, Some(col), None),
                 None => undefined_cells.push(r),
             }
             i = k;
@@ -1672,14 +1672,13 @@ fn map(c: &mut Canvas, d: &Map) -> Pass {
     for k in 0..n {
         let t0 = k as f64 / n as f64;
         let t1 = (k + 1) as f64 / n as f64;
-        let ya = bbottom - (bbottom - btop) * t0;
-        let yb = bbottom - (bbottom - btop) * t1;
-        let col = viridis((t0 + t1) / 2.0);
-        c.scene.rect(
-            Rect::new(bx0, (yb - 0.8).max(btop), bx1, ya),
-            Some(col),
-            None,
-        );
+        let ya = (bbottom - (bbottom - btop) * t0).round();
+        let yb = (bbottom - (bbottom - btop) * t1).round();
+        if ya > yb {
+            let col = viridis((t0 + t1) / 2.0);
+            c.scene
+                .rect(Rect::new(bx0.round(), yb, bx1.round(), ya), Some(col), None);
+        }
     }
     c.scene.rect(
         Rect::new(bx0, btop, bx1, bbottom),

@@ -129,7 +129,7 @@ fn every_plot_kind_matches_its_reference_image() {
             let got = std::env::temp_dir().join(format!("bikestab-plot-{name}-got.png"));
             std::fs::write(&got, &png).unwrap();
             failures.push(format!(
-                "{name}: {:.3} % of pixels differ (allowed {:.1} %); the new image is {}",
+                "{name}: {:.3} % of pixels differ (allowed {:.2} %); the new image is {}",
                 100.0 * d,
                 100.0 * MAX_DIFFERING,
                 got.display()
