@@ -46,7 +46,7 @@ impl Canvas {
             scene: Scene {
                 width: w,
                 height: h,
-                items: Vec::new(),
+                ..Scene::default()
             },
             placed: Placed::default(),
             dropped: Vec::new(),
@@ -100,6 +100,7 @@ impl Canvas {
 /// The title on top (shrunk, then wrapped, to fit) and the note wrapped at the bottom;
 /// returns the area left between them.
 fn frame(c: &mut Canvas, title: &str, note: &str) -> Rect {
+    c.scene.title = title.to_string();
     let (w, h) = (c.scene.width as f64, c.scene.height as f64);
     let pad = (0.6 * c.fs).round();
     let mut size = (c.fs * 1.3).round();

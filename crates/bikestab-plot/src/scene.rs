@@ -167,6 +167,8 @@ pub(crate) enum Item {
 pub(crate) struct Scene {
     pub width: u32,
     pub height: u32,
+    /// The figure's title, for the SVG's `<title>` (read by screen readers).
+    pub title: String,
     pub items: Vec<Item>,
 }
 
@@ -302,6 +304,9 @@ pub(crate) fn to_svg(scene: &Scene) -> String {
         s,
         "<svg xmlns=\"http://www.w3.org/2000/svg\" xmlns:xlink=\"http://www.w3.org/1999/xlink\" width=\"{w}\" height=\"{h}\" viewBox=\"0 0 {w} {h}\">"
     );
+    if !scene.title.is_empty() {
+        let _ = writeln!(s, "<title>{}</title>", esc(&scene.title));
+    }
     s.push_str("<defs>\n");
     for g in &glyphs {
         let d = font::outline_svg(*g);
@@ -526,4 +531,107 @@ pub(crate) fn to_pixmap(scene: &Scene) -> Option<tiny_skia::Pixmap> {
         }
     }
     Some(pm)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Columns of the pixmap with ink (any pixel darker than mid-grey... or lighter grey).
+    fn ink_columns(pm: &tiny_skia::Pixmap) -> Vec<bool> {
+        let w = pm.width() as usize;
+        (0..w)
+            .map(|x| {
+                (0..pm.height() as usize).any(|y| pm.pixels()[y * w + x].demultiply().red() < 160)
+            })
+            .collect()
+    }
+
+    #[test]
+    fn letters_are_spaced_by_their_advances_not_letter_spaced() {
+        // Issue 14's "b aseline": the PNG text had a gap after some glyphs. Drawn from the
+        // font's advances, no gap inside a word is wider than the widest pair of side
+        // bearings in it (l|i: 0.188 em, 7.5 px at 40 px) plus a pixel of anti-aliasing,
+        // while a space (0.318 em, 12.7 px, plus bearings) is wider still.
+        let mut s = Scene {
+            width: 400,
+            height: 80,
+            ..Scene::default()
+        };
+        s.text(Text::new(
+            "baseline",
+            (10.0, 30.0),
+            40.0,
+            HAlign::Left,
+            VAlign::Middle,
+        ));
+        let cols = ink_columns(&to_pixmap(&s).unwrap());
+        let first = cols.iter().position(|c| *c).unwrap();
+        let last = cols.iter().rposition(|c| *c).unwrap();
+        let mut gap = 0;
+        let mut widest = 0;
+        for c in &cols[first..=last] {
+            if *c {
+                gap = 0;
+            } else {
+                gap += 1;
+                widest = widest.max(gap);
+            }
+        }
+        assert!(widest <= 9, "a gap of {widest} px inside \"baseline\"");
+        // And the drawn ink is as wide as measured, less the outer side bearings of b and e
+        // (0.15 em, 6 px) and a pixel of anti-aliasing.
+        let measured = font::width("baseline", 40.0);
+        assert!(
+            ((last - first + 1) as f64 - measured).abs() < 8.0,
+            "{} vs {measured}",
+            last - first + 1
+        );
+        // A space does show as a gap.
+        let mut s2 = Scene {
+            width: 400,
+            height: 80,
+            ..Scene::default()
+        };
+        s2.text(Text::new(
+            "b aseline",
+            (10.0, 30.0),
+            40.0,
+            HAlign::Left,
+            VAlign::Middle,
+        ));
+        let cols = ink_columns(&to_pixmap(&s2).unwrap());
+        let mut run = 0;
+        let mut widest2 = 0;
+        let first = cols.iter().position(|c| *c).unwrap();
+        for c in &cols[first..] {
+            if *c {
+                widest2 = widest2.max(run);
+                run = 0;
+            } else {
+                run += 1;
+            }
+        }
+        assert!(widest2 >= 13, "the space is {widest2} px");
+    }
+
+    #[test]
+    fn svg_escapes_text_and_has_a_title() {
+        let mut s = Scene {
+            width: 400,
+            height: 80,
+            ..Scene::default()
+        };
+        s.title = "a < b & c".into();
+        s.text(Text::new(
+            "x<y&\"z\"",
+            (10.0, 30.0),
+            12.0,
+            HAlign::Left,
+            VAlign::Middle,
+        ));
+        let svg = to_svg(&s);
+        assert!(svg.contains("<title>a &lt; b &amp; c</title>"));
+        assert!(svg.contains(">x&lt;y&amp;&quot;z&quot;</text>"));
+    }
 }
