@@ -734,6 +734,36 @@ pub fn index_kind(name: &str) -> Result<IndexKind> {
         })
 }
 
+/// A parameter as a reader names it (`head angle`, `front spin inertia`).
+fn human_parameter(p: CalspanParameter) -> String {
+    match p {
+        CalspanParameter::CgHeight => "c.g. height".into(),
+        CalspanParameter::CgAheadOfRearAxle => "c.g. ahead of the rear axle".into(),
+        CalspanParameter::ForkCgOffset => "fork c.g. offset".into(),
+        CalspanParameter::CorneringStiffnessScale => "cornering stiffness (× the file's)".into(),
+        CalspanParameter::SpinInertia => "wheel spin inertia (both)".into(),
+        _ => p.name().replace('_', " "),
+    }
+}
+
+/// An index as a reader names it.
+fn human_index(k: IndexKind) -> &'static str {
+    match k {
+        IndexKind::StableRangeWidth => "width of the stable speed range",
+        IndexKind::StableRangeLow => "lower end of the stable speed range",
+        IndexKind::StableRangeHigh => "upper end of the stable speed range",
+        IndexKind::WeaveSpeed => "weave speed",
+        IndexKind::CapsizeSpeed => "capsize speed",
+        IndexKind::InversionSpeed => "inversion speed V_i",
+        IndexKind::VgSpeed => "V_G",
+        IndexKind::OnsetSpeed => "onset of oscillatory instability",
+        IndexKind::OnsetFrequency => "frequency at the onset",
+        IndexKind::OscillatoryFrequency => "oscillatory mode frequency",
+        IndexKind::OscillatoryDamping => "oscillatory damping ratio",
+        IndexKind::CapsizeTimeConstant => "capsize time constant",
+    }
+}
+
 /// A design-space map of an index over two parameters, in parallel.
 pub fn map(
     subjects: &[(Subject, Built)],
@@ -789,7 +819,10 @@ pub fn map(
         .par_iter()
         .flat_map_iter(|&y| xs.iter().map(move |&x| (x, y)))
         .map(|(x, y)| {
-            let v = bikestab_model::indices::map_cell(&base, id, (px, x), (py, y), kind, &settings);
+            let v = bikestab_model::indices::map_cell(&base, id, (px, x), (py, y), kind, &settings)
+                // A stable range of zero width is no stable range: drawn as "does not
+                // exist", not as a zero.
+                .filter(|w| !(kind == IndexKind::StableRangeWidth && *w == 0.0));
             let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
             if let Some(p) = progress {
                 p(n, total);
@@ -821,10 +854,9 @@ pub fn map(
         .fold((f64::INFINITY, f64::NEG_INFINITY), |a, &v| {
             (a.0.min(v), a.1.max(v))
         });
+    // Round levels (1, 2, 5 × 10ⁿ) inside the data's range.
     let contours: Vec<f64> = if defined.len() > 1 && hi > lo && opts.contours > 0 {
-        (1..=opts.contours)
-            .map(|k| lo + (hi - lo) * k as f64 / (opts.contours + 1) as f64)
-            .collect()
+        bikestab_plot::nice_levels(lo, hi, opts.contours)
     } else {
         Vec::new()
     };
@@ -849,21 +881,19 @@ pub fn map(
     for (x, y, v) in &cells {
         csv += &format!("{x},{y},{}\n", v.map(|v| v.to_string()).unwrap_or_default());
     }
+    let (xh, yh, vh) = (human_parameter(px), human_parameter(py), human_index(kind));
     let figure = Figure::Map(Map {
         title: format!(
-            "{} over {} × {} — {} — model {}",
-            kind.name(),
-            px.name(),
-            py.name(),
+            "{vh} over {xh} × {yh} — {} — model {}",
             subject.name(),
             id.name()
         ),
-        x_label: format!("{} ({xu})", px.name()),
-        y_label: format!("{} ({yu})", py.name()),
+        x_label: format!("{xh} ({xu})"),
+        y_label: format!("{yh} ({yu})"),
         value_label: if vu.is_empty() {
-            kind.name().to_string()
+            vh.to_string()
         } else {
-            format!("{} ({vu})", kind.name())
+            format!("{vh} ({vu})")
         },
         xs: xs.iter().map(|x| x / xf).collect(),
         ys: ys.iter().map(|y| y / yf).collect(),
@@ -984,6 +1014,8 @@ pub struct PlotResult {
     pub messages: Vec<String>,
     /// A map's grid as CSV.
     pub map_csv: Option<String>,
+    /// What the renderer needs beside the figure (a diverging response's doubling time).
+    pub annotations: bikestab_plot::Annotations,
 }
 
 /// Most bicycles × models in one plot.
@@ -1035,6 +1067,7 @@ pub fn plot(req: &PlotRequest, progress: Progress<'_>) -> Result<PlotResult> {
         )
     };
     let mut map_csv = None;
+    let mut annotations = bikestab_plot::Annotations::default();
     let figure = match req.kind {
         PlotKind::RootLocus => {
             let marks = match &req.marks {
@@ -1090,6 +1123,14 @@ pub fn plot(req: &PlotRequest, progress: Progress<'_>) -> Result<PlotResult> {
                     v
                 }
             };
+            annotations = response_annotations(built, v)?;
+            if let Some(d) = annotations.divergence {
+                messages.push(format!(
+                    "the response diverges at {}: it doubles every {:.3} s",
+                    unit.fmt(v),
+                    d.doubling_time
+                ));
+            }
             response(first, built, v, unit, &req.response)?
         }
         PlotKind::DesignChart => {
@@ -1120,6 +1161,7 @@ pub fn plot(req: &PlotRequest, progress: Progress<'_>) -> Result<PlotResult> {
         figure,
         messages,
         map_csv,
+        annotations,
     })
 }
 
@@ -1129,18 +1171,32 @@ pub fn check_image_path(path: &std::path::Path) -> Result<()> {
     Ok(())
 }
 
-/// Renders `figure` to `path` (SVG or PNG by extension), whole or not at all.
+/// Renders `figure` to `path` (SVG or PNG by extension), whole or not at all (through a
+/// symlink to its target, the link kept).
 pub fn write_figure(
     figure: &Figure,
+    annotations: &bikestab_plot::Annotations,
     width: u32,
     height: u32,
     path: &std::path::Path,
 ) -> Result<()> {
-    match bikestab_plot::ImageFormat::of_path(path)? {
-        bikestab_plot::ImageFormat::Svg => {
-            let svg = bikestab_plot::render_svg(figure, width, height)?;
-            crate::files::write_whole(path, svg.as_bytes())
-        }
-        _ => Ok(bikestab_plot::render_file(figure, width, height, path)?),
-    }
+    Ok(bikestab_plot::render_file_with(
+        figure,
+        annotations,
+        width,
+        height,
+        path,
+    )?)
+}
+
+/// The annotations of a time response at speed `v`: its doubling time when it diverges
+/// (ln 2 / Re λ of the rightmost root).
+pub fn response_annotations(built: &Built, v: f64) -> Result<bikestab_plot::Annotations> {
+    let r = bikestab_model::modes::modal_roots(&built.model, v)?;
+    let re = r.max_real();
+    Ok(bikestab_plot::Annotations {
+        divergence: (re > 0.0 && re.is_finite()).then(|| bikestab_plot::Divergence {
+            doubling_time: std::f64::consts::LN_2 / re,
+        }),
+    })
 }

@@ -61,7 +61,15 @@ fn table(header: &[String], rows: &[Vec<String>]) -> String {
 }
 
 fn svg(fig: &bikestab_plot::Figure, caption: &str) -> Result<String> {
-    let svg = bikestab_plot::render_svg(fig, 1000, 650)?;
+    svg_with(fig, &bikestab_plot::Annotations::default(), caption)
+}
+
+fn svg_with(
+    fig: &bikestab_plot::Figure,
+    notes: &bikestab_plot::Annotations,
+    caption: &str,
+) -> Result<String> {
+    let svg = bikestab_plot::render_svg_with(fig, notes, 1000, 650)?;
     // Drop any XML prolog: the SVG is inlined in HTML.
     let svg = match svg.find("<svg") {
         Some(i) => &svg[i..],
@@ -347,7 +355,7 @@ pub fn report(req: &ReportRequest) -> Result<ReportResult> {
         ..ResponseOptions::default()
     };
     match figures::response(first, &full, v_resp, unit, &opts) {
-        Ok(f) => body += &svg(&f, "Response to a 1 N·m steer-torque step, in the middle of the stable range (steady state dashed).")?,
+        Ok(f) => body += &svg_with(&f, &figures::response_annotations(&full, v_resp)?, "Response to a 1 N·m steer-torque step, in the middle of the stable range (steady state dashed).")?,
         Err(e) => body += &format!("<p class=\"note\">No time response: {}</p>", esc(&e.to_string())),
     }
     sections.push(Section {

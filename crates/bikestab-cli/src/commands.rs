@@ -515,7 +515,7 @@ fn plot(a: &PlotArgs, out: &mut dyn Write) -> Result<i32> {
         write_whole(csv, text.as_bytes())?;
         writeln!(out, "wrote {}", csv.display())?;
     }
-    an::plots::write_figure(&r.figure, a.width, a.height, &a.output)?;
+    an::plots::write_figure(&r.figure, &r.annotations, a.width, a.height, &a.output)?;
     writeln!(out, "wrote {}", a.output.display())?;
     Ok(0)
 }
