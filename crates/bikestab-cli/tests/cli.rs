@@ -777,7 +777,8 @@ fn every_plot_kind_renders_from_the_command_line() {
                 "--y-steps",
                 "5",
             ],
-            "stable-range-width",
+            // Human labels with units, not the option's raw key.
+            "width of the stable speed range over trail × head angle",
         ),
         (&["plot", "root-locus", "benchmark"], "whipple"),
         (
