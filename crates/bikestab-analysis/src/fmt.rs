@@ -28,7 +28,7 @@ pub fn trim(x: f64) -> String {
     format!("{x}")
 }
 
-/// Appends the shortest decimal that reads back as `x` (ryu; `1`, not `1.0`; `1e-7`
+/// Appends the shortest decimal that reads back as `x` (zmij, shortest round trip; `1`, not `1.0`; `1e-7`
 /// written out as `1e-7`). A non-finite number is written as nothing (an empty CSV cell).
 pub fn push_num(out: &mut String, x: f64) {
     if !x.is_finite() {
@@ -39,7 +39,7 @@ pub fn push_num(out: &mut String, x: f64) {
         out.push_str(if x.is_sign_negative() { "-0" } else { "0" });
         return;
     }
-    let mut buf = ryu::Buffer::new();
+    let mut buf = zmij::Buffer::new();
     let s = buf.format_finite(x);
     out.push_str(s.strip_suffix(".0").unwrap_or(s));
 }
@@ -77,4 +77,37 @@ pub fn table(header: Vec<String>) -> comfy_table::Table {
 /// `note: …` lines, one per note.
 pub fn notes_text(notes: &[String]) -> String {
     notes.iter().map(|n| format!("note: {n}\n")).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn numbers_are_shortest_round_trip() {
+        // Every value reads back to the same double, and exact inputs print as written.
+        let mut x = 1.0e-300f64;
+        let mut k = 0u64;
+        while x < 1e300 {
+            for v in [x, -x, x * 1.000_000_1, 1.0 / x] {
+                let s = num(v);
+                assert_eq!(s.parse::<f64>().unwrap(), v, "{s}");
+            }
+            x *= 1.37;
+            k += 1;
+        }
+        assert!(k > 1000);
+        for (v, s) in [
+            (1.0, "1"),
+            (0.5, "0.5"),
+            (12.0, "12"),
+            (0.44704, "0.44704"),
+            (0.0, "0"),
+            (3.0, "3"),
+        ] {
+            assert_eq!(num(v), s);
+        }
+        assert_eq!(num(f64::NAN), "");
+        assert_eq!(num(5e-324).parse::<f64>().unwrap(), 5e-324);
+    }
 }
