@@ -471,14 +471,8 @@ pub fn stability_indices_grid(
         let pair_unstable = |v: f64| -> Result<bool, AnalysisError> {
             Ok(max_real_complex(model.roots(v)?.as_slice()) >= 0.0)
         };
-        for k in 1..grid.len() {
-            if grid[k - 1] <= lo_speed {
-                continue;
-            }
-            // A pair must exist on both sides: one born in the right half-plane (from two
-            // unstable real roots) does not cross the axis.
-            let (a, b) = (max_complex(&tracked[k - 1]), max_complex(&tracked[k]));
-            if a.is_finite() && a < 0.0 && b >= 0.0 {
+        if let Some(k) = onset_bracket(&tracked, &grid, lo_speed) {
+            {
                 let v = solve_crossing(
                     model,
                     grid[k - 1],
@@ -500,7 +494,6 @@ pub fn stability_indices_grid(
                         mode: root.mode,
                     });
                 }
-                break;
             }
         }
     }
@@ -697,6 +690,17 @@ fn at_evaluation_speeds(
     Ok((oscillatory_at_eval, capsize_root.map(|r| 1.0 / r.value.re)))
 }
 
+/// The first grid step above `lo_speed` where the largest real part among the complex
+/// roots goes from negative to non-negative. A pair must exist on both sides: one born in
+/// the right half-plane (two unstable real roots meeting) does not cross the axis, so it
+/// is no onset (it used to count, "no pair" standing for −∞, with a frequency near zero).
+fn onset_bracket(tracked: &[ModalRoots], grid: &[f64], lo_speed: f64) -> Option<usize> {
+    (1..grid.len().min(tracked.len())).find(|&k| {
+        let (a, b) = (max_complex(&tracked[k - 1]), max_complex(&tracked[k]));
+        grid[k - 1] > lo_speed && a.is_finite() && a < 0.0 && b >= 0.0
+    })
+}
+
 fn max_complex(r: &ModalRoots) -> f64 {
     r.roots
         .iter()
@@ -706,8 +710,8 @@ fn max_complex(r: &ModalRoots) -> f64 {
 }
 
 /// Where the two real roots of the oscillatory lineage meet: every tracked step where the
-/// two real roots of [`Mode::OscillatoryReal`] become the pair of [`Mode::Oscillatory`] is
-/// a candidate bracket, and the double root is solved there by Newton's method on
+/// two real roots of [`Mode::OscillatoryReal`] (and no pair of that lineage) become the
+/// pair of [`Mode::Oscillatory`] (and no real root of it) is a candidate bracket, and the double root is solved there by Newton's method on
 /// `p(s; v) = 0, ∂p/∂s(s; v) = 0` (with ∂p/∂v exact from the coefficients in V), from
 /// three starts. A solution is accepted only when it lies inside its bracket and both
 /// `p` and `∂p/∂s` vanish to 1e-11 of their magnitudes (a hundred times the rounding floor
@@ -730,7 +734,11 @@ fn bifurcation(
             .of_mode(Mode::Oscillatory)
             .map(|x| x.value.re)
             .collect();
-        if before.len() != 2 || after.len() != 2 {
+        // The event: the lineage is two real roots before and one pair after (not a
+        // relabelling among roots of which some already form a pair).
+        let pair_before = tracked[k - 1].of_mode(Mode::Oscillatory).count();
+        let real_after = tracked[k].of_mode(Mode::OscillatoryReal).count();
+        if before.len() != 2 || after.len() != 2 || pair_before != 0 || real_after != 0 {
             continue;
         }
         let (v0, v1) = (speeds[k - 1], speeds[k]);
@@ -1190,5 +1198,143 @@ pub fn map_settings(max_speed: f64) -> IndexSettings {
         max_speed,
         grid_step: 0.1 * MPH,
         ..IndexSettings::default()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::modes::{modal_roots, ModalRoot};
+    use crate::whipple::WhippleBicycle;
+    use num_complex::Complex64;
+
+    #[test]
+    fn bisect_refuses_a_bracket_whose_ends_agree() {
+        // Both ends "positive": there is no change to find (the old code returned the
+        // upper end as if it were one).
+        let r = bisect(1.0, 2.0, 1e-9, |_| Ok(true));
+        assert!(
+            matches!(
+                r,
+                Err(AnalysisError::Boundary(
+                    BoundaryError::NoChangeInBracket { .. }
+                ))
+            ),
+            "{r:?}"
+        );
+        let (lo, hi) = bisect(1.0, 2.0, 1e-12, |v| Ok(v > 1.3)).unwrap();
+        assert!(lo <= 1.3 && 1.3 <= hi && hi - lo <= 1e-12);
+    }
+
+    fn benchmark() -> (Model, SpeedCharacteristic) {
+        let m = Model::whipple(WhippleBicycle::BENCHMARK).unwrap();
+        let ch = SpeedCharacteristic::new(&m).unwrap();
+        (m, ch)
+    }
+
+    #[test]
+    fn bifurcation_stays_in_its_bracket_and_errs_when_it_finds_nothing() {
+        // The benchmark's weave roots meet at v_d = 0.6843 m/s. A candidate bracket at
+        // 2.0–2.1 m/s (labels borrowed from either side of v_d) holds no double root:
+        // Newton's method from there reaches v_d, outside the bracket, which the old code
+        // accepted; now the candidate fails, and with no other candidate that is an error,
+        // not "no bifurcation".
+        let (m, ch) = benchmark();
+        let tracked = [
+            modal_roots(&m, 0.67).unwrap(),
+            modal_roots(&m, 0.70).unwrap(),
+        ];
+        let r = bifurcation(&m, &ch, &[2.0, 2.1], &tracked);
+        assert!(
+            matches!(
+                r,
+                Err(AnalysisError::Boundary(BoundaryError::NoConvergence { .. }))
+            ),
+            "{r:?}"
+        );
+        // Every candidate is tried: the same bogus bracket first, then the true one.
+        let tracked4 = [
+            tracked[0].clone(),
+            tracked[1].clone(),
+            tracked[0].clone(),
+            tracked[1].clone(),
+        ];
+        let b = bifurcation(&m, &ch, &[2.0, 2.1, 0.67, 0.70], &tracked4)
+            .unwrap()
+            .unwrap();
+        // Meijaard et al. Table 2: v_d = 0.684283078892 m/s; Newton on the exact
+        // polynomial system reaches rounding level.
+        assert!((b.speed - 0.68428307889246).abs() <= 1e-11, "{}", b.speed);
+    }
+
+    #[test]
+    fn a_point_on_the_root_locus_is_not_a_double_root() {
+        // At 0.69 m/s (inside a bracket around v_d) a simple real root satisfies p = 0 but
+        // not ∂p/∂s = 0; started there with a bracket too narrow to reach v_d, the double
+        // root solver must refuse rather than accept p ≈ 0 alone.
+        let (m, ch) = benchmark();
+        let v = 0.69;
+        let simple = m
+            .roots(v)
+            .unwrap()
+            .as_slice()
+            .iter()
+            .filter(|z| z.im == 0.0)
+            .map(|z| z.re)
+            .fold(f64::NEG_INFINITY, f64::max);
+        assert!(double_root(&ch, 0.689, 0.691, v, simple).is_none());
+        // The true double root is accepted from a start near it.
+        let b = double_root(&ch, 0.68, 0.69, 0.684, 3.78).unwrap();
+        assert!((b.double_root - 3.78290405129320).abs() <= 1e-10);
+    }
+
+    #[test]
+    fn a_pair_born_unstable_is_not_an_onset() {
+        // Two unstable real roots meeting above the stable range make a pair with
+        // Re λ > 0 that never crossed the axis. Labels are irrelevant to the rule.
+        let real = |x: f64, track| ModalRoot {
+            value: Complex64::new(x, 0.0),
+            mode: Mode::FastReal,
+            track,
+        };
+        let pair = |re: f64, im: f64| {
+            [
+                ModalRoot {
+                    value: Complex64::new(re, im),
+                    mode: Mode::SecondOscillatory,
+                    track: 0,
+                },
+                ModalRoot {
+                    value: Complex64::new(re, -im),
+                    mode: Mode::SecondOscillatory,
+                    track: 1,
+                },
+            ]
+        };
+        let at = |speed, roots: Vec<ModalRoot>| ModalRoots { speed, roots };
+        let tracked = vec![
+            at(10.0, vec![real(0.3, 0), real(0.35, 1), real(-5.0, 2)]),
+            at(
+                10.1,
+                pair(0.33, 0.01)
+                    .into_iter()
+                    .chain([real(-5.0, 2)])
+                    .collect(),
+            ),
+            at(
+                10.2,
+                pair(0.34, 0.05)
+                    .into_iter()
+                    .chain([real(-5.0, 2)])
+                    .collect(),
+            ),
+        ];
+        assert_eq!(onset_bracket(&tracked, &[10.0, 10.1, 10.2], 5.0), None);
+        // A pair that does cross is one.
+        let crossing = vec![
+            at(10.0, pair(-0.1, 2.0).to_vec()),
+            at(10.1, pair(0.1, 2.0).to_vec()),
+        ];
+        assert_eq!(onset_bracket(&crossing, &[10.0, 10.1], 5.0), Some(1));
     }
 }

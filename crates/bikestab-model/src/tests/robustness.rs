@@ -8,7 +8,7 @@ use crate::model::{Model, ModelId};
 use crate::modes::modal_roots;
 use crate::transfer::{transfer_function, Input, Output};
 
-struct XorShift(u64);
+pub(super) struct XorShift(pub(super) u64);
 
 impl XorShift {
     fn unit(&mut self) -> f64 {
@@ -25,7 +25,7 @@ impl XorShift {
     }
 }
 
-fn random_bike(r: &mut XorShift) -> CalspanBicycle {
+pub(super) fn random_bike(r: &mut XorShift) -> CalspanBicycle {
     let l = r.range(0.5, 2.0);
     let m = r.range(10.0, 200.0);
     CalspanBicycle {
