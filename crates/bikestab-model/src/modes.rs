@@ -22,6 +22,16 @@ use num_complex::Complex64;
 pub const ANCHOR_SPEED: f64 = 0.05;
 /// Largest ratio between consecutive tracked speeds.
 pub const MAX_STEP_RATIO: f64 = 1.02;
+/// Most halvings of one tracked step when the match of old to new roots is ambiguous.
+pub const MAX_STEP_REFINEMENTS: usize = 8;
+/// Most refined sub-steps one [`Tracker`] spends in all (a bound on the work that
+/// persistent ambiguity, such as two roots of different lineages meeting, can cost).
+pub const MAX_REFINED_STEPS: usize = 4096;
+/// At the anchor speed the two largest roots (the fast steering lineage) must exceed the
+/// modulus of every slow root by at least this factor for the lineages to be assigned by
+/// modulus rather than by rounding (at 0.05 m/s the report's bicycles have a ratio in the
+/// hundreds).
+pub const ANCHOR_SEPARATION: f64 = 1.01;
 
 /// The lineage of a root: which family it belongs to as speed varies.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
@@ -199,12 +209,14 @@ pub struct Tracker {
     roots: Roots,
     lineage: [Lineage; 8],
     track: [usize; 8],
+    refined: usize,
 }
 
 impl Tracker {
     /// Starts at [`ANCHOR_SPEED`] with lineages assigned there.
     pub fn new(model: &Model) -> Result<Tracker, AnalysisError> {
         let roots = model.roots(ANCHOR_SPEED)?;
+        check_anchor(&roots)?;
         let lineage = anchor_lineages(&roots);
         let z = roots.as_slice();
         let mut order: Vec<usize> = (0..z.len()).collect();
@@ -225,6 +237,7 @@ impl Tracker {
             roots,
             lineage,
             track,
+            refined: 0,
         })
     }
 
@@ -264,8 +277,32 @@ impl Tracker {
     }
 
     fn step(&mut self, v: f64) -> Result<(), AnalysisError> {
+        self.step_refined(v, 0)
+    }
+
+    /// One step to `v`; when the match of old to new roots is ambiguous (a root of one
+    /// lineage nearly as near to another lineage's successor as to its own), the step is
+    /// halved (geometrically), at most [`MAX_STEP_REFINEMENTS`] times and
+    /// [`MAX_REFINED_STEPS`] sub-steps per tracker; past those bounds the least-distance
+    /// match is kept.
+    fn step_refined(&mut self, v: f64, depth: usize) -> Result<(), AnalysisError> {
         let new = self.follower.next(v)?;
         let perm = match_roots(self.roots.as_slice(), new.as_slice());
+        if depth < MAX_STEP_REFINEMENTS
+            && self.refined < MAX_REFINED_STEPS
+            && self.speed > 0.0
+            && v > 0.0
+            && ambiguous(self.roots.as_slice(), new.as_slice(), &perm, &self.lineage)
+        {
+            self.refined += 2;
+            let mid = (self.speed * v).sqrt();
+            // Restart the warm-start history from the current roots (the follower has
+            // already moved to v).
+            self.follower =
+                crate::model::RootFollower::with_start(&self.model, self.speed, self.roots);
+            self.step_refined(mid, depth + 1)?;
+            return self.step_refined(v, depth + 1);
+        }
         let mut lineage = [Lineage::Castor; 8];
         let mut track = [0usize; 8];
         for (i, &j) in perm.iter().enumerate().take(new.len()) {
@@ -365,6 +402,56 @@ fn anchor_lineages(roots: &Roots) -> [Lineage; 8] {
         lineage[i] = Lineage::Castor;
     }
     lineage
+}
+
+/// The anchor structure the labels assume: for a sextic, the two largest roots (the fast
+/// steering lineage) separated in modulus from the four slow ones by
+/// [`ANCHOR_SEPARATION`], which also keeps the two members of a conjugate pair on the same
+/// side of the cut.
+fn check_anchor(roots: &Roots) -> Result<(), AnalysisError> {
+    let z = roots.as_slice();
+    if z.len() != 6 {
+        return Ok(());
+    }
+    let mut m: Vec<f64> = z.iter().map(|w| w.norm()).collect();
+    m.sort_by(|a, b| b.total_cmp(a));
+    if m[1] < ANCHOR_SEPARATION * m[2] {
+        return Err(AnalysisError::Undefined {
+            what: "mode labels",
+            speed: ANCHOR_SPEED,
+            why: "at the anchor speed the second-largest root is not separated in modulus from the slow roots (a conjugate pair straddles the cut, or two moduli tie), so the lineages cannot be assigned",
+        });
+    }
+    Ok(())
+}
+
+/// The match `perm` is ambiguous when some old root of one lineage is within twice the
+/// larger of the two steps' motions of the successor of an old root of another lineage
+/// (the successor's conjugate, of the same pair, excluded).
+fn ambiguous(
+    old: &[Complex64],
+    new: &[Complex64],
+    perm: &[usize; 8],
+    lineage: &[Lineage; 8],
+) -> bool {
+    let n = old.len().min(new.len());
+    for i in 0..n {
+        let own = (new[perm[i]] - old[i]).norm();
+        for k in 0..n {
+            if k == i || lineage[k] == lineage[i] {
+                continue;
+            }
+            let other = new[perm[k]];
+            if other == new[perm[i]].conj() {
+                continue;
+            }
+            let motion = own.max((other - old[k]).norm());
+            if (other - old[i]).norm() < 2.0 * motion {
+                return true;
+            }
+        }
+    }
+    false
 }
 
 /// `perm[i]` = index in `new` of the continuation of `old[i]`: nearest neighbours when

@@ -815,6 +815,31 @@ mod tests {
     }
 
     #[test]
+    fn two_guesses_converging_to_one_root_are_detected() {
+        // Warm start with two guesses either side of the same real root (−2) and none
+        // near another (5): Newton takes both to −2. The warm path must see the duplicate
+        // (and the wrong Vieta sum) and fall back, so that every root is still found.
+        let p = poly_from_roots(&[-2.0, 5.0, -30.0], &[(-1.0, 3.0)]);
+        let mut guess = solve(&p).unwrap();
+        for z in guess.z[..guess.n].iter_mut() {
+            if (z.re - 5.0).abs() < 1e-9 {
+                *z = Complex64::new(-2.000_001, 0.0);
+            } else if (z.re + 2.0).abs() < 1e-9 {
+                *z = Complex64::new(-1.999_999, 0.0);
+            }
+        }
+        let r = solve_near(&p, &guess).unwrap();
+        for want in [-2.0, 5.0, -30.0] {
+            assert_has_root(&r, Complex64::new(want, 0.0), 1e-12);
+        }
+        assert_has_root(&r, Complex64::new(-1.0, 3.0), 1e-12);
+        // The Newton polish itself reports failure for those guesses.
+        let mut z = [Complex64::new(0.0, 0.0); 8];
+        let q = &p.coeffs()[..=5];
+        assert!(!newton_polish(q, &guess.z[..5], &mut z[..5]));
+    }
+
+    #[test]
     fn double_root_is_handled_within_sqrt_eps() {
         let p = poly_from_roots(&[-2.0, -2.0, 5.0], &[(1.0, 1.0)]);
         let r = solve(&p).unwrap();
