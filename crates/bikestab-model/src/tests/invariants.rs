@@ -304,15 +304,37 @@ fn closed_form_gains_agree_in_sign_and_roughly_in_size_with_exact() {
 
 #[test]
 fn lean_free_control_speed_printed_form_is_near_the_exact_zero() {
-    // The decoded Table 3 form is the exact zero under the neutral-steer simplification;
-    // the Suburban is slightly off neutral, so they differ by a little (≲ 0.5 %).
-    for bike in configurations() {
-        let grid: Vec<f64> = (1..=400).map(|k| k as f64 * 0.05 * MPH).collect();
-        let fc = crate::indices::free_control_speeds(&bike, &grid, 1e-9).unwrap();
+    // The decoded Table 3 form is the exact zero under the neutral-steer simplification
+    // (a C_αF = b C_αR): made exactly neutral, every configuration agrees to rounding
+    // (1e-12; the two are computed by different formulas, ~1e-15 apart). Off neutral they
+    // differ by the departure from neutral steer: the measured distance is ≤ 0.35 % for
+    // every configuration but 7 (soft tyres, whose stiffness ratio is furthest from
+    // neutral), 2.4 %; the tolerances are those, rounded up: 0.5 % and 2.5 %.
+    for (k, bike) in configurations().into_iter().enumerate() {
+        let fc = crate::indices::free_control_speeds_exact(&bike, 0.05 * MPH, 20.0 * MPH).unwrap();
         let (p, e) = (fc.lean_table3.unwrap(), fc.lean_exact.unwrap());
-        assert!((p - e).abs() <= 0.03 * e, "{} vs {}", p / MPH, e / MPH);
+        let tol = if k + 1 == 7 { 0.025 } else { 0.005 };
+        assert!(
+            (p - e).abs() <= tol * e,
+            "config {}: {} vs {}",
+            k + 1,
+            p / MPH,
+            e / MPH
+        );
+        // Steer-torque control: the closed form V_Φ is within 1 % (measured ≤ 0.9 %).
         let (pc, ec) = (fc.torque_closed_form.unwrap(), fc.torque_exact.unwrap());
         assert!((pc - ec).abs() <= 0.01 * ec);
+        let mut neutral = bike;
+        neutral.rear_cornering_stiffness =
+            neutral.a() * neutral.front_cornering_stiffness / neutral.cg_ahead_of_rear_axle;
+        let fc =
+            crate::indices::free_control_speeds_exact(&neutral, 0.05 * MPH, 20.0 * MPH).unwrap();
+        let (p, e) = (fc.lean_table3.unwrap(), fc.lean_exact.unwrap());
+        assert!(
+            (p - e).abs() <= 1e-12 * e,
+            "config {} neutral: {p} vs {e}",
+            k + 1
+        );
     }
 }
 

@@ -3,8 +3,9 @@
 
 use crate::calspan::{CalspanBicycle, RiderLean};
 use crate::gains::steady_state_gains;
+use crate::indices::StabilityIndices;
 use crate::indices::{stability_indices, IndexSettings};
-use crate::model::{Model, ModelId};
+use crate::model::{AnalysisError, Model, ModelId};
 use crate::modes::modal_roots;
 use crate::transfer::{transfer_function, Input, Output};
 
@@ -72,22 +73,19 @@ fn random_bicycles_never_panic_and_never_give_nan() {
             match stability_indices(&m, &settings) {
                 Ok(ix) => {
                     ok += 1;
-                    for i in &ix.stable_intervals {
-                        assert!(i.lo.speed().is_finite() && i.hi.speed().is_finite());
-                    }
-                    for v in [ix.inversion_speed, ix.vg_speed, ix.capsize_time_constant]
-                        .into_iter()
-                        .flatten()
-                    {
-                        assert!(v.is_finite());
-                    }
-                    if let Some(o) = ix.oscillatory_at_eval {
-                        assert!(o.natural_frequency_hz.is_finite() && o.damping_ratio.is_finite());
-                    }
+                    check_indices(&m, &settings, &ix);
                 }
                 Err(e) => {
                     err += 1;
-                    assert!(!e.to_string().is_empty());
+                    // Only the typed failures of an analysis of a valid bicycle: a
+                    // certification, root or labelling failure, each naming its speed.
+                    match &e {
+                        AnalysisError::Boundary(_)
+                        | AnalysisError::Roots { .. }
+                        | AnalysisError::Undefined { .. } => {}
+                        other => panic!("unexpected error kind for a valid bicycle: {other:?}"),
+                    }
+                    assert!(e.to_string().contains("m/s"), "{e}");
                 }
             }
             for v in [0.3, 5.0, 25.0] {
@@ -114,4 +112,86 @@ fn random_bicycles_never_panic_and_never_give_nan() {
     eprintln!("random bicycles: {ok} analysed, {err} errors");
     // The generator covers far more than real bicycles; most must still be analysable.
     assert!(ok > 3 * err, "ok {ok}, errors {err}");
+}
+
+/// What any successful analysis must satisfy.
+pub(super) fn check_indices(m: &Model, settings: &IndexSettings, ix: &StabilityIndices) {
+    let (lo, hi) = (settings.min_speed, settings.max_speed);
+    // Windows: inside the range, each non-empty, in increasing order and disjoint; only
+    // the last may be open at the top.
+    let w = &ix.stable_speed_windows;
+    for (k, win) in w.iter().enumerate() {
+        let top = win.hi.unwrap_or(hi);
+        assert!(
+            win.lo.speed() >= lo && top <= hi && win.lo.speed() < top,
+            "{w:?}"
+        );
+        if win.hi.is_none() {
+            assert_eq!(k + 1, w.len());
+        }
+        if k > 0 {
+            assert!(w[k - 1].hi.is_some_and(|h| h < win.lo.speed()), "{w:?}");
+        }
+    }
+    assert_eq!(ix.stable_intervals.len(), w.len());
+    // The report's range is the widest window.
+    let widest = ix
+        .stable_intervals
+        .iter()
+        .map(|i| i.width())
+        .fold(0.0, f64::max);
+    assert_eq!(ix.stable_range.map(|r| r.width()).unwrap_or(0.0), widest);
+    // Independently of the method: at sample speeds, all roots are in the left half-plane
+    // exactly when the speed is inside a window (speeds within 1e-9 of a window end are
+    // skipped: there the sign of the crossing root's real part is at rounding level).
+    for k in 0..40 {
+        let v = lo + (hi - lo) * (k as f64 + 0.37) / 40.0;
+        let near_end = w.iter().any(|win| {
+            let ends = [Some(win.lo.speed()), win.hi];
+            ends.iter().flatten().any(|&e| (v - e).abs() <= 1e-9 * e)
+        });
+        if near_end {
+            continue;
+        }
+        let inside = w
+            .iter()
+            .any(|win| v > win.lo.speed() && win.hi.is_none_or(|h| v < h));
+        if let Ok(r) = m.roots(v) {
+            assert_eq!(r.max_real() < 0.0, inside, "at {v} m/s, windows {w:?}");
+        }
+    }
+    // Crossings: in range, increasing, each inside its certified enclosure; the weave and
+    // capsize speeds are among them; pairs cross at a non-zero frequency.
+    for c in &ix.crossings {
+        let c = c.crossing;
+        assert!(c.speed >= lo && c.speed <= hi);
+        assert!(c.enclosure.0 <= c.speed && c.speed <= c.enclosure.1);
+        if let Some(f) = c.frequency_hz() {
+            assert!(f > 0.0 && f.is_finite());
+        }
+    }
+    for pair in ix.crossings.windows(2) {
+        assert!(pair[0].crossing.speed < pair[1].crossing.speed);
+    }
+    for v in [ix.weave_speed, ix.capsize_speed].into_iter().flatten() {
+        assert!(ix.crossings.iter().any(|c| c.crossing.speed == v));
+    }
+    if let (Some(o), Some(r)) = (ix.oscillatory_onset, ix.stable_range) {
+        assert!(o.speed > r.lo.speed() && o.frequency_hz > 0.0);
+    }
+    for v in [ix.inversion_speed, ix.vg_speed, ix.capsize_time_constant]
+        .into_iter()
+        .flatten()
+    {
+        assert!(v.is_finite() && v > 0.0);
+    }
+    if let Some(o) = ix.oscillatory_at_eval {
+        assert!(o.natural_frequency_hz.is_finite() && o.natural_frequency_hz > 0.0);
+        assert!(o.damping_ratio.is_finite() && o.damping_ratio.abs() <= 1.0);
+    }
+    if let Some(fc) = ix.free_control {
+        for v in [fc.torque_exact, fc.lean_exact].into_iter().flatten() {
+            assert!(v >= lo && v <= hi);
+        }
+    }
 }
