@@ -569,6 +569,13 @@ pub fn stability_indices(
     }
     speeds.push(hi);
     speeds.extend(bd.crossings.iter().map(|c| c.speed));
+    // The evaluation speeds too, when they are in the range (their labels are then read
+    // off the same pass).
+    speeds.extend(
+        [settings.eval_speed, settings.capsize_speed]
+            .into_iter()
+            .filter(|&v| v >= lo && v <= hi),
+    );
     speeds.sort_by(f64::total_cmp);
     speeds.dedup();
     let mut tracker = Tracker::new(model)?;
@@ -633,7 +640,14 @@ pub fn stability_indices(
     });
     let characteristic = SpeedCharacteristic::new(model)?;
     let oscillatory_bifurcation = bifurcation(model, &characteristic, &speeds, &tracked)?;
-    let (oscillatory_at_eval, capsize_time_constant) = at_evaluation_speeds(model, settings)?;
+    let at = |v: f64| -> Result<ModalRoots, AnalysisError> {
+        match speeds.binary_search_by(|x| x.total_cmp(&v)) {
+            Ok(k) => Ok(tracked[k].clone()),
+            Err(_) => modal_roots(model, v),
+        }
+    };
+    let (oscillatory_at_eval, capsize_time_constant) =
+        evaluation_indices(&at(settings.eval_speed)?, &at(settings.capsize_speed)?);
     let calspan = model.calspan_bicycle();
     let free_control = match calspan {
         Some(b) => Some(free_control_speeds_exact(b, lo, hi)?),
@@ -666,14 +680,25 @@ fn at_evaluation_speeds(
     model: &Model,
     settings: &IndexSettings,
 ) -> Result<(Option<OscillatoryMode>, Option<f64>), AnalysisError> {
-    let at_eval = modal_roots(model, settings.eval_speed)?;
+    Ok(evaluation_indices(
+        &modal_roots(model, settings.eval_speed)?,
+        &modal_roots(model, settings.capsize_speed)?,
+    ))
+}
+
+/// The oscillatory mode (the lowest-frequency pair) in `at_eval` and the capsize time
+/// constant (1/λ of the capsize root, or of the slowest positive real root) in
+/// `at_capsize`.
+fn evaluation_indices(
+    at_eval: &ModalRoots,
+    at_capsize: &ModalRoots,
+) -> (Option<OscillatoryMode>, Option<f64>) {
     let oscillatory_at_eval = at_eval.lowest_frequency_pair().map(|r| OscillatoryMode {
         root: r.value,
         mode: r.mode,
         natural_frequency_hz: r.natural_frequency_hz().unwrap_or(0.0),
         damping_ratio: r.damping_ratio().unwrap_or(0.0),
     });
-    let at_capsize = modal_roots(model, settings.capsize_speed)?;
     let positive_real: Vec<_> = at_capsize
         .roots
         .iter()
@@ -687,7 +712,7 @@ fn at_evaluation_speeds(
                 .iter()
                 .min_by(|a, b| a.value.re.total_cmp(&b.value.re))
         });
-    Ok((oscillatory_at_eval, capsize_root.map(|r| 1.0 / r.value.re)))
+    (oscillatory_at_eval, capsize_root.map(|r| 1.0 / r.value.re))
 }
 
 /// The first grid step above `lo_speed` where the largest real part among the complex

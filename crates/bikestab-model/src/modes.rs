@@ -241,6 +241,12 @@ impl Tracker {
         })
     }
 
+    /// Sub-steps spent so far refining ambiguous steps (bounded by
+    /// [`MAX_REFINED_STEPS`]).
+    pub fn refined_steps(&self) -> usize {
+        self.refined
+    }
+
     /// Current speed (m/s).
     pub fn speed(&self) -> f64 {
         self.speed
@@ -435,8 +441,12 @@ fn ambiguous(
     lineage: &[Lineage; 8],
 ) -> bool {
     let n = old.len().min(new.len());
+    // Squared motions of each root over the step.
+    let mut motion2 = [0.0f64; 8];
     for i in 0..n {
-        let own = (new[perm[i]] - old[i]).norm();
+        motion2[i] = (new[perm[i]] - old[i]).norm_sqr();
+    }
+    for i in 0..n {
         for k in 0..n {
             if k == i || lineage[k] == lineage[i] {
                 continue;
@@ -445,8 +455,8 @@ fn ambiguous(
             if other == new[perm[i]].conj() {
                 continue;
             }
-            let motion = own.max((other - old[k]).norm());
-            if (other - old[i]).norm() < 2.0 * motion {
+            // |other − old_i| < 2 max(motion_i, motion_k), squared.
+            if (other - old[i]).norm_sqr() < 4.0 * motion2[i].max(motion2[k]) {
                 return true;
             }
         }
@@ -462,11 +472,12 @@ fn match_roots(old: &[Complex64], new: &[Complex64]) -> [usize; 8] {
     let mut taken = [false; 8];
     let mut ok = true;
     for i in 0..n {
+        // Squared distances order the same as distances (no square roots).
         let j = (0..n)
             .min_by(|&a, &b| {
                 (new[a] - old[i])
-                    .norm()
-                    .total_cmp(&(new[b] - old[i]).norm())
+                    .norm_sqr()
+                    .total_cmp(&(new[b] - old[i]).norm_sqr())
             })
             .unwrap_or(i);
         if taken[j] {

@@ -63,9 +63,36 @@ fn compare(model: &Model, settings: &IndexSettings) -> (StabilityIndices, Stabil
     // Both bifurcations are Newton solutions of the same system to its rounding floor.
     let bif = |i: &StabilityIndices| i.oscillatory_bifurcation.map(|b| b.speed);
     agree("bifurcation", bif(&e), bif(&g), AGREE);
-    // Evaluated the same way by both: identical.
-    assert_eq!(e.oscillatory_at_eval, g.oscillatory_at_eval);
-    assert_eq!(e.capsize_time_constant, g.capsize_time_constant);
+    // The same residual-checked solve of the same polynomial, reached from different warm
+    // starts (the exact method reads the evaluation speeds off its one tracked pass): simple
+    // roots agree to rounding, 1e-12 relative.
+    let (a, b) = (
+        e.oscillatory_at_eval.unwrap(),
+        g.oscillatory_at_eval.unwrap(),
+    );
+    assert_eq!(a.mode, b.mode);
+    assert!(
+        (a.root - b.root).norm() <= 1e-12 * b.root.norm(),
+        "{a:?} {b:?}"
+    );
+    agree(
+        "frequency",
+        Some(a.natural_frequency_hz),
+        Some(b.natural_frequency_hz),
+        1e-12,
+    );
+    agree(
+        "damping",
+        Some(a.damping_ratio),
+        Some(b.damping_ratio),
+        1e-12,
+    );
+    agree(
+        "capsize tau",
+        e.capsize_time_constant,
+        g.capsize_time_constant,
+        1e-12,
+    );
     assert_eq!(e.inversion_speed, g.inversion_speed);
     assert_eq!(e.vg_speed, g.vg_speed);
     // Free-control speeds: the grid method bisects a sign change to the settings'
