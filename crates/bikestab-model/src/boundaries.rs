@@ -24,7 +24,9 @@
 //!    and is recorded as a [`NonCrossing`] otherwise (two real roots ±r, or two pairs
 //!    mirrored in the imaginary axis). Between consecutive zeros no root can reach the
 //!    axis, so the number of roots with Re λ ≥ 0 is constant on each [`Segment`]; it is
-//!    counted from one root solve inside each segment. A crossing's direction is the change
+//!    counted at the segment's midpoint by the Routh array of the coefficients in ball
+//!    arithmetic (certified: every first-column entry certainly non-zero), or by a root
+//!    solve where that cannot be certified. A crossing's direction is the change
 //!    of that count, which must be ±1 for a real root, ±2 for a pair and 0 for a
 //!    non-crossing; anything else (two crossings at one speed, a tangency) is
 //!    [`BoundaryError::Inconsistent`], never a guess. Zeros of the two criteria that fall
@@ -32,9 +34,10 @@
 //! 5. **Windows.** Stable segments, merged across non-crossings, are the stability windows.
 //!
 //! Cost: building the polynomials and isolating their roots is about the work of a few
-//! root solves; then one root solve per segment (and per zero of `Δ_{n−1}` for the
-//! classification). For the Table 6 baseline up to 100 mph that is about ten root solves
-//! in all, against 2,000 for the 0.05 mph grid.
+//! root solves; the segment counts are a few dozen operations each; then one root solve
+//! per zero (to classify it). [`stable_windows`], for maps, skips the classification: for
+//! the Table 6 family it costs about seven cold root solves per design in all
+//! (`benches/map.rs`), against about a thousand solves for a 0.1 mph grid.
 
 use crate::calspan::CalspanBicycle;
 use crate::indices::Limit;
@@ -608,7 +611,8 @@ pub struct StabilityBoundaries {
     pub segments: Vec<Segment>,
     /// Every stable window, in increasing speed.
     pub windows: Vec<StableWindow>,
-    /// Root solves spent (the unit of cost the benchmarks compare).
+    /// Root solves spent: one per zero of `Δ_{n−1}` or `a_0` (to classify it), and one per
+    /// segment whose Routh array could not be certified.
     pub root_solves: usize,
 }
 
@@ -635,7 +639,58 @@ fn check_range(model: &Model, lo: f64, hi: f64) -> Result<(), AnalysisError> {
     Ok(())
 }
 
-fn unstable_count(model: &Model, v: f64) -> Result<usize, AnalysisError> {
+/// The number of roots with Re λ > 0 at `v` from the Routh array of the coefficients
+/// evaluated there in ball arithmetic (sign changes down its first column); `None` when a
+/// first-column entry is not certainly non-zero (then a root solve decides).
+fn routh_count(ch: &SpeedCharacteristic, v: f64) -> Option<usize> {
+    let n = ch.degree();
+    let desc: Vec<Ball> = (0..=n)
+        .map(|k| ch.coefficient(n - k).eval_ball(v))
+        .collect();
+    let w = n / 2 + 1;
+    let row = |start: usize| -> Vec<Ball> {
+        (0..w)
+            .map(|j| desc.get(start + 2 * j).copied().unwrap_or(Ball::exact(0.0)))
+            .collect()
+    };
+    let (mut r0, mut r1) = (row(0), row(1));
+    let mut first = vec![r0[0], r1[0]];
+    for _ in 0..n.saturating_sub(1) {
+        if !r1[0].certain() {
+            return None;
+        }
+        let next: Vec<Ball> = (0..w)
+            .map(|j| {
+                let a = r0.get(j + 1).copied().unwrap_or(Ball::exact(0.0));
+                let b = r1.get(j + 1).copied().unwrap_or(Ball::exact(0.0));
+                (r1[0] * a - r0[0] * b) / r1[0]
+            })
+            .collect();
+        first.push(next[0]);
+        r0 = r1;
+        r1 = next;
+    }
+    if !first.iter().all(|b| b.certain() && b.v.is_finite()) {
+        return None;
+    }
+    Some(
+        first
+            .windows(2)
+            .filter(|p| (p[0].v < 0.0) != (p[1].v < 0.0))
+            .count(),
+    )
+}
+
+fn unstable_count(
+    model: &Model,
+    ch: &SpeedCharacteristic,
+    v: f64,
+    solves: &mut usize,
+) -> Result<usize, AnalysisError> {
+    if let Some(k) = routh_count(ch, v) {
+        return Ok(k);
+    }
+    *solves += 1;
     let r = model.roots(v)?;
     if !r.as_slice().iter().all(|z| z.is_finite()) {
         return Err(BoundaryError::NonFinite {
@@ -649,11 +704,12 @@ fn unstable_count(model: &Model, v: f64) -> Result<usize, AnalysisError> {
 
 /// Zeros of both criteria in the range, sorted, with the criterion of each; checks the
 /// leading coefficient and that no two zeros coincide.
+#[allow(clippy::type_complexity)]
 fn all_zeros(
     model: &Model,
     lo: f64,
     hi: f64,
-) -> Result<Vec<(IsolatedRoot, Criterion)>, AnalysisError> {
+) -> Result<(SpeedCharacteristic, Vec<(IsolatedRoot, Criterion)>), AnalysisError> {
     let ch = SpeedCharacteristic::new(model)?;
     let n = ch.degree();
     if let Some(z) = zeros(&ch.coefficient(n), Criterion::LeadingCoefficient, lo, hi)?.first() {
@@ -673,16 +729,19 @@ fn all_zeros(
             return Err(BoundaryError::SimultaneousZeros { speed: a.value }.into());
         }
     }
-    Ok(all)
+    Ok((ch, all))
 }
 
-/// The segments between consecutive zeros and their unstable-root counts (one root solve
-/// each, inside the segment).
+/// The segments between consecutive zeros and their unstable-root counts, each taken at
+/// the segment's midpoint from the Routh array in ball arithmetic (certified), or from a
+/// root solve where the Routh array cannot be certified.
 fn segments_of(
     model: &Model,
+    ch: &SpeedCharacteristic,
     lo: f64,
     hi: f64,
     zeros: &[(IsolatedRoot, Criterion)],
+    solves: &mut usize,
 ) -> Result<Vec<Segment>, AnalysisError> {
     let mut ends = vec![lo];
     ends.extend(zeros.iter().map(|z| z.0.value));
@@ -693,7 +752,7 @@ fn segments_of(
         out.push(Segment {
             lo: a,
             hi: b,
-            unstable_roots: unstable_count(model, 0.5 * (a + b))?,
+            unstable_roots: unstable_count(model, ch, 0.5 * (a + b), solves)?,
         });
     }
     Ok(out)
@@ -730,8 +789,8 @@ fn windows_of(segments: &[Segment], lo: f64, hi: f64) -> Vec<StableWindow> {
 /// [`stability_boundaries`]).
 pub fn stable_windows(model: &Model, lo: f64, hi: f64) -> Result<Vec<StableWindow>, AnalysisError> {
     check_range(model, lo, hi)?;
-    let z = all_zeros(model, lo, hi)?;
-    let segments = segments_of(model, lo, hi, &z)?;
+    let (ch, z) = all_zeros(model, lo, hi)?;
+    let segments = segments_of(model, &ch, lo, hi, &z, &mut 0)?;
     Ok(windows_of(&segments, lo, hi))
 }
 
@@ -742,9 +801,9 @@ pub fn stability_boundaries(
     hi: f64,
 ) -> Result<StabilityBoundaries, AnalysisError> {
     check_range(model, lo, hi)?;
-    let z = all_zeros(model, lo, hi)?;
-    let segments = segments_of(model, lo, hi, &z)?;
-    let mut root_solves = segments.len();
+    let (ch, z) = all_zeros(model, lo, hi)?;
+    let mut root_solves = 0;
+    let segments = segments_of(model, &ch, lo, hi, &z, &mut root_solves)?;
     let mut crossings = Vec::new();
     let mut non_crossings = Vec::new();
     for (k, (zero, criterion)) in z.iter().enumerate() {
