@@ -99,6 +99,11 @@ pub enum BoundaryError {
         /// Speed (m/s).
         speed: f64,
     },
+    /// The constant coefficient vanishes identically (for example a vertical steer axis in
+    /// the Calspan models, where every term of G_Δ carries sin σ): a root sits at s = 0 at
+    /// every speed, so no speed is asymptotically stable and there is no boundary to find.
+    #[error("the characteristic constant coefficient is identically zero: a root is at s = 0 at every speed, so no speed is asymptotically stable")]
+    ZeroRootAtEverySpeed,
     /// Zeros of the two criteria coincide within their certified enclosures: a real root
     /// and a pair (or two events) at one speed.
     #[error("two stability events coincide at {speed} m/s (zeros of a_0 and Δ_(n−1) within rounding of each other)")]
@@ -715,8 +720,12 @@ fn all_zeros(
     if let Some(z) = zeros(&ch.coefficient(n), Criterion::LeadingCoefficient, lo, hi)?.first() {
         return Err(BoundaryError::LeadingCoefficientVanishes { speed: z.value }.into());
     }
+    let a0 = ch.coefficient(0);
+    if a0.degree().is_none() {
+        return Err(BoundaryError::ZeroRootAtEverySpeed.into());
+    }
     let mut all: Vec<(IsolatedRoot, Criterion)> = Vec::new();
-    for z in zeros(&ch.coefficient(0), Criterion::ConstantCoefficient, lo, hi)? {
+    for z in zeros(&a0, Criterion::ConstantCoefficient, lo, hi)? {
         all.push((z, Criterion::ConstantCoefficient));
     }
     for z in zeros(&ch.hurwitz()?, Criterion::HurwitzDeterminant, lo, hi)? {
@@ -967,6 +976,25 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn a_root_at_zero_at_every_speed_is_named() {
+        // A vertical steer axis: G_Δ carries sin σ in every term, so it is exactly zero.
+        let mut bike = CalspanBicycle::TABLE6;
+        bike.steer_axis_tilt = 0.0;
+        let model = Model::new(ModelId::CalspanReduced, bike).unwrap();
+        assert_eq!(
+            stability_boundaries(&model, 0.1, 40.0),
+            Err(AnalysisError::Boundary(BoundaryError::ZeroRootAtEverySpeed))
+        );
+        // And it is what the roots say: one root exactly at zero.
+        assert!(model
+            .roots(5.0)
+            .unwrap()
+            .as_slice()
+            .iter()
+            .any(|z| z.norm() == 0.0));
     }
 
     #[test]
