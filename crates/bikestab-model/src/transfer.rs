@@ -194,6 +194,13 @@ pub fn transfer_function(
         _ => return Err(AnalysisError::Unsupported("no transfer function for this model".into())),
     };
 
+    if !numerator.is_finite() {
+        return Err(AnalysisError::Undefined {
+            what: "the transfer function's numerator",
+            speed: v,
+            why: "a coefficient is not finite (the parameters overflow floating point)",
+        });
+    }
     let poles =
         roots::solve(&denominator).map_err(|source| AnalysisError::Roots { speed: v, source })?;
     let zeros = match numerator.degree() {
