@@ -169,12 +169,15 @@ pub enum IsolationError {
     Capacity,
 }
 
-/// One real root: the reported value and an interval that certainly contains it.
+/// One real root: the reported value and an interval that contains it (its ends' signs
+/// certified on the Bernstein coefficients, and narrowed only on signs that Horner's
+/// running-error bound certifies).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct IsolatedRoot {
     /// The root refined to adjacent doubles on computed signs (m/s).
     pub value: f64,
-    /// An interval whose ends have certified opposite signs (m/s).
+    /// An interval whose ends have certified opposite signs (m/s). Its ends are computed
+    /// split points, good to a few ulps.
     pub enclosure: (f64, f64),
 }
 
@@ -455,7 +458,11 @@ impl SpeedPoly {
     fn refine(&self, a: f64, b: f64, neg_at_a: bool) -> IsolatedRoot {
         let (mut l, mut h) = (a, b);
         let mut enclosure = (a, b);
-        let mut certified = true;
+        // The ends' signs were certified on the Bernstein coefficients; the enclosure is
+        // narrowed only while Horner's bound also certifies them.
+        let (fa, fb) = (self.eval_ball(a), self.eval_ball(b));
+        let mut certified =
+            fa.certain() && fb.certain() && (fa.v < 0.0) == neg_at_a && (fb.v < 0.0) != neg_at_a;
         for _ in 0..200 {
             let mid = 0.5 * (l + h);
             if mid <= l || mid >= h {
@@ -546,7 +553,8 @@ type Halves = (
 /// Where an interval is split (as a fraction of it): not one half, so that round speeds
 /// (a root at exactly 5 m/s in a range to 10 m/s) do not fall on a split point, where the
 /// end coefficient of both parts would be zero within rounding and never certain.
-const SPLIT: f64 = 0.486_173_926_5;
+/// Dyadic (249/512), so that `1 − SPLIT` is exact and the two weights sum to exactly one.
+const SPLIT: f64 = 249.0 / 512.0;
 
 /// Splits Bernstein coefficients on an interval into those of its two parts (at
 /// [`SPLIT`]).
@@ -564,8 +572,12 @@ fn de_casteljau(b: &[f64], r: &[f64]) -> Halves {
     right.1[n - 1] = wr[n - 1];
     for level in 1..n {
         for k in 0..n - level {
-            let v = (1.0 - SPLIT) * w[k] + SPLIT * w[k + 1];
-            wr[k] = ((1.0 - SPLIT) * wr[k] + SPLIT * wr[k + 1] + 3.0 * U * v.abs()) * INFLATE;
+            let (x, y) = ((1.0 - SPLIT) * w[k], SPLIT * w[k + 1]);
+            let v = x + y;
+            // Two products and a sum: at most 2u (|x| + |y|) off (not u |v|: x and y can
+            // cancel), plus the propagated radii.
+            wr[k] = ((1.0 - SPLIT) * wr[k] + SPLIT * wr[k + 1] + 3.0 * U * (x.abs() + y.abs()))
+                * INFLATE;
             w[k] = v;
         }
         left.0[level] = w[0];
