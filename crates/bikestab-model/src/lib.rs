@@ -30,6 +30,13 @@
 //! # Ok::<(), bikestab_model::model::AnalysisError>(())
 //! ```
 //!
+//! Stability boundaries are exact: [`boundaries`] forms each model's characteristic
+//! coefficients as polynomials in the speed ([`speed_poly::SpeedPoly`], with rounding
+//! radii), isolates every zero of the constant coefficient and of the Hurwitz determinant
+//! in the searched range with certainty, and classifies each; [`indices::stability_indices`]
+//! and the design-space maps are built on it. The earlier grid method stays available as
+//! [`indices::stability_indices_grid`] for the benchmarks and the agreement tests.
+//!
 //! Index loops (`for i in 0..4 { a[i][j] … }`) are kept where they mirror the matrix
 //! algebra of the report, hence the crate-wide `needless_range_loop` allowance.
 #![allow(clippy::needless_range_loop)]
