@@ -538,22 +538,33 @@ fn newton_core(q: &[f64], deg: usize, guess: &[Complex64], z: &mut [Complex64]) 
 }
 
 /// The polished roots are distinct, and none is lost: their sum is −q_{n−1}/q_n (Vieta).
+#[inline(always)]
 fn distinct_and_complete(q: &[f64], z: &[Complex64]) -> bool {
     let n = z.len();
+    // The same comparisons as `|z_a − z_b|² ≤ 1e-12 max(|z_a|², |z_b|²)` on every pair,
+    // with the squared moduli computed once (the roots are finite here).
+    let mut norm = [0.0f64; 8];
+    for (m, w) in norm.iter_mut().zip(z) {
+        *m = w.re * w.re + w.im * w.im;
+    }
     for a in 0..n {
         for b in a + 1..n {
-            let scale = z[a].norm_sqr().max(z[b].norm_sqr());
-            if (z[a] - z[b]).norm_sqr() <= 1e-12 * scale {
+            let scale = if norm[a] > norm[b] { norm[a] } else { norm[b] };
+            let (dr, di) = (z[a].re - z[b].re, z[a].im - z[b].im);
+            if dr * dr + di * di <= 1e-12 * scale {
                 return false;
             }
         }
     }
-    let sum: Complex64 = z.iter().sum();
-    // Σ|z| bounded by the 1-norm (no square roots).
-    let abs_sum: f64 = z.iter().map(|w| w.re.abs() + w.im.abs()).sum();
+    let (mut sr, mut si, mut abs_sum) = (0.0, 0.0, 0.0);
+    for w in z {
+        sr += w.re;
+        si += w.im;
+        // Σ|z| bounded by the 1-norm (no square roots).
+        abs_sum += w.re.abs() + w.im.abs();
+    }
     let expected = -q[n - 1] / q[n];
-    (sum.re - expected).abs() <= 1e-9 * abs_sum.max(expected.abs())
-        && sum.im.abs() <= 1e-9 * abs_sum
+    (sr - expected).abs() <= 1e-9 * abs_sum.max(expected.abs()) && si.abs() <= 1e-9 * abs_sum
 }
 
 /// Newton polishing of every previous root (see [`newton_core`]), with the degree made a
