@@ -230,3 +230,26 @@ fn every_window_is_reported_in_order_with_an_open_top() {
         assert_eq!(w[0].hi, w[1].lo);
     }
 }
+
+#[test]
+fn a_hurwitz_zero_with_no_root_on_the_axis_is_rejected() {
+    // Configuration 2 (trail 1 in), reduced model: Δ₅ vanishes near 0.75 m/s because two
+    // real roots are ±3.27 there (Orlando: Δ_{n−1} ∝ Π(λ_i + λ_j)), not because a pair
+    // crosses. The zero is kept as a non-crossing, and stability does not change across it.
+    let bike = configurations()[1];
+    let model = Model::new(ModelId::CalspanReduced, bike).unwrap();
+    let b = stability_boundaries(&model, 0.1 * MPH, 100.0 * MPH).unwrap();
+    assert_eq!(b.non_crossings.len(), 1, "{:?}", b.non_crossings);
+    let n = b.non_crossings[0];
+    assert!((n.speed - 0.7547).abs() < 1e-3, "{}", n.speed);
+    let (p, q) = n.roots;
+    assert!(p.im == 0.0 && q.im == 0.0);
+    // The two roots sum to zero to rounding (1e-12 of their size).
+    assert!((p + q).norm() <= 1e-12 * (p.norm() + q.norm()), "{p} {q}");
+    assert!(b.crossings.iter().all(|c| c.speed != n.speed));
+    let k = b.segments.iter().position(|s| s.hi == n.speed).unwrap();
+    assert_eq!(
+        b.segments[k].unstable_roots,
+        b.segments[k + 1].unstable_roots
+    );
+}
