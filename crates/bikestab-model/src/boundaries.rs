@@ -431,7 +431,6 @@ pub(crate) fn equations_in_speed(bike: &CalspanBicycle) -> [[Entry; 4]; 4] {
         ),
         // V I_3 s² + (K V − C_αF t²) s − A V sin σ − V t C_αF cos σ
     ];
-    let _ = g;
     [side, yaw, roll, steer]
 }
 
@@ -767,7 +766,7 @@ fn segments_of(
     Ok(out)
 }
 
-fn windows_of(segments: &[Segment], lo: f64, hi: f64) -> Vec<StableWindow> {
+fn windows_of(segments: &[Segment], lo: f64) -> Vec<StableWindow> {
     let mut out: Vec<StableWindow> = Vec::new();
     let mut open: Option<Limit> = None;
     for s in segments {
@@ -789,7 +788,6 @@ fn windows_of(segments: &[Segment], lo: f64, hi: f64) -> Vec<StableWindow> {
     if let Some(l) = open {
         out.push(StableWindow { lo: l, hi: None });
     }
-    let _ = hi;
     out
 }
 
@@ -800,7 +798,7 @@ pub fn stable_windows(model: &Model, lo: f64, hi: f64) -> Result<Vec<StableWindo
     check_range(model, lo, hi)?;
     let (ch, z) = all_zeros(model, lo, hi)?;
     let segments = segments_of(model, &ch, lo, hi, &z, &mut 0)?;
-    Ok(windows_of(&segments, lo, hi))
+    Ok(windows_of(&segments, lo))
 }
 
 /// Every stability boundary of a model in `[lo, hi]` (m/s): see the module documentation.
@@ -905,7 +903,7 @@ pub fn stability_boundaries(
             }
         }
     }
-    let windows = windows_of(&segments, lo, hi);
+    let windows = windows_of(&segments, lo);
     Ok(StabilityBoundaries {
         model: model.id(),
         range: (lo, hi),

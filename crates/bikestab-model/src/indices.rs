@@ -461,8 +461,7 @@ pub fn stability_indices_grid(
             }
             None => (None, None),
         };
-    let oscillatory_bifurcation =
-        bifurcation(model, &SpeedCharacteristic::new(model)?, &grid, &tracked)?;
+    let oscillatory_bifurcation = bifurcation(&SpeedCharacteristic::new(model)?, &grid, &tracked)?;
 
     // Oscillatory onset: first upward crossing of a complex pair above the lower limit.
     let mut oscillatory_onset = None;
@@ -639,7 +638,7 @@ pub fn stability_indices(
         })
     });
     let characteristic = SpeedCharacteristic::new(model)?;
-    let oscillatory_bifurcation = bifurcation(model, &characteristic, &speeds, &tracked)?;
+    let oscillatory_bifurcation = bifurcation(&characteristic, &speeds, &tracked)?;
     let at = |v: f64| -> Result<ModalRoots, AnalysisError> {
         match speeds.binary_search_by(|x| x.total_cmp(&v)) {
             Ok(k) => Ok(tracked[k].clone()),
@@ -743,12 +742,10 @@ fn max_complex(r: &ModalRoots) -> f64 {
 /// of the Horner sums); the first accepted candidate is returned. Candidates exist but none
 /// converges: [`BoundaryError::NoConvergence`].
 fn bifurcation(
-    model: &Model,
     ch: &SpeedCharacteristic,
     speeds: &[f64],
     tracked: &[ModalRoots],
 ) -> Result<Option<Bifurcation>, AnalysisError> {
-    let _ = model;
     let mut failed: Option<(f64, f64)> = None;
     for k in 1..speeds.len().min(tracked.len()) {
         let before: Vec<f64> = tracked[k - 1]
@@ -1269,7 +1266,7 @@ mod tests {
             modal_roots(&m, 0.67).unwrap(),
             modal_roots(&m, 0.70).unwrap(),
         ];
-        let r = bifurcation(&m, &ch, &[2.0, 2.1], &tracked);
+        let r = bifurcation(&ch, &[2.0, 2.1], &tracked);
         assert!(
             matches!(
                 r,
@@ -1284,7 +1281,7 @@ mod tests {
             tracked[0].clone(),
             tracked[1].clone(),
         ];
-        let b = bifurcation(&m, &ch, &[2.0, 2.1, 0.67, 0.70], &tracked4)
+        let b = bifurcation(&ch, &[2.0, 2.1, 0.67, 0.70], &tracked4)
             .unwrap()
             .unwrap();
         // Meijaard et al. Table 2: v_d = 0.684283078892 m/s; Newton on the exact
