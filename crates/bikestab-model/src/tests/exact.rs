@@ -115,7 +115,11 @@ fn compare(model: &Model, settings: &IndexSettings) -> (StabilityIndices, Stabil
 #[test]
 fn exact_and_grid_methods_agree_on_every_preset_and_the_benchmark() {
     let settings = IndexSettings::default();
-    for bike in configurations() {
+    // The eight configurations, and the benchmark bicycle converted to Calspan parameters
+    // (default cornering stiffnesses), in both Calspan models.
+    let converted = crate::whipple::to_calspan(&WhippleBicycle::BENCHMARK, None, None);
+    let calspan_bikes = configurations().into_iter().chain([converted.bike]);
+    for bike in calspan_bikes {
         for id in ModelId::CALSPAN {
             compare(&Model::new(id, bike).unwrap(), &settings);
         }
