@@ -46,6 +46,11 @@ fn compare(model: &Model, settings: &IndexSettings) -> (StabilityIndices, Stabil
         agree("window high", a.hi, b.hi, AGREE);
     }
     assert_eq!(e.stable_intervals.len(), g.stable_intervals.len());
+    // The maps' fast path gives the same windows, bit for bit.
+    assert_eq!(
+        crate::boundaries::stable_windows(model, settings.min_speed, settings.max_speed).unwrap(),
+        e.stable_speed_windows
+    );
     agree("weave", e.weave_speed, g.weave_speed, AGREE);
     agree("capsize", e.capsize_speed, g.capsize_speed, AGREE);
     assert_eq!(e.capsize_crossing_mode, g.capsize_crossing_mode, "{name}");
