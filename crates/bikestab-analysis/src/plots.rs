@@ -951,6 +951,12 @@ pub enum PlotKind {
     DesignChart,
     /// A design-space map: an index over two parameters.
     Map,
+    /// A tornado chart of one index's elasticities.
+    Sensitivity,
+    /// A histogram of one index under parameter uncertainty.
+    Uncertainty,
+    /// Phasor diagrams of the mode shapes at one speed.
+    Modes,
 }
 
 impl PlotKind {
@@ -963,6 +969,9 @@ impl PlotKind {
             PlotKind::Response => "response",
             PlotKind::DesignChart => "design-chart",
             PlotKind::Map => "map",
+            PlotKind::Sensitivity => "sensitivity",
+            PlotKind::Uncertainty => "uncertainty",
+            PlotKind::Modes => "modes",
         }
     }
 }
@@ -1004,6 +1013,14 @@ pub struct PlotRequest {
     pub trail: TrailKind,
     /// Map options.
     pub map: MapOptions,
+    /// Sensitivity and uncertainty: the index (`weave_speed`; default: the first that exists).
+    pub of: Option<String>,
+    /// Uncertainty: (key, σ with its unit) beside the file's own.
+    pub sigmas: Vec<(String, String)>,
+    /// Uncertainty: Monte Carlo samples.
+    pub mc_samples: usize,
+    /// Uncertainty: the seed.
+    pub seed: u64,
 }
 
 /// `plot`: the figure, and what the command says beside it.
@@ -1156,6 +1173,88 @@ pub fn plot(req: &PlotRequest, progress: Progress<'_>) -> Result<PlotResult> {
             map_csv = Some(r.csv);
             r.figure
         }
+        PlotKind::Sensitivity => {
+            one("sensitivity")?;
+            let target = crate::roots::Target {
+                bike: req.bikes[0].clone(),
+                model: req.models.first().copied(),
+                speed_unit: req.speed_unit,
+            };
+            let r = crate::sensitivity::sensitivity(&crate::sensitivity::SensitivityRequest {
+                target,
+                options: Default::default(),
+                index: req.of.clone(),
+            })?;
+            let index = match &req.of {
+                Some(i) => i.clone(),
+                None => {
+                    let i = r
+                        .indices
+                        .iter()
+                        .find(|i| i.index == "weave_speed")
+                        .or(r.indices.first())
+                        .map(|i| i.index.clone())
+                        .unwrap_or_default();
+                    messages.push(format!("index (default): {i}; --of chooses another"));
+                    i
+                }
+            };
+            tornado(&r, &index, 12)?
+        }
+        PlotKind::Uncertainty => {
+            one("uncertainty")?;
+            let target = crate::roots::Target {
+                bike: req.bikes[0].clone(),
+                model: req.models.first().copied(),
+                speed_unit: req.speed_unit,
+            };
+            let r = crate::uncertainty::uncertainty(&crate::uncertainty::UncertaintyRequest {
+                target,
+                options: Default::default(),
+                sigmas: req.sigmas.clone(),
+                samples: req.mc_samples,
+                seed: req.seed,
+            })?;
+            let index = match &req.of {
+                Some(i) => i.clone(),
+                None => {
+                    let i = r
+                        .indices
+                        .iter()
+                        .find(|i| i.index == "weave_speed")
+                        .or(r.indices.first())
+                        .map(|i| i.index.clone())
+                        .unwrap_or_default();
+                    messages.push(format!("index (default): {i}; --of chooses another"));
+                    i
+                }
+            };
+            histogram(&r, &index)?
+        }
+        PlotKind::Modes => {
+            one("modes")?;
+            let built = &subjects[0].1;
+            let v = match req.speeds.as_ref().and_then(|s| s.first()) {
+                Some(s) => s.si,
+                None => {
+                    let v = stable_middle(built, d.si(d.eval_speed))?;
+                    messages.push(format!(
+                        "speed (default: the middle of the stable range): {}",
+                        unit.fmt(v)
+                    ));
+                    v
+                }
+            };
+            let target = crate::roots::Target {
+                bike: req.bikes[0].clone(),
+                model: Some(built.model.id()),
+                speed_unit: req.speed_unit,
+            };
+            mode_phasors(&crate::modes::modes(&crate::modes::ModesRequest {
+                target,
+                speed: Speed::si(v),
+            })?)?
+        }
     };
     Ok(PlotResult {
         figure,
@@ -1199,4 +1298,157 @@ pub fn response_annotations(built: &Built, v: f64) -> Result<bikestab_plot::Anno
             doubling_time: std::f64::consts::LN_2 / re,
         }),
     })
+}
+
+/// A tornado chart of one index's elasticities: the `top` largest, largest first.
+pub fn tornado(
+    r: &crate::sensitivity::SensitivityResult,
+    index: &str,
+    top: usize,
+) -> Result<Figure> {
+    let mut rows: Vec<&crate::sensitivity::Sensitivity> = r
+        .sensitivities
+        .iter()
+        .filter(|s| s.index == index && s.elasticity.is_some())
+        .collect();
+    if rows.is_empty() {
+        bail!("no sensitivities of `{index}` for this bicycle (the index does not exist here, or has no elasticity)");
+    }
+    rows.sort_by(|a, b| {
+        b.elasticity
+            .unwrap_or(0.0)
+            .abs()
+            .total_cmp(&a.elasticity.unwrap_or(0.0).abs())
+    });
+    rows.truncate(top.max(1));
+    let value = r.indices.iter().find(|i| i.index == index);
+    Ok(Figure::Bars(bikestab_plot::Bars {
+        title: format!("What moves {} most — {} — model {}", index.replace('_', " "), r.bicycle, r.model),
+        value_label: "elasticity: % change of the index per 1 % of the parameter".into(),
+        count_label: String::new(),
+        bars: rows
+            .iter()
+            .map(|s| bikestab_plot::Bar {
+                label: s.parameter.replace('_', " "),
+                from: 0.0,
+                to: s.elasticity.unwrap_or(0.0),
+                height: 0.0,
+                colour: if s.elasticity.unwrap_or(0.0) >= 0.0 { 3 } else { 4 },
+            })
+            .collect(),
+        horizontal: true,
+        marks: Vec::new(),
+        note: format!(
+            "{} = {}; blue raises it, vermillion lowers it. Crossing speeds by the implicit function theorem on their criterion polynomial, the rest by central differences.",
+            index.replace('_', " "),
+            value.map(|v| format!("{} {}", crate::fmt::sig(v.value, 4), v.unit)).unwrap_or_default()
+        ),
+    }))
+}
+
+/// A histogram of one index's Monte Carlo samples, the nominal value and the 95 % interval
+/// marked.
+pub fn histogram(r: &crate::uncertainty::UncertaintyResult, index: &str) -> Result<Figure> {
+    let d = r.indices.iter().find(|d| d.index == index).ok_or_else(|| {
+        Error::option(
+            "--of",
+            index,
+            format!(
+                "no such index here; use one of {}",
+                r.indices
+                    .iter()
+                    .map(|d| d.index.as_str())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
+        )
+    })?;
+    if d.histogram.is_empty() {
+        bail!(
+            "no spread of `{index}` to draw: give --samples of 2 or more (the samples must differ)"
+        );
+    }
+    let unit = if d.unit.is_empty() {
+        String::new()
+    } else {
+        format!(" ({})", d.unit)
+    };
+    let mut marks = vec![bikestab_plot::SpeedMark {
+        at: d.nominal,
+        label: format!("nominal {}", crate::fmt::sig(d.nominal, 4)),
+    }];
+    if let (Some(a), Some(b)) = (d.q025, d.q975) {
+        marks.push(bikestab_plot::SpeedMark {
+            at: a,
+            label: "2.5 %".into(),
+        });
+        marks.push(bikestab_plot::SpeedMark {
+            at: b,
+            label: "97.5 %".into(),
+        });
+    }
+    Ok(Figure::Bars(bikestab_plot::Bars {
+        title: format!("{} under uncertainty — {} — model {}", index.replace('_', " "), r.bicycle, r.model),
+        value_label: format!("{}{unit}", index.replace('_', " ")),
+        count_label: "samples".into(),
+        bars: d.histogram.iter().map(|(a, b, n)| bikestab_plot::Bar { label: String::new(), from: *a, to: *b, height: *n as f64, colour: 1 }).collect(),
+        horizontal: false,
+        marks,
+        note: format!(
+            "{} Monte Carlo samples (seed {}): mean {}, σ {} (first order {}); the index is absent in {} samples, {} samples were not valid bicycles.",
+            r.samples,
+            r.seed,
+            d.mean.map(|m| crate::fmt::sig(m, 5)).unwrap_or_default(),
+            d.std.map(|m| crate::fmt::sig(m, 3)).unwrap_or_default(),
+            crate::fmt::sig(d.first_order_std, 3),
+            d.absent,
+            r.invalid_samples
+        ),
+    }))
+}
+
+/// Phasor diagrams of mode shapes: one panel per mode.
+pub fn mode_phasors(r: &crate::modes::ModesResult) -> Result<Figure> {
+    let label = |s: crate::modes::State| match s {
+        crate::modes::State::Roll => "roll φ",
+        crate::modes::State::Steer => "steer δ",
+        crate::modes::State::YawRate => "yaw rate r",
+        crate::modes::State::Sideslip => "sideslip β",
+    };
+    let colour = |s: crate::modes::State| match s {
+        crate::modes::State::Roll => 3,
+        crate::modes::State::Steer => 4,
+        crate::modes::State::YawRate => 2,
+        crate::modes::State::Sideslip => 5,
+    };
+    Ok(Figure::Phasors(bikestab_plot::Phasors {
+        title: format!("Mode shapes at {} m/s — {} — model {}", crate::fmt::sig(r.speed_m_per_s, 4), r.bicycle, r.model),
+        panels: r
+            .modes
+            .iter()
+            .map(|m| bikestab_plot::PhasorPanel {
+                label: if m.eigenvalue.im > 0.0 {
+                    format!("{} ({}±{}i)", m.mode, crate::fmt::sig(m.eigenvalue.re, 3), crate::fmt::sig(m.eigenvalue.im, 3))
+                } else {
+                    format!("{} ({})", m.mode, crate::fmt::sig(m.eigenvalue.re, 3))
+                },
+                phasors: m
+                    .components
+                    .iter()
+                    .map(|c| {
+                        // The yaw rate is drawn as the yaw angle ψ = r/λ, so that every arrow
+                        // is an angle per angle of roll on one scale.
+                        if c.state == crate::modes::State::YawRate {
+                            let lam = num_complex::Complex64::new(m.eigenvalue.re, m.eigenvalue.im);
+                            let psi = num_complex::Complex64::from_polar(c.amplitude, c.phase_deg.to_radians()) / lam;
+                            bikestab_plot::Phasor { label: "yaw ψ".into(), amplitude: psi.norm(), phase_deg: psi.arg().to_degrees(), colour: colour(c.state) }
+                        } else {
+                            bikestab_plot::Phasor { label: label(c.state).into(), amplitude: c.amplitude, phase_deg: c.phase_deg, colour: colour(c.state) }
+                        }
+                    })
+                    .collect(),
+            })
+            .collect(),
+        note: "Each mode's eigenvector relative to its roll angle: arrows are amplitude (drawn to each panel's largest) and phase (counter-clockwise leads roll); the yaw rate is drawn as the yaw angle ψ = r/λ. `bikestab modes` gives the numbers.".into(),
+    }))
 }

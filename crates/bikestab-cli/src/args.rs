@@ -144,6 +144,12 @@ pub enum PlotKind {
     DesignChart,
     /// A design-space map: an index over two parameters.
     Map,
+    /// A tornado chart: the parameters that move one index most (--of INDEX).
+    Sensitivity,
+    /// A histogram of one index under parameter uncertainty (--of INDEX, --sigma).
+    Uncertainty,
+    /// Phasor diagrams of the mode shapes at one speed (--speed).
+    Modes,
 }
 
 #[derive(Debug, Clone, Copy, ValueEnum, PartialEq, Eq)]
@@ -259,6 +265,19 @@ pub struct PlotArgs {
     pub trail: TrailArg,
     #[command(flatten)]
     pub map: MapOptions,
+    /// Sensitivity and uncertainty: the index (e.g. weave_speed, capsize_speed,
+    /// oscillatory_damping_ratio).
+    #[arg(long)]
+    pub of: Option<String>,
+    /// Uncertainty: KEY=SD with its unit; repeat for several.
+    #[arg(long = "sigma", allow_hyphen_values = true)]
+    pub sigmas: Vec<String>,
+    /// Uncertainty: Monte Carlo samples.
+    #[arg(long, default_value_t = 1000)]
+    pub mc_samples: usize,
+    /// Uncertainty: the seed.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
     /// Overwrite existing output files.
     #[arg(long)]
     pub force: bool,

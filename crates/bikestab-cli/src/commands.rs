@@ -329,6 +329,19 @@ fn input_files(specs: &[String]) -> Vec<PathBuf> {
         .collect()
 }
 
+/// `KEY=VALUE` pairs of a repeated option.
+fn key_values(flag: &str, items: &[String]) -> Result<Vec<(String, String)>> {
+    items
+        .iter()
+        .map(|t| match t.split_once('=') {
+            Some((k, v)) => Ok((k.trim().to_string(), v.trim().to_string())),
+            None => anyhow::bail!(
+                "{flag} \"{t}\": write KEY=VALUE with its unit, e.g. {flag} \"trail=2 mm\""
+            ),
+        })
+        .collect()
+}
+
 fn compare(a: &CompareArgs, out: &mut dyn Write) -> Result<i32> {
     let mut req = an::indices::CompareRequest {
         bikes: a.bikes.clone(),
@@ -448,6 +461,9 @@ fn plot(a: &PlotArgs, out: &mut dyn Write) -> Result<i32> {
             PlotKind::Response => K::Response,
             PlotKind::DesignChart => K::DesignChart,
             PlotKind::Map => K::Map,
+            PlotKind::Sensitivity => K::Sensitivity,
+            PlotKind::Uncertainty => K::Uncertainty,
+            PlotKind::Modes => K::Modes,
         },
         bikes: a.bikes.clone(),
         models: a.model.iter().map(|m| model_id(*m)).collect(),
@@ -489,6 +505,10 @@ fn plot(a: &PlotArgs, out: &mut dyn Write) -> Result<i32> {
             contours: a.map.contours,
             map_max_speed: opt_speed("--map-max-speed", &a.map.map_max_speed)?,
         },
+        of: a.of.clone(),
+        sigmas: key_values("--sigma", &a.sigmas)?,
+        mc_samples: a.mc_samples,
+        seed: a.seed,
     };
     let bar = if std::io::IsTerminal::is_terminal(&std::io::stderr()) && a.kind == PlotKind::Map {
         indicatif::ProgressBar::new(0)

@@ -782,6 +782,18 @@ fn every_plot_kind_renders_from_the_command_line() {
         ),
         (&["plot", "root-locus", "benchmark"], "whipple"),
         (
+            &["plot", "sensitivity", "baseline", "--of", "capsize_speed"],
+            "What moves capsize speed most",
+        ),
+        (
+            &["plot", "uncertainty", "baseline", "--sigma", "trail=0.1 in", "--mc-samples", "200"],
+            "weave speed under uncertainty",
+        ),
+        (
+            &["plot", "modes", "benchmark", "--speed", "5 m/s"],
+            "Mode shapes at 5.000 m/s",
+        ),
+        (
             &[
                 "plot",
                 "root-locus",

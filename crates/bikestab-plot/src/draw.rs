@@ -18,7 +18,7 @@ pub const PALETTE: [Rgb; 8] = [
     Rgb(0, 0, 0),
 ];
 
-fn colour(i: usize) -> Rgba {
+pub(crate) fn colour(i: usize) -> Rgba {
     let c = PALETTE[i % PALETTE.len()];
     Rgba(c.0, c.1, c.2, 1.0)
 }
@@ -54,7 +54,7 @@ impl Canvas {
         }
     }
     /// Draws a text and records its box.
-    fn put(&mut self, t: Text, role: TextRole) {
+    pub(crate) fn put(&mut self, t: Text, role: TextRole) {
         if t.text.is_empty() {
             return;
         }
@@ -63,7 +63,7 @@ impl Canvas {
     }
     /// Places the first of `candidates` (each with a penalty) that collides with no text and
     /// lies inside `within`, preferring little ink under it. Returns the index chosen.
-    fn place(
+    pub(crate) fn place(
         &mut self,
         candidates: Vec<(Text, f64)>,
         role: TextRole,
@@ -99,7 +99,7 @@ impl Canvas {
 
 /// The title on top (shrunk, then wrapped, to fit) and the note wrapped at the bottom;
 /// returns the area left between them.
-fn frame(c: &mut Canvas, title: &str, note: &str) -> Rect {
+pub(crate) fn frame(c: &mut Canvas, title: &str, note: &str) -> Rect {
     c.scene.title = title.to_string();
     let (w, h) = (c.scene.width as f64, c.scene.height as f64);
     let pad = (0.6 * c.fs).round();
@@ -142,19 +142,19 @@ fn frame(c: &mut Canvas, title: &str, note: &str) -> Rect {
 
 /// One axis as asked for.
 #[derive(Clone, Copy)]
-struct AxisSpec<'a> {
-    range: (f64, f64),
-    log: bool,
-    title: &'a str,
+pub(crate) struct AxisSpec<'a> {
+    pub(crate) range: (f64, f64),
+    pub(crate) log: bool,
+    pub(crate) title: &'a str,
     /// Draw the tick labels and the title.
-    labelled: bool,
+    pub(crate) labelled: bool,
 }
 
 /// The plot area of one panel with its scales and ticks.
-struct Axes {
-    area: Rect,
-    x: Scale,
-    y: Scale,
+pub(crate) struct Axes {
+    pub(crate) area: Rect,
+    pub(crate) x: Scale,
+    pub(crate) y: Scale,
     xt: Ticks,
     yt: Ticks,
 }
@@ -167,7 +167,7 @@ fn x_gap(tfs: f64) -> f64 {
 
 /// Space kept beside a plot area for a legend.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-struct Reserve {
+pub(crate) struct Reserve {
     right: f64,
     top: f64,
 }
@@ -197,7 +197,7 @@ fn max_width(labels: &[String], fs: f64) -> f64 {
 
 /// Lays out the axes in `cell`: margins come from the measured tick labels and titles, so
 /// nothing is clipped. `min_left` aligns panels stacked above each other.
-fn layout_axes(
+pub(crate) fn layout_axes(
     cell: Rect,
     x: &AxisSpec,
     y: &AxisSpec,
@@ -282,7 +282,7 @@ fn layout_axes(
 }
 
 impl Axes {
-    fn px(&self, p: (f64, f64)) -> (f64, f64) {
+    pub(crate) fn px(&self, p: (f64, f64)) -> (f64, f64) {
         (self.x.map(p.0), self.y.map(p.1))
     }
     /// Visible runs of a polyline in pixels, cut at the plot area's border.
@@ -309,7 +309,7 @@ impl Axes {
 }
 
 /// Grid, frame, ticks, tick labels and axis titles.
-fn draw_axes(c: &mut Canvas, a: &Axes, x: &AxisSpec, y: &AxisSpec) {
+pub(crate) fn draw_axes(c: &mut Canvas, a: &Axes, x: &AxisSpec, y: &AxisSpec) {
     let fs = c.fs;
     let tfs = fs * 0.92;
     let r = a.area;
@@ -554,7 +554,7 @@ fn cross(c: &mut Canvas, p: (f64, f64), s: f64, col: Rgba) {
 
 /// Candidate places for a label beside a point marker of radius `r`: the eight directions
 /// at growing distances (the farther ones get a leader line and a higher penalty).
-fn around(text: &str, p: (f64, f64), r: f64, fs: f64) -> Vec<(Text, f64)> {
+pub(crate) fn around(text: &str, p: (f64, f64), r: f64, fs: f64) -> Vec<(Text, f64)> {
     let mut out = Vec::new();
     for (ring, d) in [(0.0, r + 2.0), (40.0, r + 1.2 * fs), (80.0, r + 2.6 * fs)] {
         for (k, (dx, dy, h, v)) in [
@@ -645,7 +645,7 @@ fn curve_legend(curves: &[Curve], l: &mut Legend) {
 }
 
 /// The extent of finite data along one coordinate.
-fn extent(it: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
+pub(crate) fn extent(it: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
     let (a, b) = it
         .filter(|v| v.is_finite())
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
@@ -673,6 +673,8 @@ pub(crate) fn draw(fig: &Figure, notes: &Annotations, w: u32, h: u32) -> Result<
             Figure::Response(d) => response(&mut c, d, notes, reserve)?,
             Figure::DesignChart(d) => design_chart(&mut c, d, reserve)?,
             Figure::Map(d) => map(&mut c, d)?,
+            Figure::Bars(d) => crate::charts::bars(&mut c, d)?,
+            Figure::Phasors(d) => crate::charts::phasors(&mut c, d)?,
         };
         match fit {
             None => {
@@ -710,9 +712,9 @@ fn check_fit(c: &Canvas) -> Result<(), PlotError> {
 }
 
 /// What a drawing pass reports: `None` when done, or the room its legend needs outside.
-type Pass = Result<Option<Reserve>, PlotError>;
+pub(crate) type Pass = Result<Option<Reserve>, PlotError>;
 
-fn padded(r: (f64, f64)) -> (f64, f64) {
+pub(crate) fn padded(r: (f64, f64)) -> (f64, f64) {
     if r.1 > r.0 || !r.0.is_finite() || !r.1.is_finite() {
         r
     } else {

@@ -23,6 +23,7 @@
 //! times wider than the data it shows.
 #![warn(missing_docs)]
 
+mod charts;
 mod draw;
 mod font;
 mod layout;
@@ -277,6 +278,77 @@ pub enum Figure {
     DesignChart(DesignChart),
     /// Design-space map.
     Map(Map),
+    /// Bars: a tornado chart (horizontal, from zero) or a histogram (vertical, adjacent).
+    Bars(Bars),
+    /// Phasor diagrams: one polar panel per mode.
+    Phasors(Phasors),
+}
+
+/// One bar.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Bar {
+    /// The category's label (a tornado chart's row); empty for a histogram's bin.
+    pub label: String,
+    /// Start along the value axis (0 for a tornado bar; a bin's lower edge).
+    pub from: f64,
+    /// End along the value axis (a tornado bar's value; a bin's upper edge).
+    pub to: f64,
+    /// Height of a histogram bin (its count); unused for a tornado chart.
+    pub height: f64,
+    /// Palette index.
+    pub colour: usize,
+}
+
+/// Bars.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Bars {
+    /// Title.
+    pub title: String,
+    /// The value axis's label with its unit.
+    pub value_label: String,
+    /// The other axis's label (a histogram's count axis).
+    pub count_label: String,
+    /// The bars, top row first for a tornado chart.
+    pub bars: Vec<Bar>,
+    /// Horizontal bars from zero with category labels (tornado) or vertical bins (histogram).
+    pub horizontal: bool,
+    /// Reference lines along the value axis (value, label): e.g. a histogram's nominal value.
+    pub marks: Vec<SpeedMark>,
+    /// Note.
+    pub note: String,
+}
+
+/// One phasor: a component of a mode shape.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Phasor {
+    /// Its label (`steer δ`).
+    pub label: String,
+    /// Length (relative to the panel's reference).
+    pub amplitude: f64,
+    /// Angle (deg), counter-clockwise from the positive real axis.
+    pub phase_deg: f64,
+    /// Palette index.
+    pub colour: usize,
+}
+
+/// One polar panel.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PhasorPanel {
+    /// The panel's title (the mode and its root).
+    pub label: String,
+    /// The phasors.
+    pub phasors: Vec<Phasor>,
+}
+
+/// Phasor diagrams.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Phasors {
+    /// Title.
+    pub title: String,
+    /// Panels, laid out in a row (two rows past four).
+    pub panels: Vec<PhasorPanel>,
+    /// Note.
+    pub note: String,
 }
 
 /// Content a figure's data cannot carry that the caller decides: optional, all empty by
