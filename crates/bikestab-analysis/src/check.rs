@@ -545,7 +545,7 @@ pub fn evaluate(
                     why: Some(if r.pass {
                         "inside the region".into()
                     } else {
-                        r.reasons.join("; ")
+                        crate::units::rule_reasons(&r, subject.system())
                     }),
                     source: c
                         .source

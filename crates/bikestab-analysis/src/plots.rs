@@ -1159,10 +1159,10 @@ pub fn plot(req: &PlotRequest, progress: Progress<'_>) -> Result<PlotResult> {
                     "{}: {}{}",
                     s.label(),
                     if c.pass { "passes" } else { "fails" },
-                    if c.reasons.is_empty() {
+                    if c.violations.is_empty() {
                         String::new()
                     } else {
-                        format!(" ({})", c.reasons.join("; "))
+                        format!(" ({})", crate::units::rule_reasons(&c, s.system()))
                     }
                 ));
             }

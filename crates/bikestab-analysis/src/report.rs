@@ -381,7 +381,7 @@ pub fn report(req: &ReportRequest) -> Result<ReportResult> {
         body += &format!(
             "<tr><td>{}</td><td class=\"{class}\">{word}</td><td>{}</td></tr>",
             esc(&s.label()),
-            esc(&c.reasons.join("; "))
+            esc(&crate::units::rule_reasons(&c, s.system()))
         );
     }
     body += "</table>";

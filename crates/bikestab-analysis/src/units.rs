@@ -186,3 +186,54 @@ impl Defaults {
 pub fn system_or(choice: Option<UnitSystem>, default: UnitSystem) -> UnitSystem {
     choice.unwrap_or(default)
 }
+
+/// A length in a unit system: `3.21 in` or `81.6 mm`.
+pub fn length_text(m: f64, system: UnitSystem) -> String {
+    match system {
+        UnitSystem::Imperial => format!("{:.2} in", m / factor::INCH),
+        UnitSystem::Metric => format!("{:.1} mm", m * 1e3),
+    }
+}
+
+/// Why a bicycle fails a design rule, in the bicycle's own units.
+pub fn violation_text(v: &bikestab_model::rules::Violation, system: UnitSystem) -> String {
+    use bikestab_model::rules::{TrailKind, Violation};
+    match v {
+        Violation::HeadAngle { value, allowed } => format!(
+            "head angle {:.2} deg is outside {:.0}-{:.0} deg",
+            value.to_degrees(),
+            allowed.0.to_degrees(),
+            allowed.1.to_degrees()
+        ),
+        Violation::GroundTrail { value, allowed } => format!(
+            "ground trail {} is outside {} to {} (0.15 R tan σ to 0.60 R tan σ)",
+            length_text(*value, system),
+            length_text(allowed.0, system),
+            length_text(allowed.1, system)
+        ),
+        Violation::OutsidePolygon {
+            head_angle,
+            trail,
+            kind,
+            name,
+        } => format!(
+            "head angle {:.2} deg, {} trail {} is outside {name}",
+            head_angle.to_degrees(),
+            if *kind == TrailKind::Ground {
+                "ground"
+            } else {
+                "mechanical"
+            },
+            length_text(*trail, system)
+        ),
+    }
+}
+
+/// Every reason of a rule check, in the bicycle's units, joined.
+pub fn rule_reasons(c: &bikestab_model::rules::RuleCheck, system: UnitSystem) -> String {
+    c.violations
+        .iter()
+        .map(|v| violation_text(v, system))
+        .collect::<Vec<_>>()
+        .join("; ")
+}

@@ -786,7 +786,15 @@ fn every_plot_kind_renders_from_the_command_line() {
             "What moves capsize speed most",
         ),
         (
-            &["plot", "uncertainty", "baseline", "--sigma", "trail=0.1 in", "--mc-samples", "200"],
+            &[
+                "plot",
+                "uncertainty",
+                "baseline",
+                "--sigma",
+                "trail=0.1 in",
+                "--mc-samples",
+                "200",
+            ],
             "weave speed under uncertainty",
         ),
         (

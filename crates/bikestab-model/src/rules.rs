@@ -40,8 +40,40 @@ pub enum DesignRule {
 pub struct RuleCheck {
     /// Inside the region.
     pub pass: bool,
-    /// Why not, in words (empty when it passes).
+    /// Why not, in words, SI lengths in mm (empty when it passes).
     pub reasons: Vec<String>,
+    /// Why not, as numbers (SI), for a front end to state in the bicycle's own units.
+    pub violations: Vec<Violation>,
+}
+
+/// One way a bicycle falls outside a design rule (SI: rad, m).
+#[derive(Clone, Debug, PartialEq)]
+pub enum Violation {
+    /// The head angle is outside the rule's band.
+    HeadAngle {
+        /// The bicycle's head angle (rad).
+        value: f64,
+        /// The band (rad).
+        allowed: (f64, f64),
+    },
+    /// The ground trail is outside 0.15 R tan σ to 0.60 R tan σ.
+    GroundTrail {
+        /// The bicycle's ground trail (m).
+        value: f64,
+        /// The band (m).
+        allowed: (f64, f64),
+    },
+    /// The (head angle, trail) point is outside a user polygon.
+    OutsidePolygon {
+        /// Head angle (rad).
+        head_angle: f64,
+        /// Trail (m), of the polygon's kind.
+        trail: f64,
+        /// Which trail.
+        kind: TrailKind,
+        /// The polygon's name.
+        name: String,
+    },
 }
 
 fn trail_of(b: &CalspanBicycle, kind: TrailKind) -> f64 {
@@ -126,11 +158,16 @@ impl DesignRule {
     pub fn check(&self, b: &CalspanBicycle) -> RuleCheck {
         let head = b.head_angle();
         let mut reasons = Vec::new();
+        let mut violations = Vec::new();
         match self {
             DesignRule::Iso4210Annex => {
                 let hd = head.to_degrees();
                 if !(65.0..=75.0).contains(&hd) {
                     reasons.push(format!("head angle {hd:.2} deg is outside 65-75 deg"));
+                    violations.push(Violation::HeadAngle {
+                        value: head,
+                        allowed: (65f64.to_radians(), 75f64.to_radians()),
+                    });
                 }
                 let sigma = b.steer_axis_tilt;
                 let t_g = trail_of(b, TrailKind::Ground);
@@ -139,6 +176,10 @@ impl DesignRule {
                     0.60 * b.wheel_radius * sigma.tan(),
                 );
                 if t_g < lo || t_g > hi {
+                    violations.push(Violation::GroundTrail {
+                        value: t_g,
+                        allowed: (lo, hi),
+                    });
                     reasons.push(format!(
                         "ground trail {:.1} mm is outside {:.1}-{:.1} mm (0.15 R tan σ to 0.60 R tan σ)",
                         t_g * 1e3,
@@ -154,6 +195,12 @@ impl DesignRule {
             } => {
                 let p = (head, trail_of(b, *trail));
                 if !inside(p, vertices) {
+                    violations.push(Violation::OutsidePolygon {
+                        head_angle: head,
+                        trail: p.1,
+                        kind: *trail,
+                        name: name.clone(),
+                    });
                     reasons.push(format!(
                         "head angle {:.2} deg, trail {:.1} mm is outside {name}",
                         head.to_degrees(),
@@ -165,6 +212,7 @@ impl DesignRule {
         RuleCheck {
             pass: reasons.is_empty(),
             reasons,
+            violations,
         }
     }
 }
