@@ -529,20 +529,58 @@ pub fn csv_row(line: &mut String, x: f64, r: &ModalRoots, id: ModelId, stable: b
     line.push(',');
     line.push_str(id.name());
     line.push_str(if stable { ",true," } else { ",false," });
+    let max_at = line.len();
     push_num(line, r.max_real());
+    let max_text = max_at..line.len();
     let mut by_track: [Option<&ModalRoot>; 8] = [None; 8];
     for root in &r.roots {
         if root.track < 8 {
             by_track[root.track] = Some(root);
         }
     }
+    // A conjugate's parts are the same digits as its partner's (the imaginary part with the
+    // other sign), and the largest real part is one of the roots': copy them instead of
+    // formatting the same double twice.
+    let mut done: [(u64, u64, usize, usize, usize); 8] = [(0, 0, 0, 0, 0); 8];
+    let mut n = 0;
     for root in by_track.iter().flatten() {
         line.push(',');
         line.push_str(root.mode.key_for(id));
         line.push(',');
-        push_num(line, root.value.re);
-        line.push(',');
-        push_num(line, root.value.im);
+        let (re, im) = (root.value.re, root.value.im);
+        let start = line.len();
+        let twin = done[..n]
+            .iter()
+            .find(|d| d.0 == re.to_bits() && d.1 == (-im).to_bits())
+            .copied();
+        match twin {
+            Some((_, _, a, b, c)) if im != 0.0 => {
+                line.extend_from_within(a..b);
+                line.push(',');
+                let im_text = line[b + 1..c].to_string();
+                match im_text.strip_prefix('-') {
+                    Some(pos) => line.push_str(pos),
+                    None => {
+                        line.push('-');
+                        line.push_str(&im_text);
+                    }
+                }
+            }
+            _ => {
+                if re == r.max_real() && !max_text.is_empty() {
+                    line.extend_from_within(max_text.clone());
+                } else {
+                    push_num(line, re);
+                }
+                let re_end = line.len();
+                line.push(',');
+                push_num(line, im);
+                if n < 8 {
+                    done[n] = (re.to_bits(), im.to_bits(), start, re_end, line.len());
+                    n += 1;
+                }
+            }
+        }
     }
     line.push('\n');
 }

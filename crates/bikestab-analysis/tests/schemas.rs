@@ -10,6 +10,7 @@ use bikestab_analysis::export::{json, render, Format};
 use bikestab_analysis::options::Speed;
 use bikestab_analysis::roots::{write_sweep, SweepRequest, Target};
 use bikestab_analysis::*;
+use bikestab_model::model::ModelId;
 use serde_json::Value;
 
 fn resolve<'a>(root: &'a Value, s: &'a Value) -> &'a Value {
@@ -344,4 +345,41 @@ fn a_stale_or_foreign_key_fails_the_validator() {
     let mut missing = good;
     missing.as_object_mut().unwrap().remove("roots");
     assert!(validate(&s, &s, &missing, "roots").is_err());
+}
+
+#[test]
+fn every_csv_number_of_a_sweep_reads_back_to_its_root() {
+    // The CSV row copies a conjugate's digits from its partner: check every field against
+    // the roots themselves, bit for bit, in every model.
+    use bikestab_model::modes::sweep;
+    for (bike, model) in [
+        ("baseline", ModelId::CalspanReduced),
+        ("baseline", ModelId::CalspanFull),
+        ("benchmark", ModelId::Whipple),
+    ] {
+        let (_, built) = Subject::load_built(bike, Some(model)).unwrap();
+        let speeds: Vec<f64> = (1..200).map(|k| 0.1 * k as f64).collect();
+        for r in sweep(&built.model, &speeds).unwrap() {
+            let mut line = String::new();
+            bikestab_analysis::roots::csv_row(&mut line, r.speed, &r, model, r.is_stable());
+            let f: Vec<&str> = line.trim_end().split(',').collect();
+            assert_eq!(f[0].parse::<f64>().unwrap(), r.speed);
+            assert_eq!(f[4].parse::<f64>().unwrap(), r.max_real());
+            let mut by_track: Vec<_> = r.roots.iter().collect();
+            by_track.sort_by_key(|x| x.track);
+            for (k, root) in by_track.iter().enumerate() {
+                assert_eq!(f[5 + 3 * k], root.mode.key_for(model));
+                assert_eq!(
+                    f[6 + 3 * k].parse::<f64>().unwrap().to_bits(),
+                    root.value.re.to_bits(),
+                    "{line}"
+                );
+                assert_eq!(
+                    f[7 + 3 * k].parse::<f64>().unwrap(),
+                    root.value.im,
+                    "{line}"
+                );
+            }
+        }
+    }
 }
