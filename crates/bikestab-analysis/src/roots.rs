@@ -555,7 +555,7 @@ pub fn csv_row(line: &mut String, x: f64, r: &ModalRoots, id: ModelId, stable: b
             .copied();
         match twin {
             Some((_, _, a, b, c)) if im != 0.0 => {
-                line.extend_from_within(a..b);
+                copy_within(line, a..b);
                 line.push(',');
                 let im_text = line[b + 1..c].to_string();
                 match im_text.strip_prefix('-') {
@@ -568,7 +568,7 @@ pub fn csv_row(line: &mut String, x: f64, r: &ModalRoots, id: ModelId, stable: b
             }
             _ => {
                 if re == r.max_real() && !max_text.is_empty() {
-                    line.extend_from_within(max_text.clone());
+                    copy_within(line, max_text.clone());
                 } else {
                     push_num(line, re);
                 }
@@ -583,6 +583,17 @@ pub fn csv_row(line: &mut String, x: f64, r: &ModalRoots, id: ModelId, stable: b
         }
     }
     line.push('\n');
+}
+
+/// Appends `line[range]` to `line` (a number's digits: at most 32 bytes).
+fn copy_within(line: &mut String, range: std::ops::Range<usize>) {
+    let mut tmp = [0u8; 32];
+    let bytes = &line.as_bytes()[range];
+    let n = bytes.len().min(32);
+    tmp[..n].copy_from_slice(&bytes[..n]);
+    if let Ok(t) = std::str::from_utf8(&tmp[..n]) {
+        line.push_str(t);
+    }
 }
 
 fn sweep_table(sweep: &Sweep, rows: &[(f64, ModalRoots)]) -> String {
