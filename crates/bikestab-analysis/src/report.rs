@@ -509,6 +509,15 @@ pub fn report(req: &ReportRequest) -> Result<ReportResult> {
         }
     }
     body += "</table><p class=\"note\">Elasticity: the % change of the index per 1 % change of the parameter; crossing speeds by the implicit function theorem on their criterion polynomial.</p>";
+    let tornado_index = ["oscillatory_onset_speed", "weave_speed", "capsize_speed"]
+        .into_iter()
+        .find(|i| sens.indices.iter().any(|x| x.index == *i));
+    if let Some(i) = tornado_index {
+        body += &svg(
+            &figures::tornado(&sens, i, 10)?,
+            &format!("What moves the {} most (the ten largest elasticities).", i.replace('_', " ")),
+        )?;
+    }
     sections.push(Section {
         id: "assistant",
         title: "Acceptance criteria, sensitivities and the smallest passing change",
