@@ -972,7 +972,8 @@ fn the_report_has_every_section_and_no_external_resources() {
             "section {id}"
         );
     }
-    assert_eq!(html.matches("<svg").count(), 5);
+    // Root locus, eigenvalues, Bode, response, design chart and the tornado chart.
+    assert_eq!(html.matches("<svg").count(), 6);
     for bad in ["<script", "<link", "src=\"http", "@import", "url("] {
         assert!(!html.contains(bad), "{bad}");
     }
