@@ -23,6 +23,7 @@
 //! times wider than the data it shows.
 #![warn(missing_docs)]
 
+mod charts;
 mod draw;
 mod font;
 mod layout;
@@ -64,6 +65,16 @@ pub enum PlotError {
         /// Its upper end.
         hi: f64,
         /// What is wrong and what is allowed.
+        reason: String,
+    },
+    /// The canvas is too small for the figure's text.
+    #[error("a {width} x {height} px image is too small for this figure: {reason}; make the image larger")]
+    TooSmall {
+        /// Width (px).
+        width: u32,
+        /// Height (px).
+        height: u32,
+        /// Which text does not fit.
         reason: String,
     },
     /// Nothing to draw.
@@ -267,6 +278,77 @@ pub enum Figure {
     DesignChart(DesignChart),
     /// Design-space map.
     Map(Map),
+    /// Bars: a tornado chart (horizontal, from zero) or a histogram (vertical, adjacent).
+    Bars(Bars),
+    /// Phasor diagrams: one polar panel per mode.
+    Phasors(Phasors),
+}
+
+/// One bar.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Bar {
+    /// The category's label (a tornado chart's row); empty for a histogram's bin.
+    pub label: String,
+    /// Start along the value axis (0 for a tornado bar; a bin's lower edge).
+    pub from: f64,
+    /// End along the value axis (a tornado bar's value; a bin's upper edge).
+    pub to: f64,
+    /// Height of a histogram bin (its count); unused for a tornado chart.
+    pub height: f64,
+    /// Palette index.
+    pub colour: usize,
+}
+
+/// Bars.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Bars {
+    /// Title.
+    pub title: String,
+    /// The value axis's label with its unit.
+    pub value_label: String,
+    /// The other axis's label (a histogram's count axis).
+    pub count_label: String,
+    /// The bars, top row first for a tornado chart.
+    pub bars: Vec<Bar>,
+    /// Horizontal bars from zero with category labels (tornado) or vertical bins (histogram).
+    pub horizontal: bool,
+    /// Reference lines along the value axis (value, label): e.g. a histogram's nominal value.
+    pub marks: Vec<SpeedMark>,
+    /// Note.
+    pub note: String,
+}
+
+/// One phasor: a component of a mode shape.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Phasor {
+    /// Its label (`steer δ`).
+    pub label: String,
+    /// Length (relative to the panel's reference).
+    pub amplitude: f64,
+    /// Angle (deg), counter-clockwise from the positive real axis.
+    pub phase_deg: f64,
+    /// Palette index.
+    pub colour: usize,
+}
+
+/// One polar panel.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PhasorPanel {
+    /// The panel's title (the mode and its root).
+    pub label: String,
+    /// The phasors.
+    pub phasors: Vec<Phasor>,
+}
+
+/// Phasor diagrams.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Phasors {
+    /// Title.
+    pub title: String,
+    /// Panels, laid out in a row (two rows past four).
+    pub panels: Vec<PhasorPanel>,
+    /// Note.
+    pub note: String,
 }
 
 /// Content a figure's data cannot carry that the caller decides: optional, all empty by
@@ -466,6 +548,14 @@ fn folder_of(target: &Path) -> std::io::Result<PathBuf> {
 /// permissions.
 pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), PlotError> {
     use std::io::Write;
+    write_with(path, |f| f.write_all(bytes))
+}
+
+/// [`write_atomically`] with the contents written by `fill`.
+fn write_with(
+    path: &Path,
+    fill: impl FnOnce(&mut std::fs::File) -> std::io::Result<()>,
+) -> Result<(), PlotError> {
     let err = |source| io_error(path, source);
     let target = resolve_links(path).map_err(err)?;
     let dir = folder_of(&target).map_err(err)?;
@@ -502,7 +592,7 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), PlotError> {
         )));
     };
     let result = (|| {
-        file.write_all(bytes)?;
+        fill(&mut file)?;
         file.sync_all()?;
         drop(file);
         if let Some(p) = old_permissions {
@@ -515,4 +605,42 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), PlotError> {
         return Err(err(e));
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn dir(name: &str) -> PathBuf {
+        let d =
+            std::env::temp_dir().join(format!("bikestab-plot-unit-{}-{name}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&d);
+        std::fs::create_dir_all(&d).unwrap();
+        d
+    }
+
+    #[test]
+    fn a_failed_write_leaves_the_old_file_and_no_temporary_file() {
+        // As a full disk would: part of the contents written, then an error.
+        let d = dir("fail");
+        let p = d.join("figure.svg");
+        std::fs::write(&p, "old").unwrap();
+        let r = write_with(&p, |f| {
+            use std::io::Write;
+            f.write_all(b"half of it")?;
+            Err(std::io::Error::other("No space left on device"))
+        });
+        let e = r.unwrap_err().to_string();
+        assert!(
+            e.starts_with("cannot write ") && e.ends_with("No space left on device"),
+            "{e}"
+        );
+        assert_eq!(std::fs::read_to_string(&p).unwrap(), "old");
+        let names: Vec<_> = std::fs::read_dir(&d)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        assert_eq!(names, ["figure.svg"], "only the file itself remains");
+        let _ = std::fs::remove_dir_all(&d);
+    }
 }

@@ -16,10 +16,12 @@ const H: u32 = 520;
 /// (a glyph edge shifted by a fraction of a pixel gives ΔE of a few units); 10 is a
 /// difference a reader sees at a glance.
 const DELTA_E: f64 = 10.0;
-/// The share of differing pixels allowed: 0.1 % (416 px of 800 × 520). Moving one short label
-/// by a few pixels changes more than that (checked below), so any layout regression fails;
-/// noise from rasteriser rounding stays far below it.
-const MAX_DIFFERING: f64 = 0.001;
+/// The share of differing pixels allowed: 0.01 % (42 px of 800 × 520). The renderer is
+/// deterministic (two runs give identical bytes: 0 px differ), so the allowance only absorbs
+/// rounding differences of another CPU or compiler at a few edges. Measured: one tick label
+/// added or lost changes 0.027 % of the pixels, a speed mark moved by 1.5 mph 0.48 %; every
+/// layout regression of that size or larger fails.
+const MAX_DIFFERING: f64 = 0.0001;
 
 fn lab(p: [u8; 3]) -> [f64; 3] {
     let lin = |c: u8| {
@@ -122,11 +124,12 @@ fn every_plot_kind_matches_its_reference_image() {
         let want =
             std::fs::read(&path).unwrap_or_else(|_| panic!("reference {} present", path.display()));
         let d = differing(&png, &want);
+        println!("{name}: {:.4} % of pixels differ", 100.0 * d);
         if d > MAX_DIFFERING {
             let got = std::env::temp_dir().join(format!("bikestab-plot-{name}-got.png"));
             std::fs::write(&got, &png).unwrap();
             failures.push(format!(
-                "{name}: {:.3} % of pixels differ (allowed {:.1} %); the new image is {}",
+                "{name}: {:.3} % of pixels differ (allowed {:.2} %); the new image is {}",
                 100.0 * d,
                 100.0 * MAX_DIFFERING,
                 got.display()
@@ -154,6 +157,7 @@ fn the_difference_catches_a_moved_label_and_ignores_nothing_else() {
     e.marks[3].at -= 1.5;
     let b = render_png(&Figure::Eigenvalues(e), &Annotations::default(), W, H).unwrap();
     let d = differing(&a, &b);
+    println!("moved mark: {:.4} % of pixels differ", 100.0 * d);
     assert!(
         d > 2.0 * MAX_DIFFERING,
         "a moved mark changes {:.4} % of pixels",
@@ -285,4 +289,70 @@ fn the_svg_carries_its_glyphs_and_its_text() {
     assert!(svg.contains(">head angle (deg)<"));
     assert!(!svg.contains("url("), "nothing fetched, no data URL");
     assert_eq!(svg.matches("<svg").count(), 1);
+}
+
+#[test]
+fn every_allowed_size_draws_cleanly_or_says_it_is_too_small() {
+    // 200 px to 8000 px a side are allowed; where the texts cannot fit, the answer is a
+    // sentence, never an overlapping picture or a panic.
+    for (w, h) in [(200, 200), (8000, 200), (200, 8000), (8000, 8000)] {
+        for (name, fig, notes) in all() {
+            match layout(&fig, &notes, w, h) {
+                Ok(l) => assert!(l
+                    .texts
+                    .iter()
+                    .all(|t| t.rect.x1 <= w as f64 && t.rect.y1 <= h as f64)),
+                Err(e @ PlotError::TooSmall { .. }) => {
+                    let m = e.to_string();
+                    assert!(
+                        m.starts_with(&format!("a {w} x {h} px image is too small")),
+                        "{m}"
+                    );
+                }
+                Err(e) => panic!("{name} {w}x{h}: {e}"),
+            }
+        }
+    }
+}
+
+/// The largest colourfulness (max − min of R, G, B) of the pixels inside a box. Text is
+/// black on white, and every grey of the frame, grid and mark lines is neutral: only data
+/// drawn underneath (curves, fills, bands, through the legend's 92 % white) tints a pixel.
+fn max_chroma(px: &[[u8; 3]], w: usize, r: &Rect) -> u8 {
+    let mut m = 0;
+    for y in r.y0.ceil() as usize..r.y1.floor() as usize {
+        for x in r.x0.ceil() as usize..r.x1.floor() as usize {
+            let p = px[y * w + x];
+            m = m.max(p.iter().max().unwrap() - p.iter().min().unwrap());
+        }
+    }
+    m
+}
+
+#[test]
+fn legends_cover_no_data() {
+    for (name, fig, notes) in all() {
+        let png = render_png(&fig, &notes, W, H).unwrap();
+        let (w, _, px) = pixels(&png);
+        let l = layout(&fig, &notes, W, H).unwrap();
+        for t in l.texts.iter().filter(|t| t.role == TextRole::Legend) {
+            let c = max_chroma(&px, w as usize, &t.rect);
+            assert!(
+                c < 4,
+                "{name}: data show under the legend entry {:?} (chroma {c})",
+                t.text
+            );
+        }
+    }
+    // The check sees data under text: the label inside the shaded stable band is tinted.
+    let fig = eigenvalues();
+    let png = render_png(&fig, &Annotations::default(), W, H).unwrap();
+    let (w, _, px) = pixels(&png);
+    let l = layout(&fig, &Annotations::default(), W, H).unwrap();
+    let in_band = l
+        .texts
+        .iter()
+        .find(|t| t.text == "inversion 16.90 mph")
+        .unwrap();
+    assert!(max_chroma(&px, w as usize, &in_band.rect) >= 4);
 }
