@@ -220,6 +220,36 @@ fn every_command_answers_what_the_cli_prints() {
             "json",
         ],
     );
+    same(
+        &d,
+        Api::Sensitivity,
+        json!({"bicycle": "baseline", "index": "weave_speed"}),
+        &[
+            "sensitivity",
+            "baseline",
+            "--index",
+            "weave_speed",
+            "--format",
+            "json",
+        ],
+    );
+    same(
+        &d,
+        Api::Uncertainty,
+        json!({"bicycle": "baseline", "sigma": ["trail=0.1 in"], "samples": 200, "seed": 7}),
+        &[
+            "uncertainty",
+            "baseline",
+            "--sigma",
+            "trail=0.1 in",
+            "--samples",
+            "200",
+            "--seed",
+            "7",
+            "--format",
+            "json",
+        ],
+    );
     // `check` exits 1 when the design fails; its JSON is printed all the same.
     let r = api(Api::Check, json!({"bicycle": "short-trail"}));
     assert_eq!(r.status, 200);

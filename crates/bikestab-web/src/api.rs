@@ -38,6 +38,8 @@ pub const MAX_PLOT_POINTS: u64 = 5_000;
 pub const MAX_SAMPLES: usize = 100_000;
 /// Most cells of a design map (x steps × y steps).
 pub const MAX_MAP_CELLS: usize = 10_000;
+/// Most Monte Carlo samples of an uncertainty plot.
+pub const MAX_MC_SAMPLES: u64 = 20_000;
 /// Image sizes (px), each side.
 pub const IMAGE_SIDE: (u32, u32) = (200, 4000);
 
@@ -187,6 +189,10 @@ pub enum Command {
     New,
     /// `bikestab modes`.
     Modes,
+    /// `bikestab sensitivity`.
+    Sensitivity,
+    /// `bikestab uncertainty`.
+    Uncertainty,
     /// `bikestab check` (criteria as text: `"criteria_toml"`; the answer is 200 whether
     /// the design passes or not: `"pass"` says).
     Check,
@@ -194,7 +200,7 @@ pub enum Command {
 
 impl Command {
     /// Every command.
-    pub const ALL: [Command; 15] = [
+    pub const ALL: [Command; 17] = [
         Command::Presets,
         Command::Show,
         Command::Roots,
@@ -209,6 +215,8 @@ impl Command {
         Command::Report,
         Command::New,
         Command::Modes,
+        Command::Sensitivity,
+        Command::Uncertainty,
         Command::Check,
     ];
     /// The name in the route (`/api/indices`).
@@ -228,6 +236,8 @@ impl Command {
             Command::Report => "report",
             Command::New => "new",
             Command::Modes => "modes",
+            Command::Sensitivity => "sensitivity",
+            Command::Uncertainty => "uncertainty",
             Command::Check => "check",
         }
     }
@@ -312,11 +322,35 @@ impl Command {
                 "map-max-speed",
                 "rule",
                 "csv",
+                "of",
+                "sigma",
+                "mc-samples",
+                "seed",
             ],
             Command::Report => &["model", "speed-unit"],
             Command::New => &["template"],
             Command::Modes => &["speed", "model", "format", "speed-unit"],
             Command::Check => &["model", "format", "speed-unit", "criteria", "criteria-toml"],
+            Command::Sensitivity => &[
+                "index",
+                "eval-speed",
+                "capsize-speed",
+                "max-speed",
+                "model",
+                "format",
+                "speed-unit",
+            ],
+            Command::Uncertainty => &[
+                "sigma",
+                "samples",
+                "seed",
+                "eval-speed",
+                "capsize-speed",
+                "max-speed",
+                "model",
+                "format",
+                "speed-unit",
+            ],
         }
     }
     /// Whether it takes several bicycles (`"bicycles"`).
@@ -789,6 +823,21 @@ impl Request {
         })
     }
 
+    /// `--sigma KEY=SD` entries (a list, or text separated by commas).
+    fn sigmas(&mut self) -> R<Vec<(String, String)>> {
+        self.list("sigma")?
+            .unwrap_or_default()
+            .into_iter()
+            .map(|t| match t.split_once('=') {
+                Some((k, v)) => Ok((k.trim().to_string(), v.trim().to_string())),
+                None => Err(bad(format!(
+                    "--sigma \"{}\": write KEY=SD with its unit, e.g. --sigma \"trail=2 mm\"",
+                    options::echo(&t)
+                ))),
+            })
+            .collect()
+    }
+
     /// What is left is an option given but not used (e.g. `model` of a command that takes
     /// none is refused at parse time; this catches nothing else but keeps the contract).
     fn finish(&self) -> R<()> {
@@ -939,6 +988,32 @@ fn run(mut q: Request) -> R<Reply> {
             };
             emit(&an::modes::modes(&req)?, f)?
         }
+        C::Sensitivity => {
+            let f = q.format(Format::Json)?;
+            let req = an::sensitivity::SensitivityRequest {
+                target: q.target()?,
+                options: q.index_options()?,
+                index: q.text("index")?,
+            };
+            emit(&an::sensitivity::sensitivity(&req)?, f)?
+        }
+        C::Uncertainty => {
+            let f = q.format(Format::Json)?;
+            let samples = q.uint("samples", 1000)?;
+            if samples > MAX_MC_SAMPLES {
+                return Err(bad(format!(
+                    "--samples {samples}: at most {MAX_MC_SAMPLES} through the server"
+                )));
+            }
+            let req = an::uncertainty::UncertaintyRequest {
+                target: q.target()?,
+                options: q.index_options()?,
+                sigmas: q.sigmas()?,
+                samples: samples as usize,
+                seed: q.uint("seed", 1)?,
+            };
+            emit(&an::uncertainty::uncertainty(&req)?, f)?
+        }
         C::Check => {
             let f = q.format(Format::Json)?;
             if q.take("criteria").is_some() {
@@ -1081,9 +1156,12 @@ pub fn plot_request(q: &mut Request) -> R<PlotCall> {
                 ("response", K::Response),
                 ("design-chart", K::DesignChart),
                 ("map", K::Map),
+                ("sensitivity", K::Sensitivity),
+                ("uncertainty", K::Uncertainty),
+                ("modes", K::Modes),
             ],
         )?
-        .ok_or_else(|| bad("the option --kind is required for `plot` (root-locus, eigenvalues, bode, response, design-chart, map)"))?;
+        .ok_or_else(|| bad("the option --kind is required for `plot` (root-locus, eigenvalues, bode, response, design-chart, map, sensitivity, uncertainty, modes)"))?;
     let image = q
         .choice(
             "format",
@@ -1149,6 +1227,13 @@ pub fn plot_request(q: &mut Request) -> R<PlotCall> {
             "--x-steps {x_steps} × --y-steps {y_steps}: at most {MAX_MAP_CELLS} cells in a map through the server"
         )));
     }
+    let mc_samples = q.uint("mc-samples", 1000)?;
+    if mc_samples > MAX_MC_SAMPLES {
+        return Err(bad(format!(
+            "--mc-samples {mc_samples}: at most {MAX_MC_SAMPLES} through the server"
+        )));
+    }
+    let sigmas = q.sigmas()?;
     let index = q.text_or("index", "stable-range-width")?;
     let fmin = q.text_or("fmin", "0.01 Hz")?;
     let fmax = q.text_or("fmax", "100 Hz")?;
@@ -1191,6 +1276,10 @@ pub fn plot_request(q: &mut Request) -> R<PlotCall> {
             contours: q.uint("contours", 6)? as usize,
             map_max_speed: q.opt_speed("map-max-speed")?,
         },
+        of: q.text("of")?,
+        sigmas,
+        mc_samples: mc_samples as usize,
+        seed: q.uint("seed", 1)?,
     };
     Ok(PlotCall {
         request,
@@ -1206,21 +1295,18 @@ pub fn plot_reply(p: &PlotCall, r: an::plots::PlotResult) -> R<Reply> {
     Ok(match p.image {
         ImageKind::Svg => Reply::text(
             "image/svg+xml",
-            bikestab_plot::render_svg(&r.figure, p.width, p.height).map_err(plot_err)?,
+            bikestab_plot::render_svg_with(&r.figure, &r.annotations, p.width, p.height)
+                .map_err(plot_err)?,
         ),
         ImageKind::Png => Reply {
             status: 200,
             content_type: "image/png",
-            body: bikestab_plot::render_png(
-                &r.figure,
-                &bikestab_plot::Annotations::default(),
-                p.width,
-                p.height,
-            )
-            .map_err(plot_err)?,
+            body: bikestab_plot::render_png(&r.figure, &r.annotations, p.width, p.height)
+                .map_err(plot_err)?,
         },
         ImageKind::Json => {
-            let svg = bikestab_plot::render_svg(&r.figure, p.width, p.height).map_err(plot_err)?;
+            let svg = bikestab_plot::render_svg_with(&r.figure, &r.annotations, p.width, p.height)
+                .map_err(plot_err)?;
             let v = serde_json::json!({
                 "svg": svg,
                 "messages": r.messages,

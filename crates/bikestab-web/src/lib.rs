@@ -158,9 +158,10 @@ fn page(body: &'static str, content_type: &'static str) -> Response {
 
 async fn not_found() -> Response {
     reply(
-        api::ApiError::NotFound(
-            "no such page or route; the API is POST /api/<command> (presets, show, roots, sweep, indices, gains, tf, compare, convert, simulate, plot, report, new)".into(),
-        )
+        api::ApiError::NotFound(format!(
+            "no such page or route; the API is POST /api/<command> ({})",
+            api::Command::ALL.map(|c| c.name()).join(", ")
+        ))
         .reply(),
     )
 }
