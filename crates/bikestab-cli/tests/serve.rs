@@ -427,8 +427,8 @@ fn errors_are_the_clis_with_a_status() {
         (Api::Indices, "{\"bicycle\": 3}", "must be a string"),
         (
             Api::Sweep,
-            "{\"bicycle\": \"baseline\", \"points\": 20001}",
-            "at most 20000",
+            "{\"bicycle\": \"baseline\", \"points\": 10001}",
+            "at most 10000",
         ),
         (
             Api::Simulate,

@@ -31,7 +31,7 @@ pub const MAX_BODY_BYTES: usize = 1 << 20;
 /// Most bicycles in one request (compare, plot, report).
 pub const MAX_BICYCLES: usize = 16;
 /// Most speeds of a sweep through the API (the CLI streams up to 1,000,000 to a file).
-pub const MAX_SWEEP_POINTS: u64 = 20_000;
+pub const MAX_SWEEP_POINTS: u64 = 10_000;
 /// Most speeds of a plot's sweep.
 pub const MAX_PLOT_POINTS: u64 = 5_000;
 /// Most samples of a time response.
@@ -39,7 +39,7 @@ pub const MAX_SAMPLES: usize = 100_000;
 /// Most cells of a design map (x steps × y steps).
 pub const MAX_MAP_CELLS: usize = 10_000;
 /// Most Monte Carlo samples of an uncertainty plot.
-pub const MAX_MC_SAMPLES: u64 = 20_000;
+pub const MAX_MC_SAMPLES: u64 = 5_000;
 /// Image sizes (px), each side.
 pub const IMAGE_SIDE: (u32, u32) = (200, 4000);
 
