@@ -774,6 +774,20 @@ async function start() {
   for (const k of INDEX_KINDS) $('map-index').add(new Option(k, k));
   $('preset').add(new Option('(a file)', ''), 0);
   $('preset').addEventListener('change', () => { if ($('preset').value) openPreset($('preset').value).catch((e) => status(e.message, true)); });
+  $('template').addEventListener('change', async () => {
+    const t = $('template').value;
+    if (!t) return;
+    try {
+      // The geometry form: a bicycle as built (head angle, fork offset, wheels, bodies, rider).
+      const text = t === 'benchmark-geometry'
+        ? await api('convert', { bicycle: t, to: 'geometry' })
+        : await api('new', { template: t });
+      $('preset').value = '';
+      setDesign(t, text);
+      status('new ' + t + ' bicycle (geometry form)');
+    } catch (e) { status(e.message, true); }
+    $('template').value = '';
+  });
   $('file').addEventListener('change', () => { const f = $('file').files[0]; if (f) readFile(f); $('file').value = ''; });
   $('model').addEventListener('change', update);
   $('overlay').addEventListener('change', update);

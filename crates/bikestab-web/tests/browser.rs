@@ -542,7 +542,23 @@ async fn workbench_in_headless_chromium() {
         .unwrap();
     shot(&c, "9-map.png").await;
 
-    // 12. Imperial to metric: the keys of a metric file, the same bicycle (the indices'
+    // 12. A bicycle as built (the geometry form): its sections' keys, its indices.
+    let before = js(&c, "return document.body.dataset.updated").await;
+    c.execute("const s = document.getElementById('template'); s.value = 'road'; s.dispatchEvent(new Event('change'))", vec![]).await.unwrap();
+    let _ = updated_after(&c, before.as_str().unwrap()).await;
+    for key in ["head_angle", "fork_offset", "rear_frame.mass", "rider.mass"] {
+        let q = format!("return !!document.querySelector('input[type=range][data-key=\"{key}\"]')");
+        assert_eq!(js(&c, &q).await, json!(true), "{key}");
+    }
+    let road = bikestab_input::templates::template(bikestab_input::templates::Template::Road);
+    assert_eq!(indices_rows(&c).await, rows_for(road));
+    c.execute("window.scrollTo(0, 0)", vec![]).await.unwrap();
+    shot(&c, "10-geometry-road.png").await;
+    let before = js(&c, "return document.body.dataset.updated").await;
+    c.execute("const s = document.getElementById('preset'); s.value = 'long-trail'; s.dispatchEvent(new Event('change'))", vec![]).await.unwrap();
+    let _ = updated_after(&c, before.as_str().unwrap()).await;
+
+    // 13. Imperial to metric: the keys of a metric file, the same bicycle (the indices'
     // speeds agree to the rounding of the unit conversion, 1e-6 relative).
     let imperial = js(
         &c,
