@@ -81,6 +81,9 @@ pub enum ApiError {
     /// 404: no such command or job.
     #[error("{0}")]
     NotFound(String),
+    /// 405: the route exists with another method (the API is POST).
+    #[error("{0}")]
+    MethodNotAllowed(String),
     /// 413: the body is over [`MAX_BODY_BYTES`].
     #[error("{0}")]
     TooLarge(String),
@@ -102,6 +105,7 @@ impl ApiError {
             ApiError::BadRequest(_) => 400,
             ApiError::Forbidden(_) => 403,
             ApiError::NotFound(_) => 404,
+            ApiError::MethodNotAllowed(_) => 405,
             ApiError::TooLarge(_) => 413,
             ApiError::Invalid(_) => 422,
             ApiError::Busy(_) => 429,

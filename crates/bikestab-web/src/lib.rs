@@ -108,6 +108,14 @@ pub fn router(state: Arc<AppState>) -> Router {
         .route("/api/jobs/{id}", get(jobs::status).delete(jobs::cancel))
         .route("/api/{command}", post(api_route))
         .fallback(not_found)
+        .method_not_allowed_fallback(|| async {
+            reply(
+                api::ApiError::MethodNotAllowed(
+                    "this route takes another method: the API is POST /api/<command> with a JSON body; jobs are GET and DELETE /api/jobs/<id>".into(),
+                )
+                .reply(),
+            )
+        })
         .layer(DefaultBodyLimit::max(api::MAX_BODY_BYTES))
         .layer(axum::middleware::from_fn_with_state(
             state.clone(),

@@ -73,7 +73,14 @@ async fn page_assets_and_initial() {
     let v: Value = serde_json::from_slice(&body).unwrap();
     assert_eq!(v["bicycles"][0]["text"], "name = \"x\"");
     assert_eq!(v["bicycles"][1]["name"], "short-trail");
-    // Unknown routes and methods answer JSON 404.
+    // Another method on a route answers JSON 405.
+    let (s, c, body) = call(&a, "GET", "/api/indices", Value::Null).await;
+    assert_eq!(s, StatusCode::METHOD_NOT_ALLOWED);
+    assert!(c.starts_with("application/json"));
+    assert!(String::from_utf8(body)
+        .unwrap()
+        .contains("POST /api/<command>"));
+    // Unknown routes answer JSON 404.
     let (s, c, _) = call(&a, "GET", "/api/indices/extra", Value::Null).await;
     assert_eq!(s, StatusCode::NOT_FOUND);
     assert!(c.starts_with("application/json"));
