@@ -1374,3 +1374,33 @@ pub fn workbench_table(body: &[u8]) -> Reply {
     });
     r.unwrap_or_else(|e| e.reply())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A client's file name is a label: its last component, safe characters, the format's
+    /// extension, unique in the request, never a preset's name.
+    #[test]
+    fn file_names_are_labels_only() {
+        let q = Request::parse(Command::Indices, b"{\"bicycle\": \"baseline\"}").unwrap();
+        assert_eq!(q.file_name(Some("../../etc/passwd"), None), "passwd.toml");
+        assert_eq!(q.file_name(Some("C:\\bikes\\JBini_x.m"), None), "JBini_x.m");
+        assert_eq!(q.file_name(Some("baseline"), None), "baseline.toml");
+        assert_eq!(
+            q.file_name(Some("Browser.txt"), Some(".yml")),
+            "Browser.yml"
+        );
+        assert_eq!(q.file_name(Some("..."), None), "bicycle.toml");
+        assert_eq!(q.file_name(Some("a;b$c`d.toml"), None), "abcd.toml");
+        let long = "x".repeat(500);
+        assert!(q.file_name(Some(&long), None).len() <= 85);
+        let body = serde_json::json!({"bicycles": [
+            {"bicycle_toml": "a", "bicycle_name": "b.toml"},
+            {"bicycle_toml": "a", "bicycle_name": "b.toml"},
+        ]});
+        let q = Request::parse(Command::Compare, body.to_string().as_bytes()).unwrap();
+        assert_eq!(q.specs, vec!["b.toml", "b-2.toml"]);
+        assert!(q.specs.iter().all(|s| !an::subject::is_preset_name(s)));
+    }
+}

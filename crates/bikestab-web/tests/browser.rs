@@ -542,6 +542,35 @@ async fn workbench_in_headless_chromium() {
         .unwrap();
     shot(&c, "9-map.png").await;
 
+    // A large map, cancelled from the page: the job stops and the page says so.
+    c.execute("document.getElementById('map-steps').value = '100'; document.getElementById('map-go').scrollIntoView({block: 'center'})", vec![]).await.unwrap();
+    c.find(Locator::Id("map-go"))
+        .await
+        .unwrap()
+        .click()
+        .await
+        .unwrap();
+    wait_for(
+        &c,
+        "return document.getElementById('map-cancel').disabled",
+        |v| v == &json!(false),
+        "a running map",
+    )
+    .await;
+    c.find(Locator::Id("map-cancel"))
+        .await
+        .unwrap()
+        .click()
+        .await
+        .unwrap();
+    wait_for(
+        &c,
+        "return document.getElementById('status').textContent",
+        |v| v == &json!("map cancelled"),
+        "the cancellation",
+    )
+    .await;
+
     // 12. A bicycle as built (the geometry form): its sections' keys, its indices.
     let before = js(&c, "return document.body.dataset.updated").await;
     c.execute("const s = document.getElementById('template'); s.value = 'road'; s.dispatchEvent(new Event('change'))", vec![]).await.unwrap();
