@@ -580,3 +580,84 @@ fn sweep_table(sweep: &Sweep, rows: &[(f64, ModalRoots)]) -> String {
         crate::fmt::notes_text(&sweep.built.notes)
     )
 }
+
+// ---------------------------------------------------------------- many speeds at once
+
+/// Most speeds in one call of [`eigenvalues_at`] or [`sweep_at`]: both keep every root in
+/// memory (16 bytes a root), so the bound is that of a streamed sweep.
+pub const MAX_SPEEDS: usize = MAX_SWEEP_POINTS as usize;
+
+/// Every speed is finite, from 0 to [`crate::options::MAX_SPEED`] m/s, and there are at most
+/// [`MAX_SPEEDS`] of them; the error names the element (`speeds[3]`) and its value.
+pub fn check_speeds(speeds: &[f64]) -> Result<()> {
+    if speeds.len() > MAX_SPEEDS {
+        return Err(Error::option_number(
+            "speeds",
+            format!("({} values)", speeds.len()),
+            format!("too many speeds (allowed: at most {MAX_SPEEDS} in one call)"),
+        ));
+    }
+    let max = crate::options::MAX_SPEED;
+    for (k, &v) in speeds.iter().enumerate() {
+        if !(v.is_finite() && (0.0..=max).contains(&v)) {
+            return Err(Error::option_number(
+                &format!("speeds[{k}]"),
+                format!("{v} m/s"),
+                format!("each speed must be a finite number from 0 to {max} m/s (and greater than zero for the Calspan models, which are singular at rest)"),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The labelled roots of `model` at each of `speeds` (m/s, in the order given, not
+/// necessarily increasing), followed continuously from one speed to the next by
+/// [`Tracker`]; each checked finite. The speeds are checked by [`check_speeds`] first.
+pub fn sweep_at(model: &bikestab_model::model::Model, speeds: &[f64]) -> Result<Vec<ModalRoots>> {
+    check_speeds(speeds)?;
+    let mut t = Tracker::new(model)?;
+    let mut out = Vec::with_capacity(speeds.len());
+    for &v in speeds {
+        let r = t.advance_to(v)?;
+        check_finite(&r)?;
+        out.push(r);
+    }
+    Ok(out)
+}
+
+/// The roots of `model` at each of `speeds` (m/s, in the order given), as a row-major
+/// `speeds.len() × model.order()` array: row `i` holds the roots at `speeds[i]`, and
+/// column `k` is continuity track `k` of [`Tracker`] (the same root followed through every
+/// speed, as `track` in [`RootInfo`]), so each column is a smooth curve against speed.
+/// The speeds are checked by [`check_speeds`]; every root is checked finite.
+pub fn eigenvalues_at(
+    model: &bikestab_model::model::Model,
+    speeds: &[f64],
+) -> Result<Vec<num_complex::Complex64>> {
+    check_speeds(speeds)?;
+    let n = model.order();
+    let mut out = vec![num_complex::Complex64::new(0.0, 0.0); speeds.len() * n];
+    let mut t = Tracker::new(model)?;
+    for (row, &v) in out.chunks_exact_mut(n.max(1)).zip(speeds) {
+        let r = t.advance_to(v)?;
+        check_finite(&r)?;
+        if r.roots.len() != n {
+            return Err(Error::Unsupported(format!(
+                "{} roots at {v} m/s where the model has order {n}",
+                r.roots.len()
+            )));
+        }
+        for root in &r.roots {
+            match row.get_mut(root.track) {
+                Some(slot) => *slot = root.value,
+                None => {
+                    return Err(Error::Unsupported(format!(
+                        "root track {} at {v} m/s is outside 0..{n}",
+                        root.track
+                    )))
+                }
+            }
+        }
+    }
+    Ok(out)
+}

@@ -1,0 +1,535 @@
+"""bikestab from Python: bicycle stability in notebooks, numpy in and out.
+
+A thin layer over the bikestab Rust crates (the Calspan 1976 bicycle-dynamics models and
+the Whipple benchmark of Meijaard et al. 2007). Nothing is computed in Python: every
+method calls the same analysis the ``bikestab`` command line runs, and the dicts returned
+by ``indices``, ``gains``, ``tf``, ``simulate``, ``roots``, ``compare``, ``show`` and
+``convert`` are exactly the command line's ``--format json`` output (same keys, SI units,
+the unit in every key name).
+
+>>> import bikestab, numpy as np
+>>> bike = bikestab.load("benchmark")
+>>> lam = bike.eigenvalues(np.linspace(0, 10, 101))   # complex128, shape (101, 4)
+>>> bike.indices()["weave_speed_m_per_s"]              # doctest: +ELLIPSIS
+4.29...
+
+Speeds and other quantities are given as SI floats (m/s, s, N*m, ...) or as text with a
+unit (``"12 mph"``, ``"2 in"``). Errors raise :class:`BikestabError`, a ``ValueError``
+whose message is the command line's.
+"""
+
+from __future__ import annotations
+
+import json as _json
+import math as _math
+from dataclasses import dataclass as _dataclass
+from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Union
+
+import numpy as _np
+
+from . import _bikestab
+from ._bikestab import BikestabError
+
+__all__ = [
+    "BikestabError",
+    "Bicycle",
+    "Sweep",
+    "Svg",
+    "presets",
+    "load",
+    "from_toml",
+    "from_text",
+    "from_bicycleparameters",
+    "MODELS",
+    "MAX_SPEEDS",
+]
+
+#: The model names, as ``model=`` takes them.
+MODELS = ("calspan-reduced", "calspan-full", "whipple")
+#: The most speeds one ``eigenvalues`` or ``sweep`` call takes.
+MAX_SPEEDS: int = _bikestab.MAX_SPEEDS
+
+Quantity = Union[float, int, str]
+
+
+def _text(value: Quantity, unit: str, name: str) -> str:
+    """A quantity as the analysis layer reads it: text as given, a number in ``unit``."""
+    if isinstance(value, str):
+        return value
+    if isinstance(value, bool) or not isinstance(value, (int, float, _np.floating, _np.integer)):
+        raise BikestabError(
+            f"{name} = {value!r}: give a number in {unit} or text with a unit such as \"12 mph\""
+        )
+    x = float(value)
+    if not _math.isfinite(x):
+        raise BikestabError(f"{name} = {x}: not a finite number")
+    # repr() of a float round-trips, and the parser reads it to the same double.
+    return f"{x!r} {unit}" if unit else repr(x)
+
+
+def _opt(value: Optional[Quantity], unit: str, name: str) -> Optional[str]:
+    return None if value is None else _text(value, unit, name)
+
+
+def _speeds_array(speeds: Any) -> _np.ndarray:
+    try:
+        v = _np.ascontiguousarray(speeds, dtype=_np.float64)
+    except (TypeError, ValueError) as e:
+        raise BikestabError(f"speeds: not an array of numbers (m/s): {e}") from None
+    if v.ndim == 0:
+        v = v.reshape(1)
+    if v.ndim != 1:
+        raise BikestabError(f"speeds: a 1-D array of speeds in m/s, got shape {v.shape}")
+    return v
+
+
+def _models(model: Union[None, str, Sequence[str]]) -> List[str]:
+    if model is None:
+        return []
+    if isinstance(model, str):
+        return [m.strip() for m in model.split(",") if m.strip()]
+    return list(model)
+
+
+class Svg(str):
+    """SVG text (a ``str``) that Jupyter shows as a picture."""
+
+    def _repr_svg_(self) -> str:
+        return str(self)
+
+
+@_dataclass(frozen=True)
+class Sweep:
+    """Roots against speed with their modes, followed by continuity.
+
+    ``eigenvalues[i, k]`` is root ``k`` at ``speeds[i]``: column ``k`` is one root followed
+    through every speed (the ``track`` of the CLI's JSON), and ``modes[i, k]`` its mode at
+    that speed (``oscillatory``, ``capsize``, ``weave``, ... in the model's vocabulary; a
+    track's mode changes where, e.g., a pair splits into two real roots).
+    """
+
+    model: str
+    speeds: _np.ndarray
+    eigenvalues: _np.ndarray
+    modes: _np.ndarray
+    stable: _np.ndarray
+
+    def __len__(self) -> int:
+        return len(self.speeds)
+
+    def of_mode(self, mode: str) -> _np.ndarray:
+        """The roots labelled ``mode``, NaN where a track has another mode."""
+        return _np.where(self.modes == mode, self.eigenvalues, _np.nan + 0j)
+
+    def _repr_html_(self) -> str:
+        n = len(self.speeds)
+        stable = self.speeds[self.stable]
+        rng = (
+            f"{stable.min():.4g} to {stable.max():.4g} m/s (of the speeds given)"
+            if len(stable)
+            else "none of the speeds given"
+        )
+        return (
+            f"<p><b>Sweep</b> ({self.model}): {n} speeds, {self.eigenvalues.shape[1]} roots each; "
+            f"stable at {rng}; modes: {', '.join(sorted(set(self.modes.ravel())))}</p>"
+        )
+
+
+class Bicycle:
+    """A bicycle: a file of any format the command line reads, a preset, or a variant.
+
+    Make one with :func:`load`, :func:`from_toml`, :func:`from_bicycleparameters` or
+    :meth:`with_`. A bicycle is a snapshot: editing its file later does not change it.
+    """
+
+    __slots__ = ("_b",)
+
+    def __init__(self, _inner: Any) -> None:
+        if not isinstance(_inner, _bikestab._Bicycle):
+            raise TypeError("use bikestab.load(), from_toml() or from_bicycleparameters()")
+        self._b = _inner
+
+    # ------------------------------------------------------------ what it is
+
+    @property
+    def name(self) -> str:
+        """The bicycle's name (its file's ``name``)."""
+        return self._b.name
+
+    @property
+    def label(self) -> str:
+        """A short label: the preset name or the file's stem (``compare`` columns)."""
+        return self._b.label
+
+    @property
+    def parameterization(self) -> str:
+        """``"calspan"`` or ``"benchmark"``."""
+        return self._b.parameterization
+
+    @property
+    def default_model(self) -> str:
+        """The model used when ``model=None``: calspan-reduced or whipple."""
+        return self._b.default_model
+
+    @property
+    def origin(self) -> str:
+        """Where it came from: the path or preset as given, or ``label.toml``."""
+        return self._b.origin
+
+    @property
+    def parameters(self) -> Dict[str, float]:
+        """The parameters, SI floats, by file key (``trail``, ``w``, ``mB``, ...).
+
+        ``bike.with_(**bike.parameters)`` gives the same bicycle.
+        """
+        return dict(self._b.parameters())
+
+    @property
+    def uncertainties(self) -> Dict[str, float]:
+        """One-sigma uncertainties (SI) by key, where the file gave them (else empty)."""
+        return dict(self._b.uncertainties())
+
+    def order(self, model: Optional[str] = None) -> int:
+        """The number of roots: 6 for the Calspan models, 4 for Whipple."""
+        return self._b.order(model)
+
+    def toml(self) -> str:
+        """The bicycle's file in its own parameterisation (``show --format toml``)."""
+        return self._b.toml()
+
+    def with_(self, label: Optional[str] = None, **changes: Quantity) -> "Bicycle":
+        """A variant: keys as in the bicycle file, each value text with a unit or an SI float.
+
+        ``bike.with_(trail="2 in")``, ``bike.with_(trail=0.0508)``,
+        ``bench.with_(c=0.1, mB=90)``. The variant is checked like a file (an unknown key
+        names the nearest known one). ``label`` names it in ``compare`` (default
+        ``<label>-variant``). A BicycleParameters bicycle's uncertainties are not carried
+        over.
+        """
+        return Bicycle(self._b.with_(changes, label))
+
+    def __repr__(self) -> str:
+        return self._b.__repr__()
+
+    def _repr_html_(self) -> str:
+        import html
+
+        rows = "".join(
+            f"<tr><td><code>{html.escape(k)}</code></td><td>{v:.6g}</td></tr>"
+            for k, v in self.parameters.items()
+        )
+        return (
+            f"<p><b>{html.escape(self.name)}</b> — {self.parameterization} parameterisation, "
+            f"default model {self.default_model}, from <code>{html.escape(self.origin)}</code></p>"
+            f"<details><summary>parameters (SI)</summary><table>{rows}</table></details>"
+        )
+
+    # ------------------------------------------------------------ numbers
+
+    def eigenvalues(self, speeds: Any, model: Optional[str] = None) -> _np.ndarray:
+        """The roots at every speed: complex128, shape ``(len(speeds), n)``.
+
+        ``speeds`` in m/s, any 1-D array-like, in any order (0 is allowed for Whipple, not
+        for the singular-at-rest Calspan models). ``n`` is 6 for the Calspan models and 4
+        for Whipple. Column ``k`` is one root followed continuously through the speeds in
+        the order given (the CLI sweep's ``track``). Computed with the GIL released.
+        """
+        return self._b.eigenvalues(_speeds_array(speeds), model)
+
+    def sweep(self, speeds: Any, model: Optional[str] = None) -> Sweep:
+        """:meth:`eigenvalues` with each root's mode and each speed's stability."""
+        v = _speeds_array(speeds)
+        lam, modes, stable, model_name = self._b.sweep(v, model)
+        n = lam.shape[1]
+        return Sweep(
+            model=model_name,
+            speeds=v.copy(),
+            eigenvalues=lam,
+            modes=_np.array(modes, dtype=object).reshape(len(v), n),
+            stable=_np.array(stable, dtype=bool),
+        )
+
+    def roots(
+        self,
+        speed: Quantity,
+        model: Optional[str] = None,
+        speed_unit: Optional[str] = None,
+    ) -> Dict[str, Any]:
+        """``bikestab roots --format json``: the labelled roots at one speed (m/s or text)."""
+        return _json.loads(self._b.roots_json(_text(speed, "m/s", "speed"), model, speed_unit))
+
+    def indices(
+        self,
+        model: Optional[str] = None,
+        eval_speed: Optional[Quantity] = None,
+        capsize_speed: Optional[Quantity] = None,
+        max_speed: Optional[Quantity] = None,
+    ) -> Dict[str, Any]:
+        """``bikestab indices --format json``: every stability index (SI keys)."""
+        return _json.loads(
+            self._b.indices_json(
+                model,
+                _opt(eval_speed, "m/s", "eval_speed"),
+                _opt(capsize_speed, "m/s", "capsize_speed"),
+                _opt(max_speed, "m/s", "max_speed"),
+            )
+        )
+
+    def gains(self, speed: Quantity, model: Optional[str] = None) -> Dict[str, Any]:
+        """``bikestab gains --format json``: steady-state control gains at one speed."""
+        return _json.loads(self._b.gains_json(_text(speed, "m/s", "speed"), model))
+
+    def tf(
+        self,
+        speed: Quantity,
+        input: str = "torque",
+        output: str = "steer",
+        model: Optional[str] = None,
+    ) -> Dict[str, Any]:
+        """``bikestab tf --format json``: a transfer function (``input``: torque or lean;
+        ``output``: steer, roll, yaw or sideslip)."""
+        return _json.loads(self._b.tf_json(_text(speed, "m/s", "speed"), input, output, model))
+
+    def simulate(
+        self,
+        speed: Quantity,
+        model: Optional[str] = None,
+        input: str = "torque",
+        excitation: str = "step",
+        amplitude: Optional[Quantity] = None,
+        pulse_length: Quantity = "0.5 s",
+        duration: Quantity = "10 s",
+        samples: int = 1001,
+    ) -> Dict[str, Any]:
+        """``bikestab simulate --format json``: the exact time response (SI: rad, rad/s).
+
+        ``amplitude`` is a torque (N*m, default 1 N*m) for ``input="torque"`` or an angle
+        (rad, default 1 deg) for ``input="lean"``.
+        """
+        amp_unit = "N*m" if input == "torque" else "rad"
+        return _json.loads(
+            self._b.simulate_json(
+                _text(speed, "m/s", "speed"),
+                model,
+                input,
+                excitation,
+                _opt(amplitude, amp_unit, "amplitude"),
+                _text(pulse_length, "s", "pulse_length"),
+                _text(duration, "s", "duration"),
+                int(samples),
+            )
+        )
+
+    def compare(
+        self,
+        others: Iterable[Union["Bicycle", str]] = (),
+        model: Union[None, str, Sequence[str]] = None,
+        eval_speed: Optional[Quantity] = None,
+        capsize_speed: Optional[Quantity] = None,
+        max_speed: Optional[Quantity] = None,
+        speed_unit: Optional[str] = None,
+    ) -> Dict[str, Any]:
+        """``bikestab compare --format json``: the report's Table 7 for this bicycle and
+        ``others`` (bicycles, presets or paths), in every model of ``model``."""
+        return _json.loads(
+            self._b.compare_json(
+                [_bicycle(o)._b for o in others],
+                _models(model),
+                _opt(eval_speed, "m/s", "eval_speed"),
+                _opt(capsize_speed, "m/s", "capsize_speed"),
+                _opt(max_speed, "m/s", "max_speed"),
+                speed_unit,
+            )
+        )
+
+    def show(self, units: Optional[str] = None) -> Dict[str, Any]:
+        """``bikestab show --format json``: the parameters as the file gives them."""
+        return _json.loads(self._b.show_json(units))
+
+    def convert(
+        self,
+        to: str,
+        front_cornering_stiffness: Optional[Quantity] = None,
+        rear_cornering_stiffness: Optional[Quantity] = None,
+        units: Optional[str] = None,
+    ) -> Dict[str, Any]:
+        """``bikestab convert --to TO``: ``{"to", "file", "losses"}``; ``file`` is the
+        converted bicycle file (``from_toml(result["file"])`` loads it)."""
+        return _json.loads(
+            self._b.convert_json(
+                to,
+                _opt(front_cornering_stiffness, "N/rad", "front_cornering_stiffness"),
+                _opt(rear_cornering_stiffness, "N/rad", "rear_cornering_stiffness"),
+                units,
+            )
+        )
+
+    # ------------------------------------------------------------ pictures
+
+    def plot(
+        self,
+        kind: str,
+        others: Iterable[Union["Bicycle", str]] = (),
+        model: Union[None, str, Sequence[str]] = None,
+        width: int = 1000,
+        height: int = 700,
+        speed_unit: Optional[str] = None,
+        from_: Optional[Quantity] = None,
+        to: Optional[Quantity] = None,
+        points: int = 400,
+        marks: Optional[Sequence[Quantity]] = None,
+        xlim: Optional[Sequence[float]] = None,
+        ylim: Optional[Sequence[float]] = None,
+        speeds: Optional[Sequence[Quantity]] = None,
+        output_variable: str = "steer",
+        fmin: Quantity = "0.01 Hz",
+        fmax: Quantity = "100 Hz",
+        input: str = "torque",
+        excitation: str = "step",
+        amplitude: Optional[Quantity] = None,
+        pulse_length: Quantity = "0.5 s",
+        duration: Quantity = "10 s",
+        samples: int = 1001,
+        rule: Optional[str] = None,
+        trail: str = "mechanical",
+        x: str = "trail",
+        x_range: str = "0.5 in..5 in",
+        x_steps: int = 40,
+        y: str = "head_angle",
+        y_range: str = "60 deg..80 deg",
+        y_steps: int = 40,
+        index: str = "stable-range-width",
+        contours: int = 6,
+        map_max_speed: Optional[Quantity] = None,
+    ) -> Svg:
+        """``bikestab plot KIND``: the picture as SVG text, which Jupyter shows.
+
+        ``kind``: root-locus, eigenvalues, bode, response, design-chart or map; the options
+        are the command line's (speeds in m/s or text with a unit; ``xlim``/``ylim`` as
+        ``(lo, hi)`` in 1/s; map ranges as text, ``"0.5 in..5 in"``).
+        """
+        def lim(v: Optional[Sequence[float]], name: str) -> Optional[str]:
+            if v is None:
+                return None
+            if isinstance(v, str):
+                return v
+            return ",".join(repr(float(x)) for x in v)
+
+        amp_unit = "N*m" if input == "torque" else "rad"
+        svg, _messages = self._b.plot_svg(
+            kind,
+            [_bicycle(o)._b for o in others],
+            _models(model),
+            int(width),
+            int(height),
+            speed_unit_=speed_unit,
+            from_=_opt(from_, "m/s", "from_"),
+            to=_opt(to, "m/s", "to"),
+            points=int(points),
+            marks=None if marks is None else [_text(m, "m/s", "marks") for m in marks],
+            xlim=lim(xlim, "xlim"),
+            ylim=lim(ylim, "ylim"),
+            speeds=None if speeds is None else [_text(s, "m/s", "speeds") for s in speeds],
+            output_variable=output_variable,
+            fmin=_text(fmin, "Hz", "fmin"),
+            fmax=_text(fmax, "Hz", "fmax"),
+            input=input,
+            excitation=excitation,
+            amplitude=_opt(amplitude, amp_unit, "amplitude"),
+            pulse_length=_text(pulse_length, "s", "pulse_length"),
+            duration=_text(duration, "s", "duration"),
+            samples=int(samples),
+            rule=rule,
+            trail=trail,
+            x=x,
+            x_range=x_range,
+            x_steps=int(x_steps),
+            y=y,
+            y_range=y_range,
+            y_steps=int(y_steps),
+            index=index,
+            contours=int(contours),
+            map_max_speed=_opt(map_max_speed, "m/s", "map_max_speed"),
+        )
+        return Svg(svg)
+
+
+def _bicycle(b: Union[Bicycle, str]) -> Bicycle:
+    if isinstance(b, Bicycle):
+        return b
+    if isinstance(b, str):
+        return load(b)
+    raise BikestabError(f"{b!r}: give a bikestab.Bicycle, a preset name or a path")
+
+
+# ---------------------------------------------------------------- making bicycles
+
+
+def presets() -> List[str]:
+    """The built-in bicycles (``bikestab presets``): Calspan Table 6, the section 2.5
+    variants, the benchmark."""
+    return list(_bikestab.presets())
+
+
+def load(path_or_preset: str) -> Bicycle:
+    """A bicycle file of any format the command line reads (Calspan, benchmark or geometry
+    TOML; BicycleParameters ``*Benchmark.txt`` or ``.yml``; JBike6 ``JBini_*.m``), or a
+    preset name (:func:`presets`)."""
+    import os
+
+    return Bicycle(_bikestab.load(os.fspath(path_or_preset)))
+
+
+def from_toml(text: str, label: str = "bicycle") -> Bicycle:
+    """A bicycle from the text of a TOML bicycle file (any of the three TOML
+    parameterisations); ``label`` names it in ``compare`` and messages."""
+    return Bicycle(_bikestab.from_text(text, f"{label}.toml"))
+
+
+def from_text(text: str, file_name: str) -> Bicycle:
+    """A bicycle from the text of a file of any format; ``file_name``'s extension decides
+    the format (``.toml``, ``.txt``, ``.yml``, ``.m``)."""
+    return Bicycle(_bikestab.from_text(text, file_name))
+
+
+def _nominal_std(value: Any, key: str) -> "tuple[float, float]":
+    """A float or an ``uncertainties`` number as (nominal value, standard deviation)."""
+    if hasattr(value, "nominal_value") and hasattr(value, "std_dev"):
+        return float(value.nominal_value), float(value.std_dev)
+    if isinstance(value, bool):
+        raise BikestabError(f"{key} = {value!r}: not a number")
+    try:
+        return float(value), 0.0
+    except (TypeError, ValueError):
+        raise BikestabError(f"{key} = {value!r}: not a number (SI) or a ufloat") from None
+
+
+def from_bicycleparameters(obj: Any, label: Optional[str] = None) -> Bicycle:
+    """A bicycle from BicycleParameters: a ``bicycleparameters.Bicycle`` (its
+    ``parameters['Benchmark']``) or that benchmark parameter dict itself.
+
+    Values are floats or ``uncertainties`` ufloats, SI, BicycleParameters' key names; the
+    nominal values are used and the standard deviations kept as :attr:`Bicycle.uncertainties`.
+    Keys BicycleParameters carries beyond the benchmark's (``yB``, flywheel ``D``, ...) are
+    read and ignored exactly as in its ``*Benchmark.txt`` files (its ``eig`` ignores them too);
+    an unknown key is an error.
+    """
+    if isinstance(obj, Mapping):
+        params = obj
+        name = label or "bicycleparameters"
+    else:
+        try:
+            params = obj.parameters["Benchmark"]
+        except (AttributeError, KeyError, TypeError):
+            raise BikestabError(
+                f"{type(obj).__name__}: not a BicycleParameters Bicycle with benchmark "
+                "parameters (bicycle.parameters['Benchmark']) nor a dict of them"
+            ) from None
+        name = label or str(getattr(obj, "bicycleName", "bicycleparameters"))
+    lines = []
+    for key, value in params.items():
+        nominal, std = _nominal_std(value, str(key))
+        if not (_math.isfinite(nominal) and _math.isfinite(std)):
+            raise BikestabError(f"{key} = {value!r}: not a finite number")
+        lines.append(f"{key} = {nominal!r}+/-{std!r}" if std else f"{key} = {nominal!r}")
+    return Bicycle(_bikestab.from_text("\n".join(lines) + "\n", f"{name}.txt"))

@@ -1,0 +1,146 @@
+"""Type stubs of bikestab (see __init__.py for the documentation of each)."""
+
+from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Union
+
+import numpy as np
+import numpy.typing as npt
+
+Quantity = Union[float, int, str]
+
+MODELS: tuple[str, str, str]
+MAX_SPEEDS: int
+
+class BikestabError(ValueError): ...
+
+class Svg(str):
+    def _repr_svg_(self) -> str: ...
+
+class Sweep:
+    model: str
+    speeds: npt.NDArray[np.float64]
+    eigenvalues: npt.NDArray[np.complex128]
+    modes: npt.NDArray[np.object_]
+    stable: npt.NDArray[np.bool_]
+    def __init__(
+        self,
+        model: str,
+        speeds: npt.NDArray[np.float64],
+        eigenvalues: npt.NDArray[np.complex128],
+        modes: npt.NDArray[np.object_],
+        stable: npt.NDArray[np.bool_],
+    ) -> None: ...
+    def __len__(self) -> int: ...
+    def of_mode(self, mode: str) -> npt.NDArray[np.complex128]: ...
+    def _repr_html_(self) -> str: ...
+
+class Bicycle:
+    @property
+    def name(self) -> str: ...
+    @property
+    def label(self) -> str: ...
+    @property
+    def parameterization(self) -> str: ...
+    @property
+    def default_model(self) -> str: ...
+    @property
+    def origin(self) -> str: ...
+    @property
+    def parameters(self) -> Dict[str, float]: ...
+    @property
+    def uncertainties(self) -> Dict[str, float]: ...
+    def order(self, model: Optional[str] = None) -> int: ...
+    def toml(self) -> str: ...
+    def with_(self, label: Optional[str] = None, **changes: Quantity) -> Bicycle: ...
+    def _repr_html_(self) -> str: ...
+    def eigenvalues(
+        self, speeds: npt.ArrayLike, model: Optional[str] = None
+    ) -> npt.NDArray[np.complex128]: ...
+    def sweep(self, speeds: npt.ArrayLike, model: Optional[str] = None) -> Sweep: ...
+    def roots(
+        self, speed: Quantity, model: Optional[str] = None, speed_unit: Optional[str] = None
+    ) -> Dict[str, Any]: ...
+    def indices(
+        self,
+        model: Optional[str] = None,
+        eval_speed: Optional[Quantity] = None,
+        capsize_speed: Optional[Quantity] = None,
+        max_speed: Optional[Quantity] = None,
+    ) -> Dict[str, Any]: ...
+    def gains(self, speed: Quantity, model: Optional[str] = None) -> Dict[str, Any]: ...
+    def tf(
+        self,
+        speed: Quantity,
+        input: str = "torque",
+        output: str = "steer",
+        model: Optional[str] = None,
+    ) -> Dict[str, Any]: ...
+    def simulate(
+        self,
+        speed: Quantity,
+        model: Optional[str] = None,
+        input: str = "torque",
+        excitation: str = "step",
+        amplitude: Optional[Quantity] = None,
+        pulse_length: Quantity = "0.5 s",
+        duration: Quantity = "10 s",
+        samples: int = 1001,
+    ) -> Dict[str, Any]: ...
+    def compare(
+        self,
+        others: Iterable[Union[Bicycle, str]] = (),
+        model: Union[None, str, Sequence[str]] = None,
+        eval_speed: Optional[Quantity] = None,
+        capsize_speed: Optional[Quantity] = None,
+        max_speed: Optional[Quantity] = None,
+        speed_unit: Optional[str] = None,
+    ) -> Dict[str, Any]: ...
+    def show(self, units: Optional[str] = None) -> Dict[str, Any]: ...
+    def convert(
+        self,
+        to: str,
+        front_cornering_stiffness: Optional[Quantity] = None,
+        rear_cornering_stiffness: Optional[Quantity] = None,
+        units: Optional[str] = None,
+    ) -> Dict[str, Any]: ...
+    def plot(
+        self,
+        kind: str,
+        others: Iterable[Union[Bicycle, str]] = (),
+        model: Union[None, str, Sequence[str]] = None,
+        width: int = 1000,
+        height: int = 700,
+        speed_unit: Optional[str] = None,
+        from_: Optional[Quantity] = None,
+        to: Optional[Quantity] = None,
+        points: int = 400,
+        marks: Optional[Sequence[Quantity]] = None,
+        xlim: Optional[Sequence[float]] = None,
+        ylim: Optional[Sequence[float]] = None,
+        speeds: Optional[Sequence[Quantity]] = None,
+        output_variable: str = "steer",
+        fmin: Quantity = "0.01 Hz",
+        fmax: Quantity = "100 Hz",
+        input: str = "torque",
+        excitation: str = "step",
+        amplitude: Optional[Quantity] = None,
+        pulse_length: Quantity = "0.5 s",
+        duration: Quantity = "10 s",
+        samples: int = 1001,
+        rule: Optional[str] = None,
+        trail: str = "mechanical",
+        x: str = "trail",
+        x_range: str = "0.5 in..5 in",
+        x_steps: int = 40,
+        y: str = "head_angle",
+        y_range: str = "60 deg..80 deg",
+        y_steps: int = 40,
+        index: str = "stable-range-width",
+        contours: int = 6,
+        map_max_speed: Optional[Quantity] = None,
+    ) -> Svg: ...
+
+def presets() -> List[str]: ...
+def load(path_or_preset: str) -> Bicycle: ...
+def from_toml(text: str, label: str = "bicycle") -> Bicycle: ...
+def from_text(text: str, file_name: str) -> Bicycle: ...
+def from_bicycleparameters(obj: Any, label: Optional[str] = None) -> Bicycle: ...

@@ -1,0 +1,1043 @@
+//! `bikestab._bikestab`: the Rust half of the Python package `bikestab`.
+//!
+//! A thin layer over `bikestab-analysis`: every method builds the analysis layer's request
+//! (SI, options as text with units, exactly as the command line does), calls its function
+//! and returns the result's JSON text (`export::json`, the CLI's `--format json`), which
+//! `bikestab/__init__.py` turns into a dict. Eigenvalues over many speeds come back as
+//! numpy arrays, computed with the GIL released. No physics here.
+//!
+//! Errors are the analysis layer's messages, raised as `bikestab.BikestabError` (a
+//! `ValueError`). Nothing here unwraps or indexes unchecked: a bad input is an error, never
+//! a panic across the boundary.
+//!
+//! A bicycle made from text (`from_toml`, `with_`, BicycleParameters objects) or read from a
+//! file is kept as a private copy in a temporary directory of its own, named as the user's
+//! file (so labels and file formats are the CLI's), and passed to the analysis layer by that
+//! path; messages show the user's name for it, never the temporary path. The copy lives as
+//! long as the Python object.
+
+use bikestab_analysis as an;
+use bikestab_analysis::options::{self, Speed};
+use bikestab_analysis::roots::Target;
+use bikestab_analysis::{SpeedUnit, Subject};
+use bikestab_input::units::Kind;
+use bikestab_input::{AnyBicycle, UnitSystem};
+use bikestab_model::calspan::{CalspanParameter, ParameterDimension};
+use bikestab_model::model::ModelId;
+use bikestab_model::rules::TrailKind;
+use bikestab_model::transfer::{Input, Output as Motion};
+use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray1};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyString};
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::Arc;
+
+pyo3::create_exception!(
+    bikestab,
+    BikestabError,
+    PyValueError,
+    "A bikestab analysis could not be done: the message names the option or key, the value, the unit and what is allowed (the command line's message)."
+);
+
+// ------------------------------------------------------------------ the bicycle
+
+/// A private copy of a bicycle file, removed with the bicycle.
+#[derive(Debug)]
+struct TempCopy {
+    dir: PathBuf,
+    path: String,
+}
+
+impl Drop for TempCopy {
+    fn drop(&mut self) {
+        // Best effort: a temporary directory that cannot be removed is the OS's to clean.
+        let _ = std::fs::remove_dir_all(&self.dir);
+    }
+}
+
+static COUNTER: AtomicU64 = AtomicU64::new(0);
+
+/// Writes `bytes` to a new temporary directory as `file_name`.
+fn temp_copy(file_name: &str, bytes: &[u8]) -> Result<TempCopy, String> {
+    let n = COUNTER.fetch_add(1, Ordering::Relaxed);
+    let dir = std::env::temp_dir().join(format!("bikestab-python-{}-{n}", std::process::id()));
+    std::fs::create_dir_all(&dir)
+        .map_err(|e| format!("cannot create a temporary directory {}: {e}", dir.display()))?;
+    let path = dir.join(file_name);
+    let copy = TempCopy {
+        dir,
+        path: path.to_string_lossy().into_owned(),
+    };
+    std::fs::write(&path, bytes)
+        .map_err(|e| format!("cannot write a temporary copy {}: {e}", path.display()))?;
+    Ok(copy)
+}
+
+/// A label safe as a file stem: letters, digits, `-`, `_`, `.`; at most 60 characters.
+fn file_stem(label: &str) -> String {
+    let s: String = label
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.') {
+                c
+            } else {
+                '-'
+            }
+        })
+        .take(60)
+        .collect();
+    let s = s.trim_matches('.').to_string();
+    if s.is_empty() {
+        "bicycle".to_string()
+    } else {
+        s
+    }
+}
+
+#[derive(Debug)]
+struct Inner {
+    subject: Subject,
+    /// What the analysis layer is given: a preset name or the private copy's path.
+    spec: String,
+    /// The user's name for it (a path as given, a preset, `label.toml`).
+    shown: String,
+    copy: Option<TempCopy>,
+}
+
+impl Inner {
+    /// `text` with the private copy's path replaced by the user's name for it.
+    fn clean(&self, text: &str) -> String {
+        match &self.copy {
+            Some(c) => text.replace(&c.path, &self.shown),
+            None => text.to_string(),
+        }
+    }
+
+    /// A bicycle from bytes in a file named `file_name` (the extension decides the
+    /// format); `shown` names it in messages.
+    fn from_bytes(bytes: &[u8], file_name: &str, shown: &str) -> PyResult<Inner> {
+        let copy = temp_copy(file_name, bytes).map_err(BikestabError::new_err)?;
+        let subject = Subject::load(&copy.path)
+            .map_err(|e| BikestabError::new_err(e.to_string().replace(&copy.path, shown)))?;
+        Ok(Inner {
+            subject,
+            spec: copy.path.clone(),
+            shown: shown.to_string(),
+            copy: Some(copy),
+        })
+    }
+}
+
+/// A bicycle: a loaded file, a preset or a variant (the Python class `bikestab.Bicycle`
+/// wraps it).
+#[pyclass(module = "bikestab._bikestab", name = "_Bicycle", frozen)]
+struct PyBicycle {
+    inner: Arc<Inner>,
+}
+
+/// Everything the user gave, cleaned of private paths, as a `BikestabError`.
+fn fail(bikes: &[&Inner], e: impl std::fmt::Display) -> PyErr {
+    let mut msg = e.to_string();
+    for b in bikes {
+        msg = b.clean(&msg);
+    }
+    BikestabError::new_err(msg)
+}
+
+fn model_id(name: Option<&str>) -> PyResult<Option<ModelId>> {
+    match name {
+        None => Ok(None),
+        Some(n) => ModelId::from_name(n).map(Some).ok_or_else(|| {
+            BikestabError::new_err(format!(
+                "model \"{n}\": not a model (allowed: calspan-reduced, calspan-full, whipple)"
+            ))
+        }),
+    }
+}
+
+fn speed_unit(name: Option<&str>) -> PyResult<Option<SpeedUnit>> {
+    match name {
+        None => Ok(None),
+        Some(n) => SpeedUnit::from_name(n).map(Some).ok_or_else(|| {
+            BikestabError::new_err(format!(
+                "speed_unit \"{n}\": not a speed unit (allowed: mph, km/h, m/s, ft/s)"
+            ))
+        }),
+    }
+}
+
+/// A keyword's value among named choices, or the error listing them.
+fn choice<T: Copy>(option: &str, value: &str, choices: &[(&str, T)]) -> PyResult<T> {
+    choices
+        .iter()
+        .find(|(n, _)| *n == value)
+        .map(|(_, t)| *t)
+        .ok_or_else(|| {
+            let names: Vec<&str> = choices.iter().map(|(n, _)| *n).collect();
+            BikestabError::new_err(format!(
+                "{option} \"{value}\": not allowed (allowed: {})",
+                names.join(", ")
+            ))
+        })
+}
+
+fn input_kind(value: &str) -> PyResult<Input> {
+    choice(
+        "input",
+        value,
+        &[("torque", Input::SteerTorque), ("lean", Input::RiderLean)],
+    )
+}
+
+fn motion(option: &str, value: &str) -> PyResult<Motion> {
+    choice(
+        option,
+        value,
+        &[
+            ("steer", Motion::Steer),
+            ("roll", Motion::Roll),
+            ("yaw", Motion::YawRate),
+            ("sideslip", Motion::Sideslip),
+        ],
+    )
+}
+
+fn units(value: Option<&str>) -> PyResult<Option<UnitSystem>> {
+    value
+        .map(|v| {
+            choice(
+                "units",
+                v,
+                &[
+                    ("imperial", UnitSystem::Imperial),
+                    ("metric", UnitSystem::Metric),
+                ],
+            )
+        })
+        .transpose()
+}
+
+/// The JSON text of an analysis result, cleaned of private paths.
+fn json<T: serde::Serialize>(bikes: &[&Inner], r: an::Result<T>) -> PyResult<String> {
+    let r = r.map_err(|e| fail(bikes, e))?;
+    let text = an::export::json(&r).map_err(|e| fail(bikes, e))?;
+    let mut text = text;
+    for b in bikes {
+        text = b.clean(&text);
+    }
+    Ok(text)
+}
+
+fn opt_speed(option: &str, text: Option<&str>) -> an::Result<Option<Speed>> {
+    text.map(|t| options::speed(option, t)).transpose()
+}
+
+/// Response options as the CLI's flags give them.
+#[derive(Clone, Debug)]
+struct ResponseArgs {
+    input: String,
+    excitation: String,
+    amplitude: Option<String>,
+    pulse_length: String,
+    duration: String,
+    samples: usize,
+}
+
+fn response_options(
+    a: &ResponseArgs,
+) -> PyResult<Result<an::simulate::ResponseOptions, an::Error>> {
+    use an::simulate::ExcitationKind as E;
+    let inp = input_kind(&a.input)?;
+    let excitation = choice(
+        "excitation",
+        &a.excitation,
+        &[
+            ("step", E::Step),
+            ("pulse", E::Pulse),
+            ("impulse", E::Impulse),
+        ],
+    )?;
+    let build = || -> an::Result<an::simulate::ResponseOptions> {
+        let amplitude = match &a.amplitude {
+            None => None,
+            Some(t) => {
+                let kind = if inp == Input::SteerTorque {
+                    Kind::Torque
+                } else {
+                    Kind::Angle
+                };
+                Some((options::quantity("amplitude", t, kind)?, t.clone()))
+            }
+        };
+        Ok(an::simulate::ResponseOptions {
+            input: inp,
+            excitation,
+            amplitude,
+            pulse_length: options::quantity("pulse_length", &a.pulse_length, Kind::Time)?,
+            duration: options::quantity("duration", &a.duration, Kind::Time)?,
+            samples: a.samples,
+        })
+    };
+    Ok(build())
+}
+
+/// The file keys of a Calspan bicycle that `parameters` lists (SI), in the file's order.
+const CALSPAN_PARAMETERS: [CalspanParameter; 17] = [
+    CalspanParameter::Wheelbase,
+    CalspanParameter::SteerAxisTilt,
+    CalspanParameter::Trail,
+    CalspanParameter::ForkCgOffset,
+    CalspanParameter::CgHeight,
+    CalspanParameter::CgAheadOfRearAxle,
+    CalspanParameter::WheelRadius,
+    CalspanParameter::FrontCorneringStiffness,
+    CalspanParameter::RearCorneringStiffness,
+    CalspanParameter::TotalMass,
+    CalspanParameter::ForkMass,
+    CalspanParameter::RollInertia,
+    CalspanParameter::YawInertia,
+    CalspanParameter::SteerInertia,
+    CalspanParameter::FrontSpinInertia,
+    CalspanParameter::RearSpinInertia,
+    CalspanParameter::SteerDamping,
+];
+
+/// The SI unit written after a bare number given for `key` of a bicycle file, if the key
+/// is a quantity the file knows.
+fn si_unit_of(any: &AnyBicycle, key: &str) -> Option<&'static str> {
+    match any {
+        AnyBicycle::Calspan(_) => {
+            if let Some(p) = CalspanParameter::from_name(key) {
+                return Some(match p.dimension() {
+                    ParameterDimension::Length => "m",
+                    ParameterDimension::Angle => "rad",
+                    ParameterDimension::Mass => "kg",
+                    ParameterDimension::CorneringStiffness => "N/rad",
+                    ParameterDimension::Inertia => "kg*m^2",
+                    ParameterDimension::Damping => "N*m*s",
+                    ParameterDimension::Ratio => "",
+                });
+            }
+            match key {
+                "total_weight" | "fork_weight" | "rider_upper_body_weight" => Some("N"),
+                "rider_upper_body_mass" => Some("kg"),
+                "rider_upper_body_cg_above_pivot" => Some("m"),
+                "gravity" => Some("m/s^2"),
+                _ => None,
+            }
+        }
+        AnyBicycle::Benchmark(_) => bikestab_input::benchmark::BENCHMARK_KEYS
+            .iter()
+            .find(|(k, _, _)| *k == key)
+            .map(|(_, kind, _)| kind.si_unit())
+            .or(match key {
+                "front_cornering_stiffness" | "rear_cornering_stiffness" => Some("N/rad"),
+                _ => None,
+            }),
+    }
+}
+
+/// A change asked by `with_`: text with a unit, or an SI number.
+enum Change {
+    Text(String),
+    Si(f64),
+}
+
+/// The bicycle file text with `changes` applied (keys as in the file; dotted keys reach
+/// into tables).
+fn rewrite(any: &AnyBicycle, changes: &[(String, Change)]) -> Result<String, String> {
+    let text = match any {
+        AnyBicycle::Calspan(b) => bikestab_input::to_toml(b, b.units),
+        AnyBicycle::Benchmark(b) => bikestab_input::benchmark_to_toml(b),
+    };
+    let mut table: toml::Table = text
+        .parse()
+        .map_err(|e| format!("cannot re-read the bicycle's own file: {e}"))?;
+    for (key, change) in changes {
+        let value = match change {
+            Change::Text(t) => t.clone(),
+            Change::Si(v) => {
+                if !v.is_finite() {
+                    return Err(format!("{key} = {v}: not a finite number"));
+                }
+                match si_unit_of(any, key) {
+                    Some("") | None => format!("{v:e}"),
+                    Some(u) => format!("{v:e} {u}"),
+                }
+            }
+        };
+        // One of a pair of aliases replaces the other (`head_angle` for `steer_axis_tilt`).
+        if let AnyBicycle::Calspan(_) = any {
+            for spec in bikestab_input::bicycle::KEYS {
+                if let Some(alias) = spec.alias {
+                    if key == spec.key || key == alias {
+                        table.remove(spec.key);
+                        table.remove(alias);
+                    }
+                }
+            }
+        }
+        let mut parts: Vec<&str> = key.split('.').collect();
+        let last = parts.pop().unwrap_or_default();
+        let mut t = &mut table;
+        for p in parts {
+            let entry = t
+                .entry(p.to_string())
+                .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+            t = match entry {
+                toml::Value::Table(inner) => inner,
+                _ => return Err(format!("{key}: `{p}` is not a table of the bicycle file")),
+            };
+        }
+        t.insert(last.to_string(), toml::Value::String(value));
+    }
+    toml::to_string(&table).map_err(|e| format!("cannot write the bicycle file: {e}"))
+}
+
+#[pymethods]
+impl PyBicycle {
+    /// The bicycle's name (its file's `name`).
+    #[getter]
+    fn name(&self) -> String {
+        self.inner.subject.name().to_string()
+    }
+
+    /// A short label: the preset name or the file's stem (columns of `compare`).
+    #[getter]
+    fn label(&self) -> String {
+        self.inner.subject.label()
+    }
+
+    /// `calspan` or `benchmark`.
+    #[getter]
+    fn parameterization(&self) -> &'static str {
+        match self.inner.subject.any {
+            AnyBicycle::Calspan(_) => "calspan",
+            AnyBicycle::Benchmark(_) => "benchmark",
+        }
+    }
+
+    /// The model used when none is asked for.
+    #[getter]
+    fn default_model(&self) -> &'static str {
+        self.inner.subject.default_model().name()
+    }
+
+    /// Where it came from, as the user named it.
+    #[getter]
+    fn origin(&self) -> String {
+        self.inner.shown.clone()
+    }
+
+    /// The order of a model: 6 for the Calspan models, 4 for Whipple.
+    fn order(&self, model: Option<&str>) -> PyResult<usize> {
+        let id = self.inner.subject.model_or_default(model_id(model)?);
+        let b = self
+            .inner
+            .subject
+            .build(id)
+            .map_err(|e| fail(&[&self.inner], e))?;
+        Ok(b.model.order())
+    }
+
+    /// The parameters as (key, SI value) pairs; file keys.
+    fn parameters(&self) -> Vec<(String, f64)> {
+        match &self.inner.subject.any {
+            AnyBicycle::Calspan(b) => {
+                let mut v: Vec<(String, f64)> = CALSPAN_PARAMETERS
+                    .iter()
+                    .map(|p| (p.name().to_string(), p.get(&b.bike)))
+                    .collect();
+                v.push(("gravity".to_string(), b.bike.gravity));
+                if let Some(r) = b.bike.rider_lean {
+                    v.push(("rider_upper_body_mass".to_string(), r.upper_body_mass));
+                    v.push((
+                        "rider_upper_body_cg_above_pivot".to_string(),
+                        r.cg_above_pivot,
+                    ));
+                }
+                v
+            }
+            AnyBicycle::Benchmark(b) => {
+                let mut v: Vec<(String, f64)> = b
+                    .bike
+                    .named()
+                    .iter()
+                    .map(|(k, x)| (k.to_string(), *x))
+                    .collect();
+                if let Some((f, r)) = b.cornering_stiffness {
+                    v.push(("front_cornering_stiffness".to_string(), f));
+                    v.push(("rear_cornering_stiffness".to_string(), r));
+                }
+                v
+            }
+        }
+    }
+
+    /// One-sigma uncertainties by key (SI), where the file gave them.
+    fn uncertainties(&self) -> Vec<(String, f64)> {
+        match &self.inner.subject.any {
+            AnyBicycle::Calspan(_) => Vec::new(),
+            AnyBicycle::Benchmark(b) => b
+                .uncertainties
+                .iter()
+                .map(|(k, s)| (k.to_string(), *s))
+                .collect(),
+        }
+    }
+
+    /// A copy with `changes` applied: each value text with a unit, or an SI float.
+    #[pyo3(signature = (changes, label=None))]
+    fn with_(&self, changes: &Bound<'_, PyDict>, label: Option<&str>) -> PyResult<PyBicycle> {
+        let mut list = Vec::new();
+        for (k, v) in changes.iter() {
+            let key: String = k.extract()?;
+            let change = if let Ok(s) = v.cast::<PyString>() {
+                Change::Text(s.to_cow()?.into_owned())
+            } else if v.is_instance_of::<pyo3::types::PyBool>() {
+                return Err(BikestabError::new_err(format!(
+                    "{key} = {v}: give a number (SI) or text with a unit, not a bool"
+                )));
+            } else {
+                match v.extract::<f64>() {
+                    Ok(x) => Change::Si(x),
+                    Err(_) => {
+                        return Err(BikestabError::new_err(format!(
+                            "{key} = {v}: give a number (SI) or text with a unit such as \"2 in\""
+                        )))
+                    }
+                }
+            };
+            list.push((key, change));
+        }
+        let text = rewrite(&self.inner.subject.any, &list).map_err(BikestabError::new_err)?;
+        let stem = file_stem(label.unwrap_or(&format!("{}-variant", self.label())));
+        let file = format!("{stem}.toml");
+        Ok(PyBicycle {
+            inner: Arc::new(Inner::from_bytes(text.as_bytes(), &file, &file)?),
+        })
+    }
+
+    /// The bicycle's file text in its own parameterisation (TOML), as `show --format toml`.
+    fn toml(&self) -> String {
+        match &self.inner.subject.any {
+            AnyBicycle::Calspan(b) => bikestab_input::to_toml(b, b.units),
+            AnyBicycle::Benchmark(b) => bikestab_input::benchmark_to_toml(b),
+        }
+    }
+
+    /// Roots at every speed (m/s): a complex128 array (len(speeds), n), column k = track k.
+    #[pyo3(signature = (speeds, model=None))]
+    fn eigenvalues<'py>(
+        &self,
+        py: Python<'py>,
+        speeds: PyReadonlyArray1<'py, f64>,
+        model: Option<&str>,
+    ) -> PyResult<Bound<'py, numpy::PyArray2<num_complex::Complex64>>> {
+        let v: Vec<f64> = speeds.as_array().iter().copied().collect();
+        let id = self.inner.subject.model_or_default(model_id(model)?);
+        let inner = self.inner.clone();
+        let (n, flat) = py
+            .detach(
+                move || -> an::Result<(usize, Vec<num_complex::Complex64>)> {
+                    let b = inner.subject.build(id)?;
+                    let n = b.model.order();
+                    Ok((n, an::roots::eigenvalues_at(&b.model, &v)?))
+                },
+            )
+            .map_err(|e| fail(&[&self.inner], e))?;
+        let rows = flat.len() / n.max(1);
+        PyArray1::from_vec(py, flat).reshape([rows, n])
+    }
+
+    /// Labelled roots at every speed: (eigenvalues (N, n) by track, mode keys (N × n, by
+    /// track, row-major), stable (N)).
+    #[pyo3(signature = (speeds, model=None))]
+    #[allow(clippy::type_complexity)]
+    fn sweep<'py>(
+        &self,
+        py: Python<'py>,
+        speeds: PyReadonlyArray1<'py, f64>,
+        model: Option<&str>,
+    ) -> PyResult<(
+        Bound<'py, numpy::PyArray2<num_complex::Complex64>>,
+        Vec<String>,
+        Vec<bool>,
+        String,
+    )> {
+        let v: Vec<f64> = speeds.as_array().iter().copied().collect();
+        let id = self.inner.subject.model_or_default(model_id(model)?);
+        let inner = self.inner.clone();
+        type Swept = (usize, Vec<num_complex::Complex64>, Vec<String>, Vec<bool>);
+        let (n, flat, modes, stable) = py
+            .detach(move || -> an::Result<Swept> {
+                let b = inner.subject.build(id)?;
+                let n = b.model.order();
+                let rows = an::roots::sweep_at(&b.model, &v)?;
+                let mut flat = vec![num_complex::Complex64::new(0.0, 0.0); rows.len() * n];
+                let mut modes = vec![String::new(); rows.len() * n];
+                let mut stable = Vec::with_capacity(rows.len());
+                for (i, r) in rows.iter().enumerate() {
+                    stable.push(r.is_stable());
+                    for root in &r.roots {
+                        let k = i * n + root.track;
+                        if root.track < n {
+                            if let (Some(z), Some(m)) = (flat.get_mut(k), modes.get_mut(k)) {
+                                *z = root.value;
+                                *m = root.mode.key_for(id).to_string();
+                            }
+                        }
+                    }
+                }
+                Ok((n, flat, modes, stable))
+            })
+            .map_err(|e| fail(&[&self.inner], e))?;
+        let rows = flat.len() / n.max(1);
+        Ok((
+            PyArray1::from_vec(py, flat).reshape([rows, n])?,
+            modes,
+            stable,
+            id.name().to_string(),
+        ))
+    }
+
+    /// `bikestab show --format json`.
+    #[pyo3(signature = (units_=None))]
+    fn show_json(&self, units_: Option<&str>) -> PyResult<String> {
+        let req = an::bicycles::ShowRequest {
+            bike: self.inner.spec.clone(),
+            units: units(units_)?,
+        };
+        json(&[&self.inner], an::bicycles::show(&req))
+    }
+
+    /// `bikestab roots --format json`.
+    #[pyo3(signature = (speed, model=None, speed_unit_=None))]
+    fn roots_json(
+        &self,
+        speed: &str,
+        model: Option<&str>,
+        speed_unit_: Option<&str>,
+    ) -> PyResult<String> {
+        let target = self.target(model, speed_unit_)?;
+        let r = options::speed("speed", speed)
+            .and_then(|speed| an::roots::roots(&an::roots::RootsRequest { target, speed }));
+        json(&[&self.inner], r)
+    }
+
+    /// `bikestab indices --format json`.
+    #[pyo3(signature = (model=None, eval_speed=None, capsize_speed=None, max_speed=None))]
+    fn indices_json(
+        &self,
+        model: Option<&str>,
+        eval_speed: Option<&str>,
+        capsize_speed: Option<&str>,
+        max_speed: Option<&str>,
+    ) -> PyResult<String> {
+        let target = self.target(model, None)?;
+        let r = index_options(eval_speed, capsize_speed, max_speed).and_then(|options| {
+            an::indices::indices(&an::indices::IndicesRequest { target, options })
+        });
+        json(&[&self.inner], r)
+    }
+
+    /// `bikestab gains --format json`.
+    #[pyo3(signature = (speed, model=None))]
+    fn gains_json(&self, speed: &str, model: Option<&str>) -> PyResult<String> {
+        let target = self.target(model, None)?;
+        let r = options::speed("speed", speed)
+            .and_then(|speed| an::gains::gains(&an::gains::GainsRequest { target, speed }));
+        json(&[&self.inner], r)
+    }
+
+    /// `bikestab tf --format json`.
+    #[pyo3(signature = (speed, input="torque", output="steer", model=None))]
+    fn tf_json(
+        &self,
+        speed: &str,
+        input: &str,
+        output: &str,
+        model: Option<&str>,
+    ) -> PyResult<String> {
+        let target = self.target(model, None)?;
+        let input = input_kind(input)?;
+        let output = motion("output", output)?;
+        let r = options::speed("speed", speed).and_then(|speed| {
+            an::tf::tf(&an::tf::TfRequest {
+                target,
+                speed,
+                input,
+                output,
+            })
+        });
+        json(&[&self.inner], r)
+    }
+
+    /// `bikestab simulate --format json`.
+    #[pyo3(signature = (speed, model=None, input="torque", excitation="step", amplitude=None,
+        pulse_length="0.5 s", duration="10 s", samples=1001))]
+    #[allow(clippy::too_many_arguments)]
+    fn simulate_json(
+        &self,
+        speed: &str,
+        model: Option<&str>,
+        input: &str,
+        excitation: &str,
+        amplitude: Option<String>,
+        pulse_length: &str,
+        duration: &str,
+        samples: usize,
+    ) -> PyResult<String> {
+        let target = self.target(model, None)?;
+        let response = response_options(&ResponseArgs {
+            input: input.to_string(),
+            excitation: excitation.to_string(),
+            amplitude,
+            pulse_length: pulse_length.to_string(),
+            duration: duration.to_string(),
+            samples,
+        })?;
+        let r = response.and_then(|response| {
+            options::speed("speed", speed).and_then(|speed| {
+                an::simulate::simulate(&an::simulate::SimulateRequest {
+                    target,
+                    speed,
+                    response,
+                })
+            })
+        });
+        json(&[&self.inner], r)
+    }
+
+    /// `bikestab compare --format json`: this bicycle first, then `others`.
+    #[pyo3(signature = (others, models, eval_speed=None, capsize_speed=None, max_speed=None, speed_unit_=None))]
+    fn compare_json(
+        &self,
+        others: Vec<PyRef<'_, PyBicycle>>,
+        models: Vec<String>,
+        eval_speed: Option<&str>,
+        capsize_speed: Option<&str>,
+        max_speed: Option<&str>,
+        speed_unit_: Option<&str>,
+    ) -> PyResult<String> {
+        let mut all: Vec<Arc<Inner>> = vec![self.inner.clone()];
+        all.extend(others.iter().map(|o| o.inner.clone()));
+        let models = models
+            .iter()
+            .map(|m| model_id(Some(m)).map(|x| x.unwrap_or(ModelId::Whipple)))
+            .collect::<PyResult<Vec<_>>>()?;
+        let unit = speed_unit(speed_unit_)?;
+        let refs: Vec<&Inner> = all.iter().map(|a| a.as_ref()).collect();
+        let r = index_options(eval_speed, capsize_speed, max_speed).and_then(|options| {
+            an::indices::compare(&an::indices::CompareRequest {
+                bikes: all.iter().map(|a| a.spec.clone()).collect(),
+                models,
+                options,
+                speed_unit: unit,
+                layout: an::indices::CompareLayout::Columns,
+            })
+        });
+        json(&refs, r)
+    }
+
+    /// `bikestab convert`: the result (`to`, `file`, `losses`) as JSON.
+    #[pyo3(signature = (to, front_cornering_stiffness=None, rear_cornering_stiffness=None, units_=None))]
+    fn convert_json(
+        &self,
+        to: &str,
+        front_cornering_stiffness: Option<&str>,
+        rear_cornering_stiffness: Option<&str>,
+        units_: Option<&str>,
+    ) -> PyResult<String> {
+        use an::convert::ConvertTo as C;
+        let to = choice(
+            "to",
+            to,
+            &[
+                ("calspan", C::Calspan),
+                ("benchmark", C::Benchmark),
+                ("geometry", C::Geometry),
+                ("jbike6", C::Jbike6),
+            ],
+        )?;
+        let units = units(units_)?;
+        let cs = |option: &str, t: Option<&str>| {
+            t.map(|t| options::cornering_stiffness(option, t))
+                .transpose()
+        };
+        let r = cs("front_cornering_stiffness", front_cornering_stiffness).and_then(|f| {
+            let r = cs("rear_cornering_stiffness", rear_cornering_stiffness)?;
+            let cornering_stiffness = match (f, r) {
+                (Some(f), Some(r)) => Some((f, r)),
+                (None, None) => None,
+                _ => return Err(an::Error::Unsupported(
+                    "give both front_cornering_stiffness and rear_cornering_stiffness, or neither"
+                        .to_string(),
+                )),
+            };
+            an::convert::convert(&an::convert::ConvertRequest {
+                bike: self.inner.spec.clone(),
+                to,
+                cornering_stiffness,
+                units,
+            })
+        });
+        json(&[&self.inner], r)
+    }
+
+    /// `bikestab plot KIND … -o x.svg`: the SVG text and the messages the CLI prints.
+    #[pyo3(signature = (kind, others, models, width, height, speed_unit_=None, from_=None,
+        to=None, points=400, marks=None, xlim=None, ylim=None, speeds=None,
+        output_variable="steer", fmin="0.01 Hz", fmax="100 Hz", input="torque",
+        excitation="step", amplitude=None, pulse_length="0.5 s", duration="10 s",
+        samples=1001, rule=None, trail="mechanical", x="trail", x_range="0.5 in..5 in",
+        x_steps=40, y="head_angle", y_range="60 deg..80 deg", y_steps=40,
+        index="stable-range-width", contours=6, map_max_speed=None))]
+    #[allow(clippy::too_many_arguments)]
+    fn plot_svg(
+        &self,
+        py: Python<'_>,
+        kind: &str,
+        others: Vec<PyRef<'_, PyBicycle>>,
+        models: Vec<String>,
+        width: u32,
+        height: u32,
+        speed_unit_: Option<&str>,
+        from_: Option<&str>,
+        to: Option<&str>,
+        points: u64,
+        marks: Option<Vec<String>>,
+        xlim: Option<&str>,
+        ylim: Option<&str>,
+        speeds: Option<Vec<String>>,
+        output_variable: &str,
+        fmin: &str,
+        fmax: &str,
+        input: &str,
+        excitation: &str,
+        amplitude: Option<String>,
+        pulse_length: &str,
+        duration: &str,
+        samples: usize,
+        rule: Option<PathBuf>,
+        trail: &str,
+        x: &str,
+        x_range: &str,
+        x_steps: usize,
+        y: &str,
+        y_range: &str,
+        y_steps: usize,
+        index: &str,
+        contours: usize,
+        map_max_speed: Option<&str>,
+    ) -> PyResult<(String, Vec<String>)> {
+        use an::plots::PlotKind as K;
+        let kind = choice(
+            "kind",
+            kind,
+            &[
+                ("root-locus", K::RootLocus),
+                ("eigenvalues", K::Eigenvalues),
+                ("bode", K::Bode),
+                ("response", K::Response),
+                ("design-chart", K::DesignChart),
+                ("map", K::Map),
+            ],
+        )?;
+        if !(200..=8000).contains(&width) || !(200..=8000).contains(&height) {
+            return Err(BikestabError::new_err(format!(
+                "width {width} height {height}: each must be from 200 to 8000 px"
+            )));
+        }
+        let mut all: Vec<Arc<Inner>> = vec![self.inner.clone()];
+        all.extend(others.iter().map(|o| o.inner.clone()));
+        let models = models
+            .iter()
+            .map(|m| model_id(Some(m)).map(|x| x.unwrap_or(ModelId::Whipple)))
+            .collect::<PyResult<Vec<_>>>()?;
+        let unit = speed_unit(speed_unit_)?;
+        let output_variable = motion("output_variable", output_variable)?;
+        let trail = choice(
+            "trail",
+            trail,
+            &[
+                ("mechanical", TrailKind::Mechanical),
+                ("ground", TrailKind::Ground),
+            ],
+        )?;
+        let response = response_options(&ResponseArgs {
+            input: input.to_string(),
+            excitation: excitation.to_string(),
+            amplitude,
+            pulse_length: pulse_length.to_string(),
+            duration: duration.to_string(),
+            samples,
+        })?;
+        let build = || -> an::Result<an::plots::PlotRequest> {
+            Ok(an::plots::PlotRequest {
+                kind,
+                bikes: all.iter().map(|a| a.spec.clone()).collect(),
+                models,
+                speed_unit: unit,
+                from: opt_speed("from_", from_)?,
+                to: opt_speed("to", to)?,
+                points,
+                marks: marks
+                    .as_ref()
+                    .map(|m| options::speeds("marks", m))
+                    .transpose()?,
+                xlim: xlim.map(|t| options::view("xlim", t)).transpose()?,
+                ylim: ylim.map(|t| options::view("ylim", t)).transpose()?,
+                speeds: speeds
+                    .as_ref()
+                    .map(|s| options::speeds("speeds", s))
+                    .transpose()?,
+                output_variable,
+                frequency_range: (
+                    options::quantity("fmin", fmin, Kind::Frequency)?,
+                    options::quantity("fmax", fmax, Kind::Frequency)?,
+                ),
+                response: response?,
+                rule: rule.as_ref().map(|p| an::plots::read_rule(p)).transpose()?,
+                trail,
+                map: an::plots::MapOptions {
+                    x: x.to_string(),
+                    x_range: x_range.to_string(),
+                    x_steps,
+                    y: y.to_string(),
+                    y_range: y_range.to_string(),
+                    y_steps,
+                    index: an::plots::index_kind(index)?,
+                    contours,
+                    map_max_speed: opt_speed("map_max_speed", map_max_speed)?,
+                },
+            })
+        };
+        let refs: Vec<&Inner> = all.iter().map(|a| a.as_ref()).collect();
+        let req = build().map_err(|e| fail(&refs, e))?;
+        let r = py
+            .detach(|| -> an::Result<(String, Vec<String>)> {
+                let r = an::plots::plot(&req, None)?;
+                let svg = bikestab_plot::render_svg(&r.figure, width, height)?;
+                Ok((svg, r.messages))
+            })
+            .map_err(|e| fail(&refs, e))?;
+        let mut svg = r.0;
+        let mut messages = r.1;
+        for b in &refs {
+            svg = b.clean(&svg);
+            messages = messages.iter().map(|m| b.clean(m)).collect();
+        }
+        Ok((svg, messages))
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "Bicycle({:?}, {} parameterisation, from {})",
+            self.inner.subject.name(),
+            self.parameterization(),
+            self.inner.shown
+        )
+    }
+}
+
+impl PyBicycle {
+    fn target(&self, model: Option<&str>, unit: Option<&str>) -> PyResult<Target> {
+        Ok(Target {
+            bike: self.inner.spec.clone(),
+            model: model_id(model)?,
+            speed_unit: speed_unit(unit)?,
+        })
+    }
+}
+
+fn index_options(
+    eval_speed: Option<&str>,
+    capsize_speed: Option<&str>,
+    max_speed: Option<&str>,
+) -> an::Result<an::indices::IndexOptions> {
+    Ok(an::indices::IndexOptions {
+        eval_speed: opt_speed("eval_speed", eval_speed)?,
+        capsize_speed: opt_speed("capsize_speed", capsize_speed)?,
+        max_speed: opt_speed("max_speed", max_speed)?,
+    })
+}
+
+// ------------------------------------------------------------------ module functions
+
+/// The preset names (`bikestab presets`).
+#[pyfunction]
+fn presets() -> PyResult<Vec<String>> {
+    let r = an::bicycles::presets().map_err(|e| BikestabError::new_err(e.to_string()))?;
+    Ok(r.presets.into_iter().map(|p| p.preset).collect())
+}
+
+/// `bikestab presets --format json`.
+#[pyfunction]
+fn presets_json() -> PyResult<String> {
+    json(&[], an::bicycles::presets())
+}
+
+/// A bicycle file of any format the CLI reads, or a preset name.
+#[pyfunction]
+fn load(spec: &str) -> PyResult<PyBicycle> {
+    let path = std::path::Path::new(spec);
+    let inner = if path.is_file() {
+        // A snapshot: the bicycle does not change when the file is edited later.
+        let bytes = std::fs::read(path)
+            .map_err(|e| BikestabError::new_err(format!("{spec}: cannot read the file: {e}")))?;
+        let name = path
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_else(|| "bicycle.toml".to_string());
+        Inner::from_bytes(&bytes, &name, spec)?
+    } else {
+        let subject = Subject::load(spec).map_err(|e| BikestabError::new_err(e.to_string()))?;
+        Inner {
+            subject,
+            spec: spec.to_string(),
+            shown: spec.to_string(),
+            copy: None,
+        }
+    };
+    Ok(PyBicycle {
+        inner: Arc::new(inner),
+    })
+}
+
+/// A bicycle from the text of a file; `file_name`'s extension decides the format
+/// (`.toml`, BicycleParameters `.txt`/`.yml`, JBike6 `.m`).
+#[pyfunction]
+fn from_text(text: &str, file_name: &str) -> PyResult<PyBicycle> {
+    let name = match std::path::Path::new(file_name).extension() {
+        Some(ext) => format!(
+            "{}.{}",
+            file_stem(
+                &std::path::Path::new(file_name)
+                    .file_stem()
+                    .map(|s| s.to_string_lossy().into_owned())
+                    .unwrap_or_default()
+            ),
+            file_stem(&ext.to_string_lossy())
+        ),
+        None => format!("{}.toml", file_stem(file_name)),
+    };
+    Ok(PyBicycle {
+        inner: Arc::new(Inner::from_bytes(text.as_bytes(), &name, &name)?),
+    })
+}
+
+/// The Python module `bikestab._bikestab`.
+#[pymodule]
+fn _bikestab(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("BikestabError", m.py().get_type::<BikestabError>())?;
+    m.add_class::<PyBicycle>()?;
+    m.add_function(wrap_pyfunction!(presets, m)?)?;
+    m.add_function(wrap_pyfunction!(presets_json, m)?)?;
+    m.add_function(wrap_pyfunction!(load, m)?)?;
+    m.add_function(wrap_pyfunction!(from_text, m)?)?;
+    m.add("MAX_SPEEDS", an::roots::MAX_SPEEDS)?;
+    Ok(())
+}

@@ -1,0 +1,218 @@
+"""The Python API: loading, variants, errors, plots, and the same JSON as the CLI."""
+
+from __future__ import annotations
+
+import json
+import re
+import shutil
+
+import numpy as np
+import pytest
+
+import bikestab
+
+
+def test_presets_and_load():
+    names = bikestab.presets()
+    # The CLI's `presets` list (benchmark-geometry loads too, but is not listed there).
+    for n in ("baseline", "short-trail", "benchmark"):
+        assert n in names
+    assert bikestab.load("benchmark-geometry").parameterization == "benchmark"
+    for n in names:
+        b = bikestab.load(n)
+        assert b.label == n
+        assert b.order() == (4 if b.parameterization == "benchmark" else 6)
+
+
+def test_eigenvalue_shapes_per_model():
+    base = bikestab.load("baseline")
+    v = np.linspace(0.5, 15.0, 30)
+    assert base.eigenvalues(v).shape == (30, 6)
+    assert base.eigenvalues(v, model="calspan-full").shape == (30, 6)
+    bench = bikestab.load("benchmark")
+    assert bench.eigenvalues(v).shape == (30, 4)
+    assert bench.eigenvalues(v, model="calspan-reduced").shape == (30, 6)
+    # A scalar is one speed; a list, a tuple and an int array are all array-likes.
+    assert bench.eigenvalues(5.0).shape == (1, 4)
+    np.testing.assert_array_equal(bench.eigenvalues([1, 2, 3]), bench.eigenvalues(np.array([1.0, 2.0, 3.0])))
+    assert bench.eigenvalues([]).shape == (0, 4)
+
+
+def test_eigenvalues_agree_with_roots_json():
+    # The same Tracker computes both: the roots of `roots` at a speed are a row of
+    # `eigenvalues` at that speed (as sets; to 1e-12 relative, the solver's accuracy,
+    # since the row's path from the anchor speed differs).
+    bike = bikestab.load("baseline")
+    r = bike.roots("12 mph")
+    row = bike.eigenvalues([12 * 0.44704])[0]
+    for root in r["roots"]:
+        z = complex(root["re"], root["im"])
+        assert min(abs(row - z)) <= 1e-12 * max(abs(z), 1.0)
+
+
+def test_errors_are_bikestab_errors_with_the_message():
+    assert issubclass(bikestab.BikestabError, ValueError)
+    with pytest.raises(bikestab.BikestabError, match="nope"):
+        bikestab.load("nope")
+    bench = bikestab.load("benchmark")
+    with pytest.raises(bikestab.BikestabError, match=r"speeds\[1\]"):
+        bench.eigenvalues([1.0, -2.0])
+    with pytest.raises(bikestab.BikestabError, match=r"speeds\[0\]"):
+        bench.eigenvalues([float("nan")])
+    with pytest.raises(bikestab.BikestabError, match=r"speeds\[2\]"):
+        bench.eigenvalues([1.0, 2.0, 1e6])
+    with pytest.raises(bikestab.BikestabError, match="1-D"):
+        bench.eigenvalues(np.ones((2, 2)))
+    with pytest.raises(bikestab.BikestabError, match="not a model"):
+        bench.eigenvalues([1.0], model="nonsense")
+    # The Calspan models are singular at rest; the message is the model's.
+    with pytest.raises(bikestab.BikestabError):
+        bikestab.load("baseline").eigenvalues([0.0])
+    with pytest.raises(bikestab.BikestabError, match="whipple"):
+        bikestab.load("baseline").indices(model="whipple")
+    with pytest.raises(bikestab.BikestabError, match="speed"):
+        bench.roots("12 parsecs")
+    with pytest.raises(bikestab.BikestabError, match="output"):
+        bench.tf(5.0, output="pitch")
+    with pytest.raises(bikestab.BikestabError, match="kind"):
+        bench.plot("pie")
+
+
+def test_from_toml_and_its_errors_name_the_label():
+    text = bikestab.load("baseline").toml()
+    b = bikestab.from_toml(text, label="mine")
+    assert b.label == "mine" and b.origin == "mine.toml"
+    np.testing.assert_array_equal(b.eigenvalues([5.0]), bikestab.load("baseline").eigenvalues([5.0]))
+    bad = re.sub(r'(?m)^trail = ".*"$', 'trail = "3 parsec"', text)
+    assert bad != text
+    with pytest.raises(bikestab.BikestabError) as e:
+        bikestab.from_toml(bad, label="mine")
+    assert "mine.toml" in str(e.value) and "bikestab-python" not in str(e.value)
+
+
+def test_with_changes_by_text_or_si():
+    base = bikestab.load("baseline")
+    a = base.with_(trail="2 in")
+    b = base.with_(trail=0.0508)
+    # 2 in is 0.0508 m exactly (0.0254 m per inch by definition, doubled exactly).
+    assert a.parameters["trail"] == 0.0508 == b.parameters["trail"]
+    np.testing.assert_array_equal(a.eigenvalues([5.0, 7.0]), b.eigenvalues([5.0, 7.0]))
+    assert a.indices()["stable_speed_range_m_per_s"] != base.indices()["stable_speed_range_m_per_s"]
+    # Aliases replace each other: head_angle for steer_axis_tilt.
+    h = base.with_(head_angle="74 deg")
+    assert h.parameters["steer_axis_tilt"] == pytest.approx(np.radians(16.0), rel=1e-15)
+    # Unknown keys are the file's error, with the nearest key.
+    with pytest.raises(bikestab.BikestabError, match="trail"):
+        base.with_(trial="2 in")
+    with pytest.raises(bikestab.BikestabError, match="finite"):
+        base.with_(trail=float("inf"))
+    with pytest.raises(bikestab.BikestabError):
+        base.with_(trail=True)
+
+
+@pytest.mark.parametrize("preset", ["baseline", "benchmark", "benchmark-geometry"])
+def test_parameters_round_trip_exactly(preset):
+    # Parameters are written back as shortest round-trip decimals in SI units, which read
+    # back as the same doubles: the variant's roots are bit-for-bit the bicycle's.
+    b = bikestab.load(preset)
+    p = b.parameters
+    assert all(isinstance(x, float) for x in p.values())
+    again = b.with_(**p)
+    assert again.parameters == p
+    v = np.linspace(0.5, 10.0, 20)
+    np.testing.assert_array_equal(again.eigenvalues(v), b.eigenvalues(v))
+
+
+def test_benchmark_variant_by_bicycleparameters_key():
+    bench = bikestab.load("benchmark")
+    c = bench.with_(c=0.1, mB="90 kg")
+    assert c.parameters["c"] == 0.1 and c.parameters["mB"] == 90.0
+    assert c.indices()["weave_speed_m_per_s"] != bench.indices()["weave_speed_m_per_s"]
+
+
+def test_snapshot_of_a_file(tmp_path):
+    p = tmp_path / "mine.toml"
+    p.write_text(bikestab.load("baseline").toml())
+    b = bikestab.load(str(p))
+    before = b.eigenvalues([5.0])
+    p.write_text("garbage")
+    np.testing.assert_array_equal(b.eigenvalues([5.0]), before)
+    assert b.label == "mine"
+
+
+def test_plots_are_svg():
+    base = bikestab.load("baseline")
+    for kind in ("root-locus", "eigenvalues", "bode", "response", "design-chart"):
+        svg = base.plot(kind, width=400, height=300)
+        assert isinstance(svg, str) and svg._repr_svg_() == svg
+        assert "<svg" in svg and svg.rstrip().endswith("</svg>")
+    m = base.plot("map", x_steps=3, y_steps=3, width=400, height=300)
+    assert "<svg" in m
+    locus = bikestab.load("benchmark").plot("root-locus", others=["benchmark-geometry"], model="whipple")
+    assert "<svg" in locus
+
+
+def test_repr_html():
+    b = bikestab.load("benchmark")
+    assert "Benchmark" in b._repr_html_()
+    s = b.sweep(np.linspace(1, 9, 9))
+    assert "Sweep" in s._repr_html_()
+
+
+def test_convert_gives_a_loadable_file():
+    r = bikestab.load("benchmark").convert("calspan")
+    assert set(r) >= {"to", "file", "losses"}
+    b = bikestab.from_toml(r["file"], label="converted")
+    assert b.parameterization == "calspan"
+
+
+# ------------------------------------------------------------------ same JSON as the CLI
+
+
+@pytest.mark.parametrize(
+    "args, call",
+    [
+        (["indices", "baseline"], lambda: bikestab.load("baseline").indices()),
+        (["indices", "benchmark"], lambda: bikestab.load("benchmark").indices()),
+        (
+            ["indices", "benchmark", "--model", "calspan-full", "--eval-speed", "5 m/s"],
+            lambda: bikestab.load("benchmark").indices(model="calspan-full", eval_speed=5.0),
+        ),
+        (["roots", "baseline", "--speed", "12 mph"], lambda: bikestab.load("baseline").roots("12 mph")),
+        (["roots", "benchmark", "--speed", "5 m/s"], lambda: bikestab.load("benchmark").roots(5.0)),
+        (["gains", "baseline", "--speed", "10 mph"], lambda: bikestab.load("baseline").gains("10 mph")),
+        (
+            ["tf", "baseline", "--speed", "12 mph", "--model", "calspan-full", "--input", "lean", "--output", "roll"],
+            lambda: bikestab.load("baseline").tf("12 mph", input="lean", output="roll", model="calspan-full"),
+        ),
+        (
+            ["simulate", "baseline", "--speed", "14 mph", "--model", "calspan-full", "--samples", "101"],
+            lambda: bikestab.load("baseline").simulate("14 mph", model="calspan-full", samples=101),
+        ),
+        (
+            ["compare", "baseline", "short-trail", "long-trail"],
+            lambda: bikestab.load("baseline").compare(["short-trail", bikestab.load("long-trail")]),
+        ),
+        (
+            ["compare", "benchmark", "--model", "whipple,calspan-full"],
+            lambda: bikestab.load("benchmark").compare(model=["whipple", "calspan-full"]),
+        ),
+        (["show", "benchmark"], lambda: bikestab.load("benchmark").show()),
+    ],
+)
+def test_same_json_as_the_cli(cli, args, call):
+    want = json.loads(cli(*args, "--format", "json"))
+    assert call() == want
+
+
+def test_same_json_as_the_cli_for_files(cli, tmp_path, shared):
+    src = shared / "data" / "bicycleparameters" / "BrowserBenchmark.txt"
+    path = tmp_path / "BrowserBenchmark.txt"
+    shutil.copy(src, path)
+    want = json.loads(cli("indices", str(path), "--format", "json"))
+    assert bikestab.load(str(path)).indices() == want
+    # A variant is a file the CLI reads too: same JSON for the same file.
+    v = bikestab.load("baseline").with_(trail="2 in", label="two-inch")
+    f = tmp_path / "two-inch.toml"
+    f.write_text(v.toml())
+    assert json.loads(cli("indices", str(f), "--format", "json")) == v.indices()
