@@ -1,0 +1,116 @@
+//! `roots::eigenvalues_at` (the unlabelled fast path) against `roots::sweep_at` (the
+//! tracker with its labels): the same roots in the same tracks, bit for bit, on every
+//! preset in every model it has, for sorted, reversed, shuffled and sparse speeds and
+//! speeds through rest; and the speed checks.
+
+use bikestab_analysis::roots::{check_speeds, eigenvalues_at, sweep_at, MAX_SPEEDS};
+use bikestab_analysis::Subject;
+use bikestab_model::model::{Model, ModelId};
+use num_complex::Complex64;
+
+fn by_track(model: &Model, speeds: &[f64]) -> Vec<Complex64> {
+    let n = model.order();
+    let mut out = vec![Complex64::new(f64::NAN, f64::NAN); speeds.len() * n];
+    for (i, r) in sweep_at(model, speeds).unwrap().iter().enumerate() {
+        assert_eq!(r.roots.len(), n);
+        for root in &r.roots {
+            out[i * n + root.track] = root.value;
+        }
+    }
+    assert!(
+        out.iter().all(|z| z.re.is_finite()),
+        "every track filled once"
+    );
+    out
+}
+
+fn models() -> Vec<(String, Model)> {
+    let mut v = Vec::new();
+    for preset in [
+        "baseline",
+        "short-trail",
+        "low-spin-inertia",
+        "benchmark",
+        "benchmark-geometry",
+    ] {
+        let s = Subject::load(preset).unwrap();
+        for id in [
+            ModelId::CalspanReduced,
+            ModelId::CalspanFull,
+            ModelId::Whipple,
+        ] {
+            if let Ok(b) = s.build(id) {
+                v.push((format!("{preset} {}", id.name()), b.model));
+            }
+        }
+    }
+    v
+}
+
+/// A fixed pseudo-random permutation (no dependency on a random crate).
+fn shuffled(v: &[f64]) -> Vec<f64> {
+    let mut out = v.to_vec();
+    let mut x: u64 = 0x9E37_79B9_7F4A_7C15;
+    for i in (1..out.len()).rev() {
+        x ^= x << 13;
+        x ^= x >> 7;
+        x ^= x << 17;
+        out.swap(i, (x % (i as u64 + 1)) as usize);
+    }
+    out
+}
+
+#[test]
+fn the_fast_path_is_the_tracker_bit_for_bit() {
+    // 0.025 to 15 m/s: below about 1.2 m/s the steps exceed the tracker's 2 % and it
+    // inserts its own, above it every speed is one step.
+    let fine: Vec<f64> = (1..=600).map(|k| 0.025 * k as f64).collect();
+    let sparse = vec![0.3, 25.0, 1.0, 8.0, 0.05, 40.0];
+    let mut reversed = fine.clone();
+    reversed.reverse();
+    let grids = [fine.clone(), reversed, shuffled(&fine), sparse];
+    for (name, m) in models() {
+        for g in &grids {
+            let fast = eigenvalues_at(&m, g).unwrap();
+            let slow = by_track(&m, g);
+            // Bit for bit: the same solver through the same steps, the same matching.
+            assert!(
+                fast.iter().zip(&slow).all(|(a, b)| a == b),
+                "{name}: eigenvalues_at differs from sweep_at"
+            );
+        }
+    }
+}
+
+#[test]
+fn through_rest_for_whipple() {
+    let m = Subject::load("benchmark")
+        .unwrap()
+        .build(ModelId::Whipple)
+        .unwrap()
+        .model;
+    let v = [0.0, 3.0, 0.0, 0.0, 10.0, 0.0];
+    assert_eq!(eigenvalues_at(&m, &v).unwrap(), by_track(&m, &v));
+}
+
+#[test]
+fn speeds_are_checked_by_element() {
+    let m = Subject::load("baseline")
+        .unwrap()
+        .build(ModelId::CalspanReduced)
+        .unwrap()
+        .model;
+    let e = eigenvalues_at(&m, &[1.0, f64::NAN])
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("speeds[1]"), "{e}");
+    let e = eigenvalues_at(&m, &[1.0, 2.0, -1.0])
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("speeds[2]"), "{e}");
+    // Zero is refused by the Calspan models (singular at rest), in their words.
+    assert!(eigenvalues_at(&m, &[0.0]).is_err());
+    assert!(eigenvalues_at(&m, &[]).unwrap().is_empty());
+    assert!(check_speeds(&vec![1.0; MAX_SPEEDS + 1]).is_err());
+    assert!(check_speeds(&[0.0, 1000.0]).is_ok());
+}
