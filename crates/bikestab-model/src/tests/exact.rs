@@ -46,6 +46,11 @@ fn compare(model: &Model, settings: &IndexSettings) -> (StabilityIndices, Stabil
         agree("window high", a.hi, b.hi, AGREE);
     }
     assert_eq!(e.stable_intervals.len(), g.stable_intervals.len());
+    // The maps' fast path gives the same windows, bit for bit.
+    assert_eq!(
+        crate::boundaries::stable_windows(model, settings.min_speed, settings.max_speed).unwrap(),
+        e.stable_speed_windows
+    );
     agree("weave", e.weave_speed, g.weave_speed, AGREE);
     agree("capsize", e.capsize_speed, g.capsize_speed, AGREE);
     assert_eq!(e.capsize_crossing_mode, g.capsize_crossing_mode, "{name}");
@@ -63,9 +68,36 @@ fn compare(model: &Model, settings: &IndexSettings) -> (StabilityIndices, Stabil
     // Both bifurcations are Newton solutions of the same system to its rounding floor.
     let bif = |i: &StabilityIndices| i.oscillatory_bifurcation.map(|b| b.speed);
     agree("bifurcation", bif(&e), bif(&g), AGREE);
-    // Evaluated the same way by both: identical.
-    assert_eq!(e.oscillatory_at_eval, g.oscillatory_at_eval);
-    assert_eq!(e.capsize_time_constant, g.capsize_time_constant);
+    // The same residual-checked solve of the same polynomial, reached from different warm
+    // starts (the exact method reads the evaluation speeds off its one tracked pass): simple
+    // roots agree to rounding, 1e-12 relative.
+    let (a, b) = (
+        e.oscillatory_at_eval.unwrap(),
+        g.oscillatory_at_eval.unwrap(),
+    );
+    assert_eq!(a.mode, b.mode);
+    assert!(
+        (a.root - b.root).norm() <= 1e-12 * b.root.norm(),
+        "{a:?} {b:?}"
+    );
+    agree(
+        "frequency",
+        Some(a.natural_frequency_hz),
+        Some(b.natural_frequency_hz),
+        1e-12,
+    );
+    agree(
+        "damping",
+        Some(a.damping_ratio),
+        Some(b.damping_ratio),
+        1e-12,
+    );
+    agree(
+        "capsize tau",
+        e.capsize_time_constant,
+        g.capsize_time_constant,
+        1e-12,
+    );
     assert_eq!(e.inversion_speed, g.inversion_speed);
     assert_eq!(e.vg_speed, g.vg_speed);
     // Free-control speeds: the grid method bisects a sign change to the settings'
@@ -88,7 +120,11 @@ fn compare(model: &Model, settings: &IndexSettings) -> (StabilityIndices, Stabil
 #[test]
 fn exact_and_grid_methods_agree_on_every_preset_and_the_benchmark() {
     let settings = IndexSettings::default();
-    for bike in configurations() {
+    // The eight configurations, and the benchmark bicycle converted to Calspan parameters
+    // (default cornering stiffnesses), in both Calspan models.
+    let converted = crate::whipple::to_calspan(&WhippleBicycle::BENCHMARK, None, None);
+    let calspan_bikes = configurations().into_iter().chain([converted.bike]);
+    for bike in calspan_bikes {
         for id in ModelId::CALSPAN {
             compare(&Model::new(id, bike).unwrap(), &settings);
         }
@@ -202,4 +238,27 @@ fn every_window_is_reported_in_order_with_an_open_top() {
     for w in b.segments.windows(2) {
         assert_eq!(w[0].hi, w[1].lo);
     }
+}
+
+#[test]
+fn a_hurwitz_zero_with_no_root_on_the_axis_is_rejected() {
+    // Configuration 2 (trail 1 in), reduced model: Δ₅ vanishes near 0.75 m/s because two
+    // real roots are ±3.27 there (Orlando: Δ_{n−1} ∝ Π(λ_i + λ_j)), not because a pair
+    // crosses. The zero is kept as a non-crossing, and stability does not change across it.
+    let bike = configurations()[1];
+    let model = Model::new(ModelId::CalspanReduced, bike).unwrap();
+    let b = stability_boundaries(&model, 0.1 * MPH, 100.0 * MPH).unwrap();
+    assert_eq!(b.non_crossings.len(), 1, "{:?}", b.non_crossings);
+    let n = b.non_crossings[0];
+    assert!((n.speed - 0.7547).abs() < 1e-3, "{}", n.speed);
+    let (p, q) = n.roots;
+    assert!(p.im == 0.0 && q.im == 0.0);
+    // The two roots sum to zero to rounding (1e-12 of their size).
+    assert!((p + q).norm() <= 1e-12 * (p.norm() + q.norm()), "{p} {q}");
+    assert!(b.crossings.iter().all(|c| c.speed != n.speed));
+    let k = b.segments.iter().position(|s| s.hi == n.speed).unwrap();
+    assert_eq!(
+        b.segments[k].unstable_roots,
+        b.segments[k + 1].unstable_roots
+    );
 }
