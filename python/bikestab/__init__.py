@@ -21,6 +21,7 @@ whose message is the command line's.
 from __future__ import annotations
 
 import json as _json
+import os
 import math as _math
 from dataclasses import dataclass as _dataclass
 from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Union
@@ -339,6 +340,72 @@ class Bicycle:
                 _opt(capsize_speed, "m/s", "capsize_speed"),
                 _opt(max_speed, "m/s", "max_speed"),
                 speed_unit,
+            )
+        )
+
+    def modes(self, speed: Quantity, model: Optional[str] = None) -> Dict[str, Any]:
+        """``bikestab modes --format json``: each mode's eigenvalue and shape at one speed."""
+        return _json.loads(self._b.modes_json(_text(speed, "m/s", "speed"), model))
+
+    def check(
+        self,
+        criteria: Union[None, str, "os.PathLike[str]"] = None,
+        model: Optional[str] = None,
+        criteria_text: Optional[str] = None,
+    ) -> Dict[str, Any]:
+        """``bikestab check --format json``: the verdict (``"pass"``) on acceptance criteria,
+        each with its margin and source. ``criteria`` is a criteria file's path, or give its
+        TOML as ``criteria_text``; default bikestab's set (``bikestab check
+        --print-default-criteria``)."""
+        import os
+
+        path = None if criteria is None else os.fspath(criteria)
+        return _json.loads(self._b.check_json(model, path, criteria_text))
+
+    def sensitivity(
+        self,
+        model: Optional[str] = None,
+        index: Optional[str] = None,
+        eval_speed: Optional[Quantity] = None,
+        capsize_speed: Optional[Quantity] = None,
+        max_speed: Optional[Quantity] = None,
+    ) -> Dict[str, Any]:
+        """``bikestab sensitivity --format json``: elasticities of the indices (or of one
+        ``index``) to each parameter."""
+        return _json.loads(
+            self._b.sensitivity_json(
+                model,
+                index,
+                _opt(eval_speed, "m/s", "eval_speed"),
+                _opt(capsize_speed, "m/s", "capsize_speed"),
+                _opt(max_speed, "m/s", "max_speed"),
+            )
+        )
+
+    def uncertainty(
+        self,
+        sigmas: Optional[Mapping[str, Quantity]] = None,
+        samples: int = 1000,
+        seed: int = 1,
+        model: Optional[str] = None,
+        eval_speed: Optional[Quantity] = None,
+        capsize_speed: Optional[Quantity] = None,
+        max_speed: Optional[Quantity] = None,
+    ) -> Dict[str, Any]:
+        """``bikestab uncertainty --format json``: the indices' spread from the parameters'
+        uncertainties — the file's own (BicycleParameters' standard deviations) and
+        ``sigmas`` (key → σ, text with a unit or SI) — first order and by ``samples`` Monte
+        Carlo draws (0: first order only) from ``seed``."""
+        pairs = [(str(k), v if isinstance(v, str) else _text(v, "", str(k))) for k, v in (sigmas or {}).items()]
+        return _json.loads(
+            self._b.uncertainty_json(
+                pairs,
+                int(samples),
+                int(seed),
+                model,
+                _opt(eval_speed, "m/s", "eval_speed"),
+                _opt(capsize_speed, "m/s", "capsize_speed"),
+                _opt(max_speed, "m/s", "max_speed"),
             )
         )
 

@@ -1,5 +1,6 @@
 """Type stubs of bikestab (see __init__.py for the documentation of each)."""
 
+import os
 from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Union
 
 import numpy as np
@@ -93,6 +94,31 @@ class Bicycle:
         capsize_speed: Optional[Quantity] = None,
         max_speed: Optional[Quantity] = None,
         speed_unit: Optional[str] = None,
+    ) -> Dict[str, Any]: ...
+    def modes(self, speed: Quantity, model: Optional[str] = None) -> Dict[str, Any]: ...
+    def check(
+        self,
+        criteria: Union[None, str, os.PathLike[str]] = None,
+        model: Optional[str] = None,
+        criteria_text: Optional[str] = None,
+    ) -> Dict[str, Any]: ...
+    def sensitivity(
+        self,
+        model: Optional[str] = None,
+        index: Optional[str] = None,
+        eval_speed: Optional[Quantity] = None,
+        capsize_speed: Optional[Quantity] = None,
+        max_speed: Optional[Quantity] = None,
+    ) -> Dict[str, Any]: ...
+    def uncertainty(
+        self,
+        sigmas: Optional[Mapping[str, Quantity]] = None,
+        samples: int = 1000,
+        seed: int = 1,
+        model: Optional[str] = None,
+        eval_speed: Optional[Quantity] = None,
+        capsize_speed: Optional[Quantity] = None,
+        max_speed: Optional[Quantity] = None,
     ) -> Dict[str, Any]: ...
     def show(self, units: Optional[str] = None) -> Dict[str, Any]: ...
     def convert(

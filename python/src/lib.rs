@@ -711,6 +711,87 @@ impl PyBicycle {
         json(&[&self.inner], r)
     }
 
+    /// `bikestab modes --format json`: the mode shapes at one speed.
+    #[pyo3(signature = (speed, model=None))]
+    fn modes_json(&self, speed: &str, model: Option<&str>) -> PyResult<String> {
+        let target = self.target(model, None)?;
+        let r = options::speed("speed", speed)
+            .and_then(|speed| an::modes::modes(&an::modes::ModesRequest { target, speed }));
+        json(&[&self.inner], r)
+    }
+
+    /// `bikestab check --format json`: the verdict on acceptance criteria (a criteria file's
+    /// path, or its text, or the default set).
+    #[pyo3(signature = (model=None, criteria_path=None, criteria_text=None))]
+    fn check_json(
+        &self,
+        model: Option<&str>,
+        criteria_path: Option<PathBuf>,
+        criteria_text: Option<&str>,
+    ) -> PyResult<String> {
+        let target = self.target(model, None)?;
+        let criteria = match (criteria_path, criteria_text) {
+            (Some(p), _) => Some(an::check::read_criteria(&p)),
+            (None, Some(t)) => Some(an::check::parse_criteria(t, "criteria")),
+            (None, None) => None,
+        };
+        let r = criteria
+            .transpose()
+            .and_then(|criteria| an::check::check(&an::check::CheckRequest { target, criteria }));
+        json(&[&self.inner], r)
+    }
+
+    /// `bikestab sensitivity --format json`: elasticities of the indices to each parameter.
+    #[pyo3(signature = (model=None, index=None, eval_speed=None, capsize_speed=None, max_speed=None))]
+    fn sensitivity_json(
+        &self,
+        model: Option<&str>,
+        index: Option<String>,
+        eval_speed: Option<&str>,
+        capsize_speed: Option<&str>,
+        max_speed: Option<&str>,
+    ) -> PyResult<String> {
+        let target = self.target(model, None)?;
+        let r = index_options(eval_speed, capsize_speed, max_speed).and_then(|options| {
+            an::sensitivity::sensitivity(&an::sensitivity::SensitivityRequest {
+                target,
+                options,
+                index,
+            })
+        });
+        json(&[&self.inner], r)
+    }
+
+    /// `bikestab uncertainty --format json`: the indices' spread from the parameters'
+    /// uncertainties (the file's, and `sigmas` as (key, σ with its unit)).
+    #[pyo3(signature = (sigmas, samples=1000, seed=1, model=None, eval_speed=None, capsize_speed=None, max_speed=None))]
+    #[allow(clippy::too_many_arguments)]
+    fn uncertainty_json(
+        &self,
+        py: Python<'_>,
+        sigmas: Vec<(String, String)>,
+        samples: usize,
+        seed: u64,
+        model: Option<&str>,
+        eval_speed: Option<&str>,
+        capsize_speed: Option<&str>,
+        max_speed: Option<&str>,
+    ) -> PyResult<String> {
+        let target = self.target(model, None)?;
+        let r = index_options(eval_speed, capsize_speed, max_speed).and_then(|options| {
+            py.detach(|| {
+                an::uncertainty::uncertainty(&an::uncertainty::UncertaintyRequest {
+                    target,
+                    options,
+                    sigmas,
+                    samples,
+                    seed,
+                })
+            })
+        });
+        json(&[&self.inner], r)
+    }
+
     /// `bikestab compare --format json`: this bicycle first, then `others`.
     #[pyo3(signature = (others, models, eval_speed=None, capsize_speed=None, max_speed=None, speed_unit_=None))]
     fn compare_json(

@@ -41,12 +41,12 @@ def cli():
     if exe is None:
         pytest.skip("the bikestab binary is not built (cargo build -p bikestab-cli); set BIKESTAB_BIN")
 
-    def run(*args: str) -> str:
+    def run(*args: str, ok_codes=(0,)) -> str:
         env = dict(os.environ, RUST_BACKTRACE="0")
         r = subprocess.run(
             [str(exe), *args], capture_output=True, text=True, timeout=120, env=env
         )
-        assert r.returncode == 0, f"bikestab {' '.join(args)} failed: {r.stderr}"
+        assert r.returncode in ok_codes, f"bikestab {' '.join(args)} failed: {r.stderr}"
         return r.stdout
 
     return run

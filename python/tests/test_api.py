@@ -198,11 +198,34 @@ def test_convert_gives_a_loadable_file():
             lambda: bikestab.load("benchmark").compare(model=["whipple", "calspan-full"]),
         ),
         (["show", "benchmark"], lambda: bikestab.load("benchmark").show()),
+        (
+            ["modes", "baseline", "--speed", "12 mph", "--model", "calspan-full"],
+            lambda: bikestab.load("baseline").modes("12 mph", model="calspan-full"),
+        ),
+        (["modes", "benchmark", "--speed", "5 m/s"], lambda: bikestab.load("benchmark").modes(5.0)),
+        (["check", "baseline"], lambda: bikestab.load("baseline").check()),
+        (["check", "benchmark"], lambda: bikestab.load("benchmark").check()),
+        (["sensitivity", "benchmark"], lambda: bikestab.load("benchmark").sensitivity()),
+        (
+            ["uncertainty", "baseline", "--sigma", "trail=2 mm", "--samples", "40", "--seed", "3"],
+            lambda: bikestab.load("baseline").uncertainty({"trail": "2 mm"}, samples=40, seed=3),
+        ),
     ],
 )
 def test_same_json_as_the_cli(cli, args, call):
-    want = json.loads(cli(*args, "--format", "json"))
+    # `check` exits 1 when a criterion fails; its JSON is printed all the same.
+    want = json.loads(cli(*args, "--format", "json", ok_codes=(0, 1) if args[0] == "check" else (0,)))
     assert call() == want
+
+
+def test_check_with_criteria_text_and_file(tmp_path):
+    base = bikestab.load("baseline")
+    default = base.check()
+    assert isinstance(default["pass"], bool)
+    with pytest.raises(bikestab.BikestabError):
+        base.check(criteria_text="this is not toml [")
+    with pytest.raises(bikestab.BikestabError, match="nowhere"):
+        base.check(criteria=tmp_path / "nowhere.toml")
 
 
 def test_same_json_as_the_cli_for_files(cli, tmp_path, shared):

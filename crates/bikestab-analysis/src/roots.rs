@@ -657,16 +657,8 @@ pub fn sweep_at(model: &bikestab_model::model::Model, speeds: &[f64]) -> Result<
 /// `speeds.len() × model.order()` array: row `i` holds the roots at `speeds[i]`, and
 /// column `k` is continuity track `k` of [`Tracker`] (the same root followed through every
 /// speed, as `track` in [`RootInfo`]), so each column is a smooth curve against speed.
-/// The speeds are checked by [`check_speeds`]; every root is checked finite.
-///
-/// The result is bit for bit the roots and tracks of [`sweep_at`] (a test holds it to
-/// that on every preset and model), computed without labelling modes: the roots come from the same
-/// [`RootFollower`](bikestab_model::model::RootFollower) driven through the same speed
-/// steps as [`Tracker::advance_to`] (at most [`MAX_STEP_RATIO`] apart, through
-/// [`ANCHOR_SPEED`] to reach rest), and tracks move by the same nearest-root matching;
-/// only the lineage bookkeeping, the mode labels and a vector per speed are left out.
-/// Should the start not line up with [`Tracker::new`]'s, or a root not be finite, the
-/// answer (or the error) is [`sweep_at`]'s.
+/// The same numbers, bit for bit, as [`sweep_at`], without keeping a labelled row per
+/// speed. The speeds are checked by [`check_speeds`]; every root is checked finite.
 pub fn eigenvalues_at(
     model: &bikestab_model::model::Model,
     speeds: &[f64],
@@ -674,207 +666,33 @@ pub fn eigenvalues_at(
     check_speeds(speeds)?;
     let n = model.order();
     let mut out = vec![num_complex::Complex64::new(0.0, 0.0); speeds.len() * n];
-    if let Some(mut f) = Follow::new(model)? {
-        let mut whole = true;
-        for (row, &v) in out.chunks_exact_mut(n.max(1)).zip(speeds) {
-            f.advance_to(v)?;
-            if !f.write(row) {
-                whole = false;
-                break;
-            }
-        }
-        if whole {
-            return Ok(out);
-        }
-    }
-    // The labelled path: the same numbers, or the error that explains why not.
-    let rows = sweep_at(model, speeds)?;
-    for (row, r) in out.chunks_exact_mut(n.max(1)).zip(&rows) {
-        if r.roots.len() != n {
-            return Err(Error::Unsupported(format!(
-                "{} roots at {} m/s where the model has order {n}",
-                r.roots.len(),
-                r.speed
-            )));
-        }
-        for root in &r.roots {
-            match row.get_mut(root.track) {
-                Some(slot) => *slot = root.value,
-                None => {
-                    return Err(Error::Unsupported(format!(
-                        "root track {} at {} m/s is outside 0..{n}",
-                        root.track, r.speed
-                    )))
-                }
-            }
-        }
+    let mut t = Tracker::new(model)?;
+    for (row, &v) in out.chunks_exact_mut(n.max(1)).zip(speeds) {
+        let r = t.advance_to(v)?;
+        write_row(&r, row)?;
     }
     Ok(out)
 }
 
-use bikestab_model::modes::{ANCHOR_SPEED, MAX_STEP_RATIO};
-
-/// [`Tracker`]'s root following without its labels: the roots in the solver's order and
-/// the track of each.
-struct Follow {
-    model: bikestab_model::model::Model,
-    follower: bikestab_model::model::RootFollower,
-    speed: f64,
-    roots: bikestab_model::roots::Roots,
-    track: [usize; 8],
-}
-
-impl Follow {
-    /// Starts where [`Tracker::new`] starts, with its tracks; `None` if they cannot be
-    /// matched exactly (the caller then uses the tracker itself).
-    fn new(model: &bikestab_model::model::Model) -> Result<Option<Follow>> {
-        let labelled = Tracker::new(model)?.current();
-        let roots = model.roots(ANCHOR_SPEED)?;
-        let z = roots.as_slice();
-        if z.len() != labelled.roots.len() || z.len() > 8 {
-            return Ok(None);
-        }
-        let mut track = [0usize; 8];
-        let mut used = [false; 8];
-        for (i, zi) in z.iter().enumerate() {
-            let found = labelled
-                .roots
-                .iter()
-                .enumerate()
-                .find(|(j, r)| !used[*j] && r.value == *zi);
-            match found {
-                Some((j, r)) => {
-                    used[j] = true;
-                    track[i] = r.track;
-                }
-                None => return Ok(None),
-            }
-        }
-        Ok(Some(Follow {
-            model: *model,
-            follower: bikestab_model::model::RootFollower::with_start(model, ANCHOR_SPEED, roots),
-            speed: ANCHOR_SPEED,
-            roots,
-            track,
-        }))
+/// The roots of `r` into `row`, the root of track `k` to column `k`; checked finite.
+fn write_row(r: &ModalRoots, row: &mut [num_complex::Complex64]) -> Result<()> {
+    check_finite(r)?;
+    let n = row.len();
+    if r.roots.len() != n {
+        return Err(Error::Unsupported(format!(
+            "{} roots at {} m/s where the model has order {n}",
+            r.roots.len(),
+            r.speed
+        )));
     }
-
-    /// [`Tracker::advance_to`]'s steps.
-    fn advance_to(&mut self, v: f64) -> Result<()> {
-        self.model.check_speed(v)?;
-        if v == 0.0 {
-            self.advance_to(1e-3 * ANCHOR_SPEED)?;
-            return self.step(0.0);
-        }
-        if self.speed == 0.0 {
-            self.step(1e-3 * ANCHOR_SPEED)?;
-        }
-        let ratio = v / self.speed;
-        // A ratio well inside the step limit is one step (the logarithm would say so too).
-        let steps = if (1.0 / 1.0199..=1.0199).contains(&ratio) {
-            1
-        } else {
-            let steps = (ratio.ln().abs() / MAX_STEP_RATIO.ln()).ceil().max(1.0);
-            // Bounded as the tracker's: a finite positive v gives finitely many steps.
-            steps.min(1.0e6) as usize
-        };
-        let start = self.speed;
-        for k in 1..=steps {
-            let vk = if k == steps {
-                v
-            } else {
-                start * ratio.powf(k as f64 / steps as f64)
-            };
-            self.step(vk)?;
-        }
-        Ok(())
+    for root in &r.roots {
+        let slot = row.get_mut(root.track).ok_or_else(|| {
+            Error::Unsupported(format!(
+                "root track {} at {} m/s is outside 0..{n}",
+                root.track, r.speed
+            ))
+        })?;
+        *slot = root.value;
     }
-
-    fn step(&mut self, v: f64) -> Result<()> {
-        let new = self.follower.next(v)?;
-        let perm = match_nearest(self.roots.as_slice(), new.as_slice());
-        let mut track = [0usize; 8];
-        for (i, &j) in perm.iter().enumerate().take(new.len()) {
-            track[j] = self.track[i];
-        }
-        self.roots = new;
-        self.track = track;
-        self.speed = v;
-        Ok(())
-    }
-
-    /// The current roots into `row` by track; false if a root is not finite or a track
-    /// falls outside the row.
-    fn write(&self, row: &mut [num_complex::Complex64]) -> bool {
-        let z = self.roots.as_slice();
-        if z.len() != row.len() {
-            return false;
-        }
-        for (zi, &t) in z.iter().zip(&self.track) {
-            if !(zi.re.is_finite() && zi.im.is_finite()) {
-                return false;
-            }
-            match row.get_mut(t) {
-                Some(slot) => *slot = *zi,
-                None => return false,
-            }
-        }
-        true
-    }
-}
-
-/// The tracker's matching: each old root to its nearest new root (the first of equals),
-/// or, when two old roots claim one new root, the permutation of least total distance
-/// (the first found, in the same order of enumeration, with the same distances).
-fn match_nearest(old: &[num_complex::Complex64], new: &[num_complex::Complex64]) -> [usize; 8] {
-    let n = old.len().min(new.len()).min(8);
-    let mut perm = [0usize; 8];
-    let mut taken = [false; 8];
-    let mut ok = true;
-    for i in 0..n {
-        // Squared distances: the same nearest root as the tracker's distances (short of
-        // two distances equal to the last bit), without a square root per pair. The first
-        // of equals wins, as with `min_by`.
-        let mut j = 0;
-        let mut dj = (new[0] - old[i]).norm_sqr();
-        for (a, z) in new.iter().enumerate().take(n).skip(1) {
-            let d = (z - old[i]).norm_sqr();
-            if d.total_cmp(&dj) == std::cmp::Ordering::Less {
-                j = a;
-                dj = d;
-            }
-        }
-        if taken[j] {
-            ok = false;
-            break;
-        }
-        taken[j] = true;
-        perm[i] = j;
-    }
-    if ok {
-        return perm;
-    }
-    let mut best = f64::INFINITY;
-    let mut cur: Vec<usize> = (0..n).collect();
-    permute(&mut cur, 0, &mut |p| {
-        let cost: f64 = (0..n).map(|i| (new[p[i]] - old[i]).norm()).sum();
-        if cost < best {
-            best = cost;
-            perm[..n].copy_from_slice(p);
-        }
-    });
-    perm
-}
-
-/// Every permutation of `a[k..]`, in the tracker's order (bounded: n ≤ 8, 40,320 at most).
-fn permute(a: &mut [usize], k: usize, f: &mut dyn FnMut(&[usize])) {
-    if k == a.len() {
-        f(a);
-        return;
-    }
-    for i in k..a.len() {
-        a.swap(k, i);
-        permute(a, k + 1, f);
-        a.swap(k, i);
-    }
+    Ok(())
 }

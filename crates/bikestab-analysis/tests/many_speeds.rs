@@ -1,7 +1,7 @@
-//! `roots::eigenvalues_at` (the unlabelled fast path) against `roots::sweep_at` (the
-//! tracker with its labels): the same roots in the same tracks, bit for bit, on every
-//! preset in every model it has, for sorted, reversed, shuffled and sparse speeds and
-//! speeds through rest; and the speed checks.
+//! `roots::eigenvalues_at` (roots by track) against `roots::sweep_at` (the labelled rows):
+//! the same roots in the same tracks, bit for bit, on every preset in every model it has,
+//! for sorted, reversed, shuffled and sparse speeds and speeds through rest; and the speed
+//! checks.
 
 use bikestab_analysis::roots::{check_speeds, eigenvalues_at, sweep_at, MAX_SPEEDS};
 use bikestab_analysis::Subject;
@@ -61,7 +61,7 @@ fn shuffled(v: &[f64]) -> Vec<f64> {
 }
 
 #[test]
-fn the_fast_path_is_the_tracker_bit_for_bit() {
+fn columns_are_the_trackers_tracks_bit_for_bit() {
     // 0.025 to 15 m/s: below about 1.2 m/s the steps exceed the tracker's 2 % and it
     // inserts its own, above it every speed is one step.
     let fine: Vec<f64> = (1..=600).map(|k| 0.025 * k as f64).collect();
@@ -73,7 +73,7 @@ fn the_fast_path_is_the_tracker_bit_for_bit() {
         for g in &grids {
             let fast = eigenvalues_at(&m, g).unwrap();
             let slow = by_track(&m, g);
-            // Bit for bit: the same solver through the same steps, the same matching.
+            // Bit for bit: the same tracker, only the layout differs.
             assert!(
                 fast.iter().zip(&slow).all(|(a, b)| a == b),
                 "{name}: eigenvalues_at differs from sweep_at"
