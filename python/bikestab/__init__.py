@@ -36,6 +36,7 @@ __all__ = [
     "Bicycle",
     "Sweep",
     "Svg",
+    "Result",
     "presets",
     "load",
     "from_toml",
@@ -90,6 +91,32 @@ def _models(model: Union[None, str, Sequence[str]]) -> List[str]:
     if isinstance(model, str):
         return [m.strip() for m in model.split(",") if m.strip()]
     return list(model)
+
+
+class Result(dict):
+    """A command's result: exactly the dict of the command line's ``--format json``.
+
+    In a notebook it shows the command line's table (``.table``, ``None`` for commands
+    without one, such as ``simulate`` and ``convert``).
+    """
+
+    __slots__ = ("table",)
+
+    def __init__(self, data: Dict[str, Any], table: Optional[str] = None) -> None:
+        super().__init__(data)
+        self.table = table
+
+    def _repr_html_(self) -> Optional[str]:
+        if not self.table:
+            return None
+        import html
+
+        return f"<pre>{html.escape(self.table)}</pre>"
+
+
+def _result(pair: "tuple[str, Optional[str]]") -> Result:
+    text, table = pair
+    return Result(_json.loads(text), table)
 
 
 class Svg(str):
@@ -255,9 +282,9 @@ class Bicycle:
         speed: Quantity,
         model: Optional[str] = None,
         speed_unit: Optional[str] = None,
-    ) -> Dict[str, Any]:
+    ) -> Result:
         """``bikestab roots --format json``: the labelled roots at one speed (m/s or text)."""
-        return _json.loads(self._b.roots_json(_text(speed, "m/s", "speed"), model, speed_unit))
+        return _result(self._b.roots_json(_text(speed, "m/s", "speed"), model, speed_unit))
 
     def indices(
         self,
@@ -265,9 +292,9 @@ class Bicycle:
         eval_speed: Optional[Quantity] = None,
         capsize_speed: Optional[Quantity] = None,
         max_speed: Optional[Quantity] = None,
-    ) -> Dict[str, Any]:
+    ) -> Result:
         """``bikestab indices --format json``: every stability index (SI keys)."""
-        return _json.loads(
+        return _result(
             self._b.indices_json(
                 model,
                 _opt(eval_speed, "m/s", "eval_speed"),
@@ -276,9 +303,9 @@ class Bicycle:
             )
         )
 
-    def gains(self, speed: Quantity, model: Optional[str] = None) -> Dict[str, Any]:
+    def gains(self, speed: Quantity, model: Optional[str] = None) -> Result:
         """``bikestab gains --format json``: steady-state control gains at one speed."""
-        return _json.loads(self._b.gains_json(_text(speed, "m/s", "speed"), model))
+        return _result(self._b.gains_json(_text(speed, "m/s", "speed"), model))
 
     def tf(
         self,
@@ -286,10 +313,10 @@ class Bicycle:
         input: str = "torque",
         output: str = "steer",
         model: Optional[str] = None,
-    ) -> Dict[str, Any]:
+    ) -> Result:
         """``bikestab tf --format json``: a transfer function (``input``: torque or lean;
         ``output``: steer, roll, yaw or sideslip)."""
-        return _json.loads(self._b.tf_json(_text(speed, "m/s", "speed"), input, output, model))
+        return _result(self._b.tf_json(_text(speed, "m/s", "speed"), input, output, model))
 
     def simulate(
         self,
@@ -301,14 +328,14 @@ class Bicycle:
         pulse_length: Quantity = "0.5 s",
         duration: Quantity = "10 s",
         samples: int = 1001,
-    ) -> Dict[str, Any]:
+    ) -> Result:
         """``bikestab simulate --format json``: the exact time response (SI: rad, rad/s).
 
         ``amplitude`` is a torque (N*m, default 1 N*m) for ``input="torque"`` or an angle
         (rad, default 1 deg) for ``input="lean"``.
         """
         amp_unit = "N*m" if input == "torque" else "rad"
-        return _json.loads(
+        return _result(
             self._b.simulate_json(
                 _text(speed, "m/s", "speed"),
                 model,
@@ -329,10 +356,10 @@ class Bicycle:
         capsize_speed: Optional[Quantity] = None,
         max_speed: Optional[Quantity] = None,
         speed_unit: Optional[str] = None,
-    ) -> Dict[str, Any]:
+    ) -> Result:
         """``bikestab compare --format json``: the report's Table 7 for this bicycle and
         ``others`` (bicycles, presets or paths), in every model of ``model``."""
-        return _json.loads(
+        return _result(
             self._b.compare_json(
                 [_bicycle(o)._b for o in others],
                 _models(model),
@@ -343,16 +370,16 @@ class Bicycle:
             )
         )
 
-    def modes(self, speed: Quantity, model: Optional[str] = None) -> Dict[str, Any]:
+    def modes(self, speed: Quantity, model: Optional[str] = None) -> Result:
         """``bikestab modes --format json``: each mode's eigenvalue and shape at one speed."""
-        return _json.loads(self._b.modes_json(_text(speed, "m/s", "speed"), model))
+        return _result(self._b.modes_json(_text(speed, "m/s", "speed"), model))
 
     def check(
         self,
         criteria: Union[None, str, "os.PathLike[str]"] = None,
         model: Optional[str] = None,
         criteria_text: Optional[str] = None,
-    ) -> Dict[str, Any]:
+    ) -> Result:
         """``bikestab check --format json``: the verdict (``"pass"``) on acceptance criteria,
         each with its margin and source. ``criteria`` is a criteria file's path, or give its
         TOML as ``criteria_text``; default bikestab's set (``bikestab check
@@ -360,7 +387,7 @@ class Bicycle:
         import os
 
         path = None if criteria is None else os.fspath(criteria)
-        return _json.loads(self._b.check_json(model, path, criteria_text))
+        return _result(self._b.check_json(model, path, criteria_text))
 
     def sensitivity(
         self,
@@ -369,10 +396,10 @@ class Bicycle:
         eval_speed: Optional[Quantity] = None,
         capsize_speed: Optional[Quantity] = None,
         max_speed: Optional[Quantity] = None,
-    ) -> Dict[str, Any]:
+    ) -> Result:
         """``bikestab sensitivity --format json``: elasticities of the indices (or of one
         ``index``) to each parameter."""
-        return _json.loads(
+        return _result(
             self._b.sensitivity_json(
                 model,
                 index,
@@ -391,13 +418,13 @@ class Bicycle:
         eval_speed: Optional[Quantity] = None,
         capsize_speed: Optional[Quantity] = None,
         max_speed: Optional[Quantity] = None,
-    ) -> Dict[str, Any]:
+    ) -> Result:
         """``bikestab uncertainty --format json``: the indices' spread from the parameters'
         uncertainties — the file's own (BicycleParameters' standard deviations) and
         ``sigmas`` (key → σ, text with a unit or SI) — first order and by ``samples`` Monte
         Carlo draws (0: first order only) from ``seed``."""
         pairs = [(str(k), v if isinstance(v, str) else _text(v, "", str(k))) for k, v in (sigmas or {}).items()]
-        return _json.loads(
+        return _result(
             self._b.uncertainty_json(
                 pairs,
                 int(samples),
@@ -409,9 +436,9 @@ class Bicycle:
             )
         )
 
-    def show(self, units: Optional[str] = None) -> Dict[str, Any]:
+    def show(self, units: Optional[str] = None) -> Result:
         """``bikestab show --format json``: the parameters as the file gives them."""
-        return _json.loads(self._b.show_json(units))
+        return _result(self._b.show_json(units))
 
     def convert(
         self,
@@ -419,10 +446,10 @@ class Bicycle:
         front_cornering_stiffness: Optional[Quantity] = None,
         rear_cornering_stiffness: Optional[Quantity] = None,
         units: Optional[str] = None,
-    ) -> Dict[str, Any]:
+    ) -> Result:
         """``bikestab convert --to TO``: ``{"to", "file", "losses"}``; ``file`` is the
         converted bicycle file (``from_toml(result["file"])`` loads it)."""
-        return _json.loads(
+        return _result(
             self._b.convert_json(
                 to,
                 _opt(front_cornering_stiffness, "N/rad", "front_cornering_stiffness"),

@@ -219,15 +219,21 @@ fn units(value: Option<&str>) -> PyResult<Option<UnitSystem>> {
         .transpose()
 }
 
-/// The JSON text of an analysis result, cleaned of private paths.
-fn json<T: serde::Serialize>(bikes: &[&Inner], r: an::Result<T>) -> PyResult<String> {
+/// The JSON text of an analysis result and, when the command has one, its table (the CLI's
+/// default output, for notebooks), both cleaned of private paths.
+fn json<T: an::Output>(bikes: &[&Inner], r: an::Result<T>) -> PyResult<(String, Option<String>)> {
     let r = r.map_err(|e| fail(bikes, e))?;
-    let text = an::export::json(&r).map_err(|e| fail(bikes, e))?;
-    let mut text = text;
+    let mut text = an::export::json(&r).map_err(|e| fail(bikes, e))?;
+    let mut table = if T::FORMATS.contains(&an::Format::Table) {
+        an::export::render(&r, an::Format::Table).ok()
+    } else {
+        None
+    };
     for b in bikes {
         text = b.clean(&text);
+        table = table.map(|t| b.clean(&t));
     }
-    Ok(text)
+    Ok((text, table))
 }
 
 fn opt_speed(option: &str, text: Option<&str>) -> an::Result<Option<Speed>> {
@@ -605,7 +611,7 @@ impl PyBicycle {
 
     /// `bikestab show --format json`.
     #[pyo3(signature = (units_=None))]
-    fn show_json(&self, units_: Option<&str>) -> PyResult<String> {
+    fn show_json(&self, units_: Option<&str>) -> PyResult<(String, Option<String>)> {
         let req = an::bicycles::ShowRequest {
             bike: self.inner.spec.clone(),
             units: units(units_)?,
@@ -620,7 +626,7 @@ impl PyBicycle {
         speed: &str,
         model: Option<&str>,
         speed_unit_: Option<&str>,
-    ) -> PyResult<String> {
+    ) -> PyResult<(String, Option<String>)> {
         let target = self.target(model, speed_unit_)?;
         let r = options::speed("speed", speed)
             .and_then(|speed| an::roots::roots(&an::roots::RootsRequest { target, speed }));
@@ -635,7 +641,7 @@ impl PyBicycle {
         eval_speed: Option<&str>,
         capsize_speed: Option<&str>,
         max_speed: Option<&str>,
-    ) -> PyResult<String> {
+    ) -> PyResult<(String, Option<String>)> {
         let target = self.target(model, None)?;
         let r = index_options(eval_speed, capsize_speed, max_speed).and_then(|options| {
             an::indices::indices(&an::indices::IndicesRequest { target, options })
@@ -645,7 +651,7 @@ impl PyBicycle {
 
     /// `bikestab gains --format json`.
     #[pyo3(signature = (speed, model=None))]
-    fn gains_json(&self, speed: &str, model: Option<&str>) -> PyResult<String> {
+    fn gains_json(&self, speed: &str, model: Option<&str>) -> PyResult<(String, Option<String>)> {
         let target = self.target(model, None)?;
         let r = options::speed("speed", speed)
             .and_then(|speed| an::gains::gains(&an::gains::GainsRequest { target, speed }));
@@ -660,7 +666,7 @@ impl PyBicycle {
         input: &str,
         output: &str,
         model: Option<&str>,
-    ) -> PyResult<String> {
+    ) -> PyResult<(String, Option<String>)> {
         let target = self.target(model, None)?;
         let input = input_kind(input)?;
         let output = motion("output", output)?;
@@ -689,7 +695,7 @@ impl PyBicycle {
         pulse_length: &str,
         duration: &str,
         samples: usize,
-    ) -> PyResult<String> {
+    ) -> PyResult<(String, Option<String>)> {
         let target = self.target(model, None)?;
         let response = response_options(&ResponseArgs {
             input: input.to_string(),
@@ -713,7 +719,7 @@ impl PyBicycle {
 
     /// `bikestab modes --format json`: the mode shapes at one speed.
     #[pyo3(signature = (speed, model=None))]
-    fn modes_json(&self, speed: &str, model: Option<&str>) -> PyResult<String> {
+    fn modes_json(&self, speed: &str, model: Option<&str>) -> PyResult<(String, Option<String>)> {
         let target = self.target(model, None)?;
         let r = options::speed("speed", speed)
             .and_then(|speed| an::modes::modes(&an::modes::ModesRequest { target, speed }));
@@ -728,7 +734,7 @@ impl PyBicycle {
         model: Option<&str>,
         criteria_path: Option<PathBuf>,
         criteria_text: Option<&str>,
-    ) -> PyResult<String> {
+    ) -> PyResult<(String, Option<String>)> {
         let target = self.target(model, None)?;
         let criteria = match (criteria_path, criteria_text) {
             (Some(p), _) => Some(an::check::read_criteria(&p)),
@@ -750,7 +756,7 @@ impl PyBicycle {
         eval_speed: Option<&str>,
         capsize_speed: Option<&str>,
         max_speed: Option<&str>,
-    ) -> PyResult<String> {
+    ) -> PyResult<(String, Option<String>)> {
         let target = self.target(model, None)?;
         let r = index_options(eval_speed, capsize_speed, max_speed).and_then(|options| {
             an::sensitivity::sensitivity(&an::sensitivity::SensitivityRequest {
@@ -776,7 +782,7 @@ impl PyBicycle {
         eval_speed: Option<&str>,
         capsize_speed: Option<&str>,
         max_speed: Option<&str>,
-    ) -> PyResult<String> {
+    ) -> PyResult<(String, Option<String>)> {
         let target = self.target(model, None)?;
         let r = index_options(eval_speed, capsize_speed, max_speed).and_then(|options| {
             py.detach(|| {
@@ -802,7 +808,7 @@ impl PyBicycle {
         capsize_speed: Option<&str>,
         max_speed: Option<&str>,
         speed_unit_: Option<&str>,
-    ) -> PyResult<String> {
+    ) -> PyResult<(String, Option<String>)> {
         let mut all: Vec<Arc<Inner>> = vec![self.inner.clone()];
         all.extend(others.iter().map(|o| o.inner.clone()));
         let models = models
@@ -831,7 +837,7 @@ impl PyBicycle {
         front_cornering_stiffness: Option<&str>,
         rear_cornering_stiffness: Option<&str>,
         units_: Option<&str>,
-    ) -> PyResult<String> {
+    ) -> PyResult<(String, Option<String>)> {
         use an::convert::ConvertTo as C;
         let to = choice(
             "to",
@@ -1057,7 +1063,7 @@ fn presets() -> PyResult<Vec<String>> {
 
 /// `bikestab presets --format json`.
 #[pyfunction]
-fn presets_json() -> PyResult<String> {
+fn presets_json() -> PyResult<(String, Option<String>)> {
     json(&[], an::bicycles::presets())
 }
 

@@ -157,6 +157,11 @@ def test_repr_html():
     assert "Benchmark" in b._repr_html_()
     s = b.sweep(np.linspace(1, 9, 9))
     assert "Sweep" in s._repr_html_()
+    # A result is the JSON dict, and in a notebook the CLI's table.
+    ix = b.indices()
+    assert isinstance(ix, dict) and isinstance(ix, bikestab.Result)
+    assert ix._repr_html_().startswith("<pre>") and "weave" in ix.table.lower()
+    assert b.simulate(5.0, samples=11).table is None
 
 
 def test_convert_gives_a_loadable_file():
