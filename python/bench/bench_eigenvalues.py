@@ -1,6 +1,7 @@
 """Eigenvalues of the benchmark bicycle at the same 10,000 speeds, three ways, one run:
 
-1. bikestab: ``Bicycle.eigenvalues(speeds)`` (Rust, roots followed in speed, GIL released);
+1. bikestab: ``Bicycle.eigenvalues(speeds)`` (Rust, roots followed in speed, GIL released),
+   on one thread and on one thread per core (``threads=0``);
 2. BicycleParameters 1.5.2: ``Bicycle.eig(speeds)`` (its own method, a Python loop over
    speeds building the state matrix and calling numpy's ``eig``);
 3. numpy: ``numpy.linalg.eigvals`` on the stacked 10,000 state matrices (batched LAPACK),
@@ -8,8 +9,9 @@
 
 All three use the benchmark bicycle as BicycleParameters reads it from its own file
 (shared/data/bicycleparameters/BenchmarkBenchmark.txt). The roots are checked equal (as
-sets) before anything is timed. Best of N wall-clock runs each (one thread of a shared
-machine: the best run is the least disturbed).
+sets) before anything is timed. Best of N wall-clock runs each (the best run is the least
+disturbed on a shared machine). BicycleParameters and numpy's batched ``eigvals`` of 4x4
+matrices run on one thread.
 
 Run:  python python/bench/bench_eigenvalues.py [--shared DIR] [--speeds 10000]
 To measure numpy at its best, unset OPENBLAS_CORETYPE and OPENBLAS_L2_SIZE for that command
@@ -99,6 +101,9 @@ def main():
     dev_np = max_set_distance(lam, ev_np)
 
     t_ours, _ = best_of(args.repeat, lambda: ours.eigenvalues(speeds))
+    cores = os.cpu_count() or 1
+    t_par, lam_par = best_of(args.repeat, lambda: ours.eigenvalues(speeds, threads=0))
+    dev_par = max_set_distance(lam, lam_par)
     t_bp, _ = best_of(max(1, args.repeat // 2), lambda: theirs.eig(speeds))
     A = state_matrices(M, C1, K0, K2, g, speeds)
     t_np, _ = best_of(args.repeat, lambda: np.linalg.eigvals(A))
@@ -121,16 +126,24 @@ def main():
     print(f"eigenvalues of the benchmark bicycle at {n} speeds, 0 to 10 m/s, best of {args.repeat}")
     print(f"numpy {np.__version__}, bicycleparameters {bp.__version__}, {env}")
     print(f"BLAS: {pools}")
-    print(f"max deviation from bikestab (relative to max(|λ|,1)): BicycleParameters {dev_bp:.1e}, numpy {dev_np:.1e}")
+    print(
+        f"max deviation from bikestab (relative to max(|λ|,1)): BicycleParameters {dev_bp:.1e}, "
+        f"numpy {dev_np:.1e}, bikestab on {cores} threads {dev_par:.1e}"
+    )
     print(f"{'method':52s} {'total ms':>10s} {'ns/speed':>10s} {'bikestab is':>12s}")
     rows = [
-        ("bikestab Bicycle.eigenvalues", t_ours),
+        ("bikestab Bicycle.eigenvalues (one thread)", t_ours),
+        (f"bikestab Bicycle.eigenvalues(threads=0): {cores} threads", t_par),
         ("BicycleParameters Bicycle.eig", t_bp),
         ("numpy eigvals, stacked state matrices", t_np),
         ("numpy eigvals, stacked, incl. building the matrices", t_np_build),
     ]
     for name, t in rows:
         print(f"{name:52s} {1e3 * t:10.2f} {ns(t):10.0f} {t / t_ours:11.1f}x")
+    print(
+        f"on {cores} threads bikestab is {t_bp / t_par:.1f}x BicycleParameters and "
+        f"{t_np / t_par:.1f}x numpy eigvals ({t_np_build / t_par:.1f}x incl. building)"
+    )
     shutil.rmtree(tmp, ignore_errors=True)
 
 

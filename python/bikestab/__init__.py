@@ -254,15 +254,25 @@ class Bicycle:
 
     # ------------------------------------------------------------ numbers
 
-    def eigenvalues(self, speeds: Any, model: Optional[str] = None) -> _np.ndarray:
+    def eigenvalues(
+        self, speeds: Any, model: Optional[str] = None, threads: int = 1
+    ) -> _np.ndarray:
         """The roots at every speed: complex128, shape ``(len(speeds), n)``.
 
         ``speeds`` in m/s, any 1-D array-like, in any order (0 is allowed for Whipple, not
         for the singular-at-rest Calspan models). ``n`` is 6 for the Calspan models and 4
         for Whipple. Column ``k`` is one root followed continuously through the speeds in
-        the order given (the CLI sweep's ``track``). Computed with the GIL released.
+        the order given (the CLI sweep's ``track``; the same numbers as :meth:`sweep`).
+        Computed with the GIL released.
+
+        ``threads`` > 1 (0: one per core) cuts rising speeds (at least 1024 per thread)
+        into chunks followed in parallel and joined by continuity: the same roots to
+        rounding, continuous columns, but where two real roots meet and form a pair a
+        column may hold the other member of the pair than one thread would.
         """
-        return self._b.eigenvalues(_speeds_array(speeds), model)
+        if isinstance(threads, bool) or not isinstance(threads, int) or threads < 0:
+            raise BikestabError(f"threads = {threads!r}: a whole number, 0 (one per core) or more")
+        return self._b.eigenvalues(_speeds_array(speeds), model, threads)
 
     def sweep(self, speeds: Any, model: Optional[str] = None) -> Sweep:
         """:meth:`eigenvalues` with each root's mode and each speed's stability."""

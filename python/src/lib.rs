@@ -534,23 +534,35 @@ impl PyBicycle {
         }
     }
 
-    /// Roots at every speed (m/s): a complex128 array (len(speeds), n), column k = track k.
-    #[pyo3(signature = (speeds, model=None))]
+    /// Roots at every speed (m/s): a complex128 array (len(speeds), n), column k = track k;
+    /// on `threads` threads (0: one per core) for rising speeds.
+    #[pyo3(signature = (speeds, model=None, threads=1))]
     fn eigenvalues<'py>(
         &self,
         py: Python<'py>,
         speeds: PyReadonlyArray1<'py, f64>,
         model: Option<&str>,
+        threads: usize,
     ) -> PyResult<Bound<'py, numpy::PyArray2<num_complex::Complex64>>> {
         let v: Vec<f64> = speeds.as_array().iter().copied().collect();
         let id = self.inner.subject.model_or_default(model_id(model)?);
         let inner = self.inner.clone();
+        let threads = if threads == 0 {
+            std::thread::available_parallelism().map_or(1, |n| n.get())
+        } else {
+            threads
+        };
         let (n, flat) = py
             .detach(
                 move || -> an::Result<(usize, Vec<num_complex::Complex64>)> {
                     let b = inner.subject.build(id)?;
                     let n = b.model.order();
-                    Ok((n, an::roots::eigenvalues_at(&b.model, &v)?))
+                    let flat = if threads > 1 {
+                        an::roots::eigenvalues_par(&b.model, &v, threads)?
+                    } else {
+                        an::roots::eigenvalues_at(&b.model, &v)?
+                    };
+                    Ok((n, flat))
                 },
             )
             .map_err(|e| fail(&[&self.inner], e))?;

@@ -38,6 +38,22 @@ def test_eigenvalue_shapes_per_model():
     assert bench.eigenvalues([]).shape == (0, 4)
 
 
+def test_threads_give_the_same_roots():
+    # Rising speeds on 2 threads: every row the same roots (as a set) to 1e-12 relative to
+    # max(|λ|, 1), the solver's rounding from another warm start; columns still continuous.
+    bike = bikestab.load("benchmark")
+    v = np.linspace(0.0, 10.0, 5000)
+    one = bike.eigenvalues(v)
+    two = bike.eigenvalues(v, threads=2)
+    assert two.shape == one.shape
+    for a, b in zip(one, two):
+        assert max(min(abs(a - z)) / max(abs(z), 1.0) for z in b) <= 1e-12
+    assert np.abs(np.diff(two, axis=0)).max() <= np.abs(np.diff(one, axis=0)).max() * (1 + 1e-9)
+    np.testing.assert_array_equal(bike.eigenvalues(v[::-1], threads=2), bike.eigenvalues(v[::-1]))
+    with pytest.raises(bikestab.BikestabError, match="threads"):
+        bike.eigenvalues(v, threads=-1)
+
+
 def test_eigenvalues_agree_with_roots_json():
     # The same Tracker computes both: the roots of `roots` at a speed are a row of
     # `eigenvalues` at that speed (as sets; to 1e-12 relative, the solver's accuracy,

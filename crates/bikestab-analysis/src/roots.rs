@@ -696,3 +696,123 @@ fn write_row(r: &ModalRoots, row: &mut [num_complex::Complex64]) -> Result<()> {
     }
     Ok(())
 }
+
+/// The fewest speeds a thread of [`eigenvalues_par`] is given (below it, one thread).
+pub const MIN_SPEEDS_PER_THREAD: usize = 1024;
+
+/// [`eigenvalues_at`] on up to `threads` threads, for speeds in rising order (any other
+/// order, or too few speeds, is [`eigenvalues_at`] itself).
+///
+/// The speeds are cut into consecutive chunks of at least [`MIN_SPEEDS_PER_THREAD`], each
+/// followed by a [`Tracker`] of its own from the anchor speed; at each cut the previous
+/// chunk's tracker is advanced to the next chunk's first speed and the chunk's tracks are
+/// renamed to its by pairing each root with the one within 1e-6 of its size (no unique
+/// pairing: the answer is [`eigenvalues_at`]'s). Every row holds the same roots as
+/// [`eigenvalues_at`]'s to the solver's rounding and every column is a continuous track;
+/// where the tracker's choice depends on the path taken to a speed (which member of a
+/// conjugate pair continues which real root where two real roots meet), a column may hold
+/// the other member of the pair than a single tracker would: so the single-threaded
+/// function is the one whose columns are the CLI's `track`s.
+pub fn eigenvalues_par(
+    model: &bikestab_model::model::Model,
+    speeds: &[f64],
+    threads: usize,
+) -> Result<Vec<num_complex::Complex64>> {
+    use rayon::prelude::*;
+    check_speeds(speeds)?;
+    let chunks = threads.min(speeds.len() / MIN_SPEEDS_PER_THREAD);
+    let rising = speeds.windows(2).all(|w| w[0] <= w[1]);
+    if chunks <= 1 || !rising {
+        return eigenvalues_at(model, speeds);
+    }
+    let n = model.order();
+    let size = speeds.len().div_ceil(chunks);
+    // Each chunk: its rows (columns by its own tracks), its roots at its first speed, and
+    // its tracker at its last.
+    type Part = (Vec<num_complex::Complex64>, ModalRoots, Tracker);
+    let parts: Vec<Result<Part>> = speeds
+        .par_chunks(size)
+        .map(|p| -> Result<Part> {
+            let mut t = Tracker::new(model)?;
+            let mut out = vec![num_complex::Complex64::new(0.0, 0.0); p.len() * n];
+            let mut first = None;
+            for (row, &v) in out.chunks_exact_mut(n.max(1)).zip(p) {
+                let r = t.advance_to(v)?;
+                write_row(&r, row)?;
+                if first.is_none() {
+                    first = Some(r);
+                }
+            }
+            let first = first.ok_or_else(|| Error::Unsupported("an empty chunk".into()))?;
+            Ok((out, first, t))
+        })
+        .collect();
+    let mut out = Vec::with_capacity(speeds.len() * n);
+    // The previous chunk's tracker and the renaming of its tracks to the first chunk's.
+    let mut prev: Option<(Tracker, [usize; 8])> = None;
+    for part in parts {
+        let (rows, first, end) = part?;
+        let rename = match prev.take() {
+            None => [0, 1, 2, 3, 4, 5, 6, 7],
+            Some((mut t, prev_rename)) => {
+                let seq = t.advance_to(first.speed)?;
+                match pair_tracks(&first, &seq, &prev_rename) {
+                    Some(r) => r,
+                    None => return eigenvalues_at(model, speeds),
+                }
+            }
+        };
+        // `rename` is a permutation of 0..n (n ≤ 8, checked by `pair_tracks`).
+        for row in rows.chunks_exact(n.max(1)) {
+            let mut renamed = [num_complex::Complex64::new(0.0, 0.0); 8];
+            for (z, &c) in row.iter().zip(&rename) {
+                if let Some(slot) = renamed.get_mut(c) {
+                    *slot = *z;
+                }
+            }
+            out.extend_from_slice(&renamed[..row.len().min(8)]);
+        }
+        prev = Some((end, rename));
+    }
+    Ok(out)
+}
+
+/// `rename[k]`: the column of the chunk's track `k`, by pairing the chunk's roots at its
+/// first speed with those of the previous chunk's tracker there (whose track `j` is column
+/// `seq_rename[j]`); `None` unless every root pairs with exactly one within 1e-6 of its
+/// size.
+fn pair_tracks(
+    chunk: &ModalRoots,
+    seq: &ModalRoots,
+    seq_rename: &[usize; 8],
+) -> Option<[usize; 8]> {
+    let n = chunk.roots.len();
+    if n != seq.roots.len() || n > 8 {
+        return None;
+    }
+    let mut rename = [usize::MAX; 8];
+    let mut taken = [false; 8];
+    for a in &chunk.roots {
+        let scale = a.value.norm().max(1.0);
+        let mut found = None;
+        for (j, b) in seq.roots.iter().enumerate() {
+            if (a.value - b.value).norm() <= 1e-6 * scale {
+                if found.is_some() {
+                    return None;
+                }
+                found = Some(j);
+            }
+        }
+        let j = found?;
+        let column = *seq_rename.get(seq.roots.get(j)?.track)?;
+        if taken[j] || a.track >= n || column >= n || rename[a.track] != usize::MAX {
+            return None;
+        }
+        taken[j] = true;
+        rename[a.track] = column;
+    }
+    for r in rename.iter_mut().skip(n) {
+        *r = 0;
+    }
+    Some(rename)
+}

@@ -1,9 +1,11 @@
 //! `roots::eigenvalues_at` (roots by track) against `roots::sweep_at` (the labelled rows):
 //! the same roots in the same tracks, bit for bit, on every preset in every model it has,
-//! for sorted, reversed, shuffled and sparse speeds and speeds through rest; and the speed
-//! checks.
+//! for sorted, reversed, shuffled and sparse speeds and speeds through rest;
+//! `roots::eigenvalues_par` against it; and the speed checks.
 
-use bikestab_analysis::roots::{check_speeds, eigenvalues_at, sweep_at, MAX_SPEEDS};
+use bikestab_analysis::roots::{
+    check_speeds, eigenvalues_at, eigenvalues_par, sweep_at, MAX_SPEEDS, MIN_SPEEDS_PER_THREAD,
+};
 use bikestab_analysis::Subject;
 use bikestab_model::model::{Model, ModelId};
 use num_complex::Complex64;
@@ -113,4 +115,60 @@ fn speeds_are_checked_by_element() {
     assert!(eigenvalues_at(&m, &[]).unwrap().is_empty());
     assert!(check_speeds(&vec![1.0; MAX_SPEEDS + 1]).is_err());
     assert!(check_speeds(&[0.0, 1000.0]).is_ok());
+}
+
+#[test]
+fn threads_give_the_same_roots_in_continuous_columns() {
+    // Four chunks of the same rising speeds, each followed from the anchor by its own
+    // tracker and renamed at the cuts. Every row is the sequential row as a set, to 1e-12
+    // relative to max(|λ|, 1) (the same roots polished from other warm starts: rounding,
+    // with room for the solver's backward-error bound); and no column jumps by more than
+    // the roots move in one step of 12/4096 m/s (0.3 here, far below their separation).
+    let k = 4 * MIN_SPEEDS_PER_THREAD;
+    let fine: Vec<f64> = (1..=k).map(|i| 12.0 * i as f64 / k as f64).collect();
+    for (name, m) in models() {
+        let n = m.order();
+        let one = eigenvalues_at(&m, &fine).unwrap();
+        let four = eigenvalues_par(&m, &fine, 4).unwrap();
+        assert_eq!(one.len(), four.len());
+        for (a, b) in one.chunks(n).zip(four.chunks(n)) {
+            for z in b {
+                let err = a
+                    .iter()
+                    .map(|w| (w - z).norm())
+                    .fold(f64::INFINITY, f64::min);
+                assert!(
+                    err <= 1e-12 * z.norm().max(1.0),
+                    "{name}: {z} off by {err:e}"
+                );
+            }
+        }
+        let seq_jump = one
+            .chunks(n)
+            .zip(one.chunks(n).skip(1))
+            .flat_map(|(a, b)| a.iter().zip(b).map(|(x, y)| (x - y).norm()))
+            .fold(0.0, f64::max);
+        let par_jump = four
+            .chunks(n)
+            .zip(four.chunks(n).skip(1))
+            .flat_map(|(a, b)| a.iter().zip(b).map(|(x, y)| (x - y).norm()))
+            .fold(0.0, f64::max);
+        assert!(
+            par_jump <= seq_jump * (1.0 + 1e-9) + 1e-9,
+            "{name}: jump {par_jump} against {seq_jump}"
+        );
+    }
+    // Falling speeds and too few speeds are not cut: the sequential answer bit for bit.
+    let m = &models()[0].1;
+    let mut falling = fine.clone();
+    falling.reverse();
+    assert_eq!(
+        eigenvalues_par(m, &falling, 4).unwrap(),
+        eigenvalues_at(m, &falling).unwrap()
+    );
+    let few: Vec<f64> = (1..100).map(|i| 0.1 * i as f64).collect();
+    assert_eq!(
+        eigenvalues_par(m, &few, 4).unwrap(),
+        eigenvalues_at(m, &few).unwrap()
+    );
 }
