@@ -782,6 +782,26 @@ fn every_plot_kind_renders_from_the_command_line() {
         ),
         (&["plot", "root-locus", "benchmark"], "whipple"),
         (
+            &["plot", "sensitivity", "baseline", "--of", "capsize_speed"],
+            "What moves capsize speed most",
+        ),
+        (
+            &[
+                "plot",
+                "uncertainty",
+                "baseline",
+                "--sigma",
+                "trail=0.1 in",
+                "--mc-samples",
+                "200",
+            ],
+            "weave speed under uncertainty",
+        ),
+        (
+            &["plot", "modes", "benchmark", "--speed", "5 m/s"],
+            "Mode shapes at 5.000 m/s",
+        ),
+        (
             &[
                 "plot",
                 "root-locus",
@@ -952,7 +972,8 @@ fn the_report_has_every_section_and_no_external_resources() {
             "section {id}"
         );
     }
-    assert_eq!(html.matches("<svg").count(), 5);
+    // Root locus, eigenvalues, Bode, response, design chart and the tornado chart.
+    assert_eq!(html.matches("<svg").count(), 6);
     for bad in ["<script", "<link", "src=\"http", "@import", "url("] {
         assert!(!html.contains(bad), "{bad}");
     }
