@@ -505,12 +505,19 @@ class Bicycle:
         index: str = "stable-range-width",
         contours: int = 6,
         map_max_speed: Optional[Quantity] = None,
+        of: Optional[str] = None,
+        sigmas: Optional[Mapping[str, Quantity]] = None,
+        mc_samples: int = 1000,
+        seed: int = 1,
     ) -> Svg:
         """``bikestab plot KIND``: the picture as SVG text, which Jupyter shows.
 
-        ``kind``: root-locus, eigenvalues, bode, response, design-chart or map; the options
-        are the command line's (speeds in m/s or text with a unit; ``xlim``/``ylim`` as
-        ``(lo, hi)`` in 1/s; map ranges as text, ``"0.5 in..5 in"``).
+        ``kind``: root-locus, eigenvalues, bode, response, design-chart, map, sensitivity
+        (a tornado chart of the elasticities of index ``of``), uncertainty (a histogram of
+        ``of`` under the file's uncertainties and ``sigmas``, ``mc_samples`` draws from
+        ``seed``) or modes (phasor diagrams at ``speeds[0]``); the options are the command
+        line's (speeds in m/s or text with a unit; ``xlim``/``ylim`` as ``(lo, hi)`` in 1/s;
+        map ranges as text, ``"0.5 in..5 in"``).
         """
         def lim(v: Optional[Sequence[float]], name: str) -> Optional[str]:
             if v is None:
@@ -554,6 +561,13 @@ class Bicycle:
             index=index,
             contours=int(contours),
             map_max_speed=_opt(map_max_speed, "m/s", "map_max_speed"),
+            of=of,
+            sigmas=[
+                (str(k), v if isinstance(v, str) else _text(v, "", str(k)))
+                for k, v in (sigmas or {}).items()
+            ],
+            mc_samples=int(mc_samples),
+            seed=int(seed),
         )
         return Svg(svg)
 

@@ -168,6 +168,10 @@ class Bicycle:
         index: str = "stable-range-width",
         contours: int = 6,
         map_max_speed: Optional[Quantity] = None,
+        of: Optional[str] = None,
+        sigmas: Optional[Mapping[str, Quantity]] = None,
+        mc_samples: int = 1000,
+        seed: int = 1,
     ) -> Svg: ...
 
 def presets() -> List[str]: ...

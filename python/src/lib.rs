@@ -893,7 +893,8 @@ impl PyBicycle {
         excitation="step", amplitude=None, pulse_length="0.5 s", duration="10 s",
         samples=1001, rule=None, trail="mechanical", x="trail", x_range="0.5 in..5 in",
         x_steps=40, y="head_angle", y_range="60 deg..80 deg", y_steps=40,
-        index="stable-range-width", contours=6, map_max_speed=None))]
+        index="stable-range-width", contours=6, map_max_speed=None, of=None,
+        sigmas=Vec::new(), mc_samples=1000, seed=1))]
     #[allow(clippy::too_many_arguments)]
     fn plot_svg(
         &self,
@@ -931,6 +932,10 @@ impl PyBicycle {
         index: &str,
         contours: usize,
         map_max_speed: Option<&str>,
+        of: Option<String>,
+        sigmas: Vec<(String, String)>,
+        mc_samples: usize,
+        seed: u64,
     ) -> PyResult<(String, Vec<String>)> {
         use an::plots::PlotKind as K;
         let kind = choice(
@@ -943,6 +948,9 @@ impl PyBicycle {
                 ("response", K::Response),
                 ("design-chart", K::DesignChart),
                 ("map", K::Map),
+                ("sensitivity", K::Sensitivity),
+                ("uncertainty", K::Uncertainty),
+                ("modes", K::Modes),
             ],
         )?;
         if !(200..=8000).contains(&width) || !(200..=8000).contains(&height) {
@@ -1012,6 +1020,10 @@ impl PyBicycle {
                     contours,
                     map_max_speed: opt_speed("map_max_speed", map_max_speed)?,
                 },
+                of,
+                sigmas,
+                mc_samples,
+                seed,
             })
         };
         let refs: Vec<&Inner> = all.iter().map(|a| a.as_ref()).collect();

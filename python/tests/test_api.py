@@ -164,6 +164,9 @@ def test_plots_are_svg():
         assert "<svg" in svg and svg.rstrip().endswith("</svg>")
     m = base.plot("map", x_steps=3, y_steps=3, width=400, height=300)
     assert "<svg" in m
+    assert "<svg" in base.plot("sensitivity", width=400, height=300)
+    assert "<svg" in base.plot("uncertainty", sigmas={"trail": "2 mm"}, mc_samples=50, width=400, height=300)
+    assert "<svg" in base.plot("modes", model="calspan-full", speeds=["12 mph"])
     locus = bikestab.load("benchmark").plot("root-locus", others=["benchmark-geometry"], model="whipple")
     assert "<svg" in locus
 
