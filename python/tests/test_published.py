@@ -102,6 +102,9 @@ def test_sweep_stability_matches_table2a():
     assert (s.stable == (s.eigenvalues.real < 0).all(axis=1)).all()
     np.testing.assert_array_equal(s.eigenvalues, bike.eigenvalues(v))
     assert "weave" in set(s.modes.ravel()) and "capsize" in set(s.modes.ravel())
+    weave = s.of_mode("weave")
+    assert np.isnan(weave[s.modes != "weave"]).all()
+    np.testing.assert_array_equal(weave[s.modes == "weave"], s.eigenvalues[s.modes == "weave"])
 
 
 # The Calspan report's Table 7 (reduced expression) as shared/spec/calspan-model.md,
