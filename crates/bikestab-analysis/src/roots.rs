@@ -657,3 +657,211 @@ fn sweep_table(sweep: &Sweep, rows: &[(f64, ModalRoots)]) -> String {
         crate::fmt::notes_text(&sweep.built.notes)
     )
 }
+
+// ---------------------------------------------------------------- many speeds at once
+
+/// Most speeds in one call of [`eigenvalues_at`] or [`sweep_at`]: both keep every root in
+/// memory (16 bytes a root), so the bound is that of a streamed sweep.
+pub const MAX_SPEEDS: usize = MAX_SWEEP_POINTS as usize;
+
+/// Every speed is finite, from 0 to [`crate::options::MAX_SPEED`] m/s, and there are at most
+/// [`MAX_SPEEDS`] of them; the error names the element (`speeds[3]`) and its value.
+pub fn check_speeds(speeds: &[f64]) -> Result<()> {
+    if speeds.len() > MAX_SPEEDS {
+        return Err(Error::option_number(
+            "speeds",
+            format!("({} values)", speeds.len()),
+            format!("too many speeds (allowed: at most {MAX_SPEEDS} in one call)"),
+        ));
+    }
+    let max = crate::options::MAX_SPEED;
+    for (k, &v) in speeds.iter().enumerate() {
+        if !(v.is_finite() && (0.0..=max).contains(&v)) {
+            return Err(Error::option_number(
+                &format!("speeds[{k}]"),
+                format!("{v} m/s"),
+                format!("each speed must be a finite number from 0 to {max} m/s (and greater than zero for the Calspan models, which are singular at rest)"),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The labelled roots of `model` at each of `speeds` (m/s, in the order given, not
+/// necessarily increasing), followed continuously from one speed to the next by
+/// [`Tracker`]; each checked finite. The speeds are checked by [`check_speeds`] first.
+pub fn sweep_at(model: &bikestab_model::model::Model, speeds: &[f64]) -> Result<Vec<ModalRoots>> {
+    check_speeds(speeds)?;
+    let mut t = Tracker::new(model)?;
+    let mut out = Vec::with_capacity(speeds.len());
+    for &v in speeds {
+        let r = t.advance_to(v)?;
+        check_finite(&r)?;
+        out.push(r);
+    }
+    Ok(out)
+}
+
+/// The roots of `model` at each of `speeds` (m/s, in the order given), as a row-major
+/// `speeds.len() × model.order()` array: row `i` holds the roots at `speeds[i]`, and
+/// column `k` is continuity track `k` of [`Tracker`] (the same root followed through every
+/// speed, as `track` in [`RootInfo`]), so each column is a smooth curve against speed.
+/// The same numbers, bit for bit, as [`sweep_at`], without keeping a labelled row per
+/// speed. The speeds are checked by [`check_speeds`]; every root is checked finite.
+pub fn eigenvalues_at(
+    model: &bikestab_model::model::Model,
+    speeds: &[f64],
+) -> Result<Vec<num_complex::Complex64>> {
+    check_speeds(speeds)?;
+    let n = model.order();
+    let mut out = vec![num_complex::Complex64::new(0.0, 0.0); speeds.len() * n];
+    let mut t = Tracker::new(model)?;
+    for (row, &v) in out.chunks_exact_mut(n.max(1)).zip(speeds) {
+        let r = t.advance_to(v)?;
+        write_row(&r, row)?;
+    }
+    Ok(out)
+}
+
+/// The roots of `r` into `row`, the root of track `k` to column `k`; checked finite.
+fn write_row(r: &ModalRoots, row: &mut [num_complex::Complex64]) -> Result<()> {
+    check_finite(r)?;
+    let n = row.len();
+    if r.roots.len() != n {
+        return Err(Error::Unsupported(format!(
+            "{} roots at {} m/s where the model has order {n}",
+            r.roots.len(),
+            r.speed
+        )));
+    }
+    for root in &r.roots {
+        let slot = row.get_mut(root.track).ok_or_else(|| {
+            Error::Unsupported(format!(
+                "root track {} at {} m/s is outside 0..{n}",
+                root.track, r.speed
+            ))
+        })?;
+        *slot = root.value;
+    }
+    Ok(())
+}
+
+/// The fewest speeds a thread of [`eigenvalues_par`] is given (below it, one thread).
+pub const MIN_SPEEDS_PER_THREAD: usize = 1024;
+
+/// [`eigenvalues_at`] on up to `threads` threads, for speeds in rising order (any other
+/// order, or too few speeds, is [`eigenvalues_at`] itself).
+///
+/// The speeds are cut into consecutive chunks of at least [`MIN_SPEEDS_PER_THREAD`], each
+/// followed by a [`Tracker`] of its own from the anchor speed; at each cut the previous
+/// chunk's tracker is advanced to the next chunk's first speed and the chunk's tracks are
+/// renamed to its by pairing each root with the one within 1e-6 of its size (no unique
+/// pairing: the answer is [`eigenvalues_at`]'s). Every row holds the same roots as
+/// [`eigenvalues_at`]'s to the solver's rounding and every column is a continuous track;
+/// where the tracker's choice depends on the path taken to a speed (which member of a
+/// conjugate pair continues which real root where two real roots meet), a column may hold
+/// the other member of the pair than a single tracker would: so the single-threaded
+/// function is the one whose columns are the CLI's `track`s.
+pub fn eigenvalues_par(
+    model: &bikestab_model::model::Model,
+    speeds: &[f64],
+    threads: usize,
+) -> Result<Vec<num_complex::Complex64>> {
+    use rayon::prelude::*;
+    check_speeds(speeds)?;
+    let chunks = threads.min(speeds.len() / MIN_SPEEDS_PER_THREAD);
+    let rising = speeds.windows(2).all(|w| w[0] <= w[1]);
+    if chunks <= 1 || !rising {
+        return eigenvalues_at(model, speeds);
+    }
+    let n = model.order();
+    let size = speeds.len().div_ceil(chunks);
+    // Each chunk: its rows (columns by its own tracks), its roots at its first speed, and
+    // its tracker at its last.
+    type Part = (Vec<num_complex::Complex64>, ModalRoots, Tracker);
+    let parts: Vec<Result<Part>> = speeds
+        .par_chunks(size)
+        .map(|p| -> Result<Part> {
+            let mut t = Tracker::new(model)?;
+            let mut out = vec![num_complex::Complex64::new(0.0, 0.0); p.len() * n];
+            let mut first = None;
+            for (row, &v) in out.chunks_exact_mut(n.max(1)).zip(p) {
+                let r = t.advance_to(v)?;
+                write_row(&r, row)?;
+                if first.is_none() {
+                    first = Some(r);
+                }
+            }
+            let first = first.ok_or_else(|| Error::Unsupported("an empty chunk".into()))?;
+            Ok((out, first, t))
+        })
+        .collect();
+    let mut out = Vec::with_capacity(speeds.len() * n);
+    // The previous chunk's tracker and the renaming of its tracks to the first chunk's.
+    let mut prev: Option<(Tracker, [usize; 8])> = None;
+    for part in parts {
+        let (rows, first, end) = part?;
+        let rename = match prev.take() {
+            None => [0, 1, 2, 3, 4, 5, 6, 7],
+            Some((mut t, prev_rename)) => {
+                let seq = t.advance_to(first.speed)?;
+                match pair_tracks(&first, &seq, &prev_rename) {
+                    Some(r) => r,
+                    None => return eigenvalues_at(model, speeds),
+                }
+            }
+        };
+        // `rename` is a permutation of 0..n (n ≤ 8, checked by `pair_tracks`).
+        for row in rows.chunks_exact(n.max(1)) {
+            let mut renamed = [num_complex::Complex64::new(0.0, 0.0); 8];
+            for (z, &c) in row.iter().zip(&rename) {
+                if let Some(slot) = renamed.get_mut(c) {
+                    *slot = *z;
+                }
+            }
+            out.extend_from_slice(&renamed[..row.len().min(8)]);
+        }
+        prev = Some((end, rename));
+    }
+    Ok(out)
+}
+
+/// `rename[k]`: the column of the chunk's track `k`, by pairing the chunk's roots at its
+/// first speed with those of the previous chunk's tracker there (whose track `j` is column
+/// `seq_rename[j]`); `None` unless every root pairs with exactly one within 1e-6 of its
+/// size.
+fn pair_tracks(
+    chunk: &ModalRoots,
+    seq: &ModalRoots,
+    seq_rename: &[usize; 8],
+) -> Option<[usize; 8]> {
+    let n = chunk.roots.len();
+    if n != seq.roots.len() || n > 8 {
+        return None;
+    }
+    let mut rename = [usize::MAX; 8];
+    let mut taken = [false; 8];
+    for a in &chunk.roots {
+        let scale = a.value.norm().max(1.0);
+        let mut found = None;
+        for (j, b) in seq.roots.iter().enumerate() {
+            if (a.value - b.value).norm() <= 1e-6 * scale {
+                if found.is_some() {
+                    return None;
+                }
+                found = Some(j);
+            }
+        }
+        let j = found?;
+        let column = *seq_rename.get(seq.roots.get(j)?.track)?;
+        if taken[j] || a.track >= n || column >= n || rename[a.track] != usize::MAX {
+            return None;
+        }
+        taken[j] = true;
+        rename[a.track] = column;
+    }
+    for r in rename.iter_mut().skip(n) {
+        *r = 0;
+    }
+    Some(rename)
+}
