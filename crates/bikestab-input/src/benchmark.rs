@@ -10,7 +10,9 @@
 //! Uncertainties are kept for display and never change the nominal values.
 
 use crate::bicycle::InputError;
+use crate::plausibility::Plausibility;
 use crate::units::{parse_quantity, Kind};
+use bikestab_model::calspan::compact;
 use bikestab_model::whipple::WhippleBicycle;
 
 /// The file formats.
@@ -258,7 +260,11 @@ fn key_index(name: &str) -> Option<usize> {
     BENCHMARK_KEYS.iter().position(|(k, _, _)| *k == name)
 }
 
-fn assemble(values: &[Option<f64>; 26], origin: &str) -> Result<WhippleBicycle, InputError> {
+fn assemble(
+    values: &[Option<f64>; 26],
+    origin: &str,
+    plausibility: Plausibility,
+) -> Result<WhippleBicycle, InputError> {
     let missing: Vec<&str> = BENCHMARK_KEYS
         .iter()
         .zip(values.iter())
@@ -302,19 +308,55 @@ fn assemble(values: &[Option<f64>; 26], origin: &str) -> Result<WhippleBicycle, 
         i_fxx: v("IFxx"),
         i_fyy: v("IFyy"),
     };
-    b.validate().map_err(|e| {
+    let checked = b
+        .validate()
+        .map_err(|e| (e, false))
+        .and_then(|()| match plausibility {
+            Plausibility::Checked => b.check_plausible().map_err(|e| (e, true)),
+            Plausibility::Off => Ok(()),
+        });
+    checked.map_err(|(e, implausible)| {
         let unit = key_index(e.field)
             .map(|i| BENCHMARK_KEYS[i].1.si_unit())
             .unwrap_or("");
         InputError::Parameter {
             origin: origin.to_string(),
             key: e.field.to_string(),
-            raw: format!("{}", e.value),
-            si: format!("{} {unit}", e.value),
-            allowed: e.allowed,
+            raw: compact(e.value),
+            si: format!("{} {unit}", compact(e.value)),
+            allowed: if implausible {
+                crate::plausibility::allowed(&e.allowed)
+            } else {
+                e.allowed
+            },
         }
     })?;
     Ok(b)
+}
+
+/// The plausibility check of a bicycle computed from a file of another form (geometry,
+/// JBike6): the parameter is named by its benchmark key, with what it was computed from.
+pub(crate) fn check_computed_plausible(
+    b: &WhippleBicycle,
+    origin: &str,
+    plausibility: Plausibility,
+    form: &str,
+) -> Result<(), InputError> {
+    if plausibility == Plausibility::Off {
+        return Ok(());
+    }
+    b.check_plausible().map_err(|e| {
+        let unit = key_index(e.field)
+            .map(|i| BENCHMARK_KEYS[i].1.si_unit())
+            .unwrap_or("");
+        InputError::Parameter {
+            origin: origin.to_string(),
+            key: e.field.to_string(),
+            raw: format!("{} {unit}", compact(e.value)),
+            si: format!("the benchmark parameter computed from the {form}"),
+            allowed: crate::plausibility::allowed(&e.allowed),
+        }
+    })
 }
 
 fn unknown(origin: &str, key: &str) -> InputError {
@@ -328,8 +370,13 @@ fn unknown(origin: &str, key: &str) -> InputError {
     }
 }
 
+/// The BicycleParameters formats, in messages.
+const TEXT_FORMAT: &str = "BicycleParameters text (*Benchmark.txt)";
+const YAML_FORMAT: &str = "BicycleParameters YAML";
+
 fn duplicate(origin: &str, key: &str) -> InputError {
-    InputError::Toml {
+    InputError::Invalid {
+        format: TEXT_FORMAT,
         origin: origin.to_string(),
         message: format!("`{key}` is given twice"),
     }
@@ -342,6 +389,7 @@ pub fn parse_benchmark_toml(text: &str, origin: &str) -> Result<LoadedBenchmark,
     let mut name = None;
     let mut notes = None;
     let (mut c_f, mut c_r) = (None, None);
+    let mut plausibility = Plausibility::Checked;
     for (key, value) in &table {
         let as_text = || match value {
             toml::Value::String(s) => Ok(s.clone()),
@@ -367,6 +415,7 @@ pub fn parse_benchmark_toml(text: &str, origin: &str) -> Result<LoadedBenchmark,
             }
             "name" => name = Some(as_text()?),
             "notes" => notes = Some(as_text()?),
+            crate::plausibility::KEY => plausibility = Plausibility::parse(origin, &as_text()?)?,
             "front_cornering_stiffness" | "rear_cornering_stiffness" => {
                 let t = as_text()?;
                 let v = parse_quantity(&t, Kind::CorneringStiffness).map_err(|source| {
@@ -436,7 +485,7 @@ pub fn parse_benchmark_toml(text: &str, origin: &str) -> Result<LoadedBenchmark,
             }
         }
     }
-    let bike = assemble(&values, origin)?;
+    let bike = assemble(&values, origin, plausibility)?;
     Ok(LoadedBenchmark {
         name: name.unwrap_or_else(|| stem(origin)),
         notes,
@@ -462,7 +511,8 @@ fn number(origin: &str, key: &str, text: &str, line: usize) -> Result<f64, Input
     t.parse::<f64>()
         .ok()
         .filter(|v| v.is_finite())
-        .ok_or_else(|| InputError::Toml {
+        .ok_or_else(|| InputError::Invalid {
+            format: TEXT_FORMAT,
             origin: origin.to_string(),
             message: format!("line {line}: `{key}` = \"{t}\" is not a finite number (SI units)"),
         })
@@ -476,13 +526,15 @@ pub fn parse_bicycleparameters_text(
     let mut values = [None; 26];
     let mut uncertainties = Vec::new();
     let mut remarks = Vec::new();
+    let mut plausibility = Plausibility::Checked;
     for (n, raw) in text.lines().enumerate() {
         let line = raw.trim();
         if line.is_empty() || line.starts_with('#') {
             continue;
         }
         let Some((key, rest)) = line.split_once('=') else {
-            return Err(InputError::Toml {
+            return Err(InputError::Invalid {
+                format: TEXT_FORMAT,
                 origin: origin.to_string(),
                 message: format!(
                     "line {}: expected `name = value+/-uncertainty`, found \"{line}\"",
@@ -491,6 +543,10 @@ pub fn parse_bicycleparameters_text(
             });
         };
         let key = key.trim();
+        if key == crate::plausibility::KEY {
+            plausibility = Plausibility::parse(origin, rest)?;
+            continue;
+        }
         let (value, sigma) = match rest.split_once("+/-") {
             Some((v, s)) => (v, Some(s)),
             None => (rest, None),
@@ -522,7 +578,7 @@ pub fn parse_bicycleparameters_text(
             }
         }
     }
-    let bike = assemble(&values, origin)?;
+    let bike = assemble(&values, origin, plausibility)?;
     Ok(LoadedBenchmark {
         name: stem(origin),
         notes: Some(
@@ -544,15 +600,37 @@ pub fn parse_bicycleparameters_yaml(
     origin: &str,
 ) -> Result<LoadedBenchmark, InputError> {
     use yaml_rust2::{Yaml, YamlLoader};
-    let bad = |message: String| InputError::Toml {
+    let bad = |message: String| InputError::Invalid {
+        format: YAML_FORMAT,
         origin: origin.to_string(),
         message,
     };
+    refuse_yaml_aliases(text).map_err(bad)?;
     let docs = YamlLoader::load_from_str(text).map_err(|e| bad(format!("not valid YAML: {e}")))?;
     let doc = docs.first().ok_or_else(|| bad("empty YAML file".into()))?;
     let map = doc
         .as_hash()
         .ok_or_else(|| bad("expected a mapping with `parameterization` and `values`".into()))?;
+    for k in map.keys() {
+        let key = k.as_str().unwrap_or("");
+        if !YAML_TOP_KEYS.contains(&key) {
+            let suggestion = crate::hints::suggest(
+                key,
+                crate::hints::Parameterisation::Benchmark,
+                YAML_TOP_KEYS,
+            );
+            return Err(bad(format!(
+                "unknown top-level key `{}`{suggestion}; a BicycleParameters parameter set has {}",
+                crate::hints::shorten(&format!(
+                    "{}",
+                    k.as_str()
+                        .map(str::to_string)
+                        .unwrap_or_else(|| format!("{k:?}"))
+                )),
+                YAML_TOP_KEYS.join(", ")
+            )));
+        }
+    }
     let get = |k: &str| map.get(&Yaml::String(k.to_string()));
     if let Some(p) = get("parameterization") {
         let p = p.as_str().unwrap_or("");
@@ -596,10 +674,18 @@ pub fn parse_bicycleparameters_yaml(
             (None, None) => {}
         }
     }
+    let plausibility = match get(crate::plausibility::KEY) {
+        None => Plausibility::Checked,
+        Some(Yaml::String(s)) => Plausibility::parse(origin, s)?,
+        // YAML 1.1 reads a bare `off` as false.
+        Some(Yaml::Boolean(false)) => Plausibility::Off,
+        Some(Yaml::Boolean(true)) => Plausibility::Checked,
+        Some(other) => Plausibility::parse(origin, &format!("{other:?}"))?,
+    };
     let description = get("description")
         .and_then(|d| d.as_str())
         .map(|s| s.trim().to_string());
-    let bike = assemble(&values, origin)?;
+    let bike = assemble(&values, origin, plausibility)?;
     Ok(LoadedBenchmark {
         name: stem(origin),
         notes: description,
@@ -611,6 +697,43 @@ pub fn parse_bicycleparameters_yaml(
         remarks,
         geometry: None,
     })
+}
+
+/// The top-level keys of a BicycleParameters YAML parameter set.
+const YAML_TOP_KEYS: &[&str] = &[
+    "parameterization",
+    "parameters",
+    "rider",
+    "description",
+    "values",
+];
+
+/// The most YAML events a parameter set may have (a set has about a hundred).
+const MAX_YAML_EVENTS: usize = 100_000;
+
+/// Refuses YAML anchors' aliases (`*name`) before the document is built: an alias is a
+/// copy, and nested copies grow exponentially (a 449-byte "billion laughs" file would take
+/// all memory). BicycleParameters' parameter sets have none. The scan is bounded by
+/// [`MAX_YAML_EVENTS`].
+fn refuse_yaml_aliases(text: &str) -> Result<(), String> {
+    use yaml_rust2::parser::{Event, Parser};
+    let mut parser = Parser::new_from_str(text);
+    for _ in 0..MAX_YAML_EVENTS {
+        match parser.next_token() {
+            Ok((Event::StreamEnd, _)) => return Ok(()),
+            Ok((Event::Alias(_), mark)) => {
+                return Err(format!(
+                    "line {}: a YAML alias (`*name`, a copy of an anchored node); aliases are not read in a parameter set (nested copies can grow without bound): write each value out",
+                    mark.line()
+                ))
+            }
+            Ok(_) => {}
+            Err(e) => return Err(format!("not valid YAML: {e}")),
+        }
+    }
+    Err(format!(
+        "more than {MAX_YAML_EVENTS} YAML nodes; a parameter set has about a hundred"
+    ))
 }
 
 /// Writes a benchmark bicycle as a bikestab TOML file (SI, every value with its unit, in

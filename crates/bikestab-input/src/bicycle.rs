@@ -228,6 +228,16 @@ pub enum InputError {
         /// The parser's message, with line and column.
         message: String,
     },
+    /// Not a valid file of another format (BicycleParameters text or YAML, JBike6).
+    #[error("{origin}: not a valid {format} file: {message}")]
+    Invalid {
+        /// Where.
+        origin: String,
+        /// The format, in words (`BicycleParameters text (*Benchmark.txt)`).
+        format: &'static str,
+        /// What is wrong, with the line where there is one.
+        message: String,
+    },
     /// A key the schema does not have.
     #[error("{origin}: unknown key `{key}`{suggestion}. Known keys: name, notes, {known}")]
     UnknownKey {
@@ -373,7 +383,11 @@ pub fn parse_bicycle(text: &str, origin: &str) -> Result<LoadedBicycle, InputErr
     let table = parse_toml(text, origin)?;
     let known = all_keys();
     for (key, _) in table.iter() {
-        if key == "name" || key == "notes" || known.contains(&key.as_str()) {
+        if key == "name"
+            || key == "notes"
+            || key == crate::plausibility::KEY
+            || known.contains(&key.as_str())
+        {
             continue;
         }
         let mut candidates = known.clone();
@@ -412,6 +426,10 @@ pub fn parse_bicycle(text: &str, origin: &str) -> Result<LoadedBicycle, InputErr
             .unwrap_or_else(|| origin.to_string())
     });
     let notes = text_of("notes")?;
+    let plausibility = match text_of(crate::plausibility::KEY)? {
+        Some(t) => crate::plausibility::Plausibility::parse(origin, &t)?,
+        None => crate::plausibility::Plausibility::Checked,
+    };
 
     // Raw text of each parameter, keyed by the key actually written.
     let mut raw: Vec<(&'static str, String)> = Vec::new();
@@ -464,6 +482,21 @@ pub fn parse_bicycle(text: &str, origin: &str) -> Result<LoadedBicycle, InputErr
     };
     let req = |k: &str| val(k).map(|(v, _)| v).unwrap_or(0.0);
     let gravity = val("gravity").map(|(v, _)| v).unwrap_or(STANDARD_GRAVITY);
+    // Weights are divided by g: a g of zero or less is the gravity key's fault, not the
+    // weights' (which would come out infinite or negative).
+    if gravity <= 0.0 {
+        return Err(InputError::Parameter {
+            origin: origin.to_string(),
+            key: "gravity".into(),
+            raw: raw
+                .iter()
+                .find(|(k, _)| *k == "gravity")
+                .map(|(_, t)| t.clone())
+                .unwrap_or_default(),
+            si: format!("{gravity} m/s^2"),
+            allowed: "a value greater than zero (weights are converted to masses by it)".into(),
+        });
+    }
     let as_mass = |k: &str| -> f64 {
         match val(k) {
             Some((v, used)) if used.ends_with("_mass") => v,
@@ -535,7 +568,14 @@ pub fn parse_bicycle(text: &str, origin: &str) -> Result<LoadedBicycle, InputErr
         gravity,
         rider_lean: rider,
     };
-    if let Err(e) = bike.validate() {
+    let checked = bike.validate().map_err(|e| (e, false)).and_then(|()| {
+        if plausibility == crate::plausibility::Plausibility::Checked {
+            bike.check_plausible().map_err(|e| (e, true))
+        } else {
+            Ok(())
+        }
+    });
+    if let Err((e, implausible)) = checked {
         // Name the key as the user wrote it.
         let (key, raw_text) = raw
             .iter()
@@ -552,8 +592,12 @@ pub fn parse_bicycle(text: &str, origin: &str) -> Result<LoadedBicycle, InputErr
             origin: origin.to_string(),
             key,
             raw: raw_text,
-            si: format!("{} {}", e.value, e.unit),
-            allowed: e.allowed,
+            si: format!("{} {}", bikestab_model::calspan::compact(e.value), e.unit),
+            allowed: if implausible {
+                crate::plausibility::allowed(&e.allowed)
+            } else {
+                e.allowed
+            },
         });
     }
     let units = match raw.iter().find(|(k, _)| *k == "wheelbase") {
@@ -574,9 +618,9 @@ pub fn parse_bicycle(text: &str, origin: &str) -> Result<LoadedBicycle, InputErr
 /// Reads and parses a bicycle file.
 pub fn load_file(path: &std::path::Path) -> Result<LoadedBicycle, InputError> {
     let origin = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|source| InputError::Read {
+    let text = crate::read::read_text(path, false).map_err(|e| InputError::Read {
         path: origin.clone(),
-        source,
+        source: e.into_io(),
     })?;
     parse_bicycle(&text, &origin)
 }

@@ -107,6 +107,10 @@ pub const TOP_KEYS: &[(&str, &str)] = &[
         "tyres",
         "table: front_cornering_stiffness, rear_cornering_stiffness",
     ),
+    (
+        crate::plausibility::KEY,
+        "\"off\" to skip the plausible-range checks (default \"on\")",
+    ),
 ];
 
 const WHEEL_KEYS: &[&str] = &[
@@ -873,6 +877,11 @@ pub fn parse_geometry_toml(text: &str, origin: &str) -> Result<LoadedBenchmark, 
         si: format!("{} (SI)", e.value),
         allowed: e.allowed,
     })?;
+    let plausibility = match r.text(&root, "", crate::plausibility::KEY)? {
+        Some(t) => crate::plausibility::Plausibility::parse(origin, &t)?,
+        None => crate::plausibility::Plausibility::Checked,
+    };
+    crate::benchmark::check_computed_plausible(&bike, origin, plausibility, "geometry")?;
     let trail = geometry.trail();
     r.remarks.push(Remark::Computed {
         what: "trail (mechanical, normal to the steer axis)",

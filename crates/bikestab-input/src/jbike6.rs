@@ -32,6 +32,9 @@ use bikestab_model::whipple::WhippleBicycle;
 /// Largest file read (bytes).
 pub const MAX_FILE: usize = 1 << 20;
 
+/// The format, in messages.
+const JBIKE6_FORMAT: &str = "JBike6 (JBini_*.m)";
+
 /// A value of the assignment subset.
 #[derive(Clone, Debug, PartialEq)]
 enum Value {
@@ -90,7 +93,8 @@ struct Parsed {
 }
 
 fn bad(origin: &str, line: usize, message: String) -> InputError {
-    InputError::Toml {
+    InputError::Invalid {
+        format: JBIKE6_FORMAT,
         origin: origin.to_string(),
         message: format!("line {line}: {message} (JBike6 file: `name = value;` assignments only)"),
     }
@@ -205,7 +209,8 @@ fn parse_value(origin: &str, line: usize, text: &str) -> Result<Value, InputErro
 
 fn parse(text: &str, origin: &str) -> Result<Parsed, InputError> {
     if text.len() > MAX_FILE {
-        return Err(InputError::Toml {
+        return Err(InputError::Invalid {
+            format: JBIKE6_FORMAT,
             origin: origin.to_string(),
             message: format!(
                 "{} bytes: a JBike6 file of at most {MAX_FILE} bytes is read",
@@ -256,6 +261,7 @@ fn parse(text: &str, origin: &str) -> Result<Parsed, InputError> {
             let name = name.trim();
             let known = name == "name"
                 || name == "comment"
+                || name == crate::plausibility::KEY
                 || SETTINGS.contains(&name)
                 || VARIABLES.iter().any(|(k, _)| *k == name);
             if !known {
@@ -311,7 +317,8 @@ pub fn parse_jbike6(text: &str, origin: &str) -> Result<LoadedBenchmark, InputEr
     let num = |k: &str| -> Result<f64, InputError> {
         match get(k) {
             Some(Value::Number(v)) => Ok(*v),
-            Some(other) => Err(InputError::Toml {
+            Some(other) => Err(InputError::Invalid {
+                format: JBIKE6_FORMAT,
                 origin: origin.to_string(),
                 message: format!("`{k}` = {other:?}: expected a number"),
             }),
@@ -321,7 +328,8 @@ pub fn parse_jbike6(text: &str, origin: &str) -> Result<LoadedBenchmark, InputEr
     let vec3 = |k: &str| -> Result<[f64; 3], InputError> {
         match get(k) {
             Some(Value::Vector(v)) if v.len() == 3 => Ok([v[0], v[1], v[2]]),
-            Some(other) => Err(InputError::Toml {
+            Some(other) => Err(InputError::Invalid {
+                format: JBIKE6_FORMAT,
                 origin: origin.to_string(),
                 message: format!("`{k}` = {other:?}: expected [I11 I22 Izz], three numbers"),
             }),
@@ -473,6 +481,12 @@ pub fn parse_jbike6(text: &str, origin: &str) -> Result<LoadedBenchmark, InputEr
     })?;
     // The trail is JBike6's own number: keep it exactly, not through the fork offset.
     bike.c = c;
+    let plausibility = match get(crate::plausibility::KEY) {
+        Some(Value::Text(t)) => crate::plausibility::Plausibility::parse(origin, t)?,
+        Some(other) => crate::plausibility::Plausibility::parse(origin, &format!("{other:?}"))?,
+        None => crate::plausibility::Plausibility::Checked,
+    };
+    crate::benchmark::check_computed_plausible(&bike, origin, plausibility, "JBike6 variables")?;
     let (weave, capsize) = stated_speeds(text);
     if let (Some(wv), Some(cv)) = (weave, capsize) {
         remarks.push(Remark::Assumed(format!("the file states a weave speed of {wv} m/s and a capsize speed of {cv} m/s (JBike6's result; not used)")));

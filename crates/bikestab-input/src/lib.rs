@@ -13,7 +13,9 @@ pub mod bicycle;
 pub mod geometry;
 pub mod hints;
 pub mod jbike6;
+pub mod plausibility;
 pub mod presets;
+pub mod read;
 pub mod templates;
 pub mod units;
 

@@ -197,6 +197,14 @@ fn toml_form(text: &str) -> TomlForm {
 /// `parameterization = "geometry"`, benchmark when it has another `parameterization` or
 /// `w`, else Calspan).
 pub fn parse_any(text: &str, origin: &str) -> Result<AnyBicycle, InputError> {
+    // Text handed over directly (a web form) has the same cap as a file.
+    if text.len() as u64 > crate::read::MAX_FILE_BYTES {
+        return Err(InputError::Read {
+            path: origin.to_string(),
+            source: crate::read::ReadError::TooLarge.into_io(),
+        });
+    }
+    let text = crate::read::strip_bom(text);
     let lower = origin.to_ascii_lowercase();
     if lower.ends_with(".txt") {
         return Ok(AnyBicycle::Benchmark(
@@ -228,25 +236,15 @@ pub fn parse_any(text: &str, origin: &str) -> Result<AnyBicycle, InputError> {
 /// presets and `benchmark`). A path that exists wins over a preset of the same name.
 pub fn load_any(spec: &str) -> Result<AnyBicycle, InputError> {
     let path = std::path::Path::new(spec);
-    if path.exists() {
-        let bytes = std::fs::read(path).map_err(|source| InputError::Read {
+    if path.exists() || std::fs::symlink_metadata(path).is_ok() {
+        // A regular file of at most 1 MiB; a folder, device or FIFO is refused unopened.
+        // JBike6 files were written on Windows, often in Latin-1 (its comments have
+        // degree signs): each byte is its code point.
+        let latin1 = spec.to_ascii_lowercase().ends_with(".m");
+        let text = crate::read::read_text(path, latin1).map_err(|e| InputError::Read {
             path: spec.to_string(),
-            source,
+            source: e.into_io(),
         })?;
-        let text = match String::from_utf8(bytes) {
-            Ok(t) => t,
-            // JBike6 files were written on Windows, often in Latin-1 (its comments have
-            // degree signs): each byte is its code point.
-            Err(e) if spec.to_ascii_lowercase().ends_with(".m") => {
-                e.into_bytes().into_iter().map(char::from).collect()
-            }
-            Err(e) => {
-                return Err(InputError::Read {
-                    path: spec.to_string(),
-                    source: std::io::Error::new(std::io::ErrorKind::InvalidData, e),
-                })
-            }
-        };
         return parse_any(&text, spec);
     }
     if spec == "benchmark" || spec == "meijaard2007" {

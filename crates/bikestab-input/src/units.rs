@@ -34,13 +34,16 @@ impl Dim {
             angle,
         }
     }
-    fn mul(self, o: Dim, power: i8) -> Dim {
-        Dim {
-            mass: self.mass + o.mass * power,
-            length: self.length + o.length * power,
-            time: self.time + o.time * power,
-            angle: self.angle + o.angle * power,
-        }
+    /// `self * o^power`, or `None` when an exponent leaves the `i8` range (checked: a long
+    /// product such as `s^4*s^4*…` must not wrap around to a plausible dimension).
+    fn mul(self, o: Dim, power: i8) -> Option<Dim> {
+        let term = |a: i8, b: i8| a.checked_add(b.checked_mul(power)?);
+        Some(Dim {
+            mass: term(self.mass, o.mass)?,
+            length: term(self.length, o.length)?,
+            time: term(self.time, o.time)?,
+            angle: term(self.angle, o.angle)?,
+        })
     }
 }
 
@@ -514,7 +517,9 @@ pub fn parse_unit(unit: &str, text: &str) -> Result<(f64, Dim), QuantityError> {
             })?;
         let p = power * sign;
         factor *= sym.factor.powi(p as i32);
-        dim = dim.mul(sym.dim, p);
+        dim = dim
+            .mul(sym.dim, p)
+            .ok_or_else(|| malformed("a unit's powers add up beyond ±127"))?;
         sign = 1;
         expect_term = false;
     }
@@ -703,5 +708,20 @@ mod tests {
             parse_quantity("3 m m", Kind::Length),
             Err(QuantityError::Malformed { .. })
         ));
+    }
+
+    /// Issue 13: exponents were `i8` and wrapped, so 64 factors of `s^4` (time^256 = 0
+    /// mod 256) read as a plain speed. The product is refused by its powers, not only by
+    /// the length cap of `parse_quantity`.
+    #[test]
+    fn unit_exponents_do_not_wrap() {
+        let unit = format!("mph{}", "*s^4".repeat(64));
+        let e = parse_unit(&unit, &unit).unwrap_err();
+        assert!(matches!(e, QuantityError::Malformed { .. }), "{e}");
+        assert!(e.to_string().contains("127"), "{e}");
+        // 31 factors (time^124 - 1) stay in range and are a wrong dimension, not a speed.
+        let unit = format!("mph{}", "*s^4".repeat(31));
+        let (_, dim) = parse_unit(&unit, &unit).unwrap();
+        assert_eq!(dim.time, 123);
     }
 }

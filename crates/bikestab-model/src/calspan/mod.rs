@@ -15,8 +15,8 @@ mod reduced;
 
 pub use full::equations_of_motion;
 pub use params::{
-    CalspanBicycle, CalspanParameter, ParameterDimension, ParameterError, RiderLean,
-    STANDARD_GRAVITY,
+    compact, CalspanBicycle, CalspanParameter, ParameterDimension, ParameterError, PlausibleRange,
+    RiderLean, CALSPAN_PLAUSIBLE, STANDARD_GRAVITY,
 };
 pub use reduced::{reduced_coefficients, ReducedCoefficients};
 

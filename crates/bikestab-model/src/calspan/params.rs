@@ -277,6 +277,140 @@ impl CalspanBicycle {
     }
 }
 
+/// The range of values a parameter of a real bicycle takes, generously drawn (from a
+/// child's balance bike to a long cargo bike or tandem, on the Moon or on Jupiter), SI.
+/// A value outside it is almost surely a unit slip (`"1e30 m"`, `"3e302 mm"`), and values
+/// far outside it make the root solver's coefficients span more than floating point can
+/// hold (roots of 1e239 1/s for a steer inertia of 1e-80 kg·m²). Files may turn the check
+/// off (`plausibility = "off"`); validity ([`CalspanBicycle::validate`]) is always checked.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PlausibleRange {
+    /// The canonical key.
+    pub field: &'static str,
+    /// The lowest plausible value (SI).
+    pub lo: f64,
+    /// The highest plausible value (SI).
+    pub hi: f64,
+    /// The SI unit.
+    pub unit: &'static str,
+}
+
+impl PlausibleRange {
+    const fn new(field: &'static str, lo: f64, hi: f64, unit: &'static str) -> PlausibleRange {
+        PlausibleRange {
+            field,
+            lo,
+            hi,
+            unit,
+        }
+    }
+    /// Whether `v` is inside the range (bounds included).
+    pub fn contains(&self, v: f64) -> bool {
+        (self.lo..=self.hi).contains(&v)
+    }
+    /// The range in words, for messages and documentation: `from 0.2 to 3 m`.
+    pub fn describe(&self) -> String {
+        if self.unit == "rad" {
+            format!(
+                "from {:.6} to {:.6} rad ({} to {} deg)",
+                self.lo,
+                self.hi,
+                self.lo.to_degrees().round(),
+                self.hi.to_degrees().round()
+            )
+        } else {
+            format!(
+                "from {} to {} {}",
+                compact(self.lo),
+                compact(self.hi),
+                self.unit
+            )
+        }
+    }
+    /// The error for `value` outside the range.
+    pub fn error(&self, value: f64) -> ParameterError {
+        ParameterError {
+            field: self.field,
+            value,
+            unit: self.unit,
+            allowed: format!("a plausible value for a bicycle, {}", self.describe()),
+        }
+    }
+}
+
+/// `x` for a message: plain for ordinary magnitudes, in exponent form for very large or
+/// small ones (`1e30`, not thirty-one digits).
+pub fn compact(x: f64) -> String {
+    let a = x.abs();
+    if a != 0.0 && a.is_finite() && !(1e-4..1e6).contains(&a) {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
+    }
+}
+
+/// 60° in radians, the largest plausible steer-axis tilt (a head angle of 30°).
+const SIXTY_DEG: f64 = std::f64::consts::FRAC_PI_3;
+/// 45° in radians, the most negative plausible tilt (a head angle of 135°).
+const FORTY_FIVE_DEG: f64 = std::f64::consts::FRAC_PI_4;
+
+/// The plausible range of every Calspan parameter (the rider-lean ones when given; the
+/// c.g. position and the fork mass are bounded by the wheelbase and the total mass in
+/// [`CalspanBicycle::validate`]).
+pub const CALSPAN_PLAUSIBLE: [PlausibleRange; 17] = [
+    PlausibleRange::new("wheelbase", 0.2, 3.0, "m"),
+    PlausibleRange::new("steer_axis_tilt", -FORTY_FIVE_DEG, SIXTY_DEG, "rad"),
+    PlausibleRange::new("trail", -0.5, 0.5, "m"),
+    PlausibleRange::new("fork_cg_offset", -0.5, 0.5, "m"),
+    PlausibleRange::new("cg_height", 0.05, 3.0, "m"),
+    PlausibleRange::new("wheel_radius", 0.01, 1.5, "m"),
+    PlausibleRange::new("front_cornering_stiffness", -1e7, -1.0, "N/rad"),
+    PlausibleRange::new("rear_cornering_stiffness", -1e7, -1.0, "N/rad"),
+    PlausibleRange::new("total_mass", 0.5, 1000.0, "kg"),
+    PlausibleRange::new("roll_inertia", 1e-3, 1e4, "kg*m^2"),
+    PlausibleRange::new("yaw_inertia", 1e-3, 1e4, "kg*m^2"),
+    PlausibleRange::new("steer_inertia", 1e-6, 1e3, "kg*m^2"),
+    PlausibleRange::new("front_spin_inertia", 0.0, 50.0, "kg*m^2"),
+    PlausibleRange::new("rear_spin_inertia", 0.0, 50.0, "kg*m^2"),
+    PlausibleRange::new("steer_damping", 0.0, 1e3, "N*m*s"),
+    PlausibleRange::new("gravity", 0.1, 100.0, "m/s^2"),
+    PlausibleRange::new("rider_upper_body_cg_above_pivot", 0.01, 3.0, "m"),
+];
+
+impl CalspanBicycle {
+    /// Checks every parameter against [`CALSPAN_PLAUSIBLE`]; call after
+    /// [`CalspanBicycle::validate`]. The first parameter outside its range is the error.
+    pub fn check_plausible(&self) -> Result<(), ParameterError> {
+        // In the order of CALSPAN_PLAUSIBLE (the array types make the lengths agree).
+        let values: [Option<f64>; 17] = [
+            Some(self.wheelbase),
+            Some(self.steer_axis_tilt),
+            Some(self.trail),
+            Some(self.fork_cg_offset),
+            Some(self.cg_height),
+            Some(self.wheel_radius),
+            Some(self.front_cornering_stiffness),
+            Some(self.rear_cornering_stiffness),
+            Some(self.total_mass),
+            Some(self.roll_inertia),
+            Some(self.yaw_inertia),
+            Some(self.steer_inertia),
+            Some(self.front_spin_inertia),
+            Some(self.rear_spin_inertia),
+            Some(self.steer_damping),
+            Some(self.gravity),
+            self.rider_lean.map(|r| r.cg_above_pivot),
+        ];
+        for (r, v) in CALSPAN_PLAUSIBLE.iter().zip(values) {
+            match v {
+                Some(v) if !r.contains(v) => return Err(r.error(v)),
+                _ => {}
+            }
+        }
+        Ok(())
+    }
+}
+
 /// A parameter of the Calspan bicycle that a design-space map can vary.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum CalspanParameter {

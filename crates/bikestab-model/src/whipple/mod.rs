@@ -14,6 +14,7 @@ pub use convert::{
     to_calspan, CalspanConversion, ConversionLoss, DEFAULT_NORMALISED_CORNERING_STIFFNESS,
 };
 
+use crate::calspan::PlausibleRange;
 use crate::poly::Poly;
 
 /// The benchmark's 25 parameters plus g, SI (Table 1 of the paper for the benchmark bicycle).
@@ -191,12 +192,198 @@ impl WhippleBicycle {
                     return err(f, v, &format!("a positive moment of inertia (the tensor of body {body} must be positive definite)"));
                 }
             }
-            if xx * zz - xz * xz <= 0.0 {
+            // Positive definite in the x-z plane: xx zz > xz², tested as
+            // |xz| < √xx √zz, which cannot overflow (each root of a finite double is below
+            // 1.4e154, so is their product's square root bound) where xx zz − xz² does:
+            // xx = zz = 1e200, xz = 1e201 gave inf − inf = NaN, and NaN <= 0 is false.
+            let bound = xx.sqrt() * zz.sqrt();
+            if xz.abs() >= bound {
                 return err(
                     fxz,
                     xz,
-                    &format!("|{fxz}| < sqrt({fxx} {fzz}) = {:.6} kg*m^2: the inertia tensor of body {body} must be positive definite", (xx * zz).sqrt()),
+                    &format!("|{fxz}| < sqrt({fxx} {fzz}) = {} kg*m^2: the inertia tensor of body {body} must be positive definite", crate::calspan::compact(bound)),
                 );
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The plausible range of every benchmark parameter, in [`WhippleBicycle::named`]'s order
+/// (see [`PlausibleRange`]: a real bicycle, generously; a file may turn the check off).
+/// Products of inertia are bounded by positive definiteness in
+/// [`WhippleBicycle::validate`] and the c.g. coordinates by the wheelbase's scale.
+pub const WHIPPLE_PLAUSIBLE: [PlausibleRange; 26] = [
+    PlausibleRange {
+        field: "w",
+        lo: 0.2,
+        hi: 3.0,
+        unit: "m",
+    },
+    PlausibleRange {
+        field: "c",
+        lo: -0.5,
+        hi: 0.5,
+        unit: "m",
+    },
+    PlausibleRange {
+        field: "lam",
+        lo: -std::f64::consts::FRAC_PI_4,
+        hi: std::f64::consts::FRAC_PI_3,
+        unit: "rad",
+    },
+    PlausibleRange {
+        field: "g",
+        lo: 0.1,
+        hi: 100.0,
+        unit: "m/s^2",
+    },
+    PlausibleRange {
+        field: "rR",
+        lo: 0.01,
+        hi: 1.5,
+        unit: "m",
+    },
+    PlausibleRange {
+        field: "mR",
+        lo: 0.0,
+        hi: 100.0,
+        unit: "kg",
+    },
+    PlausibleRange {
+        field: "IRxx",
+        lo: 1e-8,
+        hi: 50.0,
+        unit: "kg*m^2",
+    },
+    PlausibleRange {
+        field: "IRyy",
+        lo: 1e-8,
+        hi: 50.0,
+        unit: "kg*m^2",
+    },
+    PlausibleRange {
+        field: "xB",
+        lo: -5.0,
+        hi: 5.0,
+        unit: "m",
+    },
+    PlausibleRange {
+        field: "zB",
+        lo: -5.0,
+        hi: 5.0,
+        unit: "m",
+    },
+    PlausibleRange {
+        field: "mB",
+        lo: 0.5,
+        hi: 1000.0,
+        unit: "kg",
+    },
+    PlausibleRange {
+        field: "IBxx",
+        lo: 1e-4,
+        hi: 1e4,
+        unit: "kg*m^2",
+    },
+    PlausibleRange {
+        field: "IByy",
+        lo: 1e-4,
+        hi: 1e4,
+        unit: "kg*m^2",
+    },
+    PlausibleRange {
+        field: "IBzz",
+        lo: 1e-4,
+        hi: 1e4,
+        unit: "kg*m^2",
+    },
+    PlausibleRange {
+        field: "IBxz",
+        lo: -1e4,
+        hi: 1e4,
+        unit: "kg*m^2",
+    },
+    PlausibleRange {
+        field: "xH",
+        lo: -5.0,
+        hi: 5.0,
+        unit: "m",
+    },
+    PlausibleRange {
+        field: "zH",
+        lo: -5.0,
+        hi: 5.0,
+        unit: "m",
+    },
+    PlausibleRange {
+        field: "mH",
+        lo: 0.0,
+        hi: 500.0,
+        unit: "kg",
+    },
+    PlausibleRange {
+        field: "IHxx",
+        lo: 1e-6,
+        hi: 1e3,
+        unit: "kg*m^2",
+    },
+    PlausibleRange {
+        field: "IHyy",
+        lo: 1e-6,
+        hi: 1e3,
+        unit: "kg*m^2",
+    },
+    PlausibleRange {
+        field: "IHzz",
+        lo: 1e-6,
+        hi: 1e3,
+        unit: "kg*m^2",
+    },
+    PlausibleRange {
+        field: "IHxz",
+        lo: -1e3,
+        hi: 1e3,
+        unit: "kg*m^2",
+    },
+    PlausibleRange {
+        field: "rF",
+        lo: 0.01,
+        hi: 1.5,
+        unit: "m",
+    },
+    PlausibleRange {
+        field: "mF",
+        lo: 0.0,
+        hi: 100.0,
+        unit: "kg",
+    },
+    PlausibleRange {
+        field: "IFxx",
+        lo: 1e-8,
+        hi: 50.0,
+        unit: "kg*m^2",
+    },
+    PlausibleRange {
+        field: "IFyy",
+        lo: 1e-8,
+        hi: 50.0,
+        unit: "kg*m^2",
+    },
+];
+
+impl WhippleBicycle {
+    /// Checks every parameter against [`WHIPPLE_PLAUSIBLE`]; call after
+    /// [`WhippleBicycle::validate`]. The first parameter outside its range is the error.
+    pub fn check_plausible(&self) -> Result<(), WhippleParameterError> {
+        for (r, (field, v)) in WHIPPLE_PLAUSIBLE.iter().zip(self.named()) {
+            debug_assert_eq!(r.field, field);
+            if !r.contains(v) {
+                return Err(WhippleParameterError {
+                    field,
+                    value: v,
+                    allowed: format!("a plausible value for a bicycle, {}", r.describe()),
+                });
             }
         }
         Ok(())
