@@ -390,6 +390,7 @@ pub fn parse_benchmark_toml(text: &str, origin: &str) -> Result<LoadedBenchmark,
     let mut notes = None;
     let (mut c_f, mut c_r) = (None, None);
     let mut plausibility = Plausibility::Checked;
+    let mut uncertainties = Vec::new();
     for (key, value) in &table {
         let as_text = || match value {
             toml::Value::String(s) => Ok(s.clone()),
@@ -429,6 +430,45 @@ pub fn parse_benchmark_toml(text: &str, origin: &str) -> Result<LoadedBenchmark,
                     c_f = Some(v);
                 } else {
                     c_r = Some(v);
+                }
+            }
+            "uncertainties" => {
+                let toml::Value::Table(t) = value else {
+                    return Err(InputError::Toml {
+                        origin: origin.to_string(),
+                        message: "`uncertainties` must be a table ([uncertainties] with one `key = \"sigma unit\"` per parameter below it)".into(),
+                    });
+                };
+                for (k, v) in t {
+                    let i = key_index(k).ok_or_else(|| unknown(origin, k))?;
+                    let key = format!("uncertainties.{k}");
+                    let toml::Value::String(text) = v else {
+                        return Err(InputError::NotAString {
+                            origin: origin.to_string(),
+                            key,
+                            value: crate::hints::shorten(&v.to_string()),
+                            example: format!("{v} {}", BENCHMARK_KEYS[i].1.si_unit()),
+                        });
+                    };
+                    let sigma = parse_quantity(text, BENCHMARK_KEYS[i].1).map_err(|source| {
+                        InputError::Quantity {
+                            origin: origin.to_string(),
+                            key: key.clone(),
+                            source,
+                        }
+                    })?;
+                    if sigma < 0.0 {
+                        return Err(InputError::Parameter {
+                            origin: origin.to_string(),
+                            key,
+                            raw: text.clone(),
+                            si: format!("{} {}", compact(sigma), BENCHMARK_KEYS[i].1.si_unit()),
+                            allowed: "a one-sigma uncertainty of zero or more".into(),
+                        });
+                    }
+                    if sigma > 0.0 {
+                        uncertainties.push((BENCHMARK_KEYS[i].0, sigma));
+                    }
                 }
             }
             k => {
@@ -490,7 +530,7 @@ pub fn parse_benchmark_toml(text: &str, origin: &str) -> Result<LoadedBenchmark,
         name: name.unwrap_or_else(|| stem(origin)),
         notes,
         bike,
-        uncertainties: Vec::new(),
+        uncertainties,
         cornering_stiffness,
         origin: origin.to_string(),
         format: BenchmarkFormat::Toml,
@@ -749,6 +789,16 @@ pub fn benchmark_to_toml(b: &LoadedBenchmark) -> String {
     }
     if let Some((f, r)) = b.cornering_stiffness {
         s += &format!("front_cornering_stiffness = \"{f:e} N/rad\"\nrear_cornering_stiffness = \"{r:e} N/rad\"\n");
+    }
+    if !b.uncertainties.is_empty() {
+        // One-sigma uncertainties, kept for display (never used in the analysis).
+        s += "\n[uncertainties]\n";
+        for (key, sigma) in &b.uncertainties {
+            let unit = key_index(key)
+                .map(|i| BENCHMARK_KEYS[i].1.si_unit())
+                .unwrap_or("");
+            s += &format!("{key} = \"{sigma:e} {unit}\"\n");
+        }
     }
     s
 }
