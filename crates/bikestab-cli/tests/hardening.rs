@@ -1,0 +1,649 @@
+//! Issue 13, "no data loss, no hang, no memory bomb, no NaN reported as a result": each
+//! reproducer of the issue that belongs to the input and analysis layers is a test here,
+//! and the property "every command returns a finite result or a typed error" is checked
+//! across commands on a set of extreme (but plausible) bicycles. The reproducer files are
+//! the committed corpus `crates/bikestab-input/tests/corpus/`, which the fuzz harness
+//! (`crates/bikestab-input/tests/fuzz.rs`) also mutates.
+
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+/// Every run here is bounded: a command that has not ended by then is a hang. Generous
+/// for a debug build on a loaded 2-core machine; the slowest command here takes ~2 s.
+const TIMEOUT: Duration = Duration::from_secs(60);
+
+fn run(args: &[&str], dir: Option<&Path>) -> Output {
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_bikestab"));
+    cmd.args(args)
+        .env("RUST_BACKTRACE", "0")
+        .stdin(Stdio::null())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped());
+    if let Some(d) = dir {
+        cmd.current_dir(d);
+    }
+    let mut child = cmd.spawn().expect("run bikestab");
+    // Drain both pipes on their own threads (a large output would otherwise block the
+    // child), and poll for the end, bounded by TIMEOUT.
+    let drain = |r: Option<Box<dyn std::io::Read + Send>>| {
+        std::thread::spawn(move || {
+            let mut buf = Vec::new();
+            if let Some(mut r) = r {
+                let _ = r.read_to_end(&mut buf);
+            }
+            buf
+        })
+    };
+    let so = drain(
+        child
+            .stdout
+            .take()
+            .map(|x| Box::new(x) as Box<dyn std::io::Read + Send>),
+    );
+    let se = drain(
+        child
+            .stderr
+            .take()
+            .map(|x| Box::new(x) as Box<dyn std::io::Read + Send>),
+    );
+    let start = Instant::now();
+    let status = loop {
+        if let Some(st) = child.try_wait().expect("wait") {
+            break st;
+        }
+        if start.elapsed() > TIMEOUT {
+            let _ = child.kill();
+            panic!("bikestab {args:?} did not end within {TIMEOUT:?} (a hang)");
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    };
+    Output {
+        status,
+        stdout: so.join().unwrap(),
+        stderr: se.join().unwrap(),
+    }
+}
+
+fn bikestab(args: &[&str]) -> Output {
+    run(args, None)
+}
+
+/// The run fails the way a typed error does: exit code 1, one `error:` line, no panic, no
+/// output on stdout. Returns the message.
+fn fails(args: &[&str]) -> String {
+    let out = bikestab(args);
+    let err = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert_eq!(out.status.code(), Some(1), "bikestab {args:?}: {err}");
+    assert!(
+        !err.contains("panicked"),
+        "bikestab {args:?} panicked: {err}"
+    );
+    assert!(
+        out.stdout.is_empty(),
+        "bikestab {args:?} printed on failure"
+    );
+    assert_eq!(
+        err.lines().filter(|l| l.starts_with("error")).count(),
+        1,
+        "{err}"
+    );
+    err
+}
+
+fn ok(args: &[&str]) -> String {
+    let out = bikestab(args);
+    assert!(
+        out.status.success(),
+        "bikestab {args:?} failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8(out.stdout).unwrap()
+}
+
+fn corpus(name: &str) -> String {
+    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../bikestab-input/tests/corpus")
+        .join(name);
+    assert!(p.is_file(), "corpus file {} is missing", p.display());
+    p.display().to_string()
+}
+
+fn scratch(test: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("bikestab-hardening-{}-{test}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+// ---------------------------------------------------------------- files and data loss
+
+#[test]
+fn an_output_named_as_an_input_is_refused_and_the_input_is_kept() {
+    let d = scratch("victim");
+    let victim = d.join("victim.toml");
+    std::fs::write(&victim, ok(&["show", "baseline", "--format", "toml"])).unwrap();
+    let before = std::fs::read(&victim).unwrap();
+    let m = d.join("m.svg");
+    let e = fails(&[
+        "plot",
+        "map",
+        victim.to_str().unwrap(),
+        "-o",
+        m.to_str().unwrap(),
+        "--csv",
+        victim.to_str().unwrap(),
+        "--x-steps",
+        "3",
+        "--y-steps",
+        "3",
+    ]);
+    assert!(e.contains("one of this command's inputs"), "{e}");
+    assert_eq!(
+        std::fs::read(&victim).unwrap(),
+        before,
+        "the input was changed"
+    );
+    // One file for two outputs.
+    let e = fails(&[
+        "plot",
+        "map",
+        "baseline",
+        "-o",
+        m.to_str().unwrap(),
+        "--csv",
+        m.to_str().unwrap(),
+        "--x-steps",
+        "3",
+        "--y-steps",
+        "3",
+    ]);
+    assert!(e.contains("two outputs"), "{e}");
+    assert!(!m.exists());
+}
+
+#[test]
+fn convert_validates_its_result_and_names_the_users_key() {
+    let e = fails(&[
+        "convert",
+        &corpus("convert-xb-beyond-wheelbase.toml"),
+        "--to",
+        "calspan",
+    ]);
+    assert!(e.contains("no file is written"), "{e}");
+    assert!(e.contains("your `xB` = 3"), "{e}");
+}
+
+#[test]
+fn convert_keeps_uncertainties_or_says_it_drops_them() {
+    let src = corpus("uncertainties-Benchmark.txt");
+    let toml = ok(&["convert", &src, "--to", "benchmark"]);
+    assert!(toml.contains("[uncertainties]"), "{toml}");
+    // Read back: the same one-sigma values as the source.
+    let d = scratch("unc");
+    let back = d.join("back.toml");
+    std::fs::write(&back, &toml).unwrap();
+    let a: Value = serde_json::from_str(&ok(&["show", &src, "--format", "json"])).unwrap();
+    let b: Value =
+        serde_json::from_str(&ok(&["show", back.to_str().unwrap(), "--format", "json"])).unwrap();
+    let ua = a
+        .pointer("/uncertainties_si")
+        .expect("source uncertainties");
+    let ub = b
+        .pointer("/uncertainties_si")
+        .expect("converted uncertainties");
+    assert!(ua.as_object().is_some_and(|o| !o.is_empty()), "{a}");
+    for (k, v) in ua.as_object().unwrap() {
+        let (x, y) = (v.as_f64().unwrap(), ub[k].as_f64().unwrap());
+        // Written in shortest round-trip form: equal to the last bit.
+        assert_eq!(x, y, "{k}");
+    }
+    let cal = ok(&["convert", &src, "--to", "calspan"]);
+    assert!(
+        cal.contains("# NOTE: the one-sigma uncertainties of"),
+        "{cal}"
+    );
+}
+
+// ---------------------------------------------------------------- hangs and unbounded work
+
+#[test]
+fn devices_fifos_and_folders_are_refused_without_blocking() {
+    #[cfg(unix)]
+    {
+        let e = fails(&["indices", "/dev/zero"]);
+        assert!(e.contains("a device; only a regular file is read"), "{e}");
+        let d = scratch("fifo");
+        let fifo = d.join("bike.toml");
+        let made = Command::new("mkfifo").arg(&fifo).status();
+        if made.is_ok_and(|s| s.success()) {
+            let e = fails(&["indices", fifo.to_str().unwrap()]);
+            assert!(e.contains("named pipe"), "{e}");
+        }
+    }
+    let d = scratch("folder");
+    let folder = d.join("bike.toml");
+    std::fs::create_dir_all(&folder).unwrap();
+    let e = fails(&["indices", folder.to_str().unwrap()]);
+    assert!(e.contains("a folder"), "{e}");
+}
+
+#[test]
+fn a_file_over_the_size_cap_is_refused_before_it_is_parsed() {
+    // The issue's 10 MB unknown key: 8 s of edit distance and the key echoed whole.
+    let d = scratch("big");
+    let p = d.join("big.toml");
+    let mut text = "k".repeat(10_000_000);
+    text.push_str(" = \"1 m\"\n");
+    std::fs::write(&p, text).unwrap();
+    let e = fails(&["indices", p.to_str().unwrap()]);
+    assert!(e.contains("larger than 1048576 bytes"), "{e}");
+    assert!(
+        e.len() < 400,
+        "the message echoes the input: {} bytes",
+        e.len()
+    );
+}
+
+#[test]
+fn a_long_unknown_key_under_the_cap_is_shortened_in_the_message() {
+    let d = scratch("longkey");
+    let p = d.join("long.toml");
+    std::fs::write(&p, format!("{} = \"1 m\"\n", "k".repeat(500_000))).unwrap();
+    let e = fails(&["indices", p.to_str().unwrap()]);
+    assert!(e.contains("unknown key"), "{e}");
+    assert!(e.len() < 2000, "{} bytes", e.len());
+}
+
+#[test]
+fn yaml_aliases_are_refused_the_billion_laughs() {
+    let e = fails(&["indices", &corpus("billion-laughs.yml")]);
+    assert!(e.contains("YAML alias"), "{e}");
+    assert!(!e.contains("TOML"), "{e}");
+}
+
+// ---------------------------------------------------------------- NaN and overflow
+
+#[test]
+fn inertia_products_that_overflow_are_not_positive_definite() {
+    // IBxx = IBzz = 1e200, IBxz = 1e201 passed as IBxx IBzz - IBxz^2 = inf - inf = NaN.
+    let e = fails(&[
+        "roots",
+        &corpus("inertia-overflow.toml"),
+        "--speed",
+        "5 m/s",
+    ]);
+    assert!(
+        e.contains("`IBxz`") && e.contains("positive definite"),
+        "{e}"
+    );
+}
+
+#[test]
+fn gravity_zero_is_blamed_on_gravity() {
+    let e = fails(&["indices", &corpus("gravity-zero.toml")]);
+    assert!(e.contains("`gravity` = \"0 m/s^2\""), "{e}");
+    assert!(!e.contains("total_weight"), "{e}");
+}
+
+#[test]
+fn speeds_far_out_of_range_are_named_as_such() {
+    for cmd in ["roots", "gains"] {
+        let e = fails(&[cmd, "baseline", "--speed", "1e308 mph"]);
+        assert!(e.contains("--speed \"1e308 mph\""), "{e}");
+        assert!(e.contains("above 1000 m/s"), "{e}");
+        assert!(!e.contains("inf"), "{e}");
+    }
+    let e = fails(&["gains", "baseline", "--speed", "1e300 mph"]);
+    assert!(e.contains("above 1000 m/s"), "{e}");
+}
+
+#[test]
+fn a_wrapping_unit_exponent_is_not_a_speed() {
+    let unit = format!("12 mph{}", "*s^4".repeat(64));
+    let e = fails(&["roots", "baseline", "--speed", &unit]);
+    assert!(e.contains("--speed"), "{e}");
+    assert!(e.len() < 600, "{e}");
+}
+
+#[test]
+fn a_huge_simulate_amplitude_is_finite_or_an_error() {
+    let out = bikestab(&[
+        "simulate",
+        "baseline",
+        "--speed",
+        "12 mph",
+        "--amplitude",
+        "1e308 N*m",
+    ]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    match out.status.code() {
+        Some(0) => {
+            for line in text.lines().skip(1) {
+                for cell in line.split(',') {
+                    let x: f64 = cell.parse().unwrap_or_else(|_| panic!("cell {cell:?}"));
+                    assert!(x.is_finite(), "{line}");
+                }
+            }
+        }
+        Some(1) => assert!(String::from_utf8_lossy(&out.stderr).contains("--amplitude")),
+        other => panic!("exit {other:?}"),
+    }
+}
+
+#[test]
+fn implausible_values_are_refused_with_their_range_and_the_override() {
+    for (file, key, range) in [
+        ("wheelbase-1e30.toml", "`w`", "from 0.2 to 3 m"),
+        (
+            "rider-cg-3e302.toml",
+            "`rider_upper_body_cg_above_pivot` = \"3e302 mm\"",
+            "from 0.01 to 3 m",
+        ),
+        (
+            "steer-inertia-1e-80.toml",
+            "`steer_inertia` = \"1e-80 kg*m^2\"",
+            "from 1e-6 to 1000 kg*m^2",
+        ),
+        (
+            "yaw-inertia-4.8e-100.toml",
+            "`yaw_inertia`",
+            "from 0.001 to 10000 kg*m^2",
+        ),
+        ("trail0-iryy-1e299.toml", "`IRyy`", "from 1e-8 to 50 kg*m^2"),
+        (
+            "steer-inertia-min-positive.toml",
+            "`steer_inertia`",
+            "from 1e-6",
+        ),
+    ] {
+        let path = corpus(file);
+        let e = fails(&["roots", &path, "--speed", "5 m/s"]);
+        assert!(e.contains(key), "{file}: {e}");
+        assert!(e.contains(range), "{file}: {e}");
+        assert!(e.contains("plausibility = \"off\""), "{file}: {e}");
+    }
+}
+
+#[test]
+fn plausibility_off_is_an_explicit_override() {
+    // The 1e-80 steer inertia analysed on purpose: the roots command answers, finite.
+    let out = ok(&[
+        "roots",
+        &corpus("steer-inertia-1e-80-off.toml"),
+        "--speed",
+        "12 mph",
+        "--format",
+        "json",
+    ]);
+    let v: Value = serde_json::from_str(&out).unwrap();
+    assert_no_nan(&v, &schema("roots"), "roots steer-inertia-1e-80-off");
+    // A value other than on/off is an error naming the key.
+    let d = scratch("plaus");
+    let p = d.join("b.toml");
+    let text = ok(&["show", "baseline", "--format", "toml"]) + "plausibility = \"of\"\n";
+    std::fs::write(&p, text).unwrap();
+    let e = fails(&["indices", p.to_str().unwrap()]);
+    assert!(e.contains("`plausibility`"), "{e}");
+}
+
+// ---------------------------------------------------------------- messages that mislead
+
+#[test]
+fn text_and_yaml_errors_name_their_own_format() {
+    let e = fails(&["indices", &corpus("garbage-Benchmark.txt")]);
+    assert!(e.contains("BicycleParameters text"), "{e}");
+    assert!(!e.contains("TOML"), "{e}");
+    let e = fails(&["indices", &corpus("garbage.yml")]);
+    assert!(e.contains("BicycleParameters YAML"), "{e}");
+    assert!(!e.contains("TOML"), "{e}");
+}
+
+#[test]
+fn a_utf8_bom_is_accepted() {
+    let out = ok(&["roots", &corpus("bom-Benchmark.txt"), "--speed", "5 m/s"]);
+    assert!(out.contains("weave"), "{out}");
+}
+
+#[test]
+fn unknown_top_level_yaml_keys_are_errors() {
+    let e = fails(&["indices", &corpus("top-level-typo.yml")]);
+    assert!(e.contains("unknown top-level key `paramterization`"), "{e}");
+    assert!(e.contains("did you mean `parameterization`"), "{e}");
+}
+
+// ---------------------------------------------------------------- finite or a typed error
+
+/// The committed JSON Schema of a command's output.
+fn schema(command: &str) -> Value {
+    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../schemas")
+        .join(format!("{command}.json"));
+    serde_json::from_str(&std::fs::read_to_string(p).unwrap()).unwrap()
+}
+
+/// serde_json writes a non-finite f64 as `null`; an `Option` that is `None` is `null` too.
+/// The schema tells them apart: a `null` where the schema allows only a number is a NaN or
+/// an infinity that leaked into a result.
+fn null_leaks(schema: &Value, root: &Value, v: &Value, path: &str, out: &mut Vec<String>) {
+    let s = match schema.get("$ref").and_then(Value::as_str) {
+        Some(r) => {
+            let name = r.trim_start_matches("#/$defs/");
+            &root["$defs"][name]
+        }
+        None => schema,
+    };
+    if let Some(branches) = s.get("oneOf").or(s.get("anyOf")).and_then(Value::as_array) {
+        // Fine when any branch accepts the value.
+        let mut best: Option<Vec<String>> = None;
+        for b in branches {
+            let mut o = Vec::new();
+            null_leaks(b, root, v, path, &mut o);
+            if o.is_empty() {
+                return;
+            }
+            best.get_or_insert(o);
+        }
+        out.extend(best.unwrap_or_default());
+        return;
+    }
+    if v.is_null() {
+        let allows_null = match s.get("type") {
+            Some(Value::String(t)) => t == "null",
+            Some(Value::Array(ts)) => ts.iter().any(|t| t == "null"),
+            // No type (any value): nothing to tell.
+            _ => true,
+        };
+        if !allows_null {
+            out.push(path.to_string());
+        }
+        return;
+    }
+    match v {
+        Value::Object(o) => {
+            if let Some(props) = s.get("properties").and_then(Value::as_object) {
+                for (k, x) in o {
+                    if let Some(ps) = props.get(k) {
+                        null_leaks(ps, root, x, &format!("{path}/{k}"), out);
+                    }
+                }
+            }
+        }
+        Value::Array(a) => {
+            let prefix = s.get("prefixItems").and_then(Value::as_array);
+            for (i, x) in a.iter().enumerate() {
+                let item = prefix
+                    .and_then(|p| p.get(i))
+                    .or(s.get("items").filter(|i| i.is_object()));
+                if let Some(is) = item {
+                    null_leaks(is, root, x, &format!("{path}/{i}"), out);
+                }
+            }
+        }
+        _ => {}
+    }
+}
+
+fn assert_no_nan(v: &Value, schema: &Value, what: &str) {
+    let mut leaks = Vec::new();
+    null_leaks(schema, schema, v, "", &mut leaks);
+    assert!(
+        leaks.is_empty(),
+        "{what}: non-finite values shown as null at {leaks:?}"
+    );
+}
+
+#[test]
+fn the_null_leak_check_catches_a_nan() {
+    // The check must be able to fail: a `re` of a root made null (what a NaN becomes).
+    let mut v: Value = serde_json::from_str(&ok(&[
+        "roots", "baseline", "--speed", "12 mph", "--format", "json",
+    ]))
+    .unwrap();
+    assert_no_nan(&v, &schema("roots"), "baseline");
+    let text = v.to_string();
+    let re_key = ["\"re_per_s\"", "\"re\""]
+        .into_iter()
+        .find(|k| text.contains(k))
+        .expect("a root's real part in the roots JSON");
+    // Null the first number after the key.
+    fn null_first(v: &mut Value, key: &str) -> bool {
+        match v {
+            Value::Object(o) => {
+                if let Some(x) = o.get_mut(key) {
+                    if x.is_number() {
+                        *x = Value::Null;
+                        return true;
+                    }
+                }
+                o.values_mut().any(|x| null_first(x, key))
+            }
+            Value::Array(a) => a.iter_mut().any(|x| null_first(x, key)),
+            _ => false,
+        }
+    }
+    assert!(null_first(&mut v, re_key.trim_matches('"')));
+    let mut leaks = Vec::new();
+    let s = schema("roots");
+    null_leaks(&s, &s, &v, "", &mut leaks);
+    assert!(!leaks.is_empty(), "a null real part was not caught");
+}
+
+/// Baseline with `key` set to `value` (the Calspan file `show baseline --format toml`).
+fn baseline_with(base: &str, edits: &[(&str, &str)]) -> String {
+    let mut out = String::new();
+    for line in base.lines() {
+        let key = line.split('=').next().unwrap_or("").trim();
+        match edits.iter().find(|(k, _)| *k == key) {
+            Some((k, v)) => out += &format!("{k} = \"{v}\"\n"),
+            None => {
+                out += line;
+                out.push('\n');
+            }
+        }
+    }
+    for (k, v) in edits {
+        if !base
+            .lines()
+            .any(|l| l.split('=').next().unwrap_or("").trim() == *k)
+        {
+            out += &format!("{k} = \"{v}\"\n");
+        }
+    }
+    out
+}
+
+#[test]
+fn every_command_returns_a_finite_result_or_a_typed_error_on_extreme_bicycles() {
+    let base = ok(&["show", "baseline", "--format", "toml"]);
+    let d = scratch("extreme");
+    // Plausible but extreme: each at an edge of its plausible range (CALSPAN_PLAUSIBLE).
+    let extremes: Vec<(&str, Vec<(&str, &str)>)> = vec![
+        (
+            "long",
+            vec![("wheelbase", "3 m"), ("cg_ahead_of_rear_axle", "1.5 m")],
+        ),
+        ("light-steer", vec![("steer_inertia", "1e-6 kg*m^2")]),
+        ("heavy-steer", vec![("steer_inertia", "1000 kg*m^2")]),
+        (
+            "tiny-yaw",
+            vec![
+                ("yaw_inertia", "1e-3 kg*m^2"),
+                ("roll_inertia", "1e-3 kg*m^2"),
+            ],
+        ),
+        ("huge-roll", vec![("roll_inertia", "1e4 kg*m^2")]),
+        (
+            "stiff-tyres",
+            vec![
+                ("front_cornering_stiffness", "-1e7 N/rad"),
+                ("rear_cornering_stiffness", "-1e7 N/rad"),
+            ],
+        ),
+        (
+            "soft-tyres",
+            vec![
+                ("front_cornering_stiffness", "-1 N/rad"),
+                ("rear_cornering_stiffness", "-1 N/rad"),
+            ],
+        ),
+        ("jupiter", vec![("gravity", "100 m/s^2")]),
+        ("negative-trail", vec![("trail", "-0.5 m")]),
+        ("damped", vec![("steer_damping", "1000 N*m*s")]),
+    ];
+    let mut bikes: Vec<String> = vec!["baseline".into(), "benchmark".into()];
+    for (name, edits) in &extremes {
+        let p = d.join(format!("{name}.toml"));
+        std::fs::write(&p, baseline_with(&base, edits)).unwrap();
+        bikes.push(p.display().to_string());
+    }
+    let commands: &[(&str, &[&str])] = &[
+        ("roots", &["--speed", "5 m/s"]),
+        ("roots", &["--speed", "1000 m/s"]),
+        ("gains", &["--speed", "5 m/s"]),
+        ("gains", &["--speed", "999 m/s"]),
+        ("tf", &["--speed", "5 m/s"]),
+        ("simulate", &["--speed", "5 m/s", "--amplitude", "1e6 N*m"]),
+        ("indices", &[]),
+    ];
+    let mut failures = Vec::new();
+    for bike in &bikes {
+        for (cmd, extra) in commands {
+            let mut args = vec![*cmd, bike.as_str()];
+            args.extend_from_slice(extra);
+            args.extend(["--format", "json"]);
+            let out = bikestab(&args);
+            let err = String::from_utf8_lossy(&out.stderr);
+            match out.status.code() {
+                Some(0) => {
+                    let v: Value = match serde_json::from_slice(&out.stdout) {
+                        Ok(v) => v,
+                        Err(e) => {
+                            failures.push(format!("{args:?}: not JSON: {e}"));
+                            continue;
+                        }
+                    };
+                    let mut leaks = Vec::new();
+                    let s = schema(cmd);
+                    null_leaks(&s, &s, &v, "", &mut leaks);
+                    if !leaks.is_empty() {
+                        failures.push(format!("{args:?}: NaN shown as null at {leaks:?}"));
+                    }
+                }
+                Some(1) => {
+                    // A typed error: one sentence, no non-finite number printed as a value.
+                    if err.contains("panicked")
+                        || err.lines().filter(|l| l.starts_with("error")).count() != 1
+                        || err.contains(" inf ")
+                        || err.contains("NaN m/s")
+                    {
+                        failures.push(format!("{args:?}: {err}"));
+                    }
+                }
+                other => failures.push(format!("{args:?}: exit {other:?}: {err}")),
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
