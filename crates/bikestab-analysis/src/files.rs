@@ -88,14 +88,27 @@ impl WritePlan {
     }
 }
 
+/// The most symlinks followed from an output path (as the kernel's own limit, 40).
+const MAX_LINKS: usize = 40;
+
+/// The file a path writes: through a chain of symlinks (relative links resolved against
+/// the link's folder), at most [`MAX_LINKS`] deep; the path itself when it is no link.
+fn link_target(path: &Path) -> PathBuf {
+    let mut p = path.to_path_buf();
+    for _ in 0..MAX_LINKS {
+        match std::fs::read_link(&p) {
+            Ok(t) if t.is_absolute() => p = t,
+            Ok(t) => p = p.parent().unwrap_or(Path::new(".")).join(t),
+            Err(_) => return p,
+        }
+    }
+    p
+}
+
 /// Writes `bytes` to `path` whole: a temporary file beside the target (beside the link's
 /// target, for a symlink), renamed into place; the temporary file is removed on failure.
 pub fn write_whole(path: &Path, bytes: &[u8]) -> Result<()> {
-    let target = match std::fs::read_link(path) {
-        Ok(t) if t.is_absolute() => t,
-        Ok(t) => path.parent().unwrap_or(Path::new(".")).join(t),
-        Err(_) => path.to_path_buf(),
-    };
+    let target = link_target(path);
     let name = target
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
@@ -110,4 +123,73 @@ pub fn write_whole(path: &Path, bytes: &[u8]) -> Result<()> {
     };
     std::fs::write(&tmp, bytes).map_err(fail)?;
     std::fs::rename(&tmp, &target).map_err(fail)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn dir(name: &str) -> PathBuf {
+        let d = std::env::temp_dir().join(format!("bikestab-files-{}-{name}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&d);
+        std::fs::create_dir_all(&d).unwrap();
+        d
+    }
+
+    fn leftovers(d: &Path) -> Vec<String> {
+        std::fs::read_dir(d)
+            .unwrap()
+            .filter_map(|e| e.ok())
+            .map(|e| e.file_name().to_string_lossy().into_owned())
+            .filter(|n| n.ends_with(".tmp"))
+            .collect()
+    }
+
+    #[test]
+    fn a_failed_write_leaves_no_temporary_file_and_says_why_in_a_sentence() {
+        // The rename fails: the target is a folder that is not empty.
+        let d = dir("fail");
+        let target = d.join("out.svg");
+        std::fs::create_dir_all(target.join("inside")).unwrap();
+        let e = write_whole(&target, b"<svg/>").unwrap_err().to_string();
+        assert!(e.contains("cannot write it"), "{e}");
+        assert!(!e.contains("Error("), "a debug chain, not a sentence: {e}");
+        assert!(leftovers(&d).is_empty(), "{:?}", leftovers(&d));
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn a_symlink_chain_writes_the_final_target_and_keeps_the_links() {
+        let d = dir("link");
+        let real = d.join("real.csv");
+        std::fs::write(&real, "old").unwrap();
+        std::os::unix::fs::symlink("real.csv", d.join("one.csv")).unwrap();
+        std::os::unix::fs::symlink(d.join("one.csv"), d.join("two.csv")).unwrap();
+        write_whole(&d.join("two.csv"), b"new").unwrap();
+        assert_eq!(std::fs::read_to_string(&real).unwrap(), "new");
+        for l in ["one.csv", "two.csv"] {
+            assert!(std::fs::symlink_metadata(d.join(l))
+                .unwrap()
+                .file_type()
+                .is_symlink());
+        }
+        assert!(leftovers(&d).is_empty());
+    }
+
+    #[test]
+    fn an_output_may_not_be_an_input_nor_named_twice() {
+        let d = dir("plan");
+        let input = d.join("bike.toml");
+        std::fs::write(&input, "x").unwrap();
+        let plan = |outputs: Vec<PathBuf>| WritePlan {
+            outputs,
+            inputs: vec![input.clone()],
+            force: true,
+        };
+        let e = plan(vec![input.clone()]).check().unwrap_err().to_string();
+        assert!(e.contains("inputs"), "{e}");
+        let o = d.join("m.svg");
+        let e = plan(vec![o.clone(), o]).check().unwrap_err().to_string();
+        assert!(e.contains("two outputs"), "{e}");
+    }
 }

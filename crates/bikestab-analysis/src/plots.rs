@@ -452,7 +452,8 @@ pub fn response(
 /// Reads a rule polygon file: `name`, `trail = "mechanical"|"ground"`, and `points`, a list
 /// of [head angle, trail] pairs with units.
 pub fn read_rule(path: &std::path::Path) -> Result<DesignRule> {
-    let text = std::fs::read_to_string(path).map_err(|e| Error::File {
+    // A regular file of at most 1 MiB, like a bicycle file (a FIFO is refused unopened).
+    let text = bikestab_input::read::read_text(path, false).map_err(|e| Error::File {
         path: path.display().to_string(),
         message: format!("cannot read the rule file: {e}"),
     })?;
