@@ -661,12 +661,11 @@ pub fn parse_bicycleparameters_yaml(
             );
             return Err(bad(format!(
                 "unknown top-level key `{}`{suggestion}; a BicycleParameters parameter set has {}",
-                crate::hints::shorten(&format!(
-                    "{}",
-                    k.as_str()
+                crate::hints::shorten(
+                    &k.as_str()
                         .map(str::to_string)
                         .unwrap_or_else(|| format!("{k:?}"))
-                )),
+                ),
                 YAML_TOP_KEYS.join(", ")
             )));
         }

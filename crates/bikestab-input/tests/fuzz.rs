@@ -222,12 +222,11 @@ fn every_parser_returns_ok_or_a_typed_error_on_mutated_files() {
             _ => origin.clone(),
         };
         let t0 = Instant::now();
-        let r = std::panic::catch_unwind(|| parse_any(&m, &origin));
+        let r = std::panic::catch_unwind(|| parse_any(&m, &origin).map_err(|e| e.to_string()));
         let took = t0.elapsed();
         match r {
             Ok(Ok(b)) => check_accepted(&b, &origin, &m),
-            Ok(Err(e)) => {
-                let msg = e.to_string();
+            Ok(Err(msg)) => {
                 assert!(
                     msg.len() < 8_000,
                     "{origin}: a {}-byte message (echoes are shortened)",
