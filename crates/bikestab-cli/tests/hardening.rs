@@ -70,12 +70,19 @@ fn bikestab(args: &[&str]) -> Output {
     run(args, None)
 }
 
-/// The run fails the way a typed error does: exit code 1, one `error:` line, no panic, no
+/// The exit code of a command that ends in an error (1 is `check`'s "a criterion failed").
+const ERROR_EXIT: i32 = 2;
+
+/// The run fails the way a typed error does: exit code 2, one `error:` line, no panic, no
 /// output on stdout. Returns the message.
 fn fails(args: &[&str]) -> String {
     let out = bikestab(args);
     let err = String::from_utf8_lossy(&out.stderr).into_owned();
-    assert_eq!(out.status.code(), Some(1), "bikestab {args:?}: {err}");
+    assert_eq!(
+        out.status.code(),
+        Some(ERROR_EXIT),
+        "bikestab {args:?}: {err}"
+    );
     assert!(
         !err.contains("panicked"),
         "bikestab {args:?} panicked: {err}"
@@ -327,7 +334,9 @@ fn a_huge_simulate_amplitude_is_finite_or_an_error() {
                 }
             }
         }
-        Some(1) => assert!(String::from_utf8_lossy(&out.stderr).contains("--amplitude")),
+        Some(ERROR_EXIT) => {
+            assert!(String::from_utf8_lossy(&out.stderr).contains("--amplitude"))
+        }
         other => panic!("exit {other:?}"),
     }
 }
@@ -631,7 +640,7 @@ fn every_command_returns_a_finite_result_or_a_typed_error_on_extreme_bicycles() 
                         failures.push(format!("{args:?}: NaN shown as null at {leaks:?}"));
                     }
                 }
-                Some(1) => {
+                Some(ERROR_EXIT) => {
                     // A typed error: one sentence, no non-finite number printed as a value.
                     if err.contains("panicked")
                         || err.lines().filter(|l| l.starts_with("error")).count() != 1
