@@ -689,6 +689,8 @@ pub struct MapResult {
     pub figure: Figure,
     /// The grid, one row per cell, SI.
     pub csv: String,
+    /// Why cells are blank, one sentence per cause (none when every cell has a value).
+    pub notes: Vec<String>,
 }
 
 /// What a map varies and shows.
@@ -812,6 +814,55 @@ pub fn map(
     } else {
         ("", 1.0)
     };
+    // Say why cells are blank: refuse a map of which no cell is a valid bicycle (a
+    // negative wheelbase range, a total mass below the fork's), and count the others.
+    let mut notes = Vec::new();
+    let invalid: Vec<(f64, f64, bikestab_model::calspan::ParameterError)> = cells
+        .iter()
+        .filter(|c| c.2.is_none())
+        .filter_map(|&(x, y, _)| {
+            py.set(&px.set(&base, x), y)
+                .validate()
+                .err()
+                .map(|e| (x, y, e))
+        })
+        .collect();
+    let at = |x: f64, y: f64| {
+        format!(
+            "{} = {:.4} {xu}, {} = {:.4} {yu}",
+            px.name(),
+            x / xf,
+            py.name(),
+            y / yf
+        )
+    };
+    if let Some((x, y, e)) = invalid.first() {
+        let why = format!(
+            "at {}: {} = {} {} is not allowed: {}",
+            at(*x, *y),
+            e.field,
+            bikestab_model::calspan::compact(e.value),
+            e.unit,
+            e.allowed
+        );
+        if invalid.len() == cells.len() {
+            bail!("no cell of the map is a valid bicycle, so no map is drawn ({why}); choose --x-range and --y-range inside what the model allows");
+        }
+        notes.push(format!(
+            "{} of {} cells are blank because the bicycle is not valid there (e.g. {why})",
+            invalid.len(),
+            cells.len()
+        ));
+    }
+    let undefined = cells.iter().filter(|c| c.2.is_none()).count() - invalid.len();
+    if undefined > 0 {
+        notes.push(format!(
+            "{undefined} of {} cells are blank because {} is not defined there (below {})",
+            cells.len(),
+            kind.name(),
+            unit.fmt(max_speed)
+        ));
+    }
     let mut values = vec![vec![None; xs.len()]; ys.len()];
     for (k, c) in cells.iter().enumerate() {
         values[k / xs.len()][k % xs.len()] = c.2.map(|v| v / vf);
@@ -882,7 +933,7 @@ pub fn map(
         contours,
         bicycles,
     });
-    Ok(MapResult { figure, csv })
+    Ok(MapResult { figure, csv, notes })
 }
 
 fn si_unit(p: CalspanParameter) -> &'static str {
@@ -1113,6 +1164,7 @@ pub fn plot(req: &PlotRequest, progress: Progress<'_>) -> Result<PlotResult> {
         }
         PlotKind::Map => {
             let r = map(&subjects, &req.map, unit, progress)?;
+            messages.extend(r.notes);
             map_csv = Some(r.csv);
             r.figure
         }

@@ -422,6 +422,53 @@ fn unknown_top_level_yaml_keys_are_errors() {
     assert!(e.contains("did you mean `parameterization`"), "{e}");
 }
 
+fn refs(v: &[String]) -> Vec<&str> {
+    v.iter().map(String::as_str).collect()
+}
+
+#[test]
+fn a_map_with_no_valid_cell_or_no_speed_range_is_refused_and_blank_cells_explained() {
+    let d = scratch("map");
+    let out = |n: &str| d.join(n).display().to_string();
+    let small = ["--x-steps", "4", "--y-steps", "4"];
+    let run = |extra: &[&str], o: &str| {
+        let mut a = vec!["plot", "map", "baseline", "-o", o];
+        a.extend_from_slice(extra);
+        a.extend_from_slice(&small);
+        a.iter().map(|s| s.to_string()).collect::<Vec<_>>()
+    };
+    // --map-max-speed "0 mph": nothing to search.
+    let a = run(&["--map-max-speed", "0 mph"], &out("a.svg"));
+    let e = fails(&refs(&a));
+    assert!(e.contains("--map-max-speed"), "{e}");
+    // A negative wheelbase range: no cell is a bicycle.
+    let a = run(
+        &["--x", "wheelbase", "--x-range=-40 in..-10 in"],
+        &out("b.svg"),
+    );
+    let e = fails(&refs(&a));
+    assert!(e.contains("no cell of the map is a valid bicycle"), "{e}");
+    assert!(e.contains("wheelbase"), "{e}");
+    // A total mass below the fork's everywhere.
+    let a = run(
+        &["--x", "total_mass", "--x-range=1 kg..5 kg"],
+        &out("c.svg"),
+    );
+    let e = fails(&refs(&a));
+    assert!(e.contains("fork_mass"), "{e}");
+    assert!(!Path::new(&out("c.svg")).exists());
+    // Some cells invalid: drawn, and the blank cells are explained.
+    let a = run(
+        &["--x", "wheelbase", "--x-range=10 in..50 in"],
+        &out("d.svg"),
+    );
+    let text = ok(&refs(&a));
+    assert!(
+        text.contains("4 of 16 cells are blank because the bicycle is not valid there"),
+        "{text}"
+    );
+}
+
 // ---------------------------------------------------------------- finite or a typed error
 
 /// The committed JSON Schema of a command's output.
