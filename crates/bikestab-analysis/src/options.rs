@@ -106,13 +106,28 @@ pub fn cornering_stiffness(flag: &str, text: &str) -> Result<f64> {
     Ok(v)
 }
 
-/// A view `"lo,hi"` in 1/s: two finite increasing numbers.
+/// The largest magnitude of a view's bound (1/s): a bicycle's roots are a few hundred 1/s
+/// at most, and the plot library's axis ticks need a range floating point can divide.
+pub const MAX_VIEW: f64 = 1e6;
+
+/// A view `"lo,hi"` in 1/s: two finite increasing numbers within ±[`MAX_VIEW`], at least
+/// 1e-9 of their magnitude apart (so an axis can be ticked).
 pub fn view(flag: &str, text: &str) -> Result<(f64, f64)> {
     let parsed: Option<Vec<f64>> = text
         .split(',')
         .map(|p| p.trim().parse::<f64>().ok().filter(|v| v.is_finite()))
         .collect();
     match parsed.as_deref() {
+        Some([a, b]) if a.abs() > MAX_VIEW || b.abs() > MAX_VIEW => Err(Error::option(
+            flag,
+            &echo(text),
+            format!("each bound is at most {MAX_VIEW:e} 1/s in magnitude (a bicycle's roots are a few hundred 1/s at most), e.g. {flag} \"-15,5\""),
+        )),
+        Some([a, b]) if b - a <= 1e-9 * a.abs().max(b.abs()).max(1e-9) => Err(Error::option(
+            flag,
+            &echo(text),
+            format!("the bounds must differ (by more than 1e-9 of their size), e.g. {flag} \"-15,5\""),
+        )),
         Some([a, b]) if b > a => Ok((*a, *b)),
         _ => Err(Error::option(
             flag,

@@ -422,6 +422,23 @@ fn unknown_top_level_yaml_keys_are_errors() {
     assert!(e.contains("did you mean `parameterization`"), "{e}");
 }
 
+#[test]
+fn plot_views_are_bounded_and_not_degenerate() {
+    // `--xlim="-1e308,1e308"` looped forever in the plot library's tick computation.
+    let d = scratch("view");
+    let o = d.join("rl.svg").display().to_string();
+    for (flag, v, why) in [
+        ("--xlim", "-1e308,1e308", "at most 1e6 1/s"),
+        ("--ylim", "-1e308,1e308", "at most 1e6 1/s"),
+        ("--ylim", "1,1.0000000000001", "must differ"),
+    ] {
+        let arg = format!("{flag}={v}");
+        let e = fails(&["plot", "root-locus", "baseline", &arg, "-o", &o]);
+        assert!(e.contains(flag) && e.contains(why), "{e}");
+    }
+    assert!(!Path::new(&o).exists());
+}
+
 fn refs(v: &[String]) -> Vec<&str> {
     v.iter().map(String::as_str).collect()
 }

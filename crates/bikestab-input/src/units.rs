@@ -391,7 +391,7 @@ pub enum QuantityError {
         expected: &'static str,
     },
     /// The number is not finite.
-    #[error("\"{text}\" is not a finite number")]
+    #[error("\"{text}\" is not a finite number (NaN, infinite, or beyond the floating-point range of about 1.8e308 in SI units)")]
     NotFinite {
         /// The text given.
         text: String,
