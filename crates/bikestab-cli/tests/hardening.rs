@@ -666,6 +666,17 @@ fn every_command_returns_a_finite_result_or_a_typed_error_on_extreme_bicycles() 
         ("damped", vec![("steer_damping", "1000 N*m*s")]),
     ];
     let mut bikes: Vec<String> = vec!["baseline".into(), "benchmark".into()];
+    // And the implausible bicycles analysed on purpose (`plausibility = "off"`):
+    // the model's own guards must hold there too.
+    for f in [
+        "steer-inertia-1e-80-off.toml",
+        "yaw-inertia-4.8e-100-off.toml",
+        "trail0-iryy-1e299-off.toml",
+        "steer-inertia-min-positive-off.toml",
+        "wheelbase-1e30-off.toml",
+    ] {
+        bikes.push(corpus(f));
+    }
     for (name, edits) in &extremes {
         let p = d.join(format!("{name}.toml"));
         std::fs::write(&p, baseline_with(&base, edits)).unwrap();
@@ -679,6 +690,10 @@ fn every_command_returns_a_finite_result_or_a_typed_error_on_extreme_bicycles() 
         ("tf", &["--speed", "5 m/s"]),
         ("simulate", &["--speed", "5 m/s", "--amplitude", "1e6 N*m"]),
         ("indices", &[]),
+        ("modes", &["--speed", "5 m/s", "--model", "calspan-full"]),
+        ("sweep", &["--points", "20"]),
+        ("sensitivity", &[]),
+        ("check", &[]),
     ];
     let mut failures = Vec::new();
     for bike in &bikes {
@@ -689,7 +704,8 @@ fn every_command_returns_a_finite_result_or_a_typed_error_on_extreme_bicycles() 
             let out = bikestab(&args);
             let err = String::from_utf8_lossy(&out.stderr);
             match out.status.code() {
-                Some(0) => {
+                // 1: `check` ran and a criterion failed (its JSON is the verdicts).
+                Some(0) | Some(1) => {
                     let v: Value = match serde_json::from_slice(&out.stdout) {
                         Ok(v) => v,
                         Err(e) => {
