@@ -67,6 +67,7 @@ pub fn convert(req: &ConvertRequest) -> Result<ConvertResult> {
                 bike: c.bike,
                 units: req.units.unwrap_or(UnitSystem::Metric),
                 origin: b.origin.clone(),
+                plausibility: b.plausibility,
             };
             let mut out = String::from("# bikestab bicycle file (Calspan parameterisation), converted from a benchmark bicycle.\n");
             for l in &c.losses {
@@ -89,7 +90,13 @@ pub fn convert(req: &ConvertRequest) -> Result<ConvertResult> {
             bikestab_input::geometry::geometry_to_toml(b).unwrap_or_else(|| bikestab_input::geometry::benchmark_to_geometry_toml(b)),
             uncertainties_dropped(b, "geometry form"),
         ),
-        (AnyBicycle::Benchmark(b), ConvertTo::Jbike6) => (bikestab_input::jbike6::to_jbike6(&b.bike, &b.name), uncertainties_dropped(b, "JBike6 file")),
+        (AnyBicycle::Benchmark(b), ConvertTo::Jbike6) => {
+            let mut f = bikestab_input::jbike6::to_jbike6(&b.bike, &b.name);
+            if b.plausibility == bikestab_input::plausibility::Plausibility::Off {
+                f += "plausibility = 'off';\n";
+            }
+            (f, uncertainties_dropped(b, "JBike6 file"))
+        }
         (AnyBicycle::Calspan(_), ConvertTo::Benchmark | ConvertTo::Geometry | ConvertTo::Jbike6) => {
             return Err(Error::Unsupported(format!(
                 "{}: a Calspan bicycle cannot be converted to the benchmark parameterisation: it lacks the separate frame and wheel masses, positions and inertia tensors the Whipple model needs",

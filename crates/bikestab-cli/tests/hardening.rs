@@ -213,6 +213,29 @@ fn convert_keeps_uncertainties_or_says_it_drops_them() {
     );
 }
 
+#[test]
+fn convert_keeps_plausibility_off_and_writes_extreme_values_readably() {
+    // A conversion of a bicycle analysed on purpose must load again: the key is written
+    // back, and 1e-80 or 1.4e299 is written in exponent form (plain notation has hundreds
+    // of digits, beyond a quantity's 100 characters).
+    for (file, to) in [
+        ("steer-inertia-1e-80-off.toml", "calspan"),
+        ("trail0-iryy-1e299-off.toml", "calspan"),
+        ("trail0-iryy-1e299-off.toml", "benchmark"),
+        ("trail0-iryy-1e299-off.toml", "geometry"),
+        ("trail0-iryy-1e299-off.toml", "jbike6"),
+    ] {
+        let text = ok(&["convert", &corpus(file), "--to", to]);
+        assert!(text.contains("plausibility"), "{file} --to {to}:\n{text}");
+        for l in text.lines() {
+            let free_text = ["#", "%", "name", "notes", "comment"]
+                .iter()
+                .any(|p| l.trim_start().starts_with(p));
+            assert!(free_text || l.len() < 160, "{file} --to {to}: {l}");
+        }
+    }
+}
+
 // ---------------------------------------------------------------- hangs and unbounded work
 
 #[test]

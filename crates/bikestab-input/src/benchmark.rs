@@ -160,6 +160,9 @@ pub struct LoadedBenchmark {
     pub remarks: Vec<Remark>,
     /// For a bicycle read in the geometry parameterisation: the description as built.
     pub geometry: Option<Box<crate::geometry::LoadedGeometry>>,
+    /// Whether the file's values were checked against the plausible ranges (a file says
+    /// `plausibility = "off"` to skip them); written back by the converters.
+    pub plausibility: Plausibility,
 }
 
 impl LoadedBenchmark {
@@ -536,6 +539,7 @@ pub fn parse_benchmark_toml(text: &str, origin: &str) -> Result<LoadedBenchmark,
         format: BenchmarkFormat::Toml,
         remarks: Vec::new(),
         geometry: None,
+        plausibility,
     })
 }
 
@@ -631,6 +635,7 @@ pub fn parse_bicycleparameters_text(
         format: BenchmarkFormat::BicycleParametersText,
         remarks,
         geometry: None,
+        plausibility,
     })
 }
 
@@ -735,6 +740,7 @@ pub fn parse_bicycleparameters_yaml(
         format: BenchmarkFormat::BicycleParametersYaml,
         remarks,
         geometry: None,
+        plausibility,
     })
 }
 
@@ -779,6 +785,9 @@ fn refuse_yaml_aliases(text: &str) -> Result<(), String> {
 /// the shortest form that reads back to the same double: the round trip is exact).
 pub fn benchmark_to_toml(b: &LoadedBenchmark) -> String {
     let mut s = String::from("parameterization = \"benchmark\"\n");
+    if b.plausibility == Plausibility::Off {
+        s += "plausibility = \"off\"\n";
+    }
     s += &format!("name = {}\n", toml::Value::String(b.name.clone()));
     if let Some(n) = &b.notes {
         s += &format!("notes = {}\n", toml::Value::String(n.clone()));

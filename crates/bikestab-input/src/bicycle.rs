@@ -37,6 +37,9 @@ pub struct LoadedBicycle {
     pub units: UnitSystem,
     /// Where it came from (a path or `preset:NAME`).
     pub origin: String,
+    /// Whether the file's values were checked against the plausible ranges (a file says
+    /// `plausibility = "off"` to skip them); [`to_toml`] writes it back.
+    pub plausibility: crate::plausibility::Plausibility,
 }
 
 /// One key of the schema.
@@ -612,6 +615,7 @@ pub fn parse_bicycle(text: &str, origin: &str) -> Result<LoadedBicycle, InputErr
         bike,
         units,
         origin: origin.to_string(),
+        plausibility,
     })
 }
 
@@ -637,11 +641,13 @@ pub fn to_toml(b: &LoadedBicycle, system: UnitSystem) -> String {
         }
         let s = format!("{:.*e}", 11, x);
         let v: f64 = s.parse().unwrap_or(x);
-        let mut out = format!("{v}");
-        if out.contains('e') {
-            out = format!("{v:e}");
+        // Plain for ordinary magnitudes; exponent form for very small or large ones, which
+        // plain notation writes with hundreds of digits (beyond a quantity's 100 characters).
+        if (1e-4..1e15).contains(&v.abs()) {
+            format!("{v}")
+        } else {
+            format!("{v:e}")
         }
-        out
     };
     let (len, len_f, force, force_f, cs, cs_f, inertia, inertia_f, damp, damp_f) = match system {
         UnitSystem::Imperial => (
@@ -674,6 +680,9 @@ pub fn to_toml(b: &LoadedBicycle, system: UnitSystem) -> String {
     s += &format!("name = {}\n", toml::Value::String(b.name.clone()));
     if let Some(n) = &b.notes {
         s += &format!("notes = {}\n", toml::Value::String(n.clone()));
+    }
+    if b.plausibility == crate::plausibility::Plausibility::Off {
+        s += "plausibility = \"off\"\n";
     }
     s += &format!("wheelbase = {}\n", l(p.wheelbase));
     s += &format!(

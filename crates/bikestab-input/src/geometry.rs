@@ -962,6 +962,7 @@ pub fn parse_geometry_toml(text: &str, origin: &str) -> Result<LoadedBenchmark, 
         cornering_stiffness: Some((c_f, c_r)),
         origin: origin.to_string(),
         format: BenchmarkFormat::Geometry,
+        plausibility,
         remarks: r.remarks,
         geometry: Some(Box::new(LoadedGeometry {
             geometry,
@@ -1025,6 +1026,9 @@ pub fn benchmark_to_geometry_toml(b: &LoadedBenchmark) -> String {
         "# bikestab bicycle file in the geometry parameterisation, written by bikestab (SI).\n",
     );
     s += "parameterization = \"geometry\"\n";
+    if b.plausibility == crate::plausibility::Plausibility::Off {
+        s += "plausibility = \"off\"\n";
+    }
     s += &format!("name = {}\n", toml::Value::String(b.name.clone()));
     if let Some(notes) = &b.notes {
         s += &format!("notes = {}\n", toml::Value::String(notes.clone()));

@@ -512,6 +512,7 @@ pub fn parse_jbike6(text: &str, origin: &str) -> Result<LoadedBenchmark, InputEr
         format: BenchmarkFormat::JBike6,
         remarks,
         geometry: None,
+        plausibility,
     })
 }
 

@@ -15,7 +15,7 @@ use std::time::{Duration, Instant};
 
 #[path = "common/mutator.rs"]
 mod mutator;
-use mutator::{mutate, Rng, TOKENS};
+use mutator::{mutate, Rng};
 
 /// The corpus: committed reproducers, the shared example files, presets and templates,
 /// each with the origin (its extension picks the parser).
