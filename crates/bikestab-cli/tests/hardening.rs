@@ -5,6 +5,9 @@
 //! the committed corpus `crates/bikestab-input/tests/corpus/`, which the fuzz harness
 //! (`crates/bikestab-input/tests/fuzz.rs`) also mutates.
 
+#[path = "../../bikestab-input/tests/common/mutator.rs"]
+mod mutator;
+
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
@@ -758,4 +761,122 @@ fn every_command_returns_a_finite_result_or_a_typed_error_on_extreme_bicycles() 
         }
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// Extreme numbers a parameter is set to by [`accepted_inputs_give_finite_results_or_typed_errors`].
+const EXTREMES: &[&str] = &[
+    "0",
+    "-1",
+    "1e-9",
+    "1e9",
+    "1e-300",
+    "1e300",
+    "2.2250738585072014e-308",
+    "-1e300",
+    "0.5",
+    "3",
+];
+
+/// One value of a bicycle file set to an extreme number (the unit kept), and half the time
+/// `plausibility = "off"` so that the model's own guards are reached.
+fn extreme_variant(rng: &mut mutator::Rng, text: &str) -> String {
+    let lines: Vec<&str> = text.lines().collect();
+    let numeric: Vec<usize> = (0..lines.len())
+        .filter(|&i| {
+            let l = lines[i];
+            let v = l.split_once("= \"").map(|(_, v)| v).unwrap_or("");
+            v.starts_with(|c: char| c.is_ascii_digit() || c == '-')
+                && !l.starts_with("name")
+                && !l.starts_with("notes")
+        })
+        .collect();
+    let mut out: Vec<String> = lines.iter().map(|l| l.to_string()).collect();
+    for _ in 0..1 + rng.below(2) {
+        if numeric.is_empty() {
+            break;
+        }
+        let i = numeric[rng.below(numeric.len())];
+        let (key, v) = lines[i].split_once("= \"").unwrap();
+        let unit = v
+            .trim_end_matches('"')
+            .split_once(' ')
+            .map(|(_, u)| u.split('"').next().unwrap_or(""))
+            .unwrap_or("");
+        out[i] = format!("{key}= \"{} {unit}\"", EXTREMES[rng.below(EXTREMES.len())]);
+    }
+    let mut t = out.join("\n");
+    if rng.below(2) == 0 {
+        t = format!("plausibility = \"off\"\n{t}");
+    }
+    t
+}
+
+#[test]
+fn accepted_inputs_give_finite_results_or_typed_errors() {
+    // Random extreme values in the presets' files, through the commands, for a bounded
+    // time (BIKESTAB_FUZZ_SECONDS, default 3 s): every run ends, with a result whose
+    // numbers are finite (checked against the schema) or with one typed error.
+    let budget = std::env::var("BIKESTAB_FUZZ_SECONDS")
+        .ok()
+        .and_then(|s| s.parse::<f64>().ok())
+        .filter(|s| s.is_finite() && *s > 0.0)
+        .unwrap_or(3.0)
+        .min(600.0);
+    let d = scratch("accepted");
+    let sources = [
+        ok(&["show", "baseline", "--format", "toml"]),
+        ok(&["show", "soft-tyres", "--format", "toml"]),
+        std::fs::read_to_string(corpus("convert-xb-beyond-wheelbase.toml"))
+            .unwrap()
+            .replace("xB = \"3.0 m\"", "xB = \"0.3 m\""),
+    ];
+    let commands: &[(&str, &[&str])] = &[
+        ("roots", &["--speed", "5 m/s"]),
+        ("gains", &["--speed", "5 m/s"]),
+        ("tf", &["--speed", "5 m/s"]),
+        ("simulate", &["--speed", "5 m/s", "--amplitude", "1 N*m"]),
+        ("indices", &[]),
+        ("modes", &["--speed", "5 m/s", "--model", "calspan-full"]),
+    ];
+    let mut rng = mutator::Rng(0x0ccc_e97e_d000_0013);
+    let start = Instant::now();
+    let (mut cases, mut accepted) = (0usize, 0usize);
+    let mut failures = Vec::new();
+    while cases < 100_000 && start.elapsed().as_secs_f64() < budget {
+        let src = &sources[rng.below(sources.len())];
+        let text = extreme_variant(&mut rng, src);
+        let file = d.join(format!("case{}.toml", cases % 8));
+        std::fs::write(&file, &text).unwrap();
+        let (cmd, extra) = commands[rng.below(commands.len())];
+        let path = file.display().to_string();
+        let mut args = vec![cmd, path.as_str()];
+        args.extend_from_slice(extra);
+        args.extend(["--format", "json"]);
+        let out = bikestab(&args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        match out.status.code() {
+            Some(0) => {
+                accepted += 1;
+                match serde_json::from_slice::<Value>(&out.stdout) {
+                    Ok(v) => {
+                        let mut leaks = Vec::new();
+                        let s = schema(cmd);
+                        null_leaks(&s, &s, &v, "", &mut leaks);
+                        if !leaks.is_empty() {
+                            failures.push(format!("{cmd}: NaN as null at {leaks:?}:\n{text}"));
+                        }
+                    }
+                    Err(e) => failures.push(format!("{cmd}: not JSON ({e}):\n{text}")),
+                }
+            }
+            Some(ERROR_EXIT)
+                if !err.contains("panicked")
+                    && err.lines().filter(|l| l.starts_with("error")).count() == 1 => {}
+            other => failures.push(format!("{cmd}: exit {other:?}: {err}\n{text}")),
+        }
+        cases += 1;
+    }
+    eprintln!("{cases} cases, {accepted} answered");
+    assert!(cases > 0);
+    assert!(failures.is_empty(), "{}", failures.join("\n\n"));
 }
