@@ -363,7 +363,8 @@ pub(crate) fn check_computed_plausible(
 }
 
 fn unknown(origin: &str, key: &str) -> InputError {
-    let known: Vec<&str> = BENCHMARK_KEYS.iter().map(|(k, _, _)| *k).collect();
+    let mut known: Vec<&str> = BENCHMARK_KEYS.iter().map(|(k, _, _)| *k).collect();
+    known.push(crate::plausibility::KEY);
     let suggestion = crate::hints::suggest(key, crate::hints::Parameterisation::Benchmark, &known);
     InputError::UnknownKey {
         origin: origin.to_string(),

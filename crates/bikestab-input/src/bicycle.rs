@@ -394,14 +394,14 @@ pub fn parse_bicycle(text: &str, origin: &str) -> Result<LoadedBicycle, InputErr
             continue;
         }
         let mut candidates = known.clone();
-        candidates.extend(["name", "notes"]);
+        candidates.extend(["name", "notes", crate::plausibility::KEY]);
         let suggestion =
             crate::hints::suggest(key, crate::hints::Parameterisation::Calspan, &candidates);
         return Err(InputError::UnknownKey {
             origin: origin.to_string(),
             key: crate::hints::shorten(key),
             suggestion,
-            known: known.join(", "),
+            known: format!("{}, {}", known.join(", "), crate::plausibility::KEY),
         });
     }
     let text_of = |key: &str| -> Result<Option<String>, InputError> {
