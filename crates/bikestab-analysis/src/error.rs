@@ -82,9 +82,28 @@ impl Error {
         value: impl std::fmt::Display,
         reason: impl Into<String>,
     ) -> Error {
+        // A long number is shown compactly (`1e300 s`, not 301 digits and a unit); any
+        // other long text is shortened.
+        let text = value.to_string();
+        let value = if text.chars().count() <= 20 {
+            text
+        } else {
+            let (num, unit) = text.split_once(' ').unwrap_or((&text, ""));
+            match num.parse::<f64>() {
+                Ok(x) if x.is_finite() => {
+                    let x = bikestab_model::calspan::compact(x);
+                    if unit.is_empty() {
+                        x
+                    } else {
+                        format!("{x} {}", crate::options::echo(unit))
+                    }
+                }
+                _ => crate::options::echo(&text),
+            }
+        };
         Error::Option {
             option: option.to_string(),
-            value: value.to_string(),
+            value,
             reason: reason.into(),
         }
     }

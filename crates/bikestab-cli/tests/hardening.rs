@@ -333,6 +333,36 @@ fn speeds_far_out_of_range_are_named_as_such() {
 }
 
 #[test]
+fn option_values_are_echoed_compactly() {
+    // `--duration "1e300 s"` was echoed as 301 digits.
+    let d = scratch("echo");
+    let o = d.join("r.svg").display().to_string();
+    let e = fails(&[
+        "plot",
+        "response",
+        "baseline",
+        "--speed",
+        "12 mph",
+        "--duration",
+        "1e300 s",
+        "-o",
+        &o,
+    ]);
+    assert!(e.contains("--duration 1e300 s"), "{e}");
+    assert!(e.len() < 200, "{e}");
+}
+
+#[test]
+fn an_existing_plot_output_is_kept_without_force() {
+    let d = scratch("force");
+    let o = d.join("rl.svg");
+    std::fs::write(&o, "mine").unwrap();
+    let e = fails(&["plot", "root-locus", "baseline", "-o", o.to_str().unwrap()]);
+    assert!(e.contains("--force"), "{e}");
+    assert_eq!(std::fs::read_to_string(&o).unwrap(), "mine");
+}
+
+#[test]
 fn a_wrapping_unit_exponent_is_not_a_speed() {
     let unit = format!("12 mph{}", "*s^4".repeat(64));
     let e = fails(&["roots", "baseline", "--speed", &unit]);
