@@ -6,7 +6,6 @@ use crate::subject::Subject;
 use bikestab_input::{
     benchmark_to_toml, to_toml, AnyBicycle, InputError, LoadedBicycle, UnitSystem,
 };
-use bikestab_model::whipple::WhippleBicycle;
 use serde::Serialize;
 
 /// The target parameterisation.
@@ -114,20 +113,9 @@ pub fn convert(req: &ConvertRequest) -> Result<ConvertResult> {
     bikestab_input::parse_any(&text, &origin).map_err(|e| {
         // Name the user's own key: the converted parameter is computed from it.
         let from = match (&e, &subject.any) {
-            (InputError::Parameter { key, .. }, AnyBicycle::Benchmark(b)) => blame(key, &b.bike)
-                .map(|k| {
-                    let v = b
-                        .bike
-                        .named()
-                        .into_iter()
-                        .find(|(n, _)| *n == k)
-                        .map(|(_, v)| v)
-                        .unwrap_or(f64::NAN);
-                    format!(
-                        " (it is computed mostly from your `{k}` = {} SI; check that value)",
-                        bikestab_model::calspan::compact(v)
-                    )
-                }),
+            (InputError::Parameter { key, .. }, AnyBicycle::Benchmark(b)) => {
+                crate::subject::blame_text(key, &b.bike)
+            }
             _ => None,
         }
         .unwrap_or_default();
@@ -154,64 +142,6 @@ fn uncertainties_dropped(b: &bikestab_input::LoadedBenchmark, form: &str) -> Vec
         keys.len(),
         keys.join(", ")
     )]
-}
-
-/// The benchmark key a converted Calspan parameter (`key`, as the converted file names it)
-/// comes mostly from: for a c.g. position the body with the largest moment about the rear
-/// contact, for the others the parameter it is made of.
-fn blame(key: &str, b: &WhippleBicycle) -> Option<&'static str> {
-    let largest = |terms: [(&'static str, f64); 4]| {
-        terms
-            .into_iter()
-            .max_by(|x, y| x.1.abs().total_cmp(&y.1.abs()))
-            .map(|(k, _)| k)
-    };
-    match key {
-        "wheelbase" => Some("w"),
-        "steer_axis_tilt" | "head_angle" => Some("lam"),
-        "trail" => Some("c"),
-        "wheel_radius" => Some("rF"),
-        "gravity" => Some("g"),
-        "total_mass" | "total_weight" => {
-            largest([("mB", b.m_b), ("mH", b.m_h), ("mR", b.m_r), ("mF", b.m_f)])
-        }
-        "fork_mass" | "fork_weight" => {
-            largest([("mH", b.m_h), ("mF", b.m_f), ("mH", 0.0), ("mF", 0.0)])
-        }
-        "cg_ahead_of_rear_axle" | "fork_cg_offset" => largest([
-            ("xB", b.m_b * b.x_b),
-            ("xH", b.m_h * b.x_h),
-            ("w", b.m_f * b.w),
-            ("mR", 0.0),
-        ]),
-        "cg_height" => largest([
-            ("zB", b.m_b * b.z_b),
-            ("zH", b.m_h * b.z_h),
-            ("rR", b.m_r * b.r_r),
-            ("rF", b.m_f * b.r_f),
-        ]),
-        "roll_inertia" => largest([
-            ("IBxx", b.i_bxx),
-            ("IHxx", b.i_hxx),
-            ("IRxx", b.i_rxx),
-            ("IFxx", b.i_fxx),
-        ]),
-        "yaw_inertia" => largest([
-            ("IBzz", b.i_bzz),
-            ("IHzz", b.i_hzz),
-            ("IRxx", b.i_rxx),
-            ("IFxx", b.i_fxx),
-        ]),
-        "steer_inertia" => largest([
-            ("IHzz", b.i_hzz),
-            ("IFxx", b.i_fxx),
-            ("IHxx", b.i_hxx),
-            ("IHxz", b.i_hxz),
-        ]),
-        "front_spin_inertia" => Some("IFyy"),
-        "rear_spin_inertia" => Some("IRyy"),
-        _ => None,
-    }
 }
 
 impl Output for ConvertResult {

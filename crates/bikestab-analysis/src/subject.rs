@@ -4,7 +4,8 @@ use crate::error::{Context, Error, Result};
 use crate::units::{Defaults, SpeedUnit};
 use bikestab_input::{load_any, parse_any, AnyBicycle, UnitSystem};
 use bikestab_model::calspan::CalspanBicycle;
-use bikestab_model::model::{Model, ModelId};
+use bikestab_model::model::{AnalysisError, Model, ModelId};
+use bikestab_model::whipple::WhippleBicycle;
 
 /// A bicycle as the user gave it: `spec` is the path or preset name it was loaded from.
 #[derive(Clone, Debug)]
@@ -131,10 +132,20 @@ impl Subject {
             ))),
             _ => {
                 let (bike, notes) = self.calspan()?;
-                Ok(Built {
-                    model: Model::new(id, bike).context_with(ctx)?,
-                    notes,
-                })
+                let model = match (Model::new(id, bike), &self.any) {
+                    // A benchmark bicycle converted to Calspan parameters that the Calspan
+                    // model refuses: say so, and name the user's own key it comes from.
+                    (Err(AnalysisError::Parameter(e)), AnyBicycle::Benchmark(b)) => {
+                        return Err(Error::Unsupported(format!(
+                            "{}: converted to the Calspan parameters (for model {}), the bicycle is not valid: {e}{}",
+                            self.any.origin(),
+                            id.name(),
+                            blame_text(e.field, &b.bike).unwrap_or_default()
+                        )))
+                    }
+                    (m, _) => m.context_with(ctx)?,
+                };
+                Ok(Built { model, notes })
             }
         }
     }
@@ -145,4 +156,77 @@ impl Subject {
         let b = s.build(s.model_or_default(model))?;
         Ok((s, b))
     }
+}
+
+/// The benchmark key a converted Calspan parameter (`key`, as the converted file names it)
+/// comes mostly from: for a c.g. position the body with the largest moment about the rear
+/// contact, for the others the parameter it is made of.
+pub(crate) fn blame(key: &str, b: &WhippleBicycle) -> Option<&'static str> {
+    let largest = |terms: [(&'static str, f64); 4]| {
+        terms
+            .into_iter()
+            .max_by(|x, y| x.1.abs().total_cmp(&y.1.abs()))
+            .map(|(k, _)| k)
+    };
+    match key {
+        "wheelbase" => Some("w"),
+        "steer_axis_tilt" | "head_angle" => Some("lam"),
+        "trail" => Some("c"),
+        "wheel_radius" => Some("rF"),
+        "gravity" => Some("g"),
+        "total_mass" | "total_weight" => {
+            largest([("mB", b.m_b), ("mH", b.m_h), ("mR", b.m_r), ("mF", b.m_f)])
+        }
+        "fork_mass" | "fork_weight" => {
+            largest([("mH", b.m_h), ("mF", b.m_f), ("mH", 0.0), ("mF", 0.0)])
+        }
+        "cg_ahead_of_rear_axle" | "fork_cg_offset" => largest([
+            ("xB", b.m_b * b.x_b),
+            ("xH", b.m_h * b.x_h),
+            ("w", b.m_f * b.w),
+            ("mR", 0.0),
+        ]),
+        "cg_height" => largest([
+            ("zB", b.m_b * b.z_b),
+            ("zH", b.m_h * b.z_h),
+            ("rR", b.m_r * b.r_r),
+            ("rF", b.m_f * b.r_f),
+        ]),
+        "roll_inertia" => largest([
+            ("IBxx", b.i_bxx),
+            ("IHxx", b.i_hxx),
+            ("IRxx", b.i_rxx),
+            ("IFxx", b.i_fxx),
+        ]),
+        "yaw_inertia" => largest([
+            ("IBzz", b.i_bzz),
+            ("IHzz", b.i_hzz),
+            ("IRxx", b.i_rxx),
+            ("IFxx", b.i_fxx),
+        ]),
+        "steer_inertia" => largest([
+            ("IHzz", b.i_hzz),
+            ("IFxx", b.i_fxx),
+            ("IHxx", b.i_hxx),
+            ("IHxz", b.i_hxz),
+        ]),
+        "front_spin_inertia" => Some("IFyy"),
+        "rear_spin_inertia" => Some("IRyy"),
+        _ => None,
+    }
+}
+
+/// " (it is computed mostly from your `xB` = 3 SI; check that value)", or `None` when the
+/// converted parameter `key` comes from no single benchmark key.
+pub(crate) fn blame_text(key: &str, b: &WhippleBicycle) -> Option<String> {
+    let k = blame(key, b)?;
+    let v = b
+        .named()
+        .into_iter()
+        .find(|(n, _)| *n == k)
+        .map(|(_, v)| v)?;
+    Some(format!(
+        " (it is computed mostly from your `{k}` = {} SI; check that value)",
+        bikestab_model::calspan::compact(v)
+    ))
 }

@@ -183,6 +183,17 @@ fn convert_validates_its_result_and_names_the_users_key() {
     ]);
     assert!(e.contains("no file is written"), "{e}");
     assert!(e.contains("your `xB` = 3"), "{e}");
+    // The same conversion done for a Calspan model names the key too.
+    let e = fails(&[
+        "roots",
+        &corpus("convert-xb-beyond-wheelbase.toml"),
+        "--speed",
+        "5 m/s",
+        "--model",
+        "calspan-full",
+    ]);
+    assert!(e.contains("converted to the Calspan parameters"), "{e}");
+    assert!(e.contains("your `xB` = 3"), "{e}");
 }
 
 #[test]

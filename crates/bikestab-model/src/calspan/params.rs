@@ -349,9 +349,8 @@ pub fn compact(x: f64) -> String {
     }
 }
 
-/// 60° in radians, the largest plausible steer-axis tilt (a head angle of 30°).
-const SIXTY_DEG: f64 = std::f64::consts::FRAC_PI_3;
-/// 45° in radians, the most negative plausible tilt (a head angle of 135°).
+/// 45° in radians: the largest plausible steer-axis tilt either way (a head angle of 45° or
+/// 135°); beyond it a file's tilt is almost surely a head angle, which the input layer asks.
 const FORTY_FIVE_DEG: f64 = std::f64::consts::FRAC_PI_4;
 
 /// The plausible range of every Calspan parameter (the rider-lean ones when given; the
@@ -359,7 +358,7 @@ const FORTY_FIVE_DEG: f64 = std::f64::consts::FRAC_PI_4;
 /// [`CalspanBicycle::validate`]).
 pub const CALSPAN_PLAUSIBLE: [PlausibleRange; 17] = [
     PlausibleRange::new("wheelbase", 0.2, 3.0, "m"),
-    PlausibleRange::new("steer_axis_tilt", -FORTY_FIVE_DEG, SIXTY_DEG, "rad"),
+    PlausibleRange::new("steer_axis_tilt", -FORTY_FIVE_DEG, FORTY_FIVE_DEG, "rad"),
     PlausibleRange::new("trail", -0.5, 0.5, "m"),
     PlausibleRange::new("fork_cg_offset", -0.5, 0.5, "m"),
     PlausibleRange::new("cg_height", 0.05, 3.0, "m"),

@@ -212,7 +212,7 @@ impl WhippleBicycle {
 /// The plausible range of every benchmark parameter, in [`WhippleBicycle::named`]'s order
 /// (see [`PlausibleRange`]: a real bicycle, generously; a file may turn the check off).
 /// Products of inertia are bounded by positive definiteness in
-/// [`WhippleBicycle::validate`] and the c.g. coordinates by the wheelbase's scale.
+/// [`WhippleBicycle::validate`]; c.g. heights `zB`, `zH` are at or above the ground (z down).
 pub const WHIPPLE_PLAUSIBLE: [PlausibleRange; 26] = [
     PlausibleRange {
         field: "w",
@@ -229,7 +229,7 @@ pub const WHIPPLE_PLAUSIBLE: [PlausibleRange; 26] = [
     PlausibleRange {
         field: "lam",
         lo: -std::f64::consts::FRAC_PI_4,
-        hi: std::f64::consts::FRAC_PI_3,
+        hi: std::f64::consts::FRAC_PI_4,
         unit: "rad",
     },
     PlausibleRange {
@@ -271,7 +271,7 @@ pub const WHIPPLE_PLAUSIBLE: [PlausibleRange; 26] = [
     PlausibleRange {
         field: "zB",
         lo: -5.0,
-        hi: 5.0,
+        hi: 0.0,
         unit: "m",
     },
     PlausibleRange {
@@ -313,7 +313,7 @@ pub const WHIPPLE_PLAUSIBLE: [PlausibleRange; 26] = [
     PlausibleRange {
         field: "zH",
         lo: -5.0,
-        hi: 5.0,
+        hi: 0.0,
         unit: "m",
     },
     PlausibleRange {
