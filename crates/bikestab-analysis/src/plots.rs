@@ -737,6 +737,36 @@ pub fn index_kind(name: &str) -> Result<IndexKind> {
         })
 }
 
+/// A parameter as a reader names it (`head angle`, `front spin inertia`).
+fn human_parameter(p: CalspanParameter) -> String {
+    match p {
+        CalspanParameter::CgHeight => "c.g. height".into(),
+        CalspanParameter::CgAheadOfRearAxle => "c.g. ahead of the rear axle".into(),
+        CalspanParameter::ForkCgOffset => "fork c.g. offset".into(),
+        CalspanParameter::CorneringStiffnessScale => "cornering stiffness (× the file's)".into(),
+        CalspanParameter::SpinInertia => "wheel spin inertia (both)".into(),
+        _ => p.name().replace('_', " "),
+    }
+}
+
+/// An index as a reader names it.
+fn human_index(k: IndexKind) -> &'static str {
+    match k {
+        IndexKind::StableRangeWidth => "width of the stable speed range",
+        IndexKind::StableRangeLow => "lower end of the stable speed range",
+        IndexKind::StableRangeHigh => "upper end of the stable speed range",
+        IndexKind::WeaveSpeed => "weave speed",
+        IndexKind::CapsizeSpeed => "capsize speed",
+        IndexKind::InversionSpeed => "inversion speed V_i",
+        IndexKind::VgSpeed => "V_G",
+        IndexKind::OnsetSpeed => "onset of oscillatory instability",
+        IndexKind::OnsetFrequency => "frequency at the onset",
+        IndexKind::OscillatoryFrequency => "oscillatory mode frequency",
+        IndexKind::OscillatoryDamping => "oscillatory damping ratio",
+        IndexKind::CapsizeTimeConstant => "capsize time constant",
+    }
+}
+
 /// A design-space map of an index over two parameters, in parallel.
 pub fn map(
     subjects: &[(Subject, Built)],
@@ -792,7 +822,10 @@ pub fn map(
         .par_iter()
         .flat_map_iter(|&y| xs.iter().map(move |&x| (x, y)))
         .map(|(x, y)| {
-            let v = bikestab_model::indices::map_cell(&base, id, (px, x), (py, y), kind, &settings);
+            let v = bikestab_model::indices::map_cell(&base, id, (px, x), (py, y), kind, &settings)
+                // A stable range of zero width is no stable range: drawn as "does not
+                // exist", not as a zero.
+                .filter(|w| !(kind == IndexKind::StableRangeWidth && *w == 0.0));
             let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
             if let Some(p) = progress {
                 p(n, total);
@@ -873,10 +906,9 @@ pub fn map(
         .fold((f64::INFINITY, f64::NEG_INFINITY), |a, &v| {
             (a.0.min(v), a.1.max(v))
         });
+    // Round levels (1, 2, 5 × 10ⁿ) inside the data's range.
     let contours: Vec<f64> = if defined.len() > 1 && hi > lo && opts.contours > 0 {
-        (1..=opts.contours)
-            .map(|k| lo + (hi - lo) * k as f64 / (opts.contours + 1) as f64)
-            .collect()
+        bikestab_plot::nice_levels(lo, hi, opts.contours)
     } else {
         Vec::new()
     };
@@ -901,21 +933,19 @@ pub fn map(
     for (x, y, v) in &cells {
         csv += &format!("{x},{y},{}\n", v.map(|v| v.to_string()).unwrap_or_default());
     }
+    let (xh, yh, vh) = (human_parameter(px), human_parameter(py), human_index(kind));
     let figure = Figure::Map(Map {
         title: format!(
-            "{} over {} × {} — {} — model {}",
-            kind.name(),
-            px.name(),
-            py.name(),
+            "{vh} over {xh} × {yh} — {} — model {}",
             subject.name(),
             id.name()
         ),
-        x_label: format!("{} ({xu})", px.name()),
-        y_label: format!("{} ({yu})", py.name()),
+        x_label: format!("{xh} ({xu})"),
+        y_label: format!("{yh} ({yu})"),
         value_label: if vu.is_empty() {
-            kind.name().to_string()
+            vh.to_string()
         } else {
-            format!("{} ({vu})", kind.name())
+            format!("{vh} ({vu})")
         },
         xs: xs.iter().map(|x| x / xf).collect(),
         ys: ys.iter().map(|y| y / yf).collect(),
@@ -973,6 +1003,12 @@ pub enum PlotKind {
     DesignChart,
     /// A design-space map: an index over two parameters.
     Map,
+    /// A tornado chart of one index's elasticities.
+    Sensitivity,
+    /// A histogram of one index under parameter uncertainty.
+    Uncertainty,
+    /// Phasor diagrams of the mode shapes at one speed.
+    Modes,
 }
 
 impl PlotKind {
@@ -985,6 +1021,9 @@ impl PlotKind {
             PlotKind::Response => "response",
             PlotKind::DesignChart => "design-chart",
             PlotKind::Map => "map",
+            PlotKind::Sensitivity => "sensitivity",
+            PlotKind::Uncertainty => "uncertainty",
+            PlotKind::Modes => "modes",
         }
     }
 }
@@ -1026,6 +1065,14 @@ pub struct PlotRequest {
     pub trail: TrailKind,
     /// Map options.
     pub map: MapOptions,
+    /// Sensitivity and uncertainty: the index (`weave_speed`; default: the first that exists).
+    pub of: Option<String>,
+    /// Uncertainty: (key, σ with its unit) beside the file's own.
+    pub sigmas: Vec<(String, String)>,
+    /// Uncertainty: Monte Carlo samples.
+    pub mc_samples: usize,
+    /// Uncertainty: the seed.
+    pub seed: u64,
 }
 
 /// `plot`: the figure, and what the command says beside it.
@@ -1036,6 +1083,8 @@ pub struct PlotResult {
     pub messages: Vec<String>,
     /// A map's grid as CSV.
     pub map_csv: Option<String>,
+    /// What the renderer needs beside the figure (a diverging response's doubling time).
+    pub annotations: bikestab_plot::Annotations,
 }
 
 /// Most bicycles × models in one plot.
@@ -1087,6 +1136,7 @@ pub fn plot(req: &PlotRequest, progress: Progress<'_>) -> Result<PlotResult> {
         )
     };
     let mut map_csv = None;
+    let mut annotations = bikestab_plot::Annotations::default();
     let figure = match req.kind {
         PlotKind::RootLocus => {
             let marks = match &req.marks {
@@ -1142,6 +1192,14 @@ pub fn plot(req: &PlotRequest, progress: Progress<'_>) -> Result<PlotResult> {
                     v
                 }
             };
+            annotations = response_annotations(built, v)?;
+            if let Some(d) = annotations.divergence {
+                messages.push(format!(
+                    "the response diverges at {}: it doubles every {:.3} s",
+                    unit.fmt(v),
+                    d.doubling_time
+                ));
+            }
             response(first, built, v, unit, &req.response)?
         }
         PlotKind::DesignChart => {
@@ -1168,11 +1226,94 @@ pub fn plot(req: &PlotRequest, progress: Progress<'_>) -> Result<PlotResult> {
             map_csv = Some(r.csv);
             r.figure
         }
+        PlotKind::Sensitivity => {
+            one("sensitivity")?;
+            let target = crate::roots::Target {
+                bike: req.bikes[0].clone(),
+                model: req.models.first().copied(),
+                speed_unit: req.speed_unit,
+            };
+            let r = crate::sensitivity::sensitivity(&crate::sensitivity::SensitivityRequest {
+                target,
+                options: Default::default(),
+                index: req.of.clone(),
+            })?;
+            let index = match &req.of {
+                Some(i) => i.clone(),
+                None => {
+                    let i = r
+                        .indices
+                        .iter()
+                        .find(|i| i.index == "weave_speed")
+                        .or(r.indices.first())
+                        .map(|i| i.index.clone())
+                        .unwrap_or_default();
+                    messages.push(format!("index (default): {i}; --of chooses another"));
+                    i
+                }
+            };
+            tornado(&r, &index, 12)?
+        }
+        PlotKind::Uncertainty => {
+            one("uncertainty")?;
+            let target = crate::roots::Target {
+                bike: req.bikes[0].clone(),
+                model: req.models.first().copied(),
+                speed_unit: req.speed_unit,
+            };
+            let r = crate::uncertainty::uncertainty(&crate::uncertainty::UncertaintyRequest {
+                target,
+                options: Default::default(),
+                sigmas: req.sigmas.clone(),
+                samples: req.mc_samples,
+                seed: req.seed,
+            })?;
+            let index = match &req.of {
+                Some(i) => i.clone(),
+                None => {
+                    let i = r
+                        .indices
+                        .iter()
+                        .find(|i| i.index == "weave_speed")
+                        .or(r.indices.first())
+                        .map(|i| i.index.clone())
+                        .unwrap_or_default();
+                    messages.push(format!("index (default): {i}; --of chooses another"));
+                    i
+                }
+            };
+            histogram(&r, &index)?
+        }
+        PlotKind::Modes => {
+            one("modes")?;
+            let built = &subjects[0].1;
+            let v = match req.speeds.as_ref().and_then(|s| s.first()) {
+                Some(s) => s.si,
+                None => {
+                    let v = stable_middle(built, d.si(d.eval_speed))?;
+                    messages.push(format!(
+                        "speed (default: the middle of the stable range): {}",
+                        unit.fmt(v)
+                    ));
+                    v
+                }
+            };
+            let target = crate::roots::Target {
+                bike: req.bikes[0].clone(),
+                model: Some(built.model.id()),
+                speed_unit: req.speed_unit,
+            };
+            mode_phasors(&crate::modes::modes(&crate::modes::ModesRequest {
+                target,
+                speed: Speed::si(v),
+            })?)?
+        }
     };
     Ok(PlotResult {
         figure,
         messages,
         map_csv,
+        annotations,
     })
 }
 
@@ -1182,18 +1323,185 @@ pub fn check_image_path(path: &std::path::Path) -> Result<()> {
     Ok(())
 }
 
-/// Renders `figure` to `path` (SVG or PNG by extension), whole or not at all.
+/// Renders `figure` to `path` (SVG or PNG by extension), whole or not at all (through a
+/// symlink to its target, the link kept).
 pub fn write_figure(
     figure: &Figure,
+    annotations: &bikestab_plot::Annotations,
     width: u32,
     height: u32,
     path: &std::path::Path,
 ) -> Result<()> {
-    match bikestab_plot::ImageFormat::of_path(path)? {
-        bikestab_plot::ImageFormat::Svg => {
-            let svg = bikestab_plot::render_svg(figure, width, height)?;
-            crate::files::write_whole(path, svg.as_bytes())
-        }
-        _ => Ok(bikestab_plot::render_file(figure, width, height, path)?),
+    Ok(bikestab_plot::render_file_with(
+        figure,
+        annotations,
+        width,
+        height,
+        path,
+    )?)
+}
+
+/// The annotations of a time response at speed `v`: its doubling time when it diverges
+/// (ln 2 / Re λ of the rightmost root).
+pub fn response_annotations(built: &Built, v: f64) -> Result<bikestab_plot::Annotations> {
+    let r = bikestab_model::modes::modal_roots(&built.model, v)?;
+    let re = r.max_real();
+    Ok(bikestab_plot::Annotations {
+        divergence: (re > 0.0 && re.is_finite()).then(|| bikestab_plot::Divergence {
+            doubling_time: std::f64::consts::LN_2 / re,
+        }),
+    })
+}
+
+/// A tornado chart of one index's elasticities: the `top` largest, largest first.
+pub fn tornado(
+    r: &crate::sensitivity::SensitivityResult,
+    index: &str,
+    top: usize,
+) -> Result<Figure> {
+    let mut rows: Vec<&crate::sensitivity::Sensitivity> = r
+        .sensitivities
+        .iter()
+        .filter(|s| s.index == index && s.elasticity.is_some())
+        .collect();
+    if rows.is_empty() {
+        bail!("no sensitivities of `{index}` for this bicycle (the index does not exist here, or has no elasticity)");
     }
+    rows.sort_by(|a, b| {
+        b.elasticity
+            .unwrap_or(0.0)
+            .abs()
+            .total_cmp(&a.elasticity.unwrap_or(0.0).abs())
+    });
+    rows.truncate(top.max(1));
+    let value = r.indices.iter().find(|i| i.index == index);
+    Ok(Figure::Bars(bikestab_plot::Bars {
+        title: format!("What moves {} most — {} — model {}", index.replace('_', " "), r.bicycle, r.model),
+        value_label: "elasticity: % change of the index per 1 % of the parameter".into(),
+        count_label: String::new(),
+        bars: rows
+            .iter()
+            .map(|s| bikestab_plot::Bar {
+                label: s.parameter.replace('_', " "),
+                from: 0.0,
+                to: s.elasticity.unwrap_or(0.0),
+                height: 0.0,
+                colour: if s.elasticity.unwrap_or(0.0) >= 0.0 { 3 } else { 4 },
+            })
+            .collect(),
+        horizontal: true,
+        marks: Vec::new(),
+        note: format!(
+            "{} = {}; blue raises it, vermillion lowers it. Crossing speeds by the implicit function theorem on their criterion polynomial, the rest by central differences.",
+            index.replace('_', " "),
+            value.map(|v| format!("{} {}", crate::fmt::sig(v.value, 4), v.unit)).unwrap_or_default()
+        ),
+    }))
+}
+
+/// A histogram of one index's Monte Carlo samples, the nominal value and the 95 % interval
+/// marked.
+pub fn histogram(r: &crate::uncertainty::UncertaintyResult, index: &str) -> Result<Figure> {
+    let d = r.indices.iter().find(|d| d.index == index).ok_or_else(|| {
+        Error::option(
+            "--of",
+            index,
+            format!(
+                "no such index here; use one of {}",
+                r.indices
+                    .iter()
+                    .map(|d| d.index.as_str())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
+        )
+    })?;
+    if d.histogram.is_empty() {
+        bail!(
+            "no spread of `{index}` to draw: give --samples of 2 or more (the samples must differ)"
+        );
+    }
+    let unit = if d.unit.is_empty() {
+        String::new()
+    } else {
+        format!(" ({})", d.unit)
+    };
+    let mut marks = vec![bikestab_plot::SpeedMark {
+        at: d.nominal,
+        label: format!("nominal {}", crate::fmt::sig(d.nominal, 4)),
+    }];
+    if let (Some(a), Some(b)) = (d.q025, d.q975) {
+        marks.push(bikestab_plot::SpeedMark {
+            at: a,
+            label: "2.5 %".into(),
+        });
+        marks.push(bikestab_plot::SpeedMark {
+            at: b,
+            label: "97.5 %".into(),
+        });
+    }
+    Ok(Figure::Bars(bikestab_plot::Bars {
+        title: format!("{} under uncertainty — {} — model {}", index.replace('_', " "), r.bicycle, r.model),
+        value_label: format!("{}{unit}", index.replace('_', " ")),
+        count_label: "samples".into(),
+        bars: d.histogram.iter().map(|(a, b, n)| bikestab_plot::Bar { label: String::new(), from: *a, to: *b, height: *n as f64, colour: 1 }).collect(),
+        horizontal: false,
+        marks,
+        note: format!(
+            "{} Monte Carlo samples (seed {}): mean {}, σ {} (first order {}); the index is absent in {} samples, {} samples were not valid bicycles.",
+            r.samples,
+            r.seed,
+            d.mean.map(|m| crate::fmt::sig(m, 5)).unwrap_or_default(),
+            d.std.map(|m| crate::fmt::sig(m, 3)).unwrap_or_default(),
+            crate::fmt::sig(d.first_order_std, 3),
+            d.absent,
+            r.invalid_samples
+        ),
+    }))
+}
+
+/// Phasor diagrams of mode shapes: one panel per mode.
+pub fn mode_phasors(r: &crate::modes::ModesResult) -> Result<Figure> {
+    let label = |s: crate::modes::State| match s {
+        crate::modes::State::Roll => "roll φ",
+        crate::modes::State::Steer => "steer δ",
+        crate::modes::State::YawRate => "yaw rate r",
+        crate::modes::State::Sideslip => "sideslip β",
+    };
+    let colour = |s: crate::modes::State| match s {
+        crate::modes::State::Roll => 3,
+        crate::modes::State::Steer => 4,
+        crate::modes::State::YawRate => 2,
+        crate::modes::State::Sideslip => 5,
+    };
+    Ok(Figure::Phasors(bikestab_plot::Phasors {
+        title: format!("Mode shapes at {} m/s — {} — model {}", crate::fmt::sig(r.speed_m_per_s, 4), r.bicycle, r.model),
+        panels: r
+            .modes
+            .iter()
+            .map(|m| bikestab_plot::PhasorPanel {
+                label: if m.eigenvalue.im > 0.0 {
+                    format!("{} ({}±{}i)", m.mode, crate::fmt::sig(m.eigenvalue.re, 3), crate::fmt::sig(m.eigenvalue.im, 3))
+                } else {
+                    format!("{} ({})", m.mode, crate::fmt::sig(m.eigenvalue.re, 3))
+                },
+                phasors: m
+                    .components
+                    .iter()
+                    .map(|c| {
+                        // The yaw rate is drawn as the yaw angle ψ = r/λ, so that every arrow
+                        // is an angle per angle of roll on one scale.
+                        if c.state == crate::modes::State::YawRate {
+                            let lam = num_complex::Complex64::new(m.eigenvalue.re, m.eigenvalue.im);
+                            let psi = num_complex::Complex64::from_polar(c.amplitude, c.phase_deg.to_radians()) / lam;
+                            bikestab_plot::Phasor { label: "yaw ψ".into(), amplitude: psi.norm(), phase_deg: psi.arg().to_degrees(), colour: colour(c.state) }
+                        } else {
+                            bikestab_plot::Phasor { label: label(c.state).into(), amplitude: c.amplitude, phase_deg: c.phase_deg, colour: colour(c.state) }
+                        }
+                    })
+                    .collect(),
+            })
+            .collect(),
+        note: "Each mode's eigenvector relative to its roll angle: arrows are amplitude (drawn to each panel's largest) and phase (counter-clockwise leads roll); the yaw rate is drawn as the yaw angle ψ = r/λ. `bikestab modes` gives the numbers.".into(),
+    }))
 }

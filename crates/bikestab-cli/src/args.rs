@@ -113,6 +113,12 @@ pub enum Command {
         after_help = "Examples:\n  bikestab uncertainty BrowserBenchmark.txt --samples 2000\n  bikestab uncertainty baseline --sigma \"trail=0.1 in\" --sigma \"yaw_inertia=2 lbf*in*s^2\" --format json"
     )]
     Uncertainty(UncertaintyArgs),
+    /// The smallest change of chosen parameters (within bounds) that makes every criterion
+    /// pass, or the design that fails least; writes the new design.
+    #[command(
+        after_help = "Examples:\n  bikestab improve short-trail --vary trail -o better.toml\n  bikestab improve short-trail --vary trail,steer_axis_tilt --within \"trail=1 in..4 in\" --criteria my-criteria.toml -o better.toml"
+    )]
+    Improve(ImproveArgs),
     /// Mode shapes at one speed: each mode's eigenvector (amplitude and phase of roll, steer,
     /// yaw rate and lateral motion, the states the model has), normalised to roll.
     #[command(
@@ -138,6 +144,12 @@ pub enum PlotKind {
     DesignChart,
     /// A design-space map: an index over two parameters.
     Map,
+    /// A tornado chart: the parameters that move one index most (--of INDEX).
+    Sensitivity,
+    /// A histogram of one index under parameter uncertainty (--of INDEX, --sigma).
+    Uncertainty,
+    /// Phasor diagrams of the mode shapes at one speed (--speed).
+    Modes,
 }
 
 #[derive(Debug, Clone, Copy, ValueEnum, PartialEq, Eq)]
@@ -253,6 +265,19 @@ pub struct PlotArgs {
     pub trail: TrailArg,
     #[command(flatten)]
     pub map: MapOptions,
+    /// Sensitivity and uncertainty: the index (e.g. weave_speed, capsize_speed,
+    /// oscillatory_damping_ratio).
+    #[arg(long)]
+    pub of: Option<String>,
+    /// Uncertainty: KEY=SD with its unit; repeat for several.
+    #[arg(long = "sigma", allow_hyphen_values = true)]
+    pub sigmas: Vec<String>,
+    /// Uncertainty: Monte Carlo samples.
+    #[arg(long, default_value_t = 1000)]
+    pub mc_samples: usize,
+    /// Uncertainty: the seed.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
     /// Overwrite existing output files.
     #[arg(long)]
     pub force: bool,
@@ -625,6 +650,30 @@ pub struct UncertaintyArgs {
     pub seed: u64,
     #[command(flatten)]
     pub index_options: IndexOptions,
+    #[command(flatten)]
+    pub common: Common,
+}
+
+#[derive(Debug, Args)]
+pub struct ImproveArgs {
+    /// Bicycle file or preset.
+    pub bike: String,
+    /// Parameters to vary, comma-separated (file keys, e.g. trail,steer_axis_tilt).
+    #[arg(long, value_delimiter = ',', required = true)]
+    pub vary: Vec<String>,
+    /// Bounds of a varied parameter, KEY=lo..hi with units; repeat for several (default
+    /// ±30 % of the value).
+    #[arg(long, allow_hyphen_values = true)]
+    pub within: Vec<String>,
+    /// A criteria file (default: bikestab's default set).
+    #[arg(long)]
+    pub criteria: Option<std::path::PathBuf>,
+    /// The new bicycle file.
+    #[arg(short, long)]
+    pub output: std::path::PathBuf,
+    /// Overwrite the output file.
+    #[arg(long)]
+    pub force: bool,
     #[command(flatten)]
     pub common: Common,
 }

@@ -135,6 +135,40 @@ pub fn run(cli: &Cli, out: &mut dyn Write) -> Result<i32> {
                 out,
             )
         }
+        Improve(a) => {
+            let mut inputs = input_files(std::slice::from_ref(&a.bike));
+            inputs.extend(a.criteria.clone());
+            WritePlan {
+                outputs: vec![a.output.clone()],
+                inputs,
+                force: a.force,
+            }
+            .check()?;
+            let within = a
+                .within
+                .iter()
+                .map(|t| match t.split_once('=') {
+                    Some((k, v)) => Ok((k.trim().to_string(), v.trim().to_string())),
+                    None => anyhow::bail!("--within \"{t}\": write KEY=lo..hi with units, e.g. --within \"trail=1 in..4 in\""),
+                })
+                .collect::<Result<Vec<_>>>()?;
+            let r = an::improve::improve(&an::improve::ImproveRequest {
+                target: target(&a.bike, &a.common),
+                vary: a.vary.clone(),
+                within,
+                criteria: a
+                    .criteria
+                    .as_ref()
+                    .map(|p| an::check::read_criteria(p))
+                    .transpose()?,
+            })?;
+            write_whole(&a.output, r.file.as_bytes())?;
+            emit(&r, a.common.format, out)?;
+            if a.common.format == Format::Table {
+                writeln!(out, "wrote {}", a.output.display())?;
+            }
+            Ok(if r.pass { 0 } else { 1 })
+        }
         Compare(a) => compare(a, out),
         Convert(a) => convert(a, out),
         Plot(a) => plot(a, out),
@@ -295,6 +329,19 @@ fn input_files(specs: &[String]) -> Vec<PathBuf> {
         .collect()
 }
 
+/// `KEY=VALUE` pairs of a repeated option.
+fn key_values(flag: &str, items: &[String]) -> Result<Vec<(String, String)>> {
+    items
+        .iter()
+        .map(|t| match t.split_once('=') {
+            Some((k, v)) => Ok((k.trim().to_string(), v.trim().to_string())),
+            None => anyhow::bail!(
+                "{flag} \"{t}\": write KEY=VALUE with its unit, e.g. {flag} \"trail=2 mm\""
+            ),
+        })
+        .collect()
+}
+
 fn compare(a: &CompareArgs, out: &mut dyn Write) -> Result<i32> {
     let mut req = an::indices::CompareRequest {
         bikes: a.bikes.clone(),
@@ -414,6 +461,9 @@ fn plot(a: &PlotArgs, out: &mut dyn Write) -> Result<i32> {
             PlotKind::Response => K::Response,
             PlotKind::DesignChart => K::DesignChart,
             PlotKind::Map => K::Map,
+            PlotKind::Sensitivity => K::Sensitivity,
+            PlotKind::Uncertainty => K::Uncertainty,
+            PlotKind::Modes => K::Modes,
         },
         bikes: a.bikes.clone(),
         models: a.model.iter().map(|m| model_id(*m)).collect(),
@@ -455,6 +505,10 @@ fn plot(a: &PlotArgs, out: &mut dyn Write) -> Result<i32> {
             contours: a.map.contours,
             map_max_speed: opt_speed("--map-max-speed", &a.map.map_max_speed)?,
         },
+        of: a.of.clone(),
+        sigmas: key_values("--sigma", &a.sigmas)?,
+        mc_samples: a.mc_samples,
+        seed: a.seed,
     };
     let bar = if std::io::IsTerminal::is_terminal(&std::io::stderr()) && a.kind == PlotKind::Map {
         indicatif::ProgressBar::new(0)
@@ -481,7 +535,7 @@ fn plot(a: &PlotArgs, out: &mut dyn Write) -> Result<i32> {
         write_whole(csv, text.as_bytes())?;
         writeln!(out, "wrote {}", csv.display())?;
     }
-    an::plots::write_figure(&r.figure, a.width, a.height, &a.output)?;
+    an::plots::write_figure(&r.figure, &r.annotations, a.width, a.height, &a.output)?;
     writeln!(out, "wrote {}", a.output.display())?;
     Ok(0)
 }

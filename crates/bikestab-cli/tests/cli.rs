@@ -777,9 +777,30 @@ fn every_plot_kind_renders_from_the_command_line() {
                 "--y-steps",
                 "5",
             ],
-            "stable-range-width",
+            // Human labels with units, not the option's raw key.
+            "width of the stable speed range over trail × head angle",
         ),
         (&["plot", "root-locus", "benchmark"], "whipple"),
+        (
+            &["plot", "sensitivity", "baseline", "--of", "capsize_speed"],
+            "What moves capsize speed most",
+        ),
+        (
+            &[
+                "plot",
+                "uncertainty",
+                "baseline",
+                "--sigma",
+                "trail=0.1 in",
+                "--mc-samples",
+                "200",
+            ],
+            "weave speed under uncertainty",
+        ),
+        (
+            &["plot", "modes", "benchmark", "--speed", "5 m/s"],
+            "Mode shapes at 5.000 m/s",
+        ),
         (
             &[
                 "plot",
@@ -943,6 +964,8 @@ fn the_report_has_every_section_and_no_external_resources() {
         "gains",
         "pictures",
         "design-rule",
+        "assistant",
+        "modes",
     ] {
         assert!(
             html.contains(&format!("<section id=\"{id}\">")),
@@ -1397,4 +1420,70 @@ fn check_gates_a_design_with_margins_and_exit_codes() {
     );
     // The default set prints with its sources.
     assert!(ok(&["check", "--print-default-criteria"]).contains("source = \"report section 3"));
+}
+
+#[test]
+fn files_written_and_errors_read_as_people_write_them() {
+    // Plain decimals in a converted benchmark file, and the round trip is exact.
+    let t = ok(&["convert", "benchmark", "--to", "benchmark"]);
+    assert!(
+        t.contains("w = \"1.02 m\"") && t.contains("rR = \"0.3 m\"") && !t.contains("e0 m"),
+        "{t}"
+    );
+    // A TOML syntax error keeps the parser's caret layout.
+    let dir = tempdir();
+    let f = dir.join("broken.toml");
+    std::fs::write(&f, "name = \"x\"\nwheelbase = \"41 in\n").unwrap();
+    let err = fails(&["indices", f.to_str().unwrap()]);
+    assert!(
+        err.contains("line 2, column 19")
+            && err.contains("\n2 | wheelbase = \"41 in")
+            && err.contains('^'),
+        "{err}"
+    );
+}
+
+#[test]
+fn sweep_stable_flags_agree_with_the_exact_windows() {
+    // Every point of a sweep is flagged stable exactly when it lies inside a window of
+    // `indices` (the same exact boundaries).
+    let ix = json(&[
+        "indices",
+        "baseline",
+        "--format",
+        "json",
+        "--model",
+        "calspan-full",
+    ]);
+    let windows: Vec<(f64, Option<f64>)> = ix["stable_speed_windows_m_per_s"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|w| (w[0].as_f64().unwrap(), w[1].as_f64()))
+        .collect();
+    let csv = ok(&[
+        "sweep",
+        "baseline",
+        "--model",
+        "calspan-full",
+        "--from",
+        "1 mph",
+        "--to",
+        "40 mph",
+        "--points",
+        "391",
+        "--format",
+        "csv",
+    ]);
+    let mut seen_stable = 0;
+    for line in csv.lines().skip(1) {
+        let f: Vec<&str> = line.split(',').collect();
+        let v: f64 = f[0].parse().unwrap();
+        let inside = windows
+            .iter()
+            .any(|(lo, hi)| v > *lo && hi.is_none_or(|h| v < h));
+        assert_eq!(f[3] == "true", inside, "{v} m/s");
+        seen_stable += inside as usize;
+    }
+    assert!(seen_stable > 10);
 }

@@ -455,6 +455,20 @@ fn plausibility_off_is_an_explicit_override() {
     ]);
     let v: Value = serde_json::from_str(&out).unwrap();
     assert_no_nan(&v, &schema("roots"), "roots steer-inertia-1e-80-off");
+    // The same key in BicycleParameters' text and YAML forms.
+    for f in ["implausible-IRyy-Benchmark.txt", "implausible-IRyy.yml"] {
+        let e = fails(&["roots", &corpus(f), "--speed", "5 m/s"]);
+        assert!(
+            e.contains("`IRyy`") && e.contains("from 1e-8 to 50 kg*m^2"),
+            "{e}"
+        );
+    }
+    for f in [
+        "implausible-IRyy-off-Benchmark.txt",
+        "implausible-IRyy-off.yml",
+    ] {
+        ok(&["roots", &corpus(f), "--speed", "5 m/s"]);
+    }
     // A value other than on/off is an error naming the key.
     let d = scratch("plaus");
     let p = d.join("b.toml");

@@ -752,6 +752,7 @@ const YAML_TOP_KEYS: &[&str] = &[
     "rider",
     "description",
     "values",
+    crate::plausibility::KEY,
 ];
 
 /// The most YAML events a parameter set may have (a set has about a hundred).
@@ -782,6 +783,16 @@ fn refuse_yaml_aliases(text: &str) -> Result<(), String> {
     ))
 }
 
+/// The shortest decimal that reads back as `x`: plain (`1.02`, `0.3`) for ordinary
+/// magnitudes, with an exponent only for the very small or large.
+fn decimal(x: f64) -> String {
+    if x == 0.0 || (1e-6..1e15).contains(&x.abs()) {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
+    }
+}
+
 /// Writes a benchmark bicycle as a bikestab TOML file (SI, every value with its unit, in
 /// the shortest form that reads back to the same double: the round trip is exact).
 pub fn benchmark_to_toml(b: &LoadedBenchmark) -> String {
@@ -794,10 +805,14 @@ pub fn benchmark_to_toml(b: &LoadedBenchmark) -> String {
         s += &format!("notes = {}\n", toml::Value::String(n.clone()));
     }
     for ((key, kind, _), (_, value)) in BENCHMARK_KEYS.iter().zip(b.bike.named()) {
-        s += &format!("{key} = \"{value:e} {}\"\n", kind.si_unit());
+        s += &format!("{key} = \"{} {}\"\n", decimal(value), kind.si_unit());
     }
     if let Some((f, r)) = b.cornering_stiffness {
-        s += &format!("front_cornering_stiffness = \"{f:e} N/rad\"\nrear_cornering_stiffness = \"{r:e} N/rad\"\n");
+        s += &format!(
+            "front_cornering_stiffness = \"{} N/rad\"\nrear_cornering_stiffness = \"{} N/rad\"\n",
+            decimal(f),
+            decimal(r)
+        );
     }
     if !b.uncertainties.is_empty() {
         // One-sigma uncertainties, kept for display (never used in the analysis).
@@ -806,7 +821,7 @@ pub fn benchmark_to_toml(b: &LoadedBenchmark) -> String {
             let unit = key_index(key)
                 .map(|i| BENCHMARK_KEYS[i].1.si_unit())
                 .unwrap_or("");
-            s += &format!("{key} = \"{sigma:e} {unit}\"\n");
+            s += &format!("{key} = \"{} {unit}\"\n", decimal(*sigma));
         }
     }
     s

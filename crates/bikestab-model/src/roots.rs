@@ -538,22 +538,33 @@ fn newton_core(q: &[f64], deg: usize, guess: &[Complex64], z: &mut [Complex64]) 
 }
 
 /// The polished roots are distinct, and none is lost: their sum is −q_{n−1}/q_n (Vieta).
+#[inline(always)]
 fn distinct_and_complete(q: &[f64], z: &[Complex64]) -> bool {
     let n = z.len();
+    // The same comparisons as `|z_a − z_b|² ≤ 1e-12 max(|z_a|², |z_b|²)` on every pair,
+    // with the squared moduli computed once (the roots are finite here).
+    let mut norm = [0.0f64; 8];
+    for (m, w) in norm.iter_mut().zip(z) {
+        *m = w.re * w.re + w.im * w.im;
+    }
     for a in 0..n {
         for b in a + 1..n {
-            let scale = z[a].norm_sqr().max(z[b].norm_sqr());
-            if (z[a] - z[b]).norm_sqr() <= 1e-12 * scale {
+            let scale = if norm[a] > norm[b] { norm[a] } else { norm[b] };
+            let (dr, di) = (z[a].re - z[b].re, z[a].im - z[b].im);
+            if dr * dr + di * di <= 1e-12 * scale {
                 return false;
             }
         }
     }
-    let sum: Complex64 = z.iter().sum();
-    // Σ|z| bounded by the 1-norm (no square roots).
-    let abs_sum: f64 = z.iter().map(|w| w.re.abs() + w.im.abs()).sum();
+    let (mut sr, mut si, mut abs_sum) = (0.0, 0.0, 0.0);
+    for w in z {
+        sr += w.re;
+        si += w.im;
+        // Σ|z| bounded by the 1-norm (no square roots).
+        abs_sum += w.re.abs() + w.im.abs();
+    }
     let expected = -q[n - 1] / q[n];
-    (sum.re - expected).abs() <= 1e-9 * abs_sum.max(expected.abs())
-        && sum.im.abs() <= 1e-9 * abs_sum
+    (sr - expected).abs() <= 1e-9 * abs_sum.max(expected.abs()) && si.abs() <= 1e-9 * abs_sum
 }
 
 /// Newton polishing of every previous root (see [`newton_core`]), with the degree made a
@@ -812,6 +823,31 @@ mod tests {
         for (a, b) in r1.as_slice().iter().zip(r2w.as_slice()) {
             assert!((a - b).norm() < 2.0, "{a} -> {b}");
         }
+    }
+
+    #[test]
+    fn two_guesses_converging_to_one_root_are_detected() {
+        // Warm start with two guesses either side of the same real root (−2) and none
+        // near another (5): Newton takes both to −2. The warm path must see the duplicate
+        // (and the wrong Vieta sum) and fall back, so that every root is still found.
+        let p = poly_from_roots(&[-2.0, 5.0, -30.0], &[(-1.0, 3.0)]);
+        let mut guess = solve(&p).unwrap();
+        for z in guess.z[..guess.n].iter_mut() {
+            if (z.re - 5.0).abs() < 1e-9 {
+                *z = Complex64::new(-2.000_001, 0.0);
+            } else if (z.re + 2.0).abs() < 1e-9 {
+                *z = Complex64::new(-1.999_999, 0.0);
+            }
+        }
+        let r = solve_near(&p, &guess).unwrap();
+        for want in [-2.0, 5.0, -30.0] {
+            assert_has_root(&r, Complex64::new(want, 0.0), 1e-12);
+        }
+        assert_has_root(&r, Complex64::new(-1.0, 3.0), 1e-12);
+        // The Newton polish itself reports failure for those guesses.
+        let mut z = [Complex64::new(0.0, 0.0); 8];
+        let q = &p.coeffs()[..=5];
+        assert!(!newton_polish(q, &guess.z[..5], &mut z[..5]));
     }
 
     #[test]

@@ -18,7 +18,7 @@ pub const PALETTE: [Rgb; 8] = [
     Rgb(0, 0, 0),
 ];
 
-fn colour(i: usize) -> Rgba {
+pub(crate) fn colour(i: usize) -> Rgba {
     let c = PALETTE[i % PALETTE.len()];
     Rgba(c.0, c.1, c.2, 1.0)
 }
@@ -46,7 +46,7 @@ impl Canvas {
             scene: Scene {
                 width: w,
                 height: h,
-                items: Vec::new(),
+                ..Scene::default()
             },
             placed: Placed::default(),
             dropped: Vec::new(),
@@ -54,7 +54,7 @@ impl Canvas {
         }
     }
     /// Draws a text and records its box.
-    fn put(&mut self, t: Text, role: TextRole) {
+    pub(crate) fn put(&mut self, t: Text, role: TextRole) {
         if t.text.is_empty() {
             return;
         }
@@ -63,7 +63,7 @@ impl Canvas {
     }
     /// Places the first of `candidates` (each with a penalty) that collides with no text and
     /// lies inside `within`, preferring little ink under it. Returns the index chosen.
-    fn place(
+    pub(crate) fn place(
         &mut self,
         candidates: Vec<(Text, f64)>,
         role: TextRole,
@@ -99,7 +99,8 @@ impl Canvas {
 
 /// The title on top (shrunk, then wrapped, to fit) and the note wrapped at the bottom;
 /// returns the area left between them.
-fn frame(c: &mut Canvas, title: &str, note: &str) -> Rect {
+pub(crate) fn frame(c: &mut Canvas, title: &str, note: &str) -> Rect {
+    c.scene.title = title.to_string();
     let (w, h) = (c.scene.width as f64, c.scene.height as f64);
     let pad = (0.6 * c.fs).round();
     let mut size = (c.fs * 1.3).round();
@@ -141,26 +142,32 @@ fn frame(c: &mut Canvas, title: &str, note: &str) -> Rect {
 
 /// One axis as asked for.
 #[derive(Clone, Copy)]
-struct AxisSpec<'a> {
-    range: (f64, f64),
-    log: bool,
-    title: &'a str,
+pub(crate) struct AxisSpec<'a> {
+    pub(crate) range: (f64, f64),
+    pub(crate) log: bool,
+    pub(crate) title: &'a str,
     /// Draw the tick labels and the title.
-    labelled: bool,
+    pub(crate) labelled: bool,
 }
 
 /// The plot area of one panel with its scales and ticks.
-struct Axes {
-    area: Rect,
-    x: Scale,
-    y: Scale,
+pub(crate) struct Axes {
+    pub(crate) area: Rect,
+    pub(crate) x: Scale,
+    pub(crate) y: Scale,
     xt: Ticks,
     yt: Ticks,
 }
 
+/// From the plot area's bottom edge to the top of the x tick labels: below the tick, and
+/// below the lowest y tick label (centred on the corner), so that the two never touch.
+fn x_gap(tfs: f64) -> f64 {
+    (0.52 * tfs + 2.0).max(7.0)
+}
+
 /// Space kept beside a plot area for a legend.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-struct Reserve {
+pub(crate) struct Reserve {
     right: f64,
     top: f64,
 }
@@ -190,7 +197,7 @@ fn max_width(labels: &[String], fs: f64) -> f64 {
 
 /// Lays out the axes in `cell`: margins come from the measured tick labels and titles, so
 /// nothing is clipped. `min_left` aligns panels stacked above each other.
-fn layout_axes(
+pub(crate) fn layout_axes(
     cell: Rect,
     x: &AxisSpec,
     y: &AxisSpec,
@@ -207,7 +214,7 @@ fn layout_axes(
     let bottom = cell.y1
         - pad
         - if x.labelled {
-            tick + 3.0 + label_h + 0.5 * fs + title_h
+            x_gap(tfs) + label_h + 0.5 * fs + title_h
         } else {
             tick
         };
@@ -275,7 +282,7 @@ fn layout_axes(
 }
 
 impl Axes {
-    fn px(&self, p: (f64, f64)) -> (f64, f64) {
+    pub(crate) fn px(&self, p: (f64, f64)) -> (f64, f64) {
         (self.x.map(p.0), self.y.map(p.1))
     }
     /// Visible runs of a polyline in pixels, cut at the plot area's border.
@@ -302,7 +309,7 @@ impl Axes {
 }
 
 /// Grid, frame, ticks, tick labels and axis titles.
-fn draw_axes(c: &mut Canvas, a: &Axes, x: &AxisSpec, y: &AxisSpec) {
+pub(crate) fn draw_axes(c: &mut Canvas, a: &Axes, x: &AxisSpec, y: &AxisSpec) {
     let fs = c.fs;
     let tfs = fs * 0.92;
     let r = a.area;
@@ -322,10 +329,17 @@ fn draw_axes(c: &mut Canvas, a: &Axes, x: &AxisSpec, y: &AxisSpec) {
         c.scene
             .line(vec![(p, r.y1), (p, r.y1 + 4.0)], Stroke::solid(FRAME, 1.0));
         if x.labelled {
-            c.put(
-                Text::new(l.clone(), (p, r.y1 + 7.0), tfs, HAlign::Centre, VAlign::Top),
-                TextRole::TickLabel,
+            // On a narrow axis a label that would touch its neighbour is left out.
+            let t = Text::new(
+                l.clone(),
+                (p, r.y1 + x_gap(tfs)),
+                tfs,
+                HAlign::Centre,
+                VAlign::Top,
             );
+            if c.placed.free_by(&t.bounds(), 2.0) {
+                c.put(t, TextRole::TickLabel);
+            }
         }
     }
     for (v, l) in a.yt.values.iter().zip(&a.yt.labels) {
@@ -342,7 +356,7 @@ fn draw_axes(c: &mut Canvas, a: &Axes, x: &AxisSpec, y: &AxisSpec) {
                 HAlign::Right,
                 VAlign::Middle,
             );
-            if c.placed.free(&t.bounds()) {
+            if c.placed.free_by(&t.bounds(), 0.5) {
                 c.put(t, TextRole::TickLabel);
             }
         }
@@ -352,7 +366,7 @@ fn draw_axes(c: &mut Canvas, a: &Axes, x: &AxisSpec, y: &AxisSpec) {
         c.put(
             Text::new(
                 x.title,
-                ((r.x0 + r.x1) / 2.0, r.y1 + 7.0 + label_h + 0.5 * fs),
+                ((r.x0 + r.x1) / 2.0, r.y1 + x_gap(tfs) + label_h + 0.5 * fs),
                 fs,
                 HAlign::Centre,
                 VAlign::Top,
@@ -362,13 +376,15 @@ fn draw_axes(c: &mut Canvas, a: &Axes, x: &AxisSpec, y: &AxisSpec) {
     }
     if y.labelled {
         let ylw = max_width(&a.yt.labels, tfs);
+        // A title longer than the axis is set smaller, down to 80 %.
+        let ts = (fs * (r.height() / font::width(y.title, fs).max(1.0)).min(1.0)).max(0.8 * fs);
         let mut t = Text::new(
             y.title,
             (
                 r.x0 - 7.0 - ylw - 0.6 * fs - fs * font::DESCENT,
                 (r.y0 + r.y1) / 2.0,
             ),
-            fs,
+            ts,
             HAlign::Centre,
             VAlign::Bottom,
         );
@@ -508,7 +524,8 @@ fn outside_rect(l: &Legend, a: &Axes, cell: &Rect, fs: f64) -> (Rect, usize) {
     let y0 = cell.y0 + 0.2 * fs;
     // Centred over the plot area, within the cell.
     let x0 = ((a.area.x0 + a.area.x1 - w) / 2.0)
-        .clamp(cell.x0 + 0.5 * fs, (cell.x1 - 0.5 * fs - w).max(cell.x0));
+        .min(cell.x1 - 0.5 * fs - w)
+        .max(cell.x0 + 0.5 * fs);
     (Rect::new(x0, y0, x0 + w, y0 + h), cols)
 }
 
@@ -537,7 +554,7 @@ fn cross(c: &mut Canvas, p: (f64, f64), s: f64, col: Rgba) {
 
 /// Candidate places for a label beside a point marker of radius `r`: the eight directions
 /// at growing distances (the farther ones get a leader line and a higher penalty).
-fn around(text: &str, p: (f64, f64), r: f64, fs: f64) -> Vec<(Text, f64)> {
+pub(crate) fn around(text: &str, p: (f64, f64), r: f64, fs: f64) -> Vec<(Text, f64)> {
     let mut out = Vec::new();
     for (ring, d) in [(0.0, r + 2.0), (40.0, r + 1.2 * fs), (80.0, r + 2.6 * fs)] {
         for (k, (dx, dy, h, v)) in [
@@ -563,20 +580,26 @@ fn around(text: &str, p: (f64, f64), r: f64, fs: f64) -> Vec<(Text, f64)> {
     out
 }
 
-/// Places a marker's label; a label set away from its marker gets a thin leader line.
-fn label_marker(
-    c: &mut Canvas,
-    text: &str,
-    p: (f64, f64),
-    r: f64,
-    within: &Rect,
-    ink: &Occupancy,
+/// A label to set beside a point marker.
+struct MarkerLabel<'a> {
+    text: &'a str,
+    /// The marker's centre (px).
+    at: (f64, f64),
+    /// The marker's radius (px).
+    radius: f64,
+    /// A white outline behind the text (over colour).
     halo: bool,
-) {
+    colour: Rgba,
+}
+
+/// Places a marker's label; a label set away from its marker gets a thin leader line.
+fn label_marker(c: &mut Canvas, m: &MarkerLabel, within: &Rect, ink: &Occupancy) {
     let fs = c.fs * 0.9;
-    let mut cands = around(text, p, r, fs);
+    let p = m.at;
+    let mut cands = around(m.text, p, m.radius, fs);
     for (t, _) in &mut cands {
-        t.halo = halo;
+        t.halo = m.halo;
+        t.colour = m.colour;
     }
     let far: Vec<bool> = cands.iter().map(|(_, pen)| *pen >= 40.0).collect();
     if let Some(k) = c.place(cands, TextRole::MarkerLabel, within, Some(ink)) {
@@ -594,6 +617,12 @@ fn label_marker(
 fn axis_line(c: &mut Canvas, ink: &mut Occupancy, pts: Vec<(f64, f64)>) {
     ink.line(&pts);
     c.scene.line(pts, Stroke::solid(AXIS, 1.0));
+}
+
+/// A colour darkened for text beside marks of that colour (legible on white).
+fn darker(c: Rgba) -> Rgba {
+    let d = |v: u8| (v as f64 * 0.62).round() as u8;
+    Rgba(d(c.0), d(c.1), d(c.2), 1.0)
 }
 
 fn curve_stroke(cv: &Curve, w: f64) -> Stroke {
@@ -616,7 +645,7 @@ fn curve_legend(curves: &[Curve], l: &mut Legend) {
 }
 
 /// The extent of finite data along one coordinate.
-fn extent(it: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
+pub(crate) fn extent(it: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
     let (a, b) = it
         .filter(|v| v.is_finite())
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
@@ -644,19 +673,48 @@ pub(crate) fn draw(fig: &Figure, notes: &Annotations, w: u32, h: u32) -> Result<
             Figure::Response(d) => response(&mut c, d, notes, reserve)?,
             Figure::DesignChart(d) => design_chart(&mut c, d, reserve)?,
             Figure::Map(d) => map(&mut c, d)?,
+            Figure::Bars(d) => crate::charts::bars(&mut c, d)?,
+            Figure::Phasors(d) => crate::charts::phasors(&mut c, d)?,
         };
         match fit {
-            None => return Ok(c),
+            None => {
+                check_fit(&c)?;
+                return Ok(c);
+            }
             Some(r) => reserve = Some(r),
         }
     }
     Err(PlotError::Draw("the legend found no place".into()))
 }
 
-/// What a drawing pass reports: `None` when done, or the room its legend needs outside.
-type Pass = Result<Option<Reserve>, PlotError>;
+/// Refuses a picture whose texts overlap or leave the canvas (a canvas too small for them):
+/// a reader must be able to trust every figure this crate writes.
+fn check_fit(c: &Canvas) -> Result<(), PlotError> {
+    let canvas = Rect::new(0.0, 0.0, c.scene.width as f64, c.scene.height as f64);
+    let boxes = &c.placed.boxes;
+    let too_small = |reason: String| PlotError::TooSmall {
+        width: c.scene.width,
+        height: c.scene.height,
+        reason,
+    };
+    for (i, a) in boxes.iter().enumerate() {
+        if !canvas.contains(&a.rect) {
+            return Err(too_small(format!("\"{}\" would leave the canvas", a.text)));
+        }
+        if let Some(b) = boxes[i + 1..].iter().find(|b| b.rect.overlaps(&a.rect)) {
+            return Err(too_small(format!(
+                "\"{}\" would overlap \"{}\"",
+                a.text, b.text
+            )));
+        }
+    }
+    Ok(())
+}
 
-fn padded(r: (f64, f64)) -> (f64, f64) {
+/// What a drawing pass reports: `None` when done, or the room its legend needs outside.
+pub(crate) type Pass = Result<Option<Reserve>, PlotError>;
+
+pub(crate) fn padded(r: (f64, f64)) -> (f64, f64) {
     if r.1 > r.0 || !r.0.is_finite() || !r.1.is_finite() {
         r
     } else {
@@ -739,8 +797,19 @@ fn root_locus(c: &mut Canvas, d: &RootLocus, reserve: Option<Reserve>) -> Pass {
     if let Some(r) = legend_place(c, &legend, &[(&a.area, &ink)], &a, &cell, reserve) {
         return Ok(Some(r));
     }
-    for (p, _, labels) in &groups {
-        label_marker(c, &labels.join(", "), *p, 5.0, &a.area, &ink, false);
+    for (p, col, labels) in &groups {
+        label_marker(
+            c,
+            &MarkerLabel {
+                text: &labels.join(", "),
+                at: *p,
+                radius: 5.0,
+                halo: false,
+                colour: darker(colour(*col)),
+            },
+            &a.area,
+            &ink,
+        );
     }
     Ok(None)
 }
@@ -880,6 +949,13 @@ fn eigenvalues(c: &mut Canvas, d: &Eigenvalues, reserve: Option<Reserve>) -> Pas
         }
         draw_axes(c, a, xs, ys);
         let mut ink = Occupancy::new(a.area);
+        // Legends keep off the shaded bands too (labels may lie over them).
+        for &(lo, hi) in &d.shaded {
+            let (lo, hi) = (lo.max(sx.0), hi.min(sx.1));
+            if hi > lo {
+                ink.rect(&Rect::new(a.x.map(lo), a.area.y0, a.x.map(hi), a.area.y1));
+            }
+        }
         if ys.range.0 < 0.0 && ys.range.1 > 0.0 {
             let p = a.y.map(0.0);
             axis_line(c, &mut ink, vec![(a.area.x0, p), (a.area.x1, p)]);
@@ -1189,6 +1265,7 @@ fn design_chart(c: &mut Canvas, d: &DesignChart, reserve: Option<Reserve>) -> Pa
     let mut legend = Legend {
         entries: Vec::new(),
     };
+    let mut region_px = Vec::new();
     if d.region.len() >= 3 {
         let mut closed: Vec<Option<(f64, f64)>> = d.region.iter().map(|p| Some(*p)).collect();
         closed.push(Some(d.region[0]));
@@ -1196,6 +1273,7 @@ fn design_chart(c: &mut Canvas, d: &DesignChart, reserve: Option<Reserve>) -> Pa
         // the box, Sutherland–Hodgman).
         let poly: Vec<(f64, f64)> = d.region.iter().map(|p| a.px(*p)).collect();
         let clipped = clip_polygon(&poly, &a.area);
+        region_px = clipped.clone();
         c.scene.polygon(clipped, green.alpha(0.18), None);
         for run in a.runs(&closed) {
             ink.line(&run);
@@ -1230,11 +1308,25 @@ fn design_chart(c: &mut Canvas, d: &DesignChart, reserve: Option<Reserve>) -> Pa
             .entries
             .push(("fails the rule".into(), Swatch::Cross(fail_c)));
     }
-    if let Some(r) = legend_place(c, &legend, &[(&a.area, &ink)], &a, &cell, reserve) {
+    // The legend keeps off the region's fill as well; labels may lie over it.
+    let mut legend_ink = ink.clone();
+    legend_ink.polygon(&region_px);
+    if let Some(r) = legend_place(c, &legend, &[(&a.area, &legend_ink)], &a, &cell, reserve) {
         return Ok(Some(r));
     }
     for (l, p) in labels {
-        label_marker(c, &l, p, 7.0, &a.area, &ink, true);
+        label_marker(
+            c,
+            &MarkerLabel {
+                text: &l,
+                at: p,
+                radius: 7.0,
+                halo: true,
+                colour: Rgba::BLACK,
+            },
+            &a.area,
+            &ink,
+        );
     }
     Ok(None)
 }
@@ -1406,10 +1498,14 @@ fn map(c: &mut Canvas, d: &Map) -> Pass {
     let fs = c.fs;
     // The colour bar's strip: as wide as its tick labels and wrapped titles need.
     let bfs = fs * 0.85;
-    let (bstep, bticks) = nice_ticks(vmin, vmax, 6);
+    let bar_target = ((cell.height() - 8.0 * fs) / (2.6 * bfs))
+        .floor()
+        .clamp(2.0, 6.0) as usize;
+    let (bstep, bticks) = nice_ticks(vmin, vmax, bar_target);
     let blabels = tick_labels(bstep, &bticks);
     let bar_w = 1.5 * fs;
     let strip = (bar_w + 6.0 + max_width(&blabels, bfs) + fs)
+        .max(widest_word(&d.value_label, bfs) + 1.3 * fs)
         .max(8.0 * fs)
         .min(0.3 * cell.width());
     let plot_cell = Rect::new(cell.x0, cell.y0, cell.x1 - strip, cell.y1);
@@ -1461,20 +1557,20 @@ fn map(c: &mut Canvas, d: &Map) -> Pass {
             }
             let (x0, _) = edge(&d.xs, i);
             let (_, x1) = edge(&d.xs, k - 1);
-            let r = Rect::new(a.x.map(x0), a.y.map(y1), a.x.map(x1), a.y.map(y0));
+            // Cell edges on whole pixels: neighbouring boxes then tile exactly, with no light
+            // seam where two anti-aliased edges share a pixel (in PNG and in SVG viewers).
+            let r = Rect::new(
+                a.x.map(x0).round(),
+                a.y.map(y1).round(),
+                a.x.map(x1).round(),
+                a.y.map(y0).round(),
+            );
+            if r.width() <= 0.0 || r.height() <= 0.0 {
+                i = k;
+                continue;
+            }
             match col {
-                // Each box overlaps its right and upper neighbours by a little, so that no
-                // light seam shows between anti-aliased edges.
-                Some(col) => c.scene.rect(
-                    Rect::new(
-                        r.x0,
-                        (r.y0 - 0.6).max(a.area.y0),
-                        (r.x1 + 0.6).min(a.area.x1),
-                        r.y1,
-                    ),
-                    Some(col),
-                    None,
-                ),
+                Some(col) => c.scene.rect(r, Some(col), None),
                 None => undefined_cells.push(r),
             }
             i = k;
@@ -1509,25 +1605,26 @@ fn map(c: &mut Canvas, d: &Map) -> Pass {
         markers.push((m.label.clone(), p));
     }
     for (l, p) in markers {
-        label_marker(c, &l, p, 7.0, &a.area, &ink, true);
+        label_marker(
+            c,
+            &MarkerLabel {
+                text: &l,
+                at: p,
+                radius: 7.0,
+                halo: true,
+                colour: Rgba::BLACK,
+            },
+            &a.area,
+            &ink,
+        );
     }
     // Contour labels on their line, at the first place free of other text, from the middle
     // of the segment list outwards.
-    let step = d
-        .contours
-        .windows(2)
-        .map(|w| (w[1] - w[0]).abs())
-        .fold(f64::INFINITY, f64::min);
     for (level, segs) in contour_labels {
         if segs.is_empty() {
             continue;
         }
-        let text = if step.is_finite() && step > 0.0 {
-            let (s, _) = nice_ticks(0.0, step * 10.0, 10);
-            tick_labels(s.min(step), &[level]).remove(0)
-        } else {
-            short(level)
-        };
+        let text = level_label(level);
         let n = segs.len();
         let mut cands = Vec::new();
         let stride = (n / 40).max(1);
@@ -1578,14 +1675,13 @@ fn map(c: &mut Canvas, d: &Map) -> Pass {
     for k in 0..n {
         let t0 = k as f64 / n as f64;
         let t1 = (k + 1) as f64 / n as f64;
-        let ya = bbottom - (bbottom - btop) * t0;
-        let yb = bbottom - (bbottom - btop) * t1;
-        let col = viridis((t0 + t1) / 2.0);
-        c.scene.rect(
-            Rect::new(bx0, (yb - 0.8).max(btop), bx1, ya),
-            Some(col),
-            None,
-        );
+        let ya = (bbottom - (bbottom - btop) * t0).round();
+        let yb = (bbottom - (bbottom - btop) * t1).round();
+        if ya > yb {
+            let col = viridis((t0 + t1) / 2.0);
+            c.scene
+                .rect(Rect::new(bx0.round(), yb, bx1.round(), ya), Some(col), None);
+        }
     }
     c.scene.rect(
         Rect::new(bx0, btop, bx1, bbottom),
@@ -1603,16 +1699,16 @@ fn map(c: &mut Canvas, d: &Map) -> Pass {
         let yv = bscale.map(*v);
         c.scene
             .line(vec![(bx1, yv), (bx1 + 4.0, yv)], Stroke::solid(FRAME, 1.0));
-        c.put(
-            Text::new(
-                l.clone(),
-                (bx1 + 6.0, yv),
-                bfs,
-                HAlign::Left,
-                VAlign::Middle,
-            ),
-            TextRole::ColourBar,
+        let t = Text::new(
+            l.clone(),
+            (bx1 + 6.0, yv),
+            bfs,
+            HAlign::Left,
+            VAlign::Middle,
         );
+        if c.placed.free_by(&t.bounds(), 1.0) {
+            c.put(t, TextRole::ColourBar);
+        }
     }
     if undefined {
         let y0 = bbottom + 0.8 * fs;
