@@ -610,3 +610,40 @@ impl CalspanParameter {
         o
     }
 }
+
+#[cfg(test)]
+mod plausibility_tests {
+    use super::*;
+
+    #[test]
+    fn table6_is_plausible_and_unit_slips_are_not() {
+        assert!(CalspanBicycle::TABLE6.check_plausible().is_ok());
+        let mut b = CalspanBicycle::TABLE6;
+        b.steer_inertia = 1e-80;
+        let e = b.check_plausible().unwrap_err();
+        assert_eq!(e.field, "steer_inertia");
+        assert!(
+            e.allowed.contains("from 1e-6 to 1000 kg*m^2"),
+            "{}",
+            e.allowed
+        );
+        let mut b = CalspanBicycle::TABLE6;
+        b.rider_lean = Some(RiderLean {
+            upper_body_mass: 40.0,
+            cg_above_pivot: 3e299,
+        });
+        assert!(b.validate().is_ok());
+        assert_eq!(
+            b.check_plausible().unwrap_err().field,
+            "rider_upper_body_cg_above_pivot"
+        );
+    }
+
+    #[test]
+    fn numbers_in_messages_are_compact() {
+        assert_eq!(compact(1e30), "1e30");
+        assert_eq!(compact(0.25), "0.25");
+        assert_eq!(compact(250000.0), "250000");
+        assert_eq!(compact(1e-80), "1e-80");
+    }
+}

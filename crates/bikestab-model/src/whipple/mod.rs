@@ -603,3 +603,44 @@ impl BenchmarkMatrices {
             .min_by(f64::total_cmp)
     }
 }
+
+#[cfg(test)]
+mod validation_tests {
+    use super::*;
+
+    /// Issue 13: `IBxx = IBzz = 1e200, IBxz = 1e201` passed positive definiteness, because
+    /// `IBxx IBzz − IBxz²` is `inf − inf = NaN` and `NaN <= 0` is false.
+    #[test]
+    fn positive_definiteness_does_not_overflow() {
+        let mut b = WhippleBicycle::BENCHMARK;
+        b.i_bxx = 1e200;
+        b.i_bzz = 1e200;
+        b.i_bxz = 1e201;
+        let e = b.validate().unwrap_err();
+        assert_eq!(e.field, "IBxz");
+        // Just inside the bound at the same scale: valid (and then implausible).
+        b.i_bxz = 0.99e200;
+        assert!(b.validate().is_ok());
+        assert_eq!(b.check_plausible().unwrap_err().field, "IBxx");
+        // At tiny scale the product underflowed to 0 − 0 = 0, refusing a valid tensor.
+        let mut b = WhippleBicycle::BENCHMARK;
+        b.i_hxx = 1e-200;
+        b.i_hzz = 1e-200;
+        b.i_hxz = 0.5e-200;
+        assert!(b.validate().is_ok());
+        b.i_hxz = 2e-200;
+        assert_eq!(b.validate().unwrap_err().field, "IHxz");
+    }
+
+    #[test]
+    fn the_benchmark_is_plausible_and_the_table_follows_named() {
+        assert!(WhippleBicycle::BENCHMARK.check_plausible().is_ok());
+        for (r, (field, _)) in WHIPPLE_PLAUSIBLE
+            .iter()
+            .zip(WhippleBicycle::BENCHMARK.named())
+        {
+            assert_eq!(r.field, field);
+            assert!(r.lo < r.hi, "{field}");
+        }
+    }
+}
