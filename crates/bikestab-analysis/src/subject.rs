@@ -116,8 +116,45 @@ impl Subject {
         }
     }
 
+    /// For a file that turns the plausibility checks off (`plausibility = "off"`), the
+    /// first parameter outside its plausible range, as a note for the results.
+    pub fn implausible_note(&self) -> Option<String> {
+        use bikestab_input::plausibility::Plausibility;
+        let (off, e) = match &self.any {
+            AnyBicycle::Calspan(b) => (
+                b.plausibility == Plausibility::Off,
+                b.bike
+                    .check_plausible()
+                    .err()
+                    .map(|e| (e.field, e.value, e.unit.to_string(), e.allowed)),
+            ),
+            AnyBicycle::Benchmark(b) => (
+                b.plausibility == Plausibility::Off,
+                b.bike.check_plausible().err().map(|e| {
+                    let unit = bikestab_model::whipple::WHIPPLE_PLAUSIBLE
+                        .iter()
+                        .find(|r| r.field == e.field)
+                        .map(|r| r.unit)
+                        .unwrap_or("(SI)");
+                    (e.field, e.value, unit.to_string(), e.allowed)
+                }),
+            ),
+        };
+        let (field, value, unit, allowed) = e.filter(|_| off)?;
+        Some(format!(
+            "the plausibility checks are off in this file, and {field} = {} {unit} is not {allowed}: results may be limited by floating point",
+            bikestab_model::calspan::compact(value),
+        ))
+    }
+
     /// The model `id` for this bicycle.
     pub fn build(&self, id: ModelId) -> Result<Built> {
+        let mut built = self.build_model(id)?;
+        built.notes.extend(self.implausible_note());
+        Ok(built)
+    }
+
+    fn build_model(&self, id: ModelId) -> Result<Built> {
         let ctx = || format!("bicycle {}", self.any.origin());
         match (&self.any, id) {
             (AnyBicycle::Benchmark(b), ModelId::Whipple) => Ok(Built {

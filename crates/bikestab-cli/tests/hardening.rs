@@ -455,6 +455,18 @@ fn plausibility_off_is_an_explicit_override() {
     ]);
     let v: Value = serde_json::from_str(&out).unwrap();
     assert_no_nan(&v, &schema("roots"), "roots steer-inertia-1e-80-off");
+    // The results say the checks are off and what is outside its range.
+    let table = ok(&[
+        "roots",
+        &corpus("steer-inertia-1e-80-off.toml"),
+        "--speed",
+        "12 mph",
+    ]);
+    assert!(
+        table.contains("plausibility checks are off")
+            && table.contains("steer_inertia = 1e-80 kg*m^2"),
+        "{table}"
+    );
     // The same key in BicycleParameters' text and YAML forms.
     for f in ["implausible-IRyy-Benchmark.txt", "implausible-IRyy.yml"] {
         let e = fails(&["roots", &corpus(f), "--speed", "5 m/s"]);
