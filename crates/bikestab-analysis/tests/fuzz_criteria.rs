@@ -1,4 +1,4 @@
-//! The criteria-file parser under the seeded mutator of the input crate's fuzz harness
+//! The criteria-file parser and the rule-file reader under the seeded mutator of the input crate's fuzz harness
 //! (issue 13: a fuzz target for every parser). The property: `parse_criteria` returns
 //! criteria or a typed error, never panics, in bounded time, with a bounded message. The
 //! budget is `BIKESTAB_FUZZ_SECONDS` (default 3 s; a third of it here).
@@ -40,6 +40,42 @@ fn criteria_files_parse_or_fail_with_a_typed_error() {
             "{:?} to parse:\n{text}",
             t0.elapsed()
         );
+        cases += 1;
+    }
+    assert!(cases > 0);
+}
+
+#[test]
+fn rule_files_read_or_fail_with_a_typed_error() {
+    // `plot design-chart --rule FILE`: the polygon file, read from disk as a user gives it.
+    const RULE: &str = "name = \"wide rule\"\ntrail = \"mechanical\"\npoints = [[\"60 deg\", \"2 in\"], [\"80 deg\", \"2 in\"], [\"80 deg\", \"5 in\"], [\"60 deg\", \"5 in\"]]\n";
+    let budget = std::env::var("BIKESTAB_FUZZ_SECONDS")
+        .ok()
+        .and_then(|s| s.parse::<f64>().ok())
+        .filter(|s| s.is_finite() && *s > 0.0)
+        .unwrap_or(3.0)
+        .min(600.0)
+        / 6.0;
+    let budget = Duration::from_secs_f64(budget);
+    let dir = std::env::temp_dir().join(format!("bikestab-fuzz-rule-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("rule.toml");
+    let mut rng = Rng(0x0001_0e00_0013);
+    let start = Instant::now();
+    let mut cases = 0usize;
+    while cases < 1_000_000 && start.elapsed() < budget {
+        std::fs::write(&path, mutate(&mut rng, RULE)).unwrap();
+        let r = std::panic::catch_unwind(|| {
+            bikestab_analysis::plots::read_rule(&path).map_err(|e| e.to_string())
+        });
+        match r {
+            Ok(Ok(_)) => {}
+            Ok(Err(msg)) => assert!(msg.len() < 8_000, "a {}-byte message", msg.len()),
+            Err(_) => panic!(
+                "read_rule panicked on:\n{}",
+                std::fs::read_to_string(&path).unwrap_or_default()
+            ),
+        }
         cases += 1;
     }
     assert!(cases > 0);
