@@ -1,7 +1,7 @@
-//! The criteria-file parser and the rule-file reader under the seeded mutator of the input crate's fuzz harness
-//! (issue 13: a fuzz target for every parser). The property: `parse_criteria` returns
-//! criteria or a typed error, never panics, in bounded time, with a bounded message. The
-//! budget is `BIKESTAB_FUZZ_SECONDS` (default 3 s; a third of it here).
+//! The criteria-file parser and the rule-file reader under the seeded mutator of the input
+//! crate's fuzz harness (issue 13: a fuzz target for every parser). The property: each
+//! returns its value or a typed error, never panics, in bounded time, with a bounded
+//! message. The budget is `BIKESTAB_FUZZ_SECONDS` (default 3 s; a third and a sixth of it).
 
 #[path = "../../bikestab-input/tests/common/mutator.rs"]
 mod mutator;
