@@ -301,6 +301,37 @@ fn a_long_unknown_key_under_the_cap_is_shortened_in_the_message() {
 }
 
 #[test]
+fn deep_nesting_is_refused_and_its_line_not_echoed_whole() {
+    // 300,000 nested arrays (600 KB on one line): the parsers' recursion limits refuse it,
+    // and the syntax error shows a window of the line around the caret.
+    let d = scratch("deep");
+    let n = 300_000;
+    for (name, text) in [
+        (
+            "deep.toml",
+            format!("a = {}{}\n", "[".repeat(n), "]".repeat(n)),
+        ),
+        (
+            "deep.yml",
+            format!("values: {}{}\n", "[".repeat(n), "]".repeat(n)),
+        ),
+    ] {
+        let p = d.join(name);
+        std::fs::write(&p, text).unwrap();
+        let e = fails(&["indices", p.to_str().unwrap()]);
+        assert!(e.len() < 1_000, "{name}: a {}-byte message", e.len());
+    }
+    // A short syntax error keeps the parser's layout, caret under the spot.
+    let p = d.join("broken.toml");
+    std::fs::write(&p, "name = \"x\"\nwheelbase = \"41 in\n").unwrap();
+    let e = fails(&["indices", p.to_str().unwrap()]);
+    assert!(
+        e.contains("2 | wheelbase = \"41 in\n  |                   ^"),
+        "{e}"
+    );
+}
+
+#[test]
 fn yaml_aliases_are_refused_the_billion_laughs() {
     let e = fails(&["indices", &corpus("billion-laughs.yml")]);
     assert!(e.contains("YAML alias"), "{e}");
