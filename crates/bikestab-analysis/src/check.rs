@@ -134,13 +134,19 @@ fn err(origin: &str, k: usize, msg: impl Into<String>) -> Error {
 pub fn parse_criteria(text: &str, origin: &str) -> Result<Criteria> {
     let t: toml::Table = text.parse().map_err(|e: toml::de::Error| Error::File {
         path: origin.into(),
-        message: format!("not valid TOML: {e}"),
+        message: format!(
+            "not valid TOML: {}",
+            bikestab_input::hints::shorten_layout(e.to_string().trim_end())
+        ),
     })?;
     for k in t.keys() {
         if k != "criterion" {
             return Err(Error::File {
                 path: origin.into(),
-                message: format!("unknown key `{k}` (a criteria file holds [[criterion]] tables)"),
+                message: format!(
+                    "unknown key `{}` (a criteria file holds [[criterion]] tables)",
+                    bikestab_input::hints::shorten(k)
+                ),
             });
         }
     }
@@ -176,7 +182,7 @@ pub fn parse_criteria(text: &str, origin: &str) -> Result<Criteria> {
             ]
             .contains(&key.as_str())
             {
-                return Err(err(origin, k, format!("unknown key `{key}` (allowed: index, rule, gain, speed, min, max, contains, min_width, source)")));
+                return Err(err(origin, k, format!("unknown key `{}` (allowed: index, rule, gain, speed, min, max, contains, min_width, source)", bikestab_input::hints::shorten(key))));
             }
         }
         let source = c.get("source").and_then(|v| v.as_str()).map(str::to_string);
@@ -196,7 +202,8 @@ pub fn parse_criteria(text: &str, origin: &str) -> Result<Criteria> {
                     origin,
                     k,
                     format!(
-                        "`{key}` = {other}: give {}",
+                        "`{key}` = {}: give {}",
+                        bikestab_input::hints::shorten(&other.to_string()),
                         if kind == Kind::Ratio {
                             "a number".to_string()
                         } else {

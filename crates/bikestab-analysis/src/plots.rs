@@ -459,13 +459,17 @@ pub fn read_rule(path: &std::path::Path) -> Result<DesignRule> {
     })?;
     let t: toml::Table = text.parse().map_err(|e: toml::de::Error| Error::File {
         path: path.display().to_string(),
-        message: format!("not valid TOML: {e}"),
+        message: format!(
+            "not valid TOML: {}",
+            bikestab_input::hints::shorten_layout(e.to_string().trim_end())
+        ),
     })?;
     for k in t.keys() {
         if !["name", "trail", "points"].contains(&k.as_str()) {
             bail!(
-                "{}: unknown key `{k}` (a rule file has name, trail and points)",
-                path.display()
+                "{}: unknown key `{}` (a rule file has name, trail and points)",
+                path.display(),
+                bikestab_input::hints::shorten(k)
             );
         }
     }
@@ -482,8 +486,9 @@ pub fn read_rule(path: &std::path::Path) -> Result<DesignRule> {
         "mechanical" => TrailKind::Mechanical,
         "ground" => TrailKind::Ground,
         other => bail!(
-            "{}: trail = \"{other}\": use \"mechanical\" or \"ground\"",
-            path.display()
+            "{}: trail = \"{}\": use \"mechanical\" or \"ground\"",
+            path.display(),
+            bikestab_input::hints::shorten(other)
         ),
     };
     let points = t.get("points").and_then(|v| v.as_array()).ok_or_else(|| {

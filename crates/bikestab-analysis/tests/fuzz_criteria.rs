@@ -32,7 +32,12 @@ fn criteria_files_parse_or_fail_with_a_typed_error() {
         });
         match r {
             Ok(Ok(_)) => {}
-            Ok(Err(msg)) => assert!(msg.len() < 8_000, "a {}-byte message", msg.len()),
+            Ok(Err(msg)) => assert!(
+                msg.len() < 3_000,
+                "a {}-byte message: {}",
+                msg.len(),
+                msg.chars().take(600).collect::<String>()
+            ),
             Err(_) => panic!("parse_criteria panicked on:\n{text}"),
         }
         assert!(
@@ -70,7 +75,12 @@ fn rule_files_read_or_fail_with_a_typed_error() {
         });
         match r {
             Ok(Ok(_)) => {}
-            Ok(Err(msg)) => assert!(msg.len() < 8_000, "a {}-byte message", msg.len()),
+            Ok(Err(msg)) => assert!(
+                msg.len() < 3_000,
+                "a {}-byte message: {}",
+                msg.len(),
+                msg.chars().take(600).collect::<String>()
+            ),
             Err(_) => panic!(
                 "read_rule panicked on:\n{}",
                 std::fs::read_to_string(&path).unwrap_or_default()

@@ -559,7 +559,11 @@ fn number(origin: &str, key: &str, text: &str, line: usize) -> Result<f64, Input
         .ok_or_else(|| InputError::Invalid {
             format: TEXT_FORMAT,
             origin: origin.to_string(),
-            message: format!("line {line}: `{key}` = \"{t}\" is not a finite number (SI units)"),
+            message: format!(
+                "line {line}: `{}` = \"{}\" is not a finite number (SI units)",
+                crate::hints::shorten(key),
+                crate::hints::shorten(t)
+            ),
         })
 }
 
@@ -582,8 +586,9 @@ pub fn parse_bicycleparameters_text(
                 format: TEXT_FORMAT,
                 origin: origin.to_string(),
                 message: format!(
-                    "line {}: expected `name = value+/-uncertainty`, found \"{line}\"",
-                    n + 1
+                    "line {}: expected `name = value+/-uncertainty`, found \"{}\"",
+                    n + 1,
+                    crate::hints::shorten(line)
                 ),
             });
         };
@@ -691,9 +696,12 @@ pub fn parse_bicycleparameters_yaml(
     let mut values = [None; 26];
     let mut remarks = Vec::new();
     for (k, v) in values_map {
-        let key = k
-            .as_str()
-            .ok_or_else(|| bad(format!("a key of `values` is not a name: {k:?}")))?;
+        let key = k.as_str().ok_or_else(|| {
+            bad(format!(
+                "a key of `values` is not a name: {}",
+                crate::hints::shorten(&format!("{k:?}"))
+            ))
+        })?;
         let extra = bicycleparameters_extra_key(key);
         if extra == Some(IgnoredWhy::Speed) {
             continue; // a speed, not a design parameter
@@ -708,7 +716,12 @@ pub fn parse_bicycleparameters_yaml(
             _ => None,
         }
         .filter(|x| x.is_finite())
-        .ok_or_else(|| bad(format!("`{key}`: {v:?} is not a finite number (SI units)")))?;
+        .ok_or_else(|| {
+            bad(format!(
+                "`{key}`: {} is not a finite number (SI units)",
+                crate::hints::shorten(&format!("{v:?}"))
+            ))
+        })?;
         match (i, extra) {
             (Some(i), _) => values[i] = Some(x),
             (None, Some(why)) => remarks.push(Remark::Ignored {

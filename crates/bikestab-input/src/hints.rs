@@ -44,6 +44,64 @@ pub fn shorten(text: &str) -> String {
     }
 }
 
+/// The longest source line a syntax error shows, in characters (a window around the caret).
+pub const MAX_SHOWN_LINE: usize = 100;
+
+/// A parser message in the caret layout (`N | source` then `  |    ^`) with every line at
+/// most about [`MAX_SHOWN_LINE`] characters: the source line is cut to a window around the
+/// caret (marked with `…`), the caret moved with it; any other long line is shortened. A
+/// 600 KB line of brackets is not echoed whole.
+pub fn shorten_layout(msg: &str) -> String {
+    let lines: Vec<&str> = msg.lines().collect();
+    let mut out: Vec<String> = lines.iter().map(|l| l.to_string()).collect();
+    for i in 1..lines.len() {
+        let caret_line = lines[i];
+        let src_line = lines[i - 1];
+        let (Some(bar), Some(caret)) = (caret_line.find('|'), caret_line.find('^')) else {
+            continue;
+        };
+        let Some(sbar) = src_line.find(" | ") else {
+            continue;
+        };
+        let prefix: String = src_line[..sbar + 3].to_string();
+        let src: Vec<char> = src_line[sbar + 3..].chars().collect();
+        if src.len() <= MAX_SHOWN_LINE || caret < bar {
+            continue;
+        }
+        // Character offset of the caret within the source text.
+        let k = caret_line[bar + 2..caret].chars().count();
+        let start = k.saturating_sub(MAX_SHOWN_LINE / 2);
+        let end = (start + MAX_SHOWN_LINE).min(src.len());
+        let mut shown: String = if start > 0 {
+            "…".into()
+        } else {
+            String::new()
+        };
+        shown.extend(&src[start..end]);
+        if end < src.len() {
+            shown.push('…');
+        }
+        out[i - 1] = format!("{prefix}{shown}");
+        let offset = k - start + usize::from(start > 0);
+        out[i] = format!(
+            "{}{}{}",
+            &caret_line[..bar + 2],
+            " ".repeat(offset),
+            caret_line[caret..].trim_end()
+        );
+    }
+    out.iter()
+        .map(|l| {
+            if l.chars().count() > 2 * MAX_SHOWN_LINE {
+                shorten(l)
+            } else {
+                l.clone()
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
 /// Keys of one parameterisation that another has no equivalent of, with what they mean.
 const FOREIGN: &[(&str, Parameterisation, &str)] = &[
     (

@@ -320,7 +320,10 @@ pub fn parse_jbike6(text: &str, origin: &str) -> Result<LoadedBenchmark, InputEr
             Some(other) => Err(InputError::Invalid {
                 format: JBIKE6_FORMAT,
                 origin: origin.to_string(),
-                message: format!("`{k}` = {other:?}: expected a number"),
+                message: format!(
+                    "`{k}` = {}: expected a number",
+                    shorten(&format!("{other:?}"))
+                ),
             }),
             None => Err(missing(k)),
         }
@@ -331,7 +334,10 @@ pub fn parse_jbike6(text: &str, origin: &str) -> Result<LoadedBenchmark, InputEr
             Some(other) => Err(InputError::Invalid {
                 format: JBIKE6_FORMAT,
                 origin: origin.to_string(),
-                message: format!("`{k}` = {other:?}: expected [I11 I22 Izz], three numbers"),
+                message: format!(
+                    "`{k}` = {}: expected [I11 I22 Izz], three numbers",
+                    shorten(&format!("{other:?}"))
+                ),
             }),
             None => Err(missing(k)),
         }

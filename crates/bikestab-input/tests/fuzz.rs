@@ -135,7 +135,7 @@ fn every_parser_returns_ok_or_a_typed_error_on_mutated_files() {
             Ok(Ok(b)) => check_accepted(&b, &origin, &m),
             Ok(Err(msg)) => {
                 assert!(
-                    msg.len() < 8_000,
+                    msg.len() < 3_000,
                     "{origin}: a {}-byte message (echoes are shortened)",
                     msg.len()
                 );

@@ -64,7 +64,14 @@ pub fn mutate(rng: &mut Rng, text: &str) -> String {
     let mut bytes: Vec<u8> = text.as_bytes().to_vec();
     for _ in 0..1 + rng.below(6) {
         let at = rng.below(bytes.len() + 1);
-        match rng.below(5) {
+        match rng.below(6) {
+            5 => {
+                // A long run (long keys, values and lines: messages must stay short).
+                let t = TOKENS[rng.below(TOKENS.len())];
+                let n = 1 + rng.below(20_000);
+                let run = t.repeat(n).into_bytes();
+                bytes.splice(at..at, run);
+            }
             0 => {
                 let t = TOKENS[rng.below(TOKENS.len())].as_bytes();
                 bytes.splice(at..at, t.iter().copied());
