@@ -653,7 +653,11 @@ fn kind_of(p: CalspanParameter) -> Kind {
 }
 
 fn axis(name: &str, range: &str, steps: usize, flag: &str) -> Result<(CalspanParameter, Vec<f64>)> {
-    let p = CalspanParameter::from_name(name).ok_or_else(|| {
+    // Echoed shortened: an option's value may be any length.
+    let (name_text, range_text) = (name, range);
+    let name = &crate::options::echo(name_text);
+    let range = &crate::options::echo(range_text);
+    let p = CalspanParameter::from_name(name_text).ok_or_else(|| {
         Error::Unsupported(format!(
             "--{flag} {name}: unknown parameter; use one of {}",
             CalspanParameter::ALL
@@ -663,7 +667,7 @@ fn axis(name: &str, range: &str, steps: usize, flag: &str) -> Result<(CalspanPar
                 .join(", ")
         ))
     })?;
-    let Some((a, b)) = range.split_once("..") else {
+    let Some((a, b)) = range_text.split_once("..") else {
         bail!(
             "--{flag}-range \"{range}\": write it as \"lo..hi\" with units, e.g. \"0.5 in..5 in\""
         );

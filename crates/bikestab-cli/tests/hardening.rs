@@ -978,3 +978,151 @@ fn accepted_inputs_give_finite_results_or_typed_errors() {
     assert!(cases > 0);
     assert!(failures.is_empty(), "{}", failures.join("\n\n"));
 }
+
+#[test]
+fn option_values_give_a_result_or_a_short_typed_error() {
+    // The "185 argument cases", as a seeded generator: extreme and malformed
+    // option values through the commands that take them, for a bounded time
+    // (BIKESTAB_FUZZ_SECONDS, default 3 s). Every run ends (no hang), exits 0 or with a
+    // typed error (no panic), and its message is short.
+    let budget = std::env::var("BIKESTAB_FUZZ_SECONDS")
+        .ok()
+        .and_then(|s| s.parse::<f64>().ok())
+        .filter(|s| s.is_finite() && *s > 0.0)
+        .unwrap_or(3.0)
+        .min(600.0);
+    let d = scratch("options");
+    let svg = d.join("p.svg").display().to_string();
+    let values = [
+        "12 mph",
+        "0 mph",
+        "-1 mph",
+        "1e308 mph",
+        "1e-308 m/s",
+        "nan mph",
+        "inf m/s",
+        "5",
+        "5 kg",
+        "1e308 N*m",
+        "-1e308 N*m",
+        "0 N*m",
+        "1e300 s",
+        "1e-300 s",
+        "0 s",
+        "-15,5",
+        "-1e308,1e308",
+        "1,1",
+        "5,-5",
+        "nan,1",
+        "1e6,1e7",
+        "0",
+        "1000000000",
+        "-3",
+        "1e9",
+        "",
+        " ",
+        "12 mph*s^4",
+        "\u{feff}12 mph",
+        "1e-300 Hz",
+        "1e300 Hz",
+        "0.5 in..5 in",
+        "5 in..0.5 in",
+        "-1 in..1 in",
+    ];
+    let cases: &[(&[&str], &str)] = &[
+        (&["roots", "baseline"], "--speed"),
+        (&["gains", "baseline"], "--speed"),
+        (&["tf", "baseline"], "--speed"),
+        (&["modes", "baseline", "--model", "calspan-full"], "--speed"),
+        (
+            &["simulate", "baseline", "--speed", "12 mph"],
+            "--amplitude",
+        ),
+        (&["simulate", "baseline", "--speed", "12 mph"], "--duration"),
+        // (Whole-number options such as --points are parsed by clap, whose messages echo the
+        // value whole: not the analysis layer's, and left out here.)
+        (&["sweep", "baseline"], "--from"),
+        (&["indices", "baseline"], "--max-speed"),
+        (
+            &["plot", "root-locus", "baseline", "--force", "-o", &svg],
+            "--xlim",
+        ),
+        (
+            &["plot", "eigenvalues", "baseline", "--force", "-o", &svg],
+            "--ylim",
+        ),
+        (
+            &[
+                "plot", "bode", "baseline", "--speed", "12 mph", "--force", "-o", &svg,
+            ],
+            "--fmax",
+        ),
+        (
+            &[
+                "plot",
+                "map",
+                "baseline",
+                "--x-steps",
+                "3",
+                "--y-steps",
+                "3",
+                "--force",
+                "-o",
+                &svg,
+            ],
+            "--x-range",
+        ),
+        (
+            &[
+                "plot",
+                "map",
+                "baseline",
+                "--x-steps",
+                "3",
+                "--y-steps",
+                "3",
+                "--force",
+                "-o",
+                &svg,
+            ],
+            "--map-max-speed",
+        ),
+    ];
+    let mut rng = mutator::Rng(0x0a46_0000_0013);
+    let start = Instant::now();
+    let mut n = 0usize;
+    let mut failures = Vec::new();
+    while n < 100_000 && start.elapsed().as_secs_f64() < budget {
+        let (base, flag) = cases[rng.below(cases.len())];
+        let mut value = values[rng.below(values.len())].to_string();
+        if rng.below(4) == 0 {
+            value = mutator::mutate(&mut rng, &value);
+        }
+        // What an argument can hold: no NUL, and under the kernel's 128 KiB per argument.
+        let value: String = value.chars().filter(|c| *c != '\0').take(50_000).collect();
+        let arg = format!("{flag}={value}");
+        let mut args: Vec<&str> = base.to_vec();
+        args.push(&arg);
+        if ["roots", "gains", "tf", "modes"].contains(&base[0]) && flag != "--speed" {
+            args.extend(["--speed", "12 mph"]);
+        }
+        let out = bikestab(&args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        let code = out.status.code();
+        if !(code == Some(0)
+            || code == Some(ERROR_EXIT)
+            || (code == Some(2) && err.contains("Usage")))
+            || err.contains("panicked")
+            || err.len() > 3_000
+        {
+            failures.push(format!(
+                "{args:?}: exit {code:?}: {}",
+                err.chars().take(400).collect::<String>()
+            ));
+        }
+        n += 1;
+    }
+    eprintln!("{n} option cases");
+    assert!(n > 0);
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
