@@ -547,6 +547,43 @@ fn unknown_top_level_yaml_keys_are_errors() {
 }
 
 #[test]
+fn pictures_of_extreme_bicycles_end_with_a_picture_or_an_error() {
+    // Issue 13: `plot root-locus`, `plot eigenvalues` and `report` never ended for a steer
+    // inertia of 1e-80 kg*m^2 (roots of 7e239 1/s), a yaw inertia of 4.8e-100 kg*m^2 and a
+    // benchmark file with c = 0 and IRyy = 1.2e299. By default these files are refused
+    // (implausible); analysed on purpose, each run ends within the timeout, either way.
+    let d = scratch("pictures");
+    for f in [
+        "steer-inertia-1e-80",
+        "yaw-inertia-4.8e-100",
+        "trail0-iryy-1e299",
+    ] {
+        for (k, what) in [
+            (0, &["plot", "root-locus"][..]),
+            (1, &["plot", "eigenvalues"][..]),
+            (2, &["report"][..]),
+        ] {
+            let ext = if k == 2 { "html" } else { "svg" };
+            let o = d.join(format!("{f}-{k}.{ext}")).display().to_string();
+            let plain = corpus(&format!("{f}.toml"));
+            let mut args = what.to_vec();
+            args.extend([plain.as_str(), "-o", &o, "--force"]);
+            let e = fails(&args);
+            assert!(e.contains("plausible"), "{e}");
+            let off = corpus(&format!("{f}-off.toml"));
+            let mut args = what.to_vec();
+            args.extend([off.as_str(), "-o", &o, "--force"]);
+            let out = bikestab(&args);
+            assert!(
+                matches!(out.status.code(), Some(0) | Some(ERROR_EXIT)),
+                "{args:?}: {}",
+                String::from_utf8_lossy(&out.stderr)
+            );
+        }
+    }
+}
+
+#[test]
 fn plot_views_are_bounded_and_not_degenerate() {
     // `--xlim="-1e308,1e308"` looped forever in the plot library's tick computation.
     let d = scratch("view");
