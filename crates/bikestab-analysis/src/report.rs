@@ -515,7 +515,10 @@ pub fn report(req: &ReportRequest) -> Result<ReportResult> {
     if let Some(i) = tornado_index {
         body += &svg(
             &figures::tornado(&sens, i, 10)?,
-            &format!("What moves the {} most (the ten largest elasticities).", i.replace('_', " ")),
+            &format!(
+                "What moves the {} most (the ten largest elasticities).",
+                i.replace('_', " ")
+            ),
         )?;
     }
     sections.push(Section {
