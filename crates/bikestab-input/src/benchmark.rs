@@ -328,7 +328,7 @@ fn assemble(
             raw: compact(e.value),
             si: format!("{} {unit}", compact(e.value)),
             allowed: if implausible {
-                crate::plausibility::allowed(&e.allowed)
+                crate::plausibility::allowed(&e.allowed, origin)
             } else {
                 e.allowed
             },
@@ -357,7 +357,7 @@ pub(crate) fn check_computed_plausible(
             key: e.field.to_string(),
             raw: format!("{} {unit}", compact(e.value)),
             si: format!("the benchmark parameter computed from the {form}"),
-            allowed: crate::plausibility::allowed(&e.allowed),
+            allowed: crate::plausibility::allowed(&e.allowed, origin),
         }
     })
 }

@@ -602,7 +602,7 @@ pub fn parse_bicycle(text: &str, origin: &str) -> Result<LoadedBicycle, InputErr
             raw: raw_text,
             si: format!("{} {}", bikestab_model::calspan::compact(e.value), e.unit),
             allowed: if implausible {
-                crate::plausibility::allowed(&e.allowed)
+                crate::plausibility::allowed(&e.allowed, origin)
             } else {
                 e.allowed
             },

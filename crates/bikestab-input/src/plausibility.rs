@@ -11,9 +11,21 @@ use crate::bicycle::InputError;
 /// The file key.
 pub const KEY: &str = "plausibility";
 
-/// What a message adds so that the user knows how to go on.
-pub const HOW_TO_OVERRIDE: &str =
-    "if the value is meant, add `plausibility = \"off\"` to the file to analyse it anyway";
+/// What a message adds so that the user knows how to go on, in the syntax of the file's
+/// format (`origin`'s extension picks it, as it picks the reader).
+pub fn how_to_override(origin: &str) -> String {
+    let lower = origin.to_ascii_lowercase();
+    let line = if lower.ends_with(".yml") || lower.ends_with(".yaml") {
+        "`plausibility: off`"
+    } else if lower.ends_with(".txt") {
+        "a line `plausibility = off`"
+    } else if lower.ends_with(".m") {
+        "`plausibility = 'off';`"
+    } else {
+        "`plausibility = \"off\"`"
+    };
+    format!("if the value is meant, add {line} to the file to analyse it anyway")
+}
 
 /// Whether a file's values are checked against the plausible ranges.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -43,6 +55,6 @@ impl Plausibility {
 }
 
 /// The `allowed` text of a plausibility error: the model's range and how to override it.
-pub fn allowed(range_text: &str) -> String {
-    format!("{range_text}; {HOW_TO_OVERRIDE}")
+pub fn allowed(range_text: &str, origin: &str) -> String {
+    format!("{range_text}; {}", how_to_override(origin))
 }
