@@ -499,12 +499,19 @@ fn plausibility_off_is_an_explicit_override() {
         "{table}"
     );
     // The same key in BicycleParameters' text and YAML forms.
-    for f in ["implausible-IRyy-Benchmark.txt", "implausible-IRyy.yml"] {
+    for (f, how) in [
+        (
+            "implausible-IRyy-Benchmark.txt",
+            "a line `plausibility = off`",
+        ),
+        ("implausible-IRyy.yml", "`plausibility: off`"),
+    ] {
         let e = fails(&["roots", &corpus(f), "--speed", "5 m/s"]);
         assert!(
             e.contains("`IRyy`") && e.contains("from 1e-8 to 50 kg*m^2"),
             "{e}"
         );
+        assert!(e.contains(how), "{e}");
     }
     for f in [
         "implausible-IRyy-off-Benchmark.txt",
