@@ -3,7 +3,9 @@
 use crate::error::{Error, Result};
 use crate::export::{Format, Output};
 use crate::subject::Subject;
-use bikestab_input::{benchmark_to_toml, to_toml, AnyBicycle, LoadedBicycle, UnitSystem};
+use bikestab_input::{
+    benchmark_to_toml, to_toml, AnyBicycle, InputError, LoadedBicycle, UnitSystem,
+};
 use serde::Serialize;
 
 /// The target parameterisation.
@@ -64,12 +66,17 @@ pub fn convert(req: &ConvertRequest) -> Result<ConvertResult> {
                 bike: c.bike,
                 units: req.units.unwrap_or(UnitSystem::Metric),
                 origin: b.origin.clone(),
+                plausibility: b.plausibility,
             };
             let mut out = String::from("# bikestab bicycle file (Calspan parameterisation), converted from a benchmark bicycle.\n");
             for l in &c.losses {
                 out += &format!("# NOTE: {l}\n");
             }
-            (out + &to_toml(&loaded, loaded.units), c.losses.iter().map(|l| l.to_string()).collect())
+            let dropped = uncertainties_dropped(b, "Calspan file");
+            for l in &dropped {
+                out += &format!("# NOTE: {l}\n");
+            }
+            (out + &to_toml(&loaded, loaded.units), c.losses.iter().map(|l| l.to_string()).chain(dropped).collect())
         }
         (AnyBicycle::Benchmark(b), ConvertTo::Benchmark) => {
             let mut b = b.clone();
@@ -80,9 +87,15 @@ pub fn convert(req: &ConvertRequest) -> Result<ConvertResult> {
         }
         (AnyBicycle::Benchmark(b), ConvertTo::Geometry) => (
             bikestab_input::geometry::geometry_to_toml(b).unwrap_or_else(|| bikestab_input::geometry::benchmark_to_geometry_toml(b)),
-            Vec::new(),
+            uncertainties_dropped(b, "geometry form"),
         ),
-        (AnyBicycle::Benchmark(b), ConvertTo::Jbike6) => (bikestab_input::jbike6::to_jbike6(&b.bike, &b.name), Vec::new()),
+        (AnyBicycle::Benchmark(b), ConvertTo::Jbike6) => {
+            let mut f = bikestab_input::jbike6::to_jbike6(&b.bike, &b.name);
+            if b.plausibility == bikestab_input::plausibility::Plausibility::Off {
+                f += "plausibility = 'off';\n";
+            }
+            (f, uncertainties_dropped(b, "JBike6 file"))
+        }
         (AnyBicycle::Calspan(_), ConvertTo::Benchmark | ConvertTo::Geometry | ConvertTo::Jbike6) => {
             return Err(Error::Unsupported(format!(
                 "{}: a Calspan bicycle cannot be converted to the benchmark parameterisation: it lacks the separate frame and wheel masses, positions and inertia tensors the Whipple model needs",
@@ -98,8 +111,16 @@ pub fn convert(req: &ConvertRequest) -> Result<ConvertResult> {
         _ => format!("{} converted", subject.any.origin()),
     };
     bikestab_input::parse_any(&text, &origin).map_err(|e| {
+        // Name the user's own key: the converted parameter is computed from it.
+        let from = match (&e, &subject.any) {
+            (InputError::Parameter { key, .. }, AnyBicycle::Benchmark(b)) => {
+                crate::subject::blame_text(key, &b.bike)
+            }
+            _ => None,
+        }
+        .unwrap_or_default();
         Error::Unsupported(format!(
-            "{}: the converted bicycle is not valid, so no file is written: {e}",
+            "{}: the converted bicycle is not valid, so no file is written: {e}{from}",
             subject.any.origin()
         ))
     })?;
@@ -108,6 +129,19 @@ pub fn convert(req: &ConvertRequest) -> Result<ConvertResult> {
         file: text,
         losses,
     })
+}
+
+/// The loss of the source's uncertainties when the target form has no place for them.
+fn uncertainties_dropped(b: &bikestab_input::LoadedBenchmark, form: &str) -> Vec<String> {
+    if b.uncertainties.is_empty() {
+        return Vec::new();
+    }
+    let keys: Vec<&str> = b.uncertainties.iter().map(|(k, _)| *k).collect();
+    vec![format!(
+        "the one-sigma uncertainties of {} parameters ({}) are not kept: a {form} has no place for them (`--to benchmark` keeps them, in an [uncertainties] table)",
+        keys.len(),
+        keys.join(", ")
+    )]
 }
 
 impl Output for ConvertResult {

@@ -110,6 +110,7 @@ fn subject_of(s: &Subject, d: &Design) -> Subject {
                 bike: *b,
                 units: bikestab_input::UnitSystem::Metric,
                 origin: l.origin.clone(),
+                plausibility: l.plausibility,
             });
         }
         _ => {}
@@ -452,6 +453,7 @@ fn file_of(subject: &Subject, design: &Design, req: &ImproveRequest) -> Result<S
                 bike: *b,
                 units: bikestab_input::UnitSystem::Metric,
                 origin: l.origin.clone(),
+                plausibility: l.plausibility,
             };
             bikestab_input::to_toml(&loaded, loaded.units)
         }

@@ -452,19 +452,24 @@ pub fn response(
 /// Reads a rule polygon file: `name`, `trail = "mechanical"|"ground"`, and `points`, a list
 /// of [head angle, trail] pairs with units.
 pub fn read_rule(path: &std::path::Path) -> Result<DesignRule> {
-    let text = std::fs::read_to_string(path).map_err(|e| Error::File {
+    // A regular file of at most 1 MiB, like a bicycle file (a FIFO is refused unopened).
+    let text = bikestab_input::read::read_text(path, false).map_err(|e| Error::File {
         path: path.display().to_string(),
         message: format!("cannot read the rule file: {e}"),
     })?;
     let t: toml::Table = text.parse().map_err(|e: toml::de::Error| Error::File {
         path: path.display().to_string(),
-        message: format!("not valid TOML: {e}"),
+        message: format!(
+            "not valid TOML: {}",
+            bikestab_input::hints::shorten_layout(e.to_string().trim_end())
+        ),
     })?;
     for k in t.keys() {
         if !["name", "trail", "points"].contains(&k.as_str()) {
             bail!(
-                "{}: unknown key `{k}` (a rule file has name, trail and points)",
-                path.display()
+                "{}: unknown key `{}` (a rule file has name, trail and points)",
+                path.display(),
+                bikestab_input::hints::shorten(k)
             );
         }
     }
@@ -481,8 +486,9 @@ pub fn read_rule(path: &std::path::Path) -> Result<DesignRule> {
         "mechanical" => TrailKind::Mechanical,
         "ground" => TrailKind::Ground,
         other => bail!(
-            "{}: trail = \"{other}\": use \"mechanical\" or \"ground\"",
-            path.display()
+            "{}: trail = \"{}\": use \"mechanical\" or \"ground\"",
+            path.display(),
+            bikestab_input::hints::shorten(other)
         ),
     };
     let points = t.get("points").and_then(|v| v.as_array()).ok_or_else(|| {
@@ -647,7 +653,11 @@ fn kind_of(p: CalspanParameter) -> Kind {
 }
 
 fn axis(name: &str, range: &str, steps: usize, flag: &str) -> Result<(CalspanParameter, Vec<f64>)> {
-    let p = CalspanParameter::from_name(name).ok_or_else(|| {
+    // Echoed shortened: an option's value may be any length.
+    let (name_text, range_text) = (name, range);
+    let name = &crate::options::echo(name_text);
+    let range = &crate::options::echo(range_text);
+    let p = CalspanParameter::from_name(name_text).ok_or_else(|| {
         Error::Unsupported(format!(
             "--{flag} {name}: unknown parameter; use one of {}",
             CalspanParameter::ALL
@@ -657,7 +667,7 @@ fn axis(name: &str, range: &str, steps: usize, flag: &str) -> Result<(CalspanPar
                 .join(", ")
         ))
     })?;
-    let Some((a, b)) = range.split_once("..") else {
+    let Some((a, b)) = range_text.split_once("..") else {
         bail!(
             "--{flag}-range \"{range}\": write it as \"lo..hi\" with units, e.g. \"0.5 in..5 in\""
         );
@@ -688,6 +698,8 @@ pub struct MapResult {
     pub figure: Figure,
     /// The grid, one row per cell, SI.
     pub csv: String,
+    /// Why cells are blank, one sentence per cause (none when every cell has a value).
+    pub notes: Vec<String>,
 }
 
 /// What a map varies and shows.
@@ -844,6 +856,55 @@ pub fn map(
     } else {
         ("", 1.0)
     };
+    // Say why cells are blank: refuse a map of which no cell is a valid bicycle (a
+    // negative wheelbase range, a total mass below the fork's), and count the others.
+    let mut notes = Vec::new();
+    let invalid: Vec<(f64, f64, bikestab_model::calspan::ParameterError)> = cells
+        .iter()
+        .filter(|c| c.2.is_none())
+        .filter_map(|&(x, y, _)| {
+            py.set(&px.set(&base, x), y)
+                .validate()
+                .err()
+                .map(|e| (x, y, e))
+        })
+        .collect();
+    let at = |x: f64, y: f64| {
+        format!(
+            "{} = {:.4} {xu}, {} = {:.4} {yu}",
+            px.name(),
+            x / xf,
+            py.name(),
+            y / yf
+        )
+    };
+    if let Some((x, y, e)) = invalid.first() {
+        let why = format!(
+            "at {}: {} = {} {} is not allowed: {}",
+            at(*x, *y),
+            e.field,
+            bikestab_model::calspan::compact(e.value),
+            e.unit,
+            e.allowed
+        );
+        if invalid.len() == cells.len() {
+            bail!("no cell of the map is a valid bicycle, so no map is drawn ({why}); choose --x-range and --y-range inside what the model allows");
+        }
+        notes.push(format!(
+            "{} of {} cells are blank because the bicycle is not valid there (e.g. {why})",
+            invalid.len(),
+            cells.len()
+        ));
+    }
+    let undefined = cells.iter().filter(|c| c.2.is_none()).count() - invalid.len();
+    if undefined > 0 {
+        notes.push(format!(
+            "{undefined} of {} cells are blank because {} is not defined there (below {})",
+            cells.len(),
+            kind.name(),
+            unit.fmt(max_speed)
+        ));
+    }
     let mut values = vec![vec![None; xs.len()]; ys.len()];
     for (k, c) in cells.iter().enumerate() {
         values[k / xs.len()][k % xs.len()] = c.2.map(|v| v / vf);
@@ -911,7 +972,7 @@ pub fn map(
         contours,
         bicycles,
     });
-    Ok(MapResult { figure, csv })
+    Ok(MapResult { figure, csv, notes })
 }
 
 fn si_unit(p: CalspanParameter) -> &'static str {
@@ -1170,6 +1231,7 @@ pub fn plot(req: &PlotRequest, progress: Progress<'_>) -> Result<PlotResult> {
         }
         PlotKind::Map => {
             let r = map(&subjects, &req.map, unit, progress)?;
+            messages.extend(r.notes);
             map_csv = Some(r.csv);
             r.figure
         }

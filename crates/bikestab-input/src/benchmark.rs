@@ -10,7 +10,9 @@
 //! Uncertainties are kept for display and never change the nominal values.
 
 use crate::bicycle::InputError;
+use crate::plausibility::Plausibility;
 use crate::units::{parse_quantity, Kind};
+use bikestab_model::calspan::compact;
 use bikestab_model::whipple::WhippleBicycle;
 
 /// The file formats.
@@ -158,6 +160,9 @@ pub struct LoadedBenchmark {
     pub remarks: Vec<Remark>,
     /// For a bicycle read in the geometry parameterisation: the description as built.
     pub geometry: Option<Box<crate::geometry::LoadedGeometry>>,
+    /// Whether the file's values were checked against the plausible ranges (a file says
+    /// `plausibility = "off"` to skip them); written back by the converters.
+    pub plausibility: Plausibility,
 }
 
 impl LoadedBenchmark {
@@ -258,7 +263,11 @@ fn key_index(name: &str) -> Option<usize> {
     BENCHMARK_KEYS.iter().position(|(k, _, _)| *k == name)
 }
 
-fn assemble(values: &[Option<f64>; 26], origin: &str) -> Result<WhippleBicycle, InputError> {
+fn assemble(
+    values: &[Option<f64>; 26],
+    origin: &str,
+    plausibility: Plausibility,
+) -> Result<WhippleBicycle, InputError> {
     let missing: Vec<&str> = BENCHMARK_KEYS
         .iter()
         .zip(values.iter())
@@ -302,23 +311,60 @@ fn assemble(values: &[Option<f64>; 26], origin: &str) -> Result<WhippleBicycle, 
         i_fxx: v("IFxx"),
         i_fyy: v("IFyy"),
     };
-    b.validate().map_err(|e| {
+    let checked = b
+        .validate()
+        .map_err(|e| (e, false))
+        .and_then(|()| match plausibility {
+            Plausibility::Checked => b.check_plausible().map_err(|e| (e, true)),
+            Plausibility::Off => Ok(()),
+        });
+    checked.map_err(|(e, implausible)| {
         let unit = key_index(e.field)
             .map(|i| BENCHMARK_KEYS[i].1.si_unit())
             .unwrap_or("");
         InputError::Parameter {
             origin: origin.to_string(),
             key: e.field.to_string(),
-            raw: format!("{}", e.value),
-            si: format!("{} {unit}", e.value),
-            allowed: e.allowed,
+            raw: compact(e.value),
+            si: format!("{} {unit}", compact(e.value)),
+            allowed: if implausible {
+                crate::plausibility::allowed(&e.allowed, origin)
+            } else {
+                e.allowed
+            },
         }
     })?;
     Ok(b)
 }
 
+/// The plausibility check of a bicycle computed from a file of another form (geometry,
+/// JBike6): the parameter is named by its benchmark key, with what it was computed from.
+pub(crate) fn check_computed_plausible(
+    b: &WhippleBicycle,
+    origin: &str,
+    plausibility: Plausibility,
+    form: &str,
+) -> Result<(), InputError> {
+    if plausibility == Plausibility::Off {
+        return Ok(());
+    }
+    b.check_plausible().map_err(|e| {
+        let unit = key_index(e.field)
+            .map(|i| BENCHMARK_KEYS[i].1.si_unit())
+            .unwrap_or("");
+        InputError::Parameter {
+            origin: origin.to_string(),
+            key: e.field.to_string(),
+            raw: format!("{} {unit}", compact(e.value)),
+            si: format!("the benchmark parameter computed from the {form}"),
+            allowed: crate::plausibility::allowed(&e.allowed, origin),
+        }
+    })
+}
+
 fn unknown(origin: &str, key: &str) -> InputError {
-    let known: Vec<&str> = BENCHMARK_KEYS.iter().map(|(k, _, _)| *k).collect();
+    let mut known: Vec<&str> = BENCHMARK_KEYS.iter().map(|(k, _, _)| *k).collect();
+    known.push(crate::plausibility::KEY);
     let suggestion = crate::hints::suggest(key, crate::hints::Parameterisation::Benchmark, &known);
     InputError::UnknownKey {
         origin: origin.to_string(),
@@ -328,8 +374,13 @@ fn unknown(origin: &str, key: &str) -> InputError {
     }
 }
 
+/// The BicycleParameters formats, in messages.
+const TEXT_FORMAT: &str = "BicycleParameters text (*Benchmark.txt)";
+const YAML_FORMAT: &str = "BicycleParameters YAML";
+
 fn duplicate(origin: &str, key: &str) -> InputError {
-    InputError::Toml {
+    InputError::Invalid {
+        format: TEXT_FORMAT,
         origin: origin.to_string(),
         message: format!("`{key}` is given twice"),
     }
@@ -342,6 +393,8 @@ pub fn parse_benchmark_toml(text: &str, origin: &str) -> Result<LoadedBenchmark,
     let mut name = None;
     let mut notes = None;
     let (mut c_f, mut c_r) = (None, None);
+    let mut plausibility = Plausibility::Checked;
+    let mut uncertainties = Vec::new();
     for (key, value) in &table {
         let as_text = || match value {
             toml::Value::String(s) => Ok(s.clone()),
@@ -367,6 +420,7 @@ pub fn parse_benchmark_toml(text: &str, origin: &str) -> Result<LoadedBenchmark,
             }
             "name" => name = Some(as_text()?),
             "notes" => notes = Some(as_text()?),
+            crate::plausibility::KEY => plausibility = Plausibility::parse(origin, &as_text()?)?,
             "front_cornering_stiffness" | "rear_cornering_stiffness" => {
                 let t = as_text()?;
                 let v = parse_quantity(&t, Kind::CorneringStiffness).map_err(|source| {
@@ -380,6 +434,45 @@ pub fn parse_benchmark_toml(text: &str, origin: &str) -> Result<LoadedBenchmark,
                     c_f = Some(v);
                 } else {
                     c_r = Some(v);
+                }
+            }
+            "uncertainties" => {
+                let toml::Value::Table(t) = value else {
+                    return Err(InputError::Toml {
+                        origin: origin.to_string(),
+                        message: "`uncertainties` must be a table ([uncertainties] with one `key = \"sigma unit\"` per parameter below it)".into(),
+                    });
+                };
+                for (k, v) in t {
+                    let i = key_index(k).ok_or_else(|| unknown(origin, k))?;
+                    let key = format!("uncertainties.{k}");
+                    let toml::Value::String(text) = v else {
+                        return Err(InputError::NotAString {
+                            origin: origin.to_string(),
+                            key,
+                            value: crate::hints::shorten(&v.to_string()),
+                            example: format!("{v} {}", BENCHMARK_KEYS[i].1.si_unit()),
+                        });
+                    };
+                    let sigma = parse_quantity(text, BENCHMARK_KEYS[i].1).map_err(|source| {
+                        InputError::Quantity {
+                            origin: origin.to_string(),
+                            key: key.clone(),
+                            source,
+                        }
+                    })?;
+                    if sigma < 0.0 {
+                        return Err(InputError::Parameter {
+                            origin: origin.to_string(),
+                            key,
+                            raw: text.clone(),
+                            si: format!("{} {}", compact(sigma), BENCHMARK_KEYS[i].1.si_unit()),
+                            allowed: "a one-sigma uncertainty of zero or more".into(),
+                        });
+                    }
+                    if sigma > 0.0 {
+                        uncertainties.push((BENCHMARK_KEYS[i].0, sigma));
+                    }
                 }
             }
             k => {
@@ -436,17 +529,18 @@ pub fn parse_benchmark_toml(text: &str, origin: &str) -> Result<LoadedBenchmark,
             }
         }
     }
-    let bike = assemble(&values, origin)?;
+    let bike = assemble(&values, origin, plausibility)?;
     Ok(LoadedBenchmark {
         name: name.unwrap_or_else(|| stem(origin)),
         notes,
         bike,
-        uncertainties: Vec::new(),
+        uncertainties,
         cornering_stiffness,
         origin: origin.to_string(),
         format: BenchmarkFormat::Toml,
         remarks: Vec::new(),
         geometry: None,
+        plausibility,
     })
 }
 
@@ -462,9 +556,14 @@ fn number(origin: &str, key: &str, text: &str, line: usize) -> Result<f64, Input
     t.parse::<f64>()
         .ok()
         .filter(|v| v.is_finite())
-        .ok_or_else(|| InputError::Toml {
+        .ok_or_else(|| InputError::Invalid {
+            format: TEXT_FORMAT,
             origin: origin.to_string(),
-            message: format!("line {line}: `{key}` = \"{t}\" is not a finite number (SI units)"),
+            message: format!(
+                "line {line}: `{}` = \"{}\" is not a finite number (SI units)",
+                crate::hints::shorten(key),
+                crate::hints::shorten(t)
+            ),
         })
 }
 
@@ -476,21 +575,28 @@ pub fn parse_bicycleparameters_text(
     let mut values = [None; 26];
     let mut uncertainties = Vec::new();
     let mut remarks = Vec::new();
+    let mut plausibility = Plausibility::Checked;
     for (n, raw) in text.lines().enumerate() {
         let line = raw.trim();
         if line.is_empty() || line.starts_with('#') {
             continue;
         }
         let Some((key, rest)) = line.split_once('=') else {
-            return Err(InputError::Toml {
+            return Err(InputError::Invalid {
+                format: TEXT_FORMAT,
                 origin: origin.to_string(),
                 message: format!(
-                    "line {}: expected `name = value+/-uncertainty`, found \"{line}\"",
-                    n + 1
+                    "line {}: expected `name = value+/-uncertainty`, found \"{}\"",
+                    n + 1,
+                    crate::hints::shorten(line)
                 ),
             });
         };
         let key = key.trim();
+        if key == crate::plausibility::KEY {
+            plausibility = Plausibility::parse(origin, rest)?;
+            continue;
+        }
         let (value, sigma) = match rest.split_once("+/-") {
             Some((v, s)) => (v, Some(s)),
             None => (rest, None),
@@ -522,7 +628,7 @@ pub fn parse_bicycleparameters_text(
             }
         }
     }
-    let bike = assemble(&values, origin)?;
+    let bike = assemble(&values, origin, plausibility)?;
     Ok(LoadedBenchmark {
         name: stem(origin),
         notes: Some(
@@ -535,6 +641,7 @@ pub fn parse_bicycleparameters_text(
         format: BenchmarkFormat::BicycleParametersText,
         remarks,
         geometry: None,
+        plausibility,
     })
 }
 
@@ -544,15 +651,36 @@ pub fn parse_bicycleparameters_yaml(
     origin: &str,
 ) -> Result<LoadedBenchmark, InputError> {
     use yaml_rust2::{Yaml, YamlLoader};
-    let bad = |message: String| InputError::Toml {
+    let bad = |message: String| InputError::Invalid {
+        format: YAML_FORMAT,
         origin: origin.to_string(),
         message,
     };
+    refuse_yaml_aliases(text).map_err(bad)?;
     let docs = YamlLoader::load_from_str(text).map_err(|e| bad(format!("not valid YAML: {e}")))?;
     let doc = docs.first().ok_or_else(|| bad("empty YAML file".into()))?;
     let map = doc
         .as_hash()
         .ok_or_else(|| bad("expected a mapping with `parameterization` and `values`".into()))?;
+    for k in map.keys() {
+        let key = k.as_str().unwrap_or("");
+        if !YAML_TOP_KEYS.contains(&key) {
+            let suggestion = crate::hints::suggest(
+                key,
+                crate::hints::Parameterisation::Benchmark,
+                YAML_TOP_KEYS,
+            );
+            return Err(bad(format!(
+                "unknown top-level key `{}`{suggestion}; a BicycleParameters parameter set has {}",
+                crate::hints::shorten(
+                    &k.as_str()
+                        .map(str::to_string)
+                        .unwrap_or_else(|| format!("{k:?}"))
+                ),
+                YAML_TOP_KEYS.join(", ")
+            )));
+        }
+    }
     let get = |k: &str| map.get(&Yaml::String(k.to_string()));
     if let Some(p) = get("parameterization") {
         let p = p.as_str().unwrap_or("");
@@ -568,9 +696,12 @@ pub fn parse_bicycleparameters_yaml(
     let mut values = [None; 26];
     let mut remarks = Vec::new();
     for (k, v) in values_map {
-        let key = k
-            .as_str()
-            .ok_or_else(|| bad(format!("a key of `values` is not a name: {k:?}")))?;
+        let key = k.as_str().ok_or_else(|| {
+            bad(format!(
+                "a key of `values` is not a name: {}",
+                crate::hints::shorten(&format!("{k:?}"))
+            ))
+        })?;
         let extra = bicycleparameters_extra_key(key);
         if extra == Some(IgnoredWhy::Speed) {
             continue; // a speed, not a design parameter
@@ -585,7 +716,12 @@ pub fn parse_bicycleparameters_yaml(
             _ => None,
         }
         .filter(|x| x.is_finite())
-        .ok_or_else(|| bad(format!("`{key}`: {v:?} is not a finite number (SI units)")))?;
+        .ok_or_else(|| {
+            bad(format!(
+                "`{key}`: {} is not a finite number (SI units)",
+                crate::hints::shorten(&format!("{v:?}"))
+            ))
+        })?;
         match (i, extra) {
             (Some(i), _) => values[i] = Some(x),
             (None, Some(why)) => remarks.push(Remark::Ignored {
@@ -596,10 +732,18 @@ pub fn parse_bicycleparameters_yaml(
             (None, None) => {}
         }
     }
+    let plausibility = match get(crate::plausibility::KEY) {
+        None => Plausibility::Checked,
+        Some(Yaml::String(s)) => Plausibility::parse(origin, s)?,
+        // YAML 1.1 reads a bare `off` as false.
+        Some(Yaml::Boolean(false)) => Plausibility::Off,
+        Some(Yaml::Boolean(true)) => Plausibility::Checked,
+        Some(other) => Plausibility::parse(origin, &format!("{other:?}"))?,
+    };
     let description = get("description")
         .and_then(|d| d.as_str())
         .map(|s| s.trim().to_string());
-    let bike = assemble(&values, origin)?;
+    let bike = assemble(&values, origin, plausibility)?;
     Ok(LoadedBenchmark {
         name: stem(origin),
         notes: description,
@@ -610,7 +754,46 @@ pub fn parse_bicycleparameters_yaml(
         format: BenchmarkFormat::BicycleParametersYaml,
         remarks,
         geometry: None,
+        plausibility,
     })
+}
+
+/// The top-level keys of a BicycleParameters YAML parameter set.
+const YAML_TOP_KEYS: &[&str] = &[
+    "parameterization",
+    "parameters",
+    "rider",
+    "description",
+    "values",
+    crate::plausibility::KEY,
+];
+
+/// The most YAML events a parameter set may have (a set has about a hundred).
+const MAX_YAML_EVENTS: usize = 100_000;
+
+/// Refuses YAML anchors' aliases (`*name`) before the document is built: an alias is a
+/// copy, and nested copies grow exponentially (a 449-byte "billion laughs" file would take
+/// all memory). BicycleParameters' parameter sets have none. The scan is bounded by
+/// [`MAX_YAML_EVENTS`].
+fn refuse_yaml_aliases(text: &str) -> Result<(), String> {
+    use yaml_rust2::parser::{Event, Parser};
+    let mut parser = Parser::new_from_str(text);
+    for _ in 0..MAX_YAML_EVENTS {
+        match parser.next_token() {
+            Ok((Event::StreamEnd, _)) => return Ok(()),
+            Ok((Event::Alias(_), mark)) => {
+                return Err(format!(
+                    "line {}: a YAML alias (`*name`, a copy of an anchored node); aliases are not read in a parameter set (nested copies can grow without bound): write each value out",
+                    mark.line()
+                ))
+            }
+            Ok(_) => {}
+            Err(e) => return Err(format!("not valid YAML: {e}")),
+        }
+    }
+    Err(format!(
+        "more than {MAX_YAML_EVENTS} YAML nodes; a parameter set has about a hundred"
+    ))
 }
 
 /// The shortest decimal that reads back as `x`: plain (`1.02`, `0.3`) for ordinary
@@ -627,6 +810,9 @@ fn decimal(x: f64) -> String {
 /// the shortest form that reads back to the same double: the round trip is exact).
 pub fn benchmark_to_toml(b: &LoadedBenchmark) -> String {
     let mut s = String::from("parameterization = \"benchmark\"\n");
+    if b.plausibility == Plausibility::Off {
+        s += "plausibility = \"off\"\n";
+    }
     s += &format!("name = {}\n", toml::Value::String(b.name.clone()));
     if let Some(n) = &b.notes {
         s += &format!("notes = {}\n", toml::Value::String(n.clone()));
@@ -640,6 +826,16 @@ pub fn benchmark_to_toml(b: &LoadedBenchmark) -> String {
             decimal(f),
             decimal(r)
         );
+    }
+    if !b.uncertainties.is_empty() {
+        // One-sigma uncertainties, kept for display (never used in the analysis).
+        s += "\n[uncertainties]\n";
+        for (key, sigma) in &b.uncertainties {
+            let unit = key_index(key)
+                .map(|i| BENCHMARK_KEYS[i].1.si_unit())
+                .unwrap_or("");
+            s += &format!("{key} = \"{} {unit}\"\n", decimal(*sigma));
+        }
     }
     s
 }

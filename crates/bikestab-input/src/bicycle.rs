@@ -37,6 +37,9 @@ pub struct LoadedBicycle {
     pub units: UnitSystem,
     /// Where it came from (a path or `preset:NAME`).
     pub origin: String,
+    /// Whether the file's values were checked against the plausible ranges (a file says
+    /// `plausibility = "off"` to skip them); [`to_toml`] writes it back.
+    pub plausibility: crate::plausibility::Plausibility,
 }
 
 /// One key of the schema.
@@ -228,6 +231,16 @@ pub enum InputError {
         /// The parser's message, with line and column.
         message: String,
     },
+    /// Not a valid file of another format (BicycleParameters text or YAML, JBike6).
+    #[error("{origin}: not a valid {format} file: {message}")]
+    Invalid {
+        /// Where.
+        origin: String,
+        /// The format, in words (`BicycleParameters text (*Benchmark.txt)`).
+        format: &'static str,
+        /// What is wrong, with the line where there is one.
+        message: String,
+    },
     /// A key the schema does not have.
     #[error("{origin}: unknown key `{key}`{suggestion}. Known keys: name, notes, {known}")]
     UnknownKey {
@@ -364,8 +377,12 @@ fn example_for(kind: Kind) -> &'static str {
 pub(crate) fn parse_toml(text: &str, origin: &str) -> Result<toml::Table, InputError> {
     text.parse().map_err(|e: toml::de::Error| InputError::Toml {
         origin: origin.to_string(),
-        // Keep the parser's caret layout (line, column, the line and a caret under the spot).
-        message: format!("\n{}", e.to_string().trim_end()),
+        // Keep the parser's caret layout (line, column, the line and a caret under the spot),
+        // with an over-long line cut to a window around the caret.
+        message: format!(
+            "\n{}",
+            crate::hints::shorten_layout(e.to_string().trim_end())
+        ),
     })
 }
 
@@ -374,18 +391,22 @@ pub fn parse_bicycle(text: &str, origin: &str) -> Result<LoadedBicycle, InputErr
     let table = parse_toml(text, origin)?;
     let known = all_keys();
     for (key, _) in table.iter() {
-        if key == "name" || key == "notes" || known.contains(&key.as_str()) {
+        if key == "name"
+            || key == "notes"
+            || key == crate::plausibility::KEY
+            || known.contains(&key.as_str())
+        {
             continue;
         }
         let mut candidates = known.clone();
-        candidates.extend(["name", "notes"]);
+        candidates.extend(["name", "notes", crate::plausibility::KEY]);
         let suggestion =
             crate::hints::suggest(key, crate::hints::Parameterisation::Calspan, &candidates);
         return Err(InputError::UnknownKey {
             origin: origin.to_string(),
             key: crate::hints::shorten(key),
             suggestion,
-            known: known.join(", "),
+            known: format!("{}, {}", known.join(", "), crate::plausibility::KEY),
         });
     }
     let text_of = |key: &str| -> Result<Option<String>, InputError> {
@@ -413,6 +434,10 @@ pub fn parse_bicycle(text: &str, origin: &str) -> Result<LoadedBicycle, InputErr
             .unwrap_or_else(|| origin.to_string())
     });
     let notes = text_of("notes")?;
+    let plausibility = match text_of(crate::plausibility::KEY)? {
+        Some(t) => crate::plausibility::Plausibility::parse(origin, &t)?,
+        None => crate::plausibility::Plausibility::Checked,
+    };
 
     // Raw text of each parameter, keyed by the key actually written.
     let mut raw: Vec<(&'static str, String)> = Vec::new();
@@ -465,6 +490,21 @@ pub fn parse_bicycle(text: &str, origin: &str) -> Result<LoadedBicycle, InputErr
     };
     let req = |k: &str| val(k).map(|(v, _)| v).unwrap_or(0.0);
     let gravity = val("gravity").map(|(v, _)| v).unwrap_or(STANDARD_GRAVITY);
+    // Weights are divided by g: a g of zero or less is the gravity key's fault, not the
+    // weights' (which would come out infinite or negative).
+    if gravity <= 0.0 {
+        return Err(InputError::Parameter {
+            origin: origin.to_string(),
+            key: "gravity".into(),
+            raw: raw
+                .iter()
+                .find(|(k, _)| *k == "gravity")
+                .map(|(_, t)| t.clone())
+                .unwrap_or_default(),
+            si: format!("{gravity} m/s^2"),
+            allowed: "a value greater than zero (weights are converted to masses by it)".into(),
+        });
+    }
     let as_mass = |k: &str| -> f64 {
         match val(k) {
             Some((v, used)) if used.ends_with("_mass") => v,
@@ -536,7 +576,14 @@ pub fn parse_bicycle(text: &str, origin: &str) -> Result<LoadedBicycle, InputErr
         gravity,
         rider_lean: rider,
     };
-    if let Err(e) = bike.validate() {
+    let checked = bike.validate().map_err(|e| (e, false)).and_then(|()| {
+        if plausibility == crate::plausibility::Plausibility::Checked {
+            bike.check_plausible().map_err(|e| (e, true))
+        } else {
+            Ok(())
+        }
+    });
+    if let Err((e, implausible)) = checked {
         // Name the key as the user wrote it.
         let (key, raw_text) = raw
             .iter()
@@ -553,8 +600,12 @@ pub fn parse_bicycle(text: &str, origin: &str) -> Result<LoadedBicycle, InputErr
             origin: origin.to_string(),
             key,
             raw: raw_text,
-            si: format!("{} {}", e.value, e.unit),
-            allowed: e.allowed,
+            si: format!("{} {}", bikestab_model::calspan::compact(e.value), e.unit),
+            allowed: if implausible {
+                crate::plausibility::allowed(&e.allowed, origin)
+            } else {
+                e.allowed
+            },
         });
     }
     let units = match raw.iter().find(|(k, _)| *k == "wheelbase") {
@@ -569,15 +620,16 @@ pub fn parse_bicycle(text: &str, origin: &str) -> Result<LoadedBicycle, InputErr
         bike,
         units,
         origin: origin.to_string(),
+        plausibility,
     })
 }
 
 /// Reads and parses a bicycle file.
 pub fn load_file(path: &std::path::Path) -> Result<LoadedBicycle, InputError> {
     let origin = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|source| InputError::Read {
+    let text = crate::read::read_text(path, false).map_err(|e| InputError::Read {
         path: origin.clone(),
-        source,
+        source: e.into_io(),
     })?;
     parse_bicycle(&text, &origin)
 }
@@ -594,11 +646,13 @@ pub fn to_toml(b: &LoadedBicycle, system: UnitSystem) -> String {
         }
         let s = format!("{:.*e}", 11, x);
         let v: f64 = s.parse().unwrap_or(x);
-        let mut out = format!("{v}");
-        if out.contains('e') {
-            out = format!("{v:e}");
+        // Plain for ordinary magnitudes; exponent form for very small or large ones, which
+        // plain notation writes with hundreds of digits (beyond a quantity's 100 characters).
+        if (1e-4..1e15).contains(&v.abs()) {
+            format!("{v}")
+        } else {
+            format!("{v:e}")
         }
-        out
     };
     let (len, len_f, force, force_f, cs, cs_f, inertia, inertia_f, damp, damp_f) = match system {
         UnitSystem::Imperial => (
@@ -631,6 +685,9 @@ pub fn to_toml(b: &LoadedBicycle, system: UnitSystem) -> String {
     s += &format!("name = {}\n", toml::Value::String(b.name.clone()));
     if let Some(n) = &b.notes {
         s += &format!("notes = {}\n", toml::Value::String(n.clone()));
+    }
+    if b.plausibility == crate::plausibility::Plausibility::Off {
+        s += "plausibility = \"off\"\n";
     }
     s += &format!("wheelbase = {}\n", l(p.wheelbase));
     s += &format!(
