@@ -272,7 +272,6 @@ pub(crate) fn blame_text(key: &str, b: &WhippleBicycle) -> Option<String> {
         bikestab_model::calspan::compact(v)
     ))
 }
-}
 
 /// `spec` names a preset (`bikestab presets`), or an alias of one.
 pub fn is_preset_name(spec: &str) -> bool {
