@@ -399,6 +399,24 @@ class Bicycle:
         path = None if criteria is None else os.fspath(criteria)
         return _result(self._b.check_json(model, path, criteria_text))
 
+    def improve(
+        self,
+        vary: Sequence[str],
+        within: Optional[Mapping[str, str]] = None,
+        criteria: Union[None, str, "os.PathLike[str]"] = None,
+        model: Optional[str] = None,
+        criteria_text: Optional[str] = None,
+    ) -> Result:
+        """``bikestab improve --format json``: the smallest change of the parameters ``vary``
+        (file keys), each within ``within[key] = "lo..hi"`` with units (default ±30 %), that
+        makes every criterion pass — or the design that fails least, saying so. ``["file"]``
+        is the new bicycle file's text (``bikestab.from_toml`` reads it)."""
+        import os
+
+        path = None if criteria is None else os.fspath(criteria)
+        pairs = [(k, v) for k, v in (within or {}).items()]
+        return _result(self._b.improve_json(list(vary), pairs, model, path, criteria_text))
+
     def sensitivity(
         self,
         model: Optional[str] = None,

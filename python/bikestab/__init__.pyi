@@ -107,6 +107,14 @@ class Bicycle:
         model: Optional[str] = None,
         criteria_text: Optional[str] = None,
     ) -> Result: ...
+    def improve(
+        self,
+        vary: Sequence[str],
+        within: Optional[Mapping[str, str]] = None,
+        criteria: Union[None, str, os.PathLike[str]] = None,
+        model: Optional[str] = None,
+        criteria_text: Optional[str] = None,
+    ) -> Result: ...
     def sensitivity(
         self,
         model: Optional[str] = None,

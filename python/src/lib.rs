@@ -759,6 +759,38 @@ impl PyBicycle {
         json(&[&self.inner], r)
     }
 
+    /// `bikestab improve --format json`: the smallest change of `vary` (within `within`,
+    /// (key, "lo..hi" with units)) that passes the criteria, or the least failing design;
+    /// its `"file"` is the new bicycle file.
+    #[pyo3(signature = (vary, within=Vec::new(), model=None, criteria_path=None, criteria_text=None))]
+    fn improve_json(
+        &self,
+        py: Python<'_>,
+        vary: Vec<String>,
+        within: Vec<(String, String)>,
+        model: Option<&str>,
+        criteria_path: Option<PathBuf>,
+        criteria_text: Option<&str>,
+    ) -> PyResult<(String, Option<String>)> {
+        let target = self.target(model, None)?;
+        let criteria = match (criteria_path, criteria_text) {
+            (Some(p), _) => Some(an::check::read_criteria(&p)),
+            (None, Some(t)) => Some(an::check::parse_criteria(t, "criteria")),
+            (None, None) => None,
+        };
+        let r = criteria.transpose().and_then(|criteria| {
+            py.detach(|| {
+                an::improve::improve(&an::improve::ImproveRequest {
+                    target,
+                    vary,
+                    within,
+                    criteria,
+                })
+            })
+        });
+        json(&[&self.inner], r)
+    }
+
     /// `bikestab sensitivity --format json`: elasticities of the indices to each parameter.
     #[pyo3(signature = (model=None, index=None, eval_speed=None, capsize_speed=None, max_speed=None))]
     fn sensitivity_json(

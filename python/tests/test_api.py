@@ -263,3 +263,20 @@ def test_same_json_as_the_cli_for_files(cli, tmp_path, shared):
     f = tmp_path / "two-inch.toml"
     f.write_text(v.toml())
     assert json.loads(cli("indices", str(f), "--format", "json")) == v.indices()
+
+
+def test_improve_is_the_clis_and_its_file_passes(cli, tmp_path):
+    # The smallest passing change of the short-trail design's trail: the same JSON as
+    # `bikestab improve` (which also writes the file), and the file passes `check`.
+    out = tmp_path / "better.toml"
+    want = json.loads(
+        cli(
+            "improve", "short-trail", "--vary", "trail", "--within", "trail=0.5 in..5 in",
+            "-o", str(out), "--format", "json",
+        )
+    )
+    got = bikestab.load("short-trail").improve(["trail"], within={"trail": "0.5 in..5 in"})
+    assert got == want
+    assert got["pass"] is True and got["already_passed"] is False
+    assert bikestab.from_toml(got["file"]).check()["pass"] is True
+    assert out.read_text() == got["file"]

@@ -537,6 +537,7 @@ function plotBody(kind) {
     b['output-variable'] = $('bode-output').value;
     b.input = $('bode-input').value;
   }
+  if (kind === 'sensitivity') b.of = $('tornado-of').value;
   if (kind === 'map') {
     const n = $('map-steps').value;
     Object.assign(b, { x: $('map-x').value, 'x-range': $('map-x-range').value, y: $('map-y').value,
@@ -564,6 +565,69 @@ async function serverPlot(kind, boxId, after) {
     if (after) after(r);
     status('');
   } catch (e) { status(kind + ': ' + e.message, true); }
+}
+
+// An HTML element (el makes SVG ones).
+function hel(name, attrs, parent) {
+  const e = document.createElement(name);
+  for (const k in attrs) e.setAttribute(k, attrs[k]);
+  if (parent) parent.appendChild(e);
+  return e;
+}
+
+// The acceptance criteria with margins (`bikestab check`).
+async function showCheck() {
+  try {
+    status('checking…');
+    const r = await api('check', withModel({ ...current() }, model()));
+    const tb = $('check').tBodies[0];
+    tb.innerHTML = '';
+    const f = (x) => (x === null || x === undefined ? '—' : fmtNum(x));
+    for (const v of r.criteria) {
+      const tr = hel('tr', {}, tb);
+      const u = v.unit ? ' ' + v.unit : '';
+      hel('td', {}, tr).textContent = v.index + ' ' + v.bound;
+      hel('td', {}, tr).textContent = v.value !== null ? f(v.value) + u : (v.why || '—');
+      hel('td', {}, tr).textContent = v.limit.map(f).join('–') + u;
+      hel('td', {}, tr).textContent = v.margin !== null ? f(v.margin) + u : '—';
+      const p = hel('td', { class: v.pass ? 'pass' : 'fail' }, tr);
+      p.textContent = v.pass ? 'pass' : 'FAIL';
+    }
+    $('check-verdict').textContent = (r.pass ? 'PASS' : 'FAIL') + ': ' + r.criteria.filter((v) => v.pass).length + ' of ' + r.criteria.length + ' criteria pass.';
+    status('');
+  } catch (e) { status('check: ' + e.message, true); }
+}
+
+// The smallest change that passes (`bikestab improve`); the result can be opened.
+async function showImprove() {
+  try {
+    status('searching…');
+    const body = withModel({ ...current(), vary: $('improve-vary').value.split(',').map((x) => x.trim()).filter(Boolean) }, model());
+    const w = $('improve-within').value.trim();
+    if (w) body.within = w.split(';').map((x) => x.trim()).filter(Boolean);
+    const r = await api('improve', body);
+    const box = $('improve');
+    box.innerHTML = '';
+    const p = hel('p', {}, box);
+    p.textContent = r.already_passed ? 'The design already passes every criterion.'
+      : r.pass ? 'Passes every criterion with a change of size ' + r.norm.toFixed(3) + ' (relative to the searched ranges):'
+        : 'No design within the bounds passes; this one fails least:';
+    const t = hel('table', {}, box);
+    const head = hel('tr', {}, t);
+    for (const h of ['parameter', 'from', 'to']) hel('th', {}, head).textContent = h;
+    for (const c of r.changes) {
+      const tr = hel('tr', {}, t);
+      hel('td', {}, tr).textContent = c.parameter;
+      hel('td', {}, tr).textContent = fmtNum(c.from) + ' ' + c.unit;
+      hel('td', {}, tr).textContent = fmtNum(c.to) + ' ' + c.unit;
+    }
+    if (!r.already_passed) {
+      const open = hel('button', { type: 'button' }, box);
+      open.textContent = 'Open the changed design';
+      open.addEventListener('click', () => setDesign(state.base + '-improved', r.file));
+    }
+    status('');
+  } catch (e) { status('improve: ' + e.message, true); }
 }
 
 async function startMap() {
@@ -812,6 +876,9 @@ async function start() {
   $('map-go').addEventListener('click', startMap);
   $('map-cancel').addEventListener('click', cancelMap);
   $('modes-go').addEventListener('click', showModes);
+  $('check-go').addEventListener('click', showCheck);
+  $('improve-go').addEventListener('click', showImprove);
+  $('tornado-go').addEventListener('click', () => serverPlot('sensitivity', 'tornado'));
   // Drag and drop anywhere.
   let depth = 0;
   document.addEventListener('dragenter', (e) => { e.preventDefault(); depth++; $('drop').hidden = false; });

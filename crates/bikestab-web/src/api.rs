@@ -200,11 +200,14 @@ pub enum Command {
     /// `bikestab check` (criteria as text: `"criteria_toml"`; the answer is 200 whether
     /// the design passes or not: `"pass"` says).
     Check,
+    /// `bikestab improve` (`"vary"`, `"within"` as KEY=lo..hi, criteria as text; the
+    /// answer's `"file"` is the new bicycle file, nothing is written).
+    Improve,
 }
 
 impl Command {
     /// Every command.
-    pub const ALL: [Command; 17] = [
+    pub const ALL: [Command; 18] = [
         Command::Presets,
         Command::Show,
         Command::Roots,
@@ -222,6 +225,7 @@ impl Command {
         Command::Sensitivity,
         Command::Uncertainty,
         Command::Check,
+        Command::Improve,
     ];
     /// The name in the route (`/api/indices`).
     pub fn name(self) -> &'static str {
@@ -243,6 +247,7 @@ impl Command {
             Command::Sensitivity => "sensitivity",
             Command::Uncertainty => "uncertainty",
             Command::Check => "check",
+            Command::Improve => "improve",
         }
     }
     /// The command of a name.
@@ -335,6 +340,15 @@ impl Command {
             Command::New => &["template"],
             Command::Modes => &["speed", "model", "format", "speed-unit"],
             Command::Check => &["model", "format", "speed-unit", "criteria", "criteria-toml"],
+            Command::Improve => &[
+                "vary",
+                "within",
+                "model",
+                "format",
+                "speed-unit",
+                "criteria",
+                "criteria-toml",
+            ],
             Command::Sensitivity => &[
                 "index",
                 "eval-speed",
@@ -1036,6 +1050,39 @@ fn run(mut q: Request) -> R<Reply> {
                 criteria,
             };
             emit(&an::check::check(&req)?, f)?
+        }
+        C::Improve => {
+            let f = q.format(Format::Json)?;
+            if q.take("criteria").is_some() {
+                return Err(bad("--criteria names a file, and the server reads no files: send its text as \"criteria_toml\""));
+            }
+            let criteria = match q.text("criteria-toml")? {
+                Some(t) => Some(
+                    an::check::parse_criteria(&t, "criteria.toml")
+                        .map_err(|e| bad(e.to_string()))?,
+                ),
+                None => None,
+            };
+            let vary = q.list("vary")?.unwrap_or_default();
+            let within = q
+                .list("within")?
+                .unwrap_or_default()
+                .into_iter()
+                .map(|t| match t.split_once('=') {
+                    Some((k, v)) => Ok((k.trim().to_string(), v.trim().to_string())),
+                    None => Err(bad(format!(
+                        "--within \"{}\": write KEY=lo..hi with units, e.g. \"trail=1 in..4 in\"",
+                        options::echo(&t)
+                    ))),
+                })
+                .collect::<R<Vec<_>>>()?;
+            let req = an::improve::ImproveRequest {
+                target: q.target()?,
+                vary,
+                within,
+                criteria,
+            };
+            emit(&an::improve::improve(&req)?, f)?
         }
         C::Simulate => {
             let f = q.format(Format::Json)?;

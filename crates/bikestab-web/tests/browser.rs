@@ -447,6 +447,66 @@ async fn workbench_in_headless_chromium() {
     .unwrap();
     shot(&c, "6-modes.png").await;
 
+    // 8b. The design assistant: the criteria with margins are `/api/check`'s, the smallest
+    // passing change opens as the current design, and the tornado chart is drawn.
+    click(&c, "#check-go").await;
+    let rows = wait_for(
+        &c,
+        "return [...document.querySelectorAll('#check tbody tr')].map(r => [...r.cells].map(c => c.textContent))",
+        |v| v.as_array().is_some_and(|a| !a.is_empty()),
+        "the criteria table",
+    )
+    .await;
+    let r = handle(
+        Command::Check,
+        json!({"bicycle_toml": long, "bicycle_name": "dropped.toml"})
+            .to_string()
+            .as_bytes(),
+    );
+    let checked: Value = serde_json::from_slice(&r.body).unwrap();
+    let verdicts = checked["criteria"].as_array().unwrap();
+    assert_eq!(rows.as_array().unwrap().len(), verdicts.len());
+    for (row, v) in rows.as_array().unwrap().iter().zip(verdicts) {
+        assert_eq!(
+            row[4],
+            if v["pass"] == true { "pass" } else { "FAIL" },
+            "{row}"
+        );
+        assert!(row[0]
+            .as_str()
+            .unwrap()
+            .starts_with(v["index"].as_str().unwrap()));
+    }
+    c.execute(
+        "document.getElementById('improve-within').value = 'trail=0.5 in..5 in'",
+        vec![],
+    )
+    .await
+    .unwrap();
+    click(&c, "#improve-go").await;
+    wait_for(
+        &c,
+        "return document.querySelectorAll('#improve td').length",
+        |v| v.as_u64().unwrap_or(0) >= 3,
+        "the improvement",
+    )
+    .await;
+    click(&c, "#tornado-go").await;
+    wait_for(
+        &c,
+        "return document.querySelectorAll('#tornado svg').length",
+        |v| v.as_u64() == Some(1),
+        "the tornado chart",
+    )
+    .await;
+    c.execute(
+        "document.getElementById('assist-h').scrollIntoView()",
+        vec![],
+    )
+    .await
+    .unwrap();
+    shot(&c, "6b-assistant.png").await;
+
     // 9. Overlay of a second model: its sweep is drawn dashed beside the first.
     let before = js(&c, "return document.body.dataset.updated").await;
     c.execute("const s = document.getElementById('overlay'); s.value = 'calspan-full'; s.dispatchEvent(new Event('change'))", vec![]).await.unwrap();
