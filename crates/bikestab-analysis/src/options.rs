@@ -8,6 +8,17 @@ use bikestab_input::units::{parse_quantity, unit_of, Kind};
 /// The most a value is echoed in a message (longer values are shortened).
 const ECHO_MAX: usize = 60;
 
+/// `text` kept whole up to `max` characters, else cut to its first `keep` with its length.
+pub fn echo_len(text: &str, max: usize, keep: usize) -> String {
+    let n = text.chars().count();
+    if n <= max {
+        text.to_string()
+    } else {
+        let head: String = text.chars().take(keep).collect();
+        format!("{head}… ({n} characters)")
+    }
+}
+
 /// `text`, shortened for a message when it is long.
 pub fn echo(text: &str) -> String {
     if text.chars().count() <= ECHO_MAX {

@@ -2,6 +2,17 @@
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 
+/// An integer option, with a short echo of a bad value (a 100 KB `--points` is not
+/// repeated whole in the message).
+fn count<T: std::str::FromStr>(s: &str) -> Result<T, String> {
+    s.trim().parse::<T>().map_err(|_| {
+        format!(
+            "\"{}\" is not a whole number in range",
+            bikestab_analysis::options::echo(s)
+        )
+    })
+}
+
 /// bikestab: will this bicycle be stable, and how will it answer the rider's steering and
 /// leaning, at which speeds? The analysis of the Calspan report "Bicycle Dynamics —
 /// Simplified Dynamic Stability Analyses" (1976).
@@ -142,7 +153,7 @@ pub struct ServeArgs {
     /// files are read once, now.
     pub bikes: Vec<String>,
     /// Port on 127.0.0.1 (0: any free port).
-    #[arg(long, default_value_t = 8700)]
+    #[arg(long, default_value_t = 8700, value_parser = count::<u16>)]
     pub port: u16,
     /// Open the page in the default browser.
     #[arg(long)]
@@ -202,7 +213,7 @@ pub struct SpeedRange {
     #[arg(long, allow_hyphen_values = true)]
     pub to: Option<String>,
     /// Number of speeds.
-    #[arg(long, default_value_t = 400)]
+    #[arg(long, default_value_t = 400, value_parser = count::<u64>)]
     pub points: u64,
 }
 
@@ -224,7 +235,7 @@ pub struct ResponseOptions {
     #[arg(long, default_value = "10 s", allow_hyphen_values = true)]
     pub duration: String,
     /// Number of time points.
-    #[arg(long, default_value_t = 1001)]
+    #[arg(long, default_value_t = 1001, value_parser = count::<usize>)]
     pub samples: usize,
 }
 
@@ -240,10 +251,10 @@ pub struct PlotArgs {
     #[arg(short, long)]
     pub output: std::path::PathBuf,
     /// Width (px).
-    #[arg(long, default_value_t = 1000)]
+    #[arg(long, default_value_t = 1000, value_parser = count::<u32>)]
     pub width: u32,
     /// Height (px).
-    #[arg(long, default_value_t = 700)]
+    #[arg(long, default_value_t = 700, value_parser = count::<u32>)]
     pub height: u32,
     /// Model(s), comma-separated (default: each bicycle's own). A root locus overlays every
     /// bicycle in every model given (e.g. --model whipple,calspan-full); the other kinds use
@@ -296,10 +307,10 @@ pub struct PlotArgs {
     #[arg(long = "sigma", allow_hyphen_values = true)]
     pub sigmas: Vec<String>,
     /// Uncertainty: Monte Carlo samples.
-    #[arg(long, default_value_t = 1000)]
+    #[arg(long, default_value_t = 1000, value_parser = count::<usize>)]
     pub mc_samples: usize,
     /// Uncertainty: the seed.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, value_parser = count::<u64>)]
     pub seed: u64,
     /// Overwrite existing output files.
     #[arg(long)]
@@ -321,7 +332,7 @@ pub struct MapOptions {
     #[arg(long, default_value = "0.5 in..5 in", allow_hyphen_values = true)]
     pub x_range: String,
     /// Map: x steps.
-    #[arg(long, default_value_t = 40)]
+    #[arg(long, default_value_t = 40, value_parser = count::<usize>)]
     pub x_steps: usize,
     /// Map: y parameter.
     #[arg(long, default_value = "head_angle")]
@@ -330,7 +341,7 @@ pub struct MapOptions {
     #[arg(long, default_value = "60 deg..80 deg", allow_hyphen_values = true)]
     pub y_range: String,
     /// Map: y steps.
-    #[arg(long, default_value_t = 40)]
+    #[arg(long, default_value_t = 40, value_parser = count::<usize>)]
     pub y_steps: usize,
     /// Map: the index shown as colour.
     #[arg(long, default_value = "stable-range-width", value_parser = index_names())]
@@ -339,7 +350,7 @@ pub struct MapOptions {
     #[arg(long)]
     pub csv: Option<std::path::PathBuf>,
     /// Map: number of contour lines.
-    #[arg(long, default_value_t = 6)]
+    #[arg(long, default_value_t = 6, value_parser = count::<usize>)]
     pub contours: usize,
     /// Map: highest speed searched for crossings (default 60 mph, 100 km/h or 27 m/s).
     #[arg(long, allow_hyphen_values = true)]
@@ -502,7 +513,7 @@ pub struct SweepArgs {
     #[arg(long, allow_hyphen_values = true)]
     pub to: Option<String>,
     /// Number of speeds, evenly spaced, ends included (1 to 1,000,000; 10,000 for a table).
-    #[arg(long, default_value_t = 40)]
+    #[arg(long, default_value_t = 40, value_parser = count::<u64>)]
     pub points: u64,
     #[command(flatten)]
     pub common: Common,
@@ -666,10 +677,10 @@ pub struct UncertaintyArgs {
     #[arg(long = "sigma", allow_hyphen_values = true)]
     pub sigmas: Vec<String>,
     /// Monte Carlo samples (0 for first order only; at most 100000).
-    #[arg(long, default_value_t = 1000)]
+    #[arg(long, default_value_t = 1000, value_parser = count::<usize>)]
     pub samples: usize,
     /// Seed of the Monte Carlo draws (the same seed gives the same numbers).
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, value_parser = count::<u64>)]
     pub seed: u64,
     #[command(flatten)]
     pub index_options: IndexOptions,

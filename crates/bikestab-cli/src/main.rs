@@ -8,7 +8,25 @@ use clap::Parser;
 use std::io::Write;
 
 fn main() {
-    let cli = args::Cli::parse();
+    let cli = match args::Cli::try_parse() {
+        Ok(c) => c,
+        Err(e) => {
+            // Help and version print as clap writes them; a usage error is shown with any
+            // long value shortened (a 100 KB argument is not echoed whole).
+            use clap::error::ErrorKind;
+            if matches!(
+                e.kind(),
+                ErrorKind::DisplayHelp
+                    | ErrorKind::DisplayVersion
+                    | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand
+            ) {
+                e.exit();
+            }
+            let text = shorten_quoted(&e.render().to_string());
+            let _ = write!(std::io::stderr(), "{text}");
+            std::process::exit(2);
+        }
+    };
     let stdout = std::io::stdout();
     let mut out = std::io::BufWriter::with_capacity(1 << 16, stdout.lock());
     let result = commands::run(&cli, &mut out).and_then(|code| {
@@ -24,11 +42,33 @@ fn main() {
                 std::process::exit(0);
             }
             drop(out);
-            eprintln!("error: {e}");
+            // A closed standard error is not worth a panic: the exit status still says.
+            let _ = writeln!(std::io::stderr(), "error: {e}");
             // 2 for an error (`check` uses 1 for a failed criterion).
             std::process::exit(2);
         }
     }
+}
+
+/// `'…'` and `"…"` segments longer than 80 characters cut to their first 60.
+fn shorten_quoted(text: &str) -> String {
+    let mut out = String::with_capacity(text.len().min(4096));
+    let mut rest = text;
+    while let Some(i) = rest.find(['\'', '"']) {
+        let q = rest.as_bytes()[i] as char;
+        out.push_str(&rest[..=i]);
+        rest = &rest[i + 1..];
+        match rest.find(q) {
+            Some(j) => {
+                out.push_str(&bikestab_analysis::options::echo_len(&rest[..j], 80, 60));
+                out.push(q);
+                rest = &rest[j + 1..];
+            }
+            None => break,
+        }
+    }
+    out.push_str(&bikestab_analysis::options::echo_len(rest, 400, 300));
+    out
 }
 
 fn is_broken_pipe(e: &anyhow::Error) -> bool {

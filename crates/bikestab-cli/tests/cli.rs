@@ -1488,3 +1488,15 @@ fn sweep_stable_flags_agree_with_the_exact_windows() {
     }
     assert!(seen_stable > 10);
 }
+
+#[test]
+fn long_arguments_are_not_echoed_whole() {
+    // A 100,000-digit --points is refused by clap's own checks; its message stays short.
+    let long = "9".repeat(100_000);
+    let err = fails(&["sweep", "baseline", "--points", &long]);
+    assert!(
+        err.len() < 1000 && err.contains("(100000 characters)"),
+        "{} bytes",
+        err.len()
+    );
+}
