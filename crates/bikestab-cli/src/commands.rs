@@ -113,16 +113,7 @@ pub fn run(cli: &Cli, out: &mut dyn Write) -> Result<i32> {
             out,
         ),
         Uncertainty(a) => {
-            let sigmas = a
-                .sigmas
-                .iter()
-                .map(|t| match t.split_once('=') {
-                    Some((k, v)) => Ok((k.trim().to_string(), v.trim().to_string())),
-                    None => anyhow::bail!(
-                        "--sigma \"{t}\": write KEY=SD with its unit, e.g. --sigma \"trail=2 mm\""
-                    ),
-                })
-                .collect::<Result<Vec<_>>>()?;
+            let sigmas = key_values("--sigma", &a.sigmas, "KEY=SD", "trail=2 mm")?;
             emit(
                 &an::uncertainty::uncertainty(&an::uncertainty::UncertaintyRequest {
                     target: target(&a.bike, &a.common),
@@ -144,14 +135,7 @@ pub fn run(cli: &Cli, out: &mut dyn Write) -> Result<i32> {
                 force: a.force,
             }
             .check()?;
-            let within = a
-                .within
-                .iter()
-                .map(|t| match t.split_once('=') {
-                    Some((k, v)) => Ok((k.trim().to_string(), v.trim().to_string())),
-                    None => anyhow::bail!("--within \"{t}\": write KEY=lo..hi with units, e.g. --within \"trail=1 in..4 in\""),
-                })
-                .collect::<Result<Vec<_>>>()?;
+            let within = key_values("--within", &a.within, "KEY=lo..hi", "trail=1 in..4 in")?;
             let r = an::improve::improve(&an::improve::ImproveRequest {
                 target: target(&a.bike, &a.common),
                 vary: a.vary.clone(),
@@ -389,14 +373,20 @@ fn input_files(specs: &[String]) -> Vec<PathBuf> {
         .collect()
 }
 
-/// `KEY=VALUE` pairs of a repeated option.
-fn key_values(flag: &str, items: &[String]) -> Result<Vec<(String, String)>> {
+/// `KEY=VALUE` pairs of a repeated option (`form` and `example` for the message).
+fn key_values(
+    flag: &str,
+    items: &[String],
+    form: &str,
+    example: &str,
+) -> Result<Vec<(String, String)>> {
     items
         .iter()
         .map(|t| match t.split_once('=') {
             Some((k, v)) => Ok((k.trim().to_string(), v.trim().to_string())),
             None => anyhow::bail!(
-                "{flag} \"{t}\": write KEY=VALUE with its unit, e.g. {flag} \"trail=2 mm\""
+                "{flag} \"{}\": write {form} with its unit, e.g. {flag} \"{example}\"",
+                an::options::echo(t)
             ),
         })
         .collect()
@@ -566,7 +556,7 @@ fn plot(a: &PlotArgs, out: &mut dyn Write) -> Result<i32> {
             map_max_speed: opt_speed("--map-max-speed", &a.map.map_max_speed)?,
         },
         of: a.of.clone(),
-        sigmas: key_values("--sigma", &a.sigmas)?,
+        sigmas: key_values("--sigma", &a.sigmas, "KEY=SD", "trail=2 mm")?,
         mc_samples: a.mc_samples,
         seed: a.seed,
     };

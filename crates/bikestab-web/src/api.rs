@@ -842,6 +842,21 @@ impl Request {
     }
 
     /// `--sigma KEY=SD` entries (a list, or text separated by commas).
+    /// The criteria of `check` and `improve`: given as text (`"criteria_toml"`), never as a
+    /// file (`"criteria"` is refused: the server reads no files). Any fault in the text is
+    /// the request's (400).
+    fn criteria(&mut self) -> R<Option<an::check::Criteria>> {
+        if self.take("criteria").is_some() {
+            return Err(bad("--criteria names a file, and the server reads no files: send its text as \"criteria_toml\""));
+        }
+        match self.text("criteria-toml")? {
+            Some(t) => Ok(Some(
+                an::check::parse_criteria(&t, "criteria.toml").map_err(|e| bad(e.to_string()))?,
+            )),
+            None => Ok(None),
+        }
+    }
+
     fn sigmas(&mut self) -> R<Vec<(String, String)>> {
         self.list("sigma")?
             .unwrap_or_default()
@@ -1034,17 +1049,7 @@ fn run(mut q: Request) -> R<Reply> {
         }
         C::Check => {
             let f = q.format(Format::Json)?;
-            if q.take("criteria").is_some() {
-                return Err(bad("--criteria names a file, and the server reads no files: send its text as \"criteria_toml\""));
-            }
-            let criteria = match q.text("criteria-toml")? {
-                // Criteria text is the request's, so any fault in it is the request's (400).
-                Some(t) => Some(
-                    an::check::parse_criteria(&t, "criteria.toml")
-                        .map_err(|e| bad(e.to_string()))?,
-                ),
-                None => None,
-            };
+            let criteria = q.criteria()?;
             let req = an::check::CheckRequest {
                 target: q.target()?,
                 criteria,
@@ -1053,16 +1058,7 @@ fn run(mut q: Request) -> R<Reply> {
         }
         C::Improve => {
             let f = q.format(Format::Json)?;
-            if q.take("criteria").is_some() {
-                return Err(bad("--criteria names a file, and the server reads no files: send its text as \"criteria_toml\""));
-            }
-            let criteria = match q.text("criteria-toml")? {
-                Some(t) => Some(
-                    an::check::parse_criteria(&t, "criteria.toml")
-                        .map_err(|e| bad(e.to_string()))?,
-                ),
-                None => None,
-            };
+            let criteria = q.criteria()?;
             let vary = q.list("vary")?.unwrap_or_default();
             let within = q
                 .list("within")?
