@@ -530,7 +530,8 @@ pub fn csv_row(line: &mut String, x: f64, r: &ModalRoots, id: ModelId, stable: b
     line.push_str(id.name());
     line.push_str(if stable { ",true," } else { ",false," });
     let max_at = line.len();
-    push_num(line, r.max_real());
+    let max_re = r.max_real();
+    push_num(line, max_re);
     let max_text = max_at..line.len();
     let mut by_track: [Option<&ModalRoot>; 8] = [None; 8];
     for root in &r.roots {
@@ -557,17 +558,16 @@ pub fn csv_row(line: &mut String, x: f64, r: &ModalRoots, id: ModelId, stable: b
             Some((_, _, a, b, c)) if im != 0.0 => {
                 copy_within(line, a..b);
                 line.push(',');
-                let im_text = line[b + 1..c].to_string();
-                match im_text.strip_prefix('-') {
-                    Some(pos) => line.push_str(pos),
-                    None => {
-                        line.push('-');
-                        line.push_str(&im_text);
-                    }
+                // The partner's imaginary part with the other sign.
+                if line.as_bytes()[b + 1] == b'-' {
+                    copy_within(line, b + 2..c);
+                } else {
+                    line.push('-');
+                    copy_within(line, b + 1..c);
                 }
             }
             _ => {
-                if re == r.max_real() && !max_text.is_empty() {
+                if re == max_re && !max_text.is_empty() {
                     copy_within(line, max_text.clone());
                 } else {
                     push_num(line, re);
