@@ -197,11 +197,6 @@ pub fn improve(req: &ImproveRequest) -> Result<ImproveResult> {
     let params = base.parameters();
     let mut within = Vec::new();
     for (k, text) in &req.within {
-        let unit = params
-            .iter()
-            .find(|q| q.name == *k)
-            .map(|q| q.unit)
-            .ok_or_else(|| Error::option("--within", k, "unknown parameter"))?;
         let (a, b) = text.split_once("..").ok_or_else(|| {
             Error::option(
                 "--within",
@@ -209,13 +204,7 @@ pub fn improve(req: &ImproveRequest) -> Result<ImproveResult> {
                 "write KEY=lo..hi with units, e.g. --within \"trail=1 in..4 in\"",
             )
         })?;
-        let kind = crate::uncertainty::kind_of_unit(unit);
-        let q = |t: &str| -> Result<f64> {
-            match t.trim().parse::<f64>() {
-                Ok(x) => Ok(x),
-                Err(_) => crate::options::quantity(&format!("--within {k}"), t.trim(), kind),
-            }
-        };
+        let q = |t: &str| base.parse_value("--within", k, t);
         within.push((k.clone(), q(a)?, q(b)?));
     }
     let mut x0 = Vec::new();

@@ -3,6 +3,7 @@
 //! benchmark parameters by their names in Meijaard et al. (2007).
 
 use crate::error::{Error, Result};
+use bikestab_input::units::Kind;
 use bikestab_model::calspan::{CalspanBicycle, CalspanParameter};
 use bikestab_model::whipple::WhippleBicycle;
 
@@ -16,18 +17,23 @@ pub fn calspan_parameters() -> Vec<CalspanParameter> {
         .collect()
 }
 
-/// The SI unit of a Calspan parameter.
-pub fn calspan_unit(p: CalspanParameter) -> &'static str {
+/// The kind of quantity of a Calspan parameter (which units it is written in).
+pub fn calspan_kind(p: CalspanParameter) -> Kind {
     use bikestab_model::calspan::ParameterDimension as D;
     match p.dimension() {
-        D::Length => "m",
-        D::Angle => "rad",
-        D::Mass => "kg",
-        D::CorneringStiffness => "N/rad",
-        D::Inertia => "kg*m^2",
-        D::Damping => "N*m*s",
-        D::Ratio => "",
+        D::Length => Kind::Length,
+        D::Angle => Kind::Angle,
+        D::Mass => Kind::Mass,
+        D::CorneringStiffness => Kind::CorneringStiffness,
+        D::Inertia => Kind::Inertia,
+        D::Damping => Kind::Damping,
+        D::Ratio => Kind::Ratio,
     }
+}
+
+/// The SI unit of a Calspan parameter.
+pub fn calspan_unit(p: CalspanParameter) -> &'static str {
+    calspan_kind(p).si_unit()
 }
 
 /// The benchmark bicycle with parameter `name` set to `v` (SI).
@@ -93,6 +99,8 @@ pub struct Parameter {
     pub value: f64,
     /// SI unit.
     pub unit: &'static str,
+    /// Its kind of quantity (the units it may be written in).
+    pub kind: Kind,
 }
 
 impl Design {
@@ -113,6 +121,7 @@ impl Design {
                     name: p.name().to_string(),
                     value: p.get(b),
                     unit: calspan_unit(p),
+                    kind: calspan_kind(p),
                 })
                 .collect(),
             Design::Benchmark(b) => {
@@ -125,9 +134,33 @@ impl Design {
                         name: n.to_string(),
                         value: *v,
                         unit: k.si_unit(),
+                        kind: *k,
                     })
                     .collect()
             }
+        }
+    }
+    /// A value of parameter `key` given as text for option `flag`: a bare number is SI,
+    /// anything else a quantity of the parameter's kind (`"2 mm"`, `"0.1 in"`).
+    pub fn parse_value(&self, flag: &str, key: &str, text: &str) -> Result<f64> {
+        let params = self.parameters();
+        let p = params.iter().find(|p| p.name == key).ok_or_else(|| {
+            Error::option(
+                flag,
+                key,
+                format!(
+                    "unknown parameter; use one of {}",
+                    params
+                        .iter()
+                        .map(|p| p.name.clone())
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
+            )
+        })?;
+        match text.trim().parse::<f64>() {
+            Ok(x) => Ok(x),
+            Err(_) => crate::options::quantity(&format!("{flag} {key}"), text.trim(), p.kind),
         }
     }
     /// The value of `name`.

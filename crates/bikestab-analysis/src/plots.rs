@@ -640,18 +640,6 @@ fn param_display(p: CalspanParameter, system: UnitSystem) -> (&'static str, f64)
     }
 }
 
-fn kind_of(p: CalspanParameter) -> Kind {
-    match p.dimension() {
-        ParameterDimension::Length => Kind::Length,
-        ParameterDimension::Angle => Kind::Angle,
-        ParameterDimension::Mass => Kind::Mass,
-        ParameterDimension::CorneringStiffness => Kind::CorneringStiffness,
-        ParameterDimension::Inertia => Kind::Inertia,
-        ParameterDimension::Damping => Kind::Damping,
-        ParameterDimension::Ratio => Kind::Ratio,
-    }
-}
-
 fn axis(name: &str, range: &str, steps: usize, flag: &str) -> Result<(CalspanParameter, Vec<f64>)> {
     // Echoed shortened: an option's value may be any length.
     let (name_text, range_text) = (name, range);
@@ -672,10 +660,10 @@ fn axis(name: &str, range: &str, steps: usize, flag: &str) -> Result<(CalspanPar
             "--{flag}-range \"{range}\": write it as \"lo..hi\" with units, e.g. \"0.5 in..5 in\""
         );
     };
-    let lo =
-        parse_quantity(a, kind_of(p)).context_with(|| format!("--{flag}-range \"{range}\""))?;
-    let hi =
-        parse_quantity(b, kind_of(p)).context_with(|| format!("--{flag}-range \"{range}\""))?;
+    let lo = parse_quantity(a, crate::params::calspan_kind(p))
+        .context_with(|| format!("--{flag}-range \"{range}\""))?;
+    let hi = parse_quantity(b, crate::params::calspan_kind(p))
+        .context_with(|| format!("--{flag}-range \"{range}\""))?;
     if hi <= lo || hi.is_nan() || lo.is_nan() {
         bail!(
             "--{flag}-range \"{range}\": the range is empty or reversed; give lo..hi with lo < hi"
@@ -1249,17 +1237,7 @@ pub fn plot(req: &PlotRequest, progress: Progress<'_>) -> Result<PlotResult> {
             })?;
             let index = match &req.of {
                 Some(i) => i.clone(),
-                None => {
-                    let i = r
-                        .indices
-                        .iter()
-                        .find(|i| i.index == "weave_speed")
-                        .or(r.indices.first())
-                        .map(|i| i.index.clone())
-                        .unwrap_or_default();
-                    messages.push(format!("index (default): {i}; --of chooses another"));
-                    i
-                }
+                None => default_index(r.indices.iter().map(|i| i.index.as_str()), &mut messages),
             };
             tornado(&r, &index, 12)?
         }
@@ -1279,17 +1257,7 @@ pub fn plot(req: &PlotRequest, progress: Progress<'_>) -> Result<PlotResult> {
             })?;
             let index = match &req.of {
                 Some(i) => i.clone(),
-                None => {
-                    let i = r
-                        .indices
-                        .iter()
-                        .find(|i| i.index == "weave_speed")
-                        .or(r.indices.first())
-                        .map(|i| i.index.clone())
-                        .unwrap_or_default();
-                    messages.push(format!("index (default): {i}; --of chooses another"));
-                    i
-                }
+                None => default_index(r.indices.iter().map(|i| i.index.as_str()), &mut messages),
             };
             histogram(&r, &index)?
         }
@@ -1324,6 +1292,22 @@ pub fn plot(req: &PlotRequest, progress: Progress<'_>) -> Result<PlotResult> {
         map_csv,
         annotations,
     })
+}
+
+/// The index a sensitivity or uncertainty picture shows when none is asked for: the weave
+/// speed, else the first there is; said in `messages`.
+fn default_index<'a>(
+    mut names: impl Iterator<Item = &'a str> + Clone,
+    messages: &mut Vec<String>,
+) -> String {
+    let i = names
+        .clone()
+        .find(|n| *n == "weave_speed")
+        .or_else(|| names.next())
+        .unwrap_or_default()
+        .to_string();
+    messages.push(format!("index (default): {i}; --of chooses another"));
+    i
 }
 
 /// Checks that `path` names an image format the plot crate writes (`.svg`, `.png`).

@@ -98,21 +98,6 @@ pub struct UncertaintyResult {
     pub notes: Vec<String>,
 }
 
-/// The kind of quantity of an SI unit string (`m`, `kg*m^2`, …).
-pub fn kind_of_unit(u: &str) -> bikestab_input::units::Kind {
-    use bikestab_input::units::Kind;
-    match u {
-        "m" => Kind::Length,
-        "rad" => Kind::Angle,
-        "kg" => Kind::Mass,
-        "N/rad" => Kind::CorneringStiffness,
-        "kg*m^2" => Kind::Inertia,
-        "N*m*s" => Kind::Damping,
-        "m/s^2" => Kind::Acceleration,
-        _ => Kind::Ratio,
-    }
-}
-
 /// SplitMix64: a small, well-mixed generator; each sample has its own stream.
 struct SplitMix(u64);
 
@@ -170,32 +155,8 @@ pub fn uncertainty(req: &UncertaintyRequest) -> Result<UncertaintyResult> {
         }
     }
     for (k, text) in &req.sigmas {
-        let unit = design
-            .parameters()
-            .into_iter()
-            .find(|p| p.name == *k)
-            .map(|p| p.unit)
-            .ok_or_else(|| {
-                Error::option(
-                    "--sigma",
-                    k,
-                    format!(
-                        "unknown parameter; use one of {}",
-                        design
-                            .parameters()
-                            .iter()
-                            .map(|p| p.name.clone())
-                            .collect::<Vec<_>>()
-                            .join(", ")
-                    ),
-                )
-            })?;
-        let sd = match text.trim().parse::<f64>() {
-            Ok(x) => x,
-            Err(_) => crate::options::quantity(&format!("--sigma {k}"), text, kind_of_unit(unit))?,
-        };
-        let sd = &sd;
-        if !(sd.is_finite() && *sd > 0.0) {
+        let sd = design.parse_value("--sigma", k, text)?;
+        if !(sd.is_finite() && sd > 0.0) {
             return Err(Error::option(
                 "--sigma",
                 k,
@@ -207,7 +168,7 @@ pub fn uncertainty(req: &UncertaintyRequest) -> Result<UncertaintyResult> {
         sigmas.push(Sigma {
             parameter: k.clone(),
             value,
-            sigma: *sd,
+            sigma: sd,
             source: "option".into(),
         });
     }
