@@ -54,9 +54,19 @@ enum Outcome {
 pub struct Jobs {
     next: AtomicUsize,
     jobs: Mutex<HashMap<usize, Arc<Job>>>,
+    /// A pause after each cell (zero but in tests that must cancel a running map).
+    cell_pause: Duration,
 }
 
 impl Jobs {
+    /// No jobs yet; each map pauses `pause` after every cell.
+    pub fn with_cell_pause(pause: Duration) -> Jobs {
+        Jobs {
+            cell_pause: pause,
+            ..Jobs::default()
+        }
+    }
+
     fn lock(&self) -> std::sync::MutexGuard<'_, HashMap<usize, Arc<Job>>> {
         self.jobs.lock().unwrap_or_else(|p| p.into_inner())
     }
@@ -116,7 +126,7 @@ impl Job {
 }
 
 /// Runs a map for `body` (the plot API's body), reporting to `job`.
-fn run_map(body: &[u8], job: &Job) -> Outcome {
+fn run_map(body: &[u8], job: &Job, pause: Duration) -> Outcome {
     let mut q = match Request::parse(Command::Plot, body) {
         Ok(q) => q,
         Err(e) => return Outcome::Failed(e),
@@ -132,6 +142,9 @@ fn run_map(body: &[u8], job: &Job) -> Outcome {
         let progress = |done: usize, total: usize| {
             job.total.store(total, Ordering::Relaxed);
             job.done.store(done, Ordering::Relaxed);
+            if !pause.is_zero() {
+                std::thread::sleep(pause);
+            }
             if job.cancel.load(Ordering::Relaxed) {
                 std::panic::resume_unwind(Box::new(Cancelled));
             }
@@ -176,10 +189,12 @@ pub async fn start(
         Ok(j) => j,
         Err(e) => return reply(e.reply()),
     };
+    let pause = s.jobs.cell_pause;
     tokio::task::spawn_blocking(move || {
         let j = job.clone();
-        let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| run_map(&body, &j)))
-            .unwrap_or_else(|_| Outcome::Failed(ApiError::Internal("the map failed".into())));
+        let outcome =
+            std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| run_map(&body, &j, pause)))
+                .unwrap_or_else(|_| Outcome::Failed(ApiError::Internal("the map failed".into())));
         job.finish(outcome);
     });
     (

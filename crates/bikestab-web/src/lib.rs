@@ -55,6 +55,13 @@ pub struct AppState {
 impl AppState {
     /// A state opening on `initial` (the Table 6 baseline when empty).
     pub fn new(initial: Vec<Initial>) -> Arc<AppState> {
+        AppState::with_map_pause(initial, std::time::Duration::ZERO)
+    }
+
+    /// A state opening on `initial` whose map jobs pause `pause` after each cell: a slow
+    /// machine on purpose, so that a test can cancel a map before it ends however fast
+    /// the machine is (`bikestab serve` uses [`AppState::new`], with no pause).
+    pub fn with_map_pause(initial: Vec<Initial>, pause: std::time::Duration) -> Arc<AppState> {
         let initial = if initial.is_empty() {
             vec![Initial {
                 name: "baseline".into(),
@@ -66,7 +73,7 @@ impl AppState {
         Arc::new(AppState {
             initial,
             loopback_only: true,
-            jobs: jobs::Jobs::default(),
+            jobs: jobs::Jobs::with_cell_pause(pause),
         })
     }
 }

@@ -219,9 +219,12 @@ async fn workbench_in_headless_chromium() {
     let listener = tokio::net::TcpListener::bind("127.0.0.1:0").await.unwrap();
     let addr = listener.local_addr().unwrap();
     let (stop, stopped) = tokio::sync::oneshot::channel::<()>();
+    // Each map cell pauses 1 ms, so the 10 000-cell map of step 11 runs for seconds
+    // (5 s on 2 cores) and its cancellation cannot lose a race with its end, however
+    // fast the machine (unpaused it ends in under a second).
     let server = tokio::spawn(bikestab_web::serve_on(
         listener,
-        bikestab_web::AppState::new(vec![]),
+        bikestab_web::AppState::with_map_pause(vec![], Duration::from_millis(1)),
         async {
             let _ = stopped.await;
         },
