@@ -263,6 +263,39 @@ fn key_index(name: &str) -> Option<usize> {
     BENCHMARK_KEYS.iter().position(|(k, _, _)| *k == name)
 }
 
+/// The problems recorded while reading, with the parameters neither given nor written
+/// with a bad value added as missing (nothing when there are no problems: [`assemble`]
+/// then reports the missing ones).
+fn finish_with_missing(
+    mut problems: crate::problems::Problems,
+    values: &[Option<f64>; 26],
+    written: &[bool; 26],
+    origin: &str,
+) -> Result<(), InputError> {
+    if problems.is_empty() {
+        return Ok(());
+    }
+    let missing: Vec<&str> = BENCHMARK_KEYS
+        .iter()
+        .zip(values.iter().zip(written))
+        .filter(|(_, (v, w))| v.is_none() && !**w)
+        .map(|((k, _, _), _)| *k)
+        .collect();
+    if !missing.is_empty() {
+        problems.push(missing_benchmark_keys(origin, &missing));
+    }
+    problems.finish()
+}
+
+fn missing_benchmark_keys(origin: &str, missing: &[&str]) -> InputError {
+    InputError::MissingKey {
+        origin: origin.to_string(),
+        key: missing.join("`, `"),
+        meaning: "benchmark parameters (Meijaard et al. 2007, Table 1)",
+        expected: "every one of the 26 benchmark parameters",
+    }
+}
+
 fn assemble(
     values: &[Option<f64>; 26],
     origin: &str,
@@ -275,12 +308,7 @@ fn assemble(
         .map(|((k, _, _), _)| *k)
         .collect();
     if !missing.is_empty() {
-        return Err(InputError::MissingKey {
-            origin: origin.to_string(),
-            key: missing.join("`, `"),
-            meaning: "benchmark parameters (Meijaard et al. 2007, Table 1)",
-            expected: "every one of the 26 benchmark parameters",
-        });
+        return Err(missing_benchmark_keys(origin, &missing));
     }
     let v = |k: &str| key_index(k).and_then(|i| values[i]).unwrap_or(0.0);
     let b = WhippleBicycle {
@@ -395,103 +423,128 @@ pub fn parse_benchmark_toml(text: &str, origin: &str) -> Result<LoadedBenchmark,
     let (mut c_f, mut c_r) = (None, None);
     let mut plausibility = Plausibility::Checked;
     let mut uncertainties = Vec::new();
+    // Every unknown or invalid key is recorded and the reading goes on (one run reports
+    // them all); a key whose value is bad is not also reported missing.
+    let mut problems = crate::problems::Problems::new(origin);
+    let mut written = [false; 26];
     for (key, value) in &table {
-        let as_text = || match value {
-            toml::Value::String(s) => Ok(s.clone()),
-            other => Err(InputError::NotAString {
-                origin: origin.to_string(),
-                key: key.clone(),
-                value: crate::hints::shorten(&other.to_string()),
-                example: format!("{other} m"),
-            }),
-        };
-        match key.as_str() {
-            "parameterization" => {
-                let p = as_text()?;
-                if p != "benchmark" {
-                    return Err(InputError::Toml {
+        if let Some(i) = key_index(key) {
+            written[i] = true;
+        }
+        let mut one = |problems: &mut crate::problems::Problems| -> Result<(), InputError> {
+            let as_text = || match value {
+                toml::Value::String(s) => Ok(s.clone()),
+                other => Err(InputError::NotAString {
+                    origin: origin.to_string(),
+                    key: key.clone(),
+                    value: crate::hints::shorten(&other.to_string()),
+                    example: format!("{other} m"),
+                }),
+            };
+            match key.as_str() {
+                "parameterization" => {
+                    let p = as_text()?;
+                    if p != "benchmark" {
+                        return Err(InputError::Toml {
                         origin: origin.to_string(),
                         message: format!(
                             "parameterization = \"{}\": \"benchmark\" (the 25 parameters of Meijaard et al. 2007) or \"geometry\" (a bicycle as it is built); names are lower-case",
                             crate::hints::shorten(&p)
                         ),
                     });
-                }
-            }
-            "name" => name = Some(as_text()?),
-            "notes" => notes = Some(as_text()?),
-            crate::plausibility::KEY => plausibility = Plausibility::parse(origin, &as_text()?)?,
-            "front_cornering_stiffness" | "rear_cornering_stiffness" => {
-                let t = as_text()?;
-                let v = parse_quantity(&t, Kind::CorneringStiffness).map_err(|source| {
-                    InputError::Quantity {
-                        origin: origin.to_string(),
-                        key: key.clone(),
-                        source,
                     }
-                })?;
-                if key.starts_with("front") {
-                    c_f = Some(v);
-                } else {
-                    c_r = Some(v);
                 }
-            }
-            "uncertainties" => {
-                let toml::Value::Table(t) = value else {
-                    return Err(InputError::Toml {
-                        origin: origin.to_string(),
-                        message: "`uncertainties` must be a table ([uncertainties] with one `key = \"sigma unit\"` per parameter below it)".into(),
-                    });
-                };
-                for (k, v) in t {
-                    let i = key_index(k).ok_or_else(|| unknown(origin, k))?;
-                    let key = format!("uncertainties.{k}");
-                    let toml::Value::String(text) = v else {
-                        return Err(InputError::NotAString {
-                            origin: origin.to_string(),
-                            key,
-                            value: crate::hints::shorten(&v.to_string()),
-                            example: format!("{v} {}", BENCHMARK_KEYS[i].1.si_unit()),
-                        });
-                    };
-                    let sigma = parse_quantity(text, BENCHMARK_KEYS[i].1).map_err(|source| {
+                "name" => name = Some(as_text()?),
+                "notes" => notes = Some(as_text()?),
+                crate::plausibility::KEY => {
+                    plausibility = Plausibility::parse(origin, &as_text()?)?
+                }
+                "front_cornering_stiffness" | "rear_cornering_stiffness" => {
+                    let t = as_text()?;
+                    let v = parse_quantity(&t, Kind::CorneringStiffness).map_err(|source| {
                         InputError::Quantity {
                             origin: origin.to_string(),
                             key: key.clone(),
                             source,
                         }
                     })?;
-                    if sigma < 0.0 {
-                        return Err(InputError::Parameter {
-                            origin: origin.to_string(),
-                            key,
-                            raw: text.clone(),
-                            si: format!("{} {}", compact(sigma), BENCHMARK_KEYS[i].1.si_unit()),
-                            allowed: "a one-sigma uncertainty of zero or more".into(),
-                        });
-                    }
-                    if sigma > 0.0 {
-                        uncertainties.push((BENCHMARK_KEYS[i].0, sigma));
+                    if key.starts_with("front") {
+                        c_f = Some(v);
+                    } else {
+                        c_r = Some(v);
                     }
                 }
-            }
-            k => {
-                let i = key_index(k).ok_or_else(|| unknown(origin, k))?;
-                let t = as_text()?;
-                let v = parse_quantity(&t, BENCHMARK_KEYS[i].1).map_err(|source| {
-                    InputError::Quantity {
+                "uncertainties" => {
+                    let toml::Value::Table(t) = value else {
+                        return Err(InputError::Toml {
                         origin: origin.to_string(),
-                        key: key.clone(),
-                        source,
+                        message: "`uncertainties` must be a table ([uncertainties] with one `key = \"sigma unit\"` per parameter below it)".into(),
+                    });
+                    };
+                    for (k, v) in t {
+                        let mut entry = || -> Result<(), InputError> {
+                            let i = key_index(k).ok_or_else(|| unknown(origin, k))?;
+                            let key = format!("uncertainties.{k}");
+                            let toml::Value::String(text) = v else {
+                                return Err(InputError::NotAString {
+                                    origin: origin.to_string(),
+                                    key,
+                                    value: crate::hints::shorten(&v.to_string()),
+                                    example: format!("{v} {}", BENCHMARK_KEYS[i].1.si_unit()),
+                                });
+                            };
+                            let sigma =
+                                parse_quantity(text, BENCHMARK_KEYS[i].1).map_err(|source| {
+                                    InputError::Quantity {
+                                        origin: origin.to_string(),
+                                        key: key.clone(),
+                                        source,
+                                    }
+                                })?;
+                            if sigma < 0.0 {
+                                return Err(InputError::Parameter {
+                                    origin: origin.to_string(),
+                                    key,
+                                    raw: text.clone(),
+                                    si: format!(
+                                        "{} {}",
+                                        compact(sigma),
+                                        BENCHMARK_KEYS[i].1.si_unit()
+                                    ),
+                                    allowed: "a one-sigma uncertainty of zero or more".into(),
+                                });
+                            }
+                            if sigma > 0.0 {
+                                uncertainties.push((BENCHMARK_KEYS[i].0, sigma));
+                            }
+                            Ok(())
+                        };
+                        let r = entry();
+                        problems.take(r);
                     }
-                })?;
-                if k == "lam" {
-                    crate::geometry::check_tilt(origin, "lam", v)?;
                 }
-                values[i] = Some(v);
+                k => {
+                    let i = key_index(k).ok_or_else(|| unknown(origin, k))?;
+                    let t = as_text()?;
+                    let v = parse_quantity(&t, BENCHMARK_KEYS[i].1).map_err(|source| {
+                        InputError::Quantity {
+                            origin: origin.to_string(),
+                            key: key.clone(),
+                            source,
+                        }
+                    })?;
+                    if k == "lam" {
+                        crate::geometry::check_tilt(origin, "lam", v)?;
+                    }
+                    values[i] = Some(v);
+                }
             }
-        }
+            Ok(())
+        };
+        let r = one(&mut problems);
+        problems.take(r);
     }
+    finish_with_missing(problems, &values, &written, origin)?;
     let cornering_stiffness = match (c_f, c_r) {
         (Some(f), Some(r)) => Some((f, r)),
         (None, None) => None,
@@ -576,58 +629,69 @@ pub fn parse_bicycleparameters_text(
     let mut uncertainties = Vec::new();
     let mut remarks = Vec::new();
     let mut plausibility = Plausibility::Checked;
+    // Every bad line is recorded and the reading goes on (one run reports them all); a
+    // parameter whose line is bad is not also reported missing.
+    let mut problems = crate::problems::Problems::new(origin);
+    let mut written = [false; 26];
     for (n, raw) in text.lines().enumerate() {
         let line = raw.trim();
         if line.is_empty() || line.starts_with('#') {
             continue;
         }
-        let Some((key, rest)) = line.split_once('=') else {
-            return Err(InputError::Invalid {
-                format: TEXT_FORMAT,
-                origin: origin.to_string(),
-                message: format!(
-                    "line {}: expected `name = value+/-uncertainty`, found \"{}\"",
-                    n + 1,
-                    crate::hints::shorten(line)
-                ),
-            });
-        };
-        let key = key.trim();
-        if key == crate::plausibility::KEY {
-            plausibility = Plausibility::parse(origin, rest)?;
-            continue;
-        }
-        let (value, sigma) = match rest.split_once("+/-") {
-            Some((v, s)) => (v, Some(s)),
-            None => (rest, None),
-        };
-        if let Some(why) = bicycleparameters_extra_key(key) {
-            if remarks
-                .iter()
-                .any(|r| matches!(r, Remark::Ignored { key: k, .. } if k == key))
-            {
+        let mut one = || -> Result<(), InputError> {
+            let Some((key, rest)) = line.split_once('=') else {
+                return Err(InputError::Invalid {
+                    format: TEXT_FORMAT,
+                    origin: origin.to_string(),
+                    message: format!(
+                        "line {}: expected `name = value+/-uncertainty`, found \"{}\"",
+                        n + 1,
+                        crate::hints::shorten(line)
+                    ),
+                });
+            };
+            let key = key.trim();
+            if key == crate::plausibility::KEY {
+                plausibility = Plausibility::parse(origin, rest)?;
+                return Ok(());
+            }
+            let (value, sigma) = match rest.split_once("+/-") {
+                Some((v, s)) => (v, Some(s)),
+                None => (rest, None),
+            };
+            if let Some(why) = bicycleparameters_extra_key(key) {
+                if remarks
+                    .iter()
+                    .any(|r| matches!(r, Remark::Ignored { key: k, .. } if k == key))
+                {
+                    return Err(duplicate(origin, key));
+                }
+                let value = number(origin, key, value, n + 1)?;
+                remarks.push(Remark::Ignored {
+                    key: key.to_string(),
+                    value,
+                    why,
+                });
+                return Ok(());
+            }
+            let i = key_index(key).ok_or_else(|| unknown(origin, key))?;
+            written[i] = true;
+            if values[i].is_some() {
                 return Err(duplicate(origin, key));
             }
-            let value = number(origin, key, value, n + 1)?;
-            remarks.push(Remark::Ignored {
-                key: key.to_string(),
-                value,
-                why,
-            });
-            continue;
-        }
-        let i = key_index(key).ok_or_else(|| unknown(origin, key))?;
-        if values[i].is_some() {
-            return Err(duplicate(origin, key));
-        }
-        values[i] = Some(number(origin, key, value, n + 1)?);
-        if let Some(s) = sigma {
-            let s = number(origin, key, s, n + 1)?;
-            if s != 0.0 {
-                uncertainties.push((BENCHMARK_KEYS[i].0, s));
+            values[i] = Some(number(origin, key, value, n + 1)?);
+            if let Some(s) = sigma {
+                let s = number(origin, key, s, n + 1)?;
+                if s != 0.0 {
+                    uncertainties.push((BENCHMARK_KEYS[i].0, s));
+                }
             }
-        }
+            Ok(())
+        };
+        let r = one();
+        problems.take(r);
     }
+    finish_with_missing(problems, &values, &written, origin)?;
     let bike = assemble(&values, origin, plausibility)?;
     Ok(LoadedBenchmark {
         name: stem(origin),

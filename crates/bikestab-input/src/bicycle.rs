@@ -323,6 +323,18 @@ pub enum InputError {
         /// The key missing.
         missing: &'static str,
     },
+    /// Several problems in one file: every unknown, missing or invalid key, reported in
+    /// one run.
+    #[error("{origin}: {} problems:{}", problems.len() + more, crate::problems::listing(origin, problems, *more))]
+    Several {
+        /// Where.
+        origin: String,
+        /// The problems: unknown keys first, then the schema's keys in order (at most
+        /// [`crate::problems::MAX_LISTED`]).
+        problems: Vec<InputError>,
+        /// How many more there are, not listed.
+        more: usize,
+    },
     /// Neither a file nor a preset.
     #[error("no bicycle file or preset named \"{name}\"{why}. Presets: {presets}")]
     NotFound {
@@ -390,6 +402,9 @@ pub(crate) fn parse_toml(text: &str, origin: &str) -> Result<toml::Table, InputE
 pub fn parse_bicycle(text: &str, origin: &str) -> Result<LoadedBicycle, InputError> {
     let table = parse_toml(text, origin)?;
     let known = all_keys();
+    // Every unknown, missing or invalid key is recorded and the reading goes on, so that
+    // one run reports them all.
+    let mut problems = crate::problems::Problems::new(origin);
     for (key, _) in table.iter() {
         if key == "name"
             || key == "notes"
@@ -402,7 +417,7 @@ pub fn parse_bicycle(text: &str, origin: &str) -> Result<LoadedBicycle, InputErr
         candidates.extend(["name", "notes", crate::plausibility::KEY]);
         let suggestion =
             crate::hints::suggest(key, crate::hints::Parameterisation::Calspan, &candidates);
-        return Err(InputError::UnknownKey {
+        problems.push(InputError::UnknownKey {
             origin: origin.to_string(),
             key: crate::hints::shorten(key),
             suggestion,
@@ -427,15 +442,17 @@ pub fn parse_bicycle(text: &str, origin: &str) -> Result<LoadedBicycle, InputErr
             }),
         }
     };
-    let name = text_of("name")?.unwrap_or_else(|| {
+    let name = problems.take(text_of("name")).flatten().unwrap_or_else(|| {
         std::path::Path::new(origin)
             .file_stem()
             .map(|s| s.to_string_lossy().into_owned())
             .unwrap_or_else(|| origin.to_string())
     });
-    let notes = text_of("notes")?;
-    let plausibility = match text_of(crate::plausibility::KEY)? {
-        Some(t) => crate::plausibility::Plausibility::parse(origin, &t)?,
+    let notes = problems.take(text_of("notes")).flatten();
+    let plausibility = match problems.take(text_of(crate::plausibility::KEY)).flatten() {
+        Some(t) => problems
+            .take(crate::plausibility::Plausibility::parse(origin, &t))
+            .unwrap_or(crate::plausibility::Plausibility::Checked),
         None => crate::plausibility::Plausibility::Checked,
     };
 
@@ -483,8 +500,10 @@ pub fn parse_bicycle(text: &str, origin: &str) -> Result<LoadedBicycle, InputErr
     };
     let mut values = Vec::with_capacity(KEYS.len());
     for spec in KEYS {
-        values.push(get(spec)?);
+        values.push(problems.take(get(spec)).flatten());
     }
+    // Nothing is computed from the values unless every key was read.
+    problems.finish()?;
     let val = |k: &str| -> Option<(f64, &'static str)> {
         KEYS.iter().position(|s| s.key == k).and_then(|i| values[i])
     };

@@ -15,6 +15,7 @@ pub mod hints;
 pub mod jbike6;
 pub mod plausibility;
 pub mod presets;
+pub mod problems;
 pub mod read;
 pub mod templates;
 pub mod units;

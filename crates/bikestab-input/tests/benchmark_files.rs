@@ -4,7 +4,7 @@
 use bikestab_input::benchmark::{
     parse_benchmark_toml, parse_bicycleparameters_text, parse_bicycleparameters_yaml,
 };
-use bikestab_input::{benchmark_to_toml, load_any, parse_any, AnyBicycle};
+use bikestab_input::{benchmark_to_toml, load_any, parse_any, AnyBicycle, InputError};
 use bikestab_model::indices::{stability_indices, IndexSettings};
 use bikestab_model::model::Model;
 use bikestab_model::whipple::WhippleBicycle;
@@ -196,4 +196,34 @@ fn bicycleparameters_extra_keys_are_read_ignored_and_named() {
     .unwrap();
     assert_eq!(y_with.bike, y_plain.bike);
     assert_eq!(y_with.remarks.len(), 3);
+}
+
+#[test]
+fn every_problem_of_a_benchmark_file_is_reported_in_one_run() {
+    // A misspelt key, a bad value, a bad uncertainty and two keys left out: one error
+    // with all of them. The misspelt key's parameter is missing (`rR`); the key with a bad
+    // value (`w`) is not also called missing.
+    let text = bikestab_input::presets::BENCHMARK_PRESET;
+    let mut bad = String::new();
+    for line in text.lines() {
+        let line = match line.split(" =").next().unwrap_or("").trim() {
+            "c" | "mB" => continue,
+            "w" => "w = \"1.02 kg\"".to_string(),
+            "rR" => line.replace("rR", "rr"),
+            _ => line.to_string(),
+        };
+        bad += &line;
+        bad += "\n";
+    }
+    bad += "[uncertainties]\nw = \"oops m\"\n";
+    let e = parse_any(&bad, "bad.toml").unwrap_err();
+    let t = e.to_string();
+    let InputError::Several { problems, .. } = &e else {
+        panic!("one error for every problem: {t}");
+    };
+    assert_eq!(problems.len(), 4, "{t}");
+    assert!(t.contains("unknown key `rr`"), "{t}");
+    assert!(t.contains("`w`: \"1.02 kg\""), "{t}");
+    assert!(t.contains("`uncertainties.w`"), "{t}");
+    assert!(t.contains("missing key `c`, `rR`, `mB` ("), "{t}");
 }

@@ -295,3 +295,78 @@ fn missing_files_and_presets_are_named() {
     assert!(m.contains("Presets: baseline, short-trail"), "{m}");
     assert!(bikestab_input::load_bicycle("soft-tires").is_ok());
 }
+
+#[test]
+fn every_problem_of_a_file_is_reported_in_one_run() {
+    // An unknown key, a value without a unit, a value that is not a number, and two
+    // missing keys: all five in one error, in that order (unknown keys first, then the
+    // schema's keys in order), the file named once.
+    let text = presets::find("baseline").unwrap().text;
+    let mut bad = String::new();
+    for line in text.lines() {
+        let line = match line.split(" =").next().unwrap_or("") {
+            "trail" | "cg_height" => continue,
+            "wheelbase" => "wheelbase = \"41.5\"".to_string(),
+            "yaw_inertia" => "yaw_inertia = \"abc lbf*in*s^2\"".to_string(),
+            "steer_damping" => line.replace("steer_damping", "steer_dampin"),
+            _ => line.to_string(),
+        };
+        bad += &line;
+        bad += "\n";
+    }
+    let e = parse_bicycle(&bad, "bad.toml").unwrap_err();
+    let InputError::Several { problems, more, .. } = &e else {
+        panic!("one error for five problems: {e}");
+    };
+    assert_eq!(*more, 0);
+    let kinds: Vec<String> = problems
+        .iter()
+        .map(|p| match p {
+            InputError::UnknownKey { key, .. } => format!("unknown {key}"),
+            InputError::Quantity { key, .. } => format!("invalid {key}"),
+            InputError::MissingKey { key, .. } => format!("missing {key}"),
+            other => format!("other {other}"),
+        })
+        .collect();
+    assert_eq!(
+        kinds,
+        [
+            "unknown steer_dampin",
+            "invalid wheelbase",
+            "missing trail",
+            "missing cg_height",
+            "invalid yaw_inertia"
+        ]
+    );
+    let text = e.to_string();
+    assert!(
+        text.starts_with("bad.toml: 5 problems:\n  - unknown key `steer_dampin`"),
+        "{text}"
+    );
+    assert_eq!(
+        text.matches("bad.toml").count(),
+        1,
+        "the file named once: {text}"
+    );
+    // One problem alone is reported as itself, not as a list of one.
+    let e = parse_bicycle(&with("trail", "\"3\""), "bad.toml").unwrap_err();
+    assert!(matches!(e, InputError::Quantity { .. }), "{e}");
+}
+
+#[test]
+fn the_list_of_problems_is_bounded() {
+    // 500 unknown keys: 20 listed, the rest counted, so a pathological file gives a short
+    // message (the bound is `problems::MAX_LISTED`).
+    let mut text = presets::find("baseline").unwrap().text.to_string();
+    for k in 0..500 {
+        text += &format!("junk_{k} = \"1 m\"\n");
+    }
+    let e = parse_bicycle(&text, "bad.toml").unwrap_err();
+    let InputError::Several { problems, more, .. } = &e else {
+        panic!("{e}");
+    };
+    assert_eq!(problems.len(), bikestab_input::problems::MAX_LISTED);
+    assert_eq!(problems.len() + more, 500);
+    assert!(e.to_string().starts_with("bad.toml: 500 problems:"));
+    assert!(e.to_string().contains("\n  - … and 480 more\n  Known keys: name, notes, "));
+}

@@ -134,11 +134,21 @@ fn every_parser_returns_ok_or_a_typed_error_on_mutated_files() {
         match r {
             Ok(Ok(b)) => check_accepted(&b, &origin, &m),
             Ok(Err(msg)) => {
+                // One problem per line (a file with several gets them all, at most
+                // `problems::MAX_LISTED` and a count), each under 3,000 bytes: every echo
+                // of the input is shortened.
+                let lines = msg.lines().count();
                 assert!(
-                    msg.len() < 3_000,
-                    "{origin}: a {}-byte message (echoes are shortened)",
-                    msg.len()
+                    lines <= bikestab_input::problems::MAX_LISTED + 3,
+                    "{origin}: a {lines}-line message"
                 );
+                for line in msg.lines() {
+                    assert!(
+                        line.len() < 3_000,
+                        "{origin}: a {}-byte line (echoes are shortened)",
+                        line.len()
+                    );
+                }
             }
             Err(_) => panic!("{origin}: the parser panicked on:\n{m}"),
         }
