@@ -368,5 +368,7 @@ fn the_list_of_problems_is_bounded() {
     assert_eq!(problems.len(), bikestab_input::problems::MAX_LISTED);
     assert_eq!(problems.len() + more, 500);
     assert!(e.to_string().starts_with("bad.toml: 500 problems:"));
-    assert!(e.to_string().contains("\n  - … and 480 more\n  Known keys: name, notes, "));
+    assert!(e
+        .to_string()
+        .contains("\n  - … and 480 more\n  Known keys: name, notes, "));
 }

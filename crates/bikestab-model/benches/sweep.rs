@@ -38,7 +38,7 @@ fn warm_sweep(model: &Model, v: &[f64]) -> f64 {
     let mut follow = RootFollower::new(model);
     let mut acc = 0.0;
     for &s in v {
-        let r: Roots = follow.next(s).expect("roots");
+        let r: &Roots = follow.advance(s).expect("roots");
         acc += r.max_real();
     }
     acc

@@ -292,7 +292,7 @@ impl Tracker {
     /// [`MAX_REFINED_STEPS`] sub-steps per tracker; past those bounds the least-distance
     /// match is kept.
     fn step_refined(&mut self, v: f64, depth: usize) -> Result<(), AnalysisError> {
-        let new = self.follower.next(v)?;
+        let new = *self.follower.advance(v)?;
         let perm = match_roots(self.roots.as_slice(), new.as_slice());
         if depth < MAX_STEP_REFINEMENTS
             && self.refined < MAX_REFINED_STEPS
