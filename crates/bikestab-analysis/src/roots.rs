@@ -717,8 +717,12 @@ pub fn eigenvalues_at(
     let mut out = vec![num_complex::Complex64::new(0.0, 0.0); speeds.len() * n];
     let mut t = Tracker::new(model)?;
     for (row, &v) in out.chunks_exact_mut(n.max(1)).zip(speeds) {
-        let r = t.advance_to(v)?;
-        write_row(&r, row)?;
+        t.move_to(v)?;
+        // The labels are not needed, only each root's track: the labelled roots are
+        // built only to explain a failure.
+        if !t.write_by_track(row) || row.iter().any(|z| !z.is_finite()) {
+            write_row(&t.current(), row)?;
+        }
     }
     Ok(out)
 }
@@ -786,10 +790,12 @@ pub fn eigenvalues_par(
             let mut out = vec![num_complex::Complex64::new(0.0, 0.0); p.len() * n];
             let mut first = None;
             for (row, &v) in out.chunks_exact_mut(n.max(1)).zip(p) {
-                let r = t.advance_to(v)?;
-                write_row(&r, row)?;
+                t.move_to(v)?;
                 if first.is_none() {
-                    first = Some(r);
+                    first = Some(t.current());
+                }
+                if !t.write_by_track(row) || row.iter().any(|z| !z.is_finite()) {
+                    write_row(&t.current(), row)?;
                 }
             }
             let first = first.ok_or_else(|| Error::Unsupported("an empty chunk".into()))?;

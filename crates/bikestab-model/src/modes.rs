@@ -255,18 +255,28 @@ impl Tracker {
     /// Moves to speed `v` (m/s) in steps no larger than [`MAX_STEP_RATIO`], and returns
     /// the labelled roots there.
     pub fn advance_to(&mut self, v: f64) -> Result<ModalRoots, AnalysisError> {
+        self.move_to(v)?;
+        Ok(self.current())
+    }
+
+    /// [`Tracker::advance_to`] without building the labelled roots: read them with
+    /// [`Tracker::current`] or, by track, [`Tracker::write_by_track`].
+    pub fn move_to(&mut self, v: f64) -> Result<(), AnalysisError> {
         self.model.check_speed(v)?;
         if v == 0.0 {
             // Only the Whipple model is defined at rest: approach it, then take the last
             // small step in one go (the roots are continuous in v there).
-            self.advance_to(1e-3 * ANCHOR_SPEED)?;
-            self.step(0.0)?;
-            return Ok(self.current());
+            self.move_to(1e-3 * ANCHOR_SPEED)?;
+            return self.step(0.0);
         }
         if self.speed == 0.0 {
             self.step(1e-3 * ANCHOR_SPEED)?;
         }
         let ratio = v / self.speed;
+        if ratio > 1.0 / MAX_STEP_RATIO && ratio < MAX_STEP_RATIO {
+            // One step: what the general formula below gives here, without a logarithm.
+            return self.step(v);
+        }
         let steps = (ratio.ln().abs() / MAX_STEP_RATIO.ln()).ceil().max(1.0);
         // Bounded: a finite positive v gives a finite number of steps; cap it regardless.
         let steps = steps.min(1.0e6) as usize;
@@ -279,7 +289,23 @@ impl Tracker {
             };
             self.step(vk)?;
         }
-        Ok(self.current())
+        Ok(())
+    }
+
+    /// The roots at the current speed into `row`, the root of track `k` in `row[k]`:
+    /// `false` (with `row` unspecified) when `row` is not one slot per root.
+    pub fn write_by_track(&self, row: &mut [Complex64]) -> bool {
+        let z = self.roots.as_slice();
+        if row.len() != z.len() {
+            return false;
+        }
+        for (&value, &track) in z.iter().zip(&self.track) {
+            match row.get_mut(track) {
+                Some(slot) => *slot = value,
+                None => return false,
+            }
+        }
+        true
     }
 
     fn step(&mut self, v: f64) -> Result<(), AnalysisError> {
@@ -293,12 +319,19 @@ impl Tracker {
     /// match is kept.
     fn step_refined(&mut self, v: f64, depth: usize) -> Result<(), AnalysisError> {
         let new = *self.follower.advance(v)?;
-        let perm = match_roots(self.roots.as_slice(), new.as_slice());
+        let d2 = distances(self.roots.as_slice(), new.as_slice());
+        let perm = match_roots(self.roots.as_slice(), new.as_slice(), &d2);
         if depth < MAX_STEP_REFINEMENTS
             && self.refined < MAX_REFINED_STEPS
             && self.speed > 0.0
             && v > 0.0
-            && ambiguous(self.roots.as_slice(), new.as_slice(), &perm, &self.lineage)
+            && ambiguous(
+                self.roots.as_slice(),
+                new.as_slice(),
+                &perm,
+                &self.lineage,
+                &d2,
+            )
         {
             self.refined += 2;
             let mid = (self.speed * v).sqrt();
@@ -434,17 +467,31 @@ fn check_anchor(roots: &Roots) -> Result<(), AnalysisError> {
 /// The match `perm` is ambiguous when some old root of one lineage is within twice the
 /// larger of the two steps' motions of the successor of an old root of another lineage
 /// (the successor's conjugate, of the same pair, excluded).
+/// `d2[i][j]` = |new_j − old_i|², for the roots of one step (computed once, used by
+/// [`match_roots`] and [`ambiguous`]).
+fn distances(old: &[Complex64], new: &[Complex64]) -> [[f64; 8]; 8] {
+    let n = old.len().min(new.len()).min(8);
+    let mut d2 = [[0.0f64; 8]; 8];
+    for (i, row) in d2.iter_mut().enumerate().take(n) {
+        for (j, d) in row.iter_mut().enumerate().take(n) {
+            *d = (new[j] - old[i]).norm_sqr();
+        }
+    }
+    d2
+}
+
 fn ambiguous(
     old: &[Complex64],
     new: &[Complex64],
     perm: &[usize; 8],
     lineage: &[Lineage; 8],
+    d2: &[[f64; 8]; 8],
 ) -> bool {
     let n = old.len().min(new.len());
     // Squared motions of each root over the step.
     let mut motion2 = [0.0f64; 8];
     for i in 0..n {
-        motion2[i] = (new[perm[i]] - old[i]).norm_sqr();
+        motion2[i] = d2[i][perm[i]];
     }
     for i in 0..n {
         for k in 0..n {
@@ -456,7 +503,7 @@ fn ambiguous(
                 continue;
             }
             // |other − old_i| < 2 max(motion_i, motion_k), squared.
-            if (other - old[i]).norm_sqr() < 4.0 * motion2[i].max(motion2[k]) {
+            if d2[i][perm[k]] < 4.0 * motion2[i].max(motion2[k]) {
                 return true;
             }
         }
@@ -466,7 +513,7 @@ fn ambiguous(
 
 /// `perm[i]` = index in `new` of the continuation of `old[i]`: nearest neighbours when
 /// they form a permutation, otherwise the assignment of least total distance.
-fn match_roots(old: &[Complex64], new: &[Complex64]) -> [usize; 8] {
+fn match_roots(old: &[Complex64], new: &[Complex64], d2: &[[f64; 8]; 8]) -> [usize; 8] {
     let n = old.len().min(new.len());
     let mut perm = [0usize; 8];
     let mut taken = [false; 8];
@@ -474,11 +521,7 @@ fn match_roots(old: &[Complex64], new: &[Complex64]) -> [usize; 8] {
     for i in 0..n {
         // Squared distances order the same as distances (no square roots).
         let j = (0..n)
-            .min_by(|&a, &b| {
-                (new[a] - old[i])
-                    .norm_sqr()
-                    .total_cmp(&(new[b] - old[i]).norm_sqr())
-            })
+            .min_by(|&a, &b| d2[i][a].total_cmp(&d2[i][b]))
             .unwrap_or(i);
         if taken[j] {
             ok = false;
@@ -531,17 +574,15 @@ fn reconcile(z: &[Complex64], lineage: &mut [Lineage; 8]) {
             i += 1;
         }
     }
-    let capsize: Vec<usize> = (0..n)
-        .filter(|&i| z[i].im == 0.0 && lineage[i] == Lineage::Capsize)
-        .collect();
-    if capsize.len() > 1 {
-        let keep = capsize
-            .iter()
-            .copied()
+    let is_capsize = |i: usize| z[i].im == 0.0 && lineage[i] == Lineage::Capsize;
+    if (0..n).filter(|&i| is_capsize(i)).count() > 1 {
+        // The last of the largest, as `max_by` chooses.
+        let keep = (0..n)
+            .filter(|&i| is_capsize(i))
             .max_by(|&a, &b| z[a].re.total_cmp(&z[b].re))
-            .unwrap_or(capsize[0]);
-        for &i in &capsize {
-            if i != keep {
+            .unwrap_or(0);
+        for i in 0..n {
+            if i != keep && z[i].im == 0.0 && lineage[i] == Lineage::Capsize {
                 lineage[i] = Lineage::Castor;
             }
         }
