@@ -36,7 +36,11 @@ pub fn push_num(out: &mut String, x: f64) {
     }
     if x == 0.0 {
         // The imaginary part of every real root: the commonest number of a sweep.
-        out.push_str(if x.is_sign_negative() { "-0" } else { "0" });
+        // Pushed as characters: a one-byte `push_str` is a call to `memcpy`.
+        if x.is_sign_negative() {
+            out.push('-');
+        }
+        out.push('0');
         return;
     }
     let mut buf = zmij::Buffer::new();

@@ -585,15 +585,10 @@ pub fn csv_row(line: &mut String, x: f64, r: &ModalRoots, id: ModelId, stable: b
     line.push('\n');
 }
 
-/// Appends `line[range]` to `line` (a number's digits: at most 32 bytes).
+/// Appends `line[range]` to `line` (a number's digits, ASCII).
+#[inline]
 fn copy_within(line: &mut String, range: std::ops::Range<usize>) {
-    let mut tmp = [0u8; 32];
-    let bytes = &line.as_bytes()[range];
-    let n = bytes.len().min(32);
-    tmp[..n].copy_from_slice(&bytes[..n]);
-    if let Ok(t) = std::str::from_utf8(&tmp[..n]) {
-        line.push_str(t);
-    }
+    line.extend_from_within(range);
 }
 
 fn sweep_table(sweep: &Sweep, rows: &[(f64, ModalRoots)]) -> String {
