@@ -89,7 +89,7 @@ fn main() {
         best_old = best_old.min(t.elapsed().as_secs_f64());
         std::hint::black_box(s);
         let t = Instant::now();
-        let mut line = String::with_capacity(512);
+        let mut line: Vec<u8> = Vec::with_capacity(512);
         let mut bytes = 0usize;
         for (k, r) in rows.iter().enumerate() {
             line.clear();

@@ -31,21 +31,29 @@ pub fn trim(x: f64) -> String {
 /// Appends the shortest decimal that reads back as `x` (zmij, shortest round trip; `1`, not `1.0`; `1e-7`
 /// written out as `1e-7`). A non-finite number is written as nothing (an empty CSV cell).
 pub fn push_num(out: &mut String, x: f64) {
+    let mut buf = zmij::Buffer::new();
+    out.push_str(digits(&mut buf, x));
+}
+
+/// [`push_num`] into bytes (the CSV rows of a sweep, written straight to their writer).
+#[inline]
+pub fn push_num_bytes(out: &mut Vec<u8>, x: f64) {
+    let mut buf = zmij::Buffer::new();
+    out.extend_from_slice(digits(&mut buf, x).as_bytes());
+}
+
+/// The digits of [`push_num`], formatted in `buf`.
+#[inline]
+fn digits(buf: &mut zmij::Buffer, x: f64) -> &str {
     if !x.is_finite() {
-        return;
+        return "";
     }
     if x == 0.0 {
         // The imaginary part of every real root: the commonest number of a sweep.
-        // Pushed as characters: a one-byte `push_str` is a call to `memcpy`.
-        if x.is_sign_negative() {
-            out.push('-');
-        }
-        out.push('0');
-        return;
+        return if x.is_sign_negative() { "-0" } else { "0" };
     }
-    let mut buf = zmij::Buffer::new();
     let s = buf.format_finite(x);
-    out.push_str(s.strip_suffix(".0").unwrap_or(s));
+    s.strip_suffix(".0").unwrap_or(s)
 }
 
 /// The shortest round-trip decimal of `x`, as a string.

@@ -3,7 +3,7 @@
 
 use crate::error::{Error, Result};
 use crate::export::{unsupported, Format, Output};
-use crate::fmt::{opt, push_num, sig, table};
+use crate::fmt::{opt, push_num, push_num_bytes, sig, table};
 use crate::options::Speed;
 use crate::subject::{Built, Subject};
 use crate::units::SpeedUnit;
@@ -466,22 +466,24 @@ pub fn write_sweep(req: &SweepRequest, format: Format, w: &mut dyn Write) -> Res
     let io = crate::export::io_error;
     match format {
         Format::Csv => {
-            let mut line = String::with_capacity(512);
+            let mut line: Vec<u8> = Vec::with_capacity(512);
             let mut header_done = false;
             sweep.run(|x, r| {
                 line.clear();
                 if !header_done {
-                    line += "speed_m_per_s,speed_";
-                    line += sweep.unit.key();
-                    line += ",model,stable,max_re_per_s";
+                    let mut head = format!(
+                        "speed_m_per_s,speed_{},model,stable,max_re_per_s",
+                        sweep.unit.key()
+                    );
                     for k in 1..=r.roots.len() {
-                        line += &format!(",root{k}_mode,root{k}_re_per_s,root{k}_im_per_s");
+                        head += &format!(",root{k}_mode,root{k}_re_per_s,root{k}_im_per_s");
                     }
-                    line.push('\n');
+                    head.push('\n');
+                    line.extend_from_slice(head.as_bytes());
                     header_done = true;
                 }
                 csv_row(&mut line, x, r, id, sweep.is_stable(r));
-                w.write_all(line.as_bytes()).map_err(io)
+                w.write_all(&line).map_err(io)
             })
         }
         Format::Json => {
@@ -522,16 +524,16 @@ pub fn write_sweep(req: &SweepRequest, format: Format, w: &mut dyn Write) -> Res
 
 /// One CSV row of a sweep: the speed in SI and in the display unit (as generated, no
 /// round trip), then each root by track: mode, re, im.
-pub fn csv_row(line: &mut String, x: f64, r: &ModalRoots, id: ModelId, stable: bool) {
-    push_num(line, r.speed);
-    line.push(',');
-    push_num(line, x);
-    line.push(',');
-    line.push_str(id.name());
-    line.push_str(if stable { ",true," } else { ",false," });
+pub fn csv_row(line: &mut Vec<u8>, x: f64, r: &ModalRoots, id: ModelId, stable: bool) {
+    push_num_bytes(line, r.speed);
+    line.push(b',');
+    push_num_bytes(line, x);
+    line.push(b',');
+    line.extend_from_slice(id.name().as_bytes());
+    line.extend_from_slice(if stable { b",true," } else { b",false," });
     let max_at = line.len();
     let max_re = r.max_real();
-    push_num(line, max_re);
+    push_num_bytes(line, max_re);
     let max_text = max_at..line.len();
     let mut by_track: [Option<&ModalRoot>; 8] = [None; 8];
     for root in &r.roots {
@@ -545,9 +547,9 @@ pub fn csv_row(line: &mut String, x: f64, r: &ModalRoots, id: ModelId, stable: b
     let mut done: [(u64, u64, usize, usize, usize); 8] = [(0, 0, 0, 0, 0); 8];
     let mut n = 0;
     for root in by_track.iter().flatten() {
-        line.push(',');
-        line.push_str(root.mode.key_for(id));
-        line.push(',');
+        line.push(b',');
+        line.extend_from_slice(root.mode.key_for(id).as_bytes());
+        line.push(b',');
         let (re, im) = (root.value.re, root.value.im);
         let start = line.len();
         let twin = done[..n]
@@ -557,12 +559,12 @@ pub fn csv_row(line: &mut String, x: f64, r: &ModalRoots, id: ModelId, stable: b
         match twin {
             Some((_, _, a, b, c)) if im != 0.0 => {
                 copy_within(line, a..b);
-                line.push(',');
+                line.push(b',');
                 // The partner's imaginary part with the other sign.
-                if line.as_bytes()[b + 1] == b'-' {
+                if line[b + 1] == b'-' {
                     copy_within(line, b + 2..c);
                 } else {
-                    line.push('-');
+                    line.push(b'-');
                     copy_within(line, b + 1..c);
                 }
             }
@@ -570,11 +572,11 @@ pub fn csv_row(line: &mut String, x: f64, r: &ModalRoots, id: ModelId, stable: b
                 if re == max_re && !max_text.is_empty() {
                     copy_within(line, max_text.clone());
                 } else {
-                    push_num(line, re);
+                    push_num_bytes(line, re);
                 }
                 let re_end = line.len();
-                line.push(',');
-                push_num(line, im);
+                line.push(b',');
+                push_num_bytes(line, im);
                 if n < 8 {
                     done[n] = (re.to_bits(), im.to_bits(), start, re_end, line.len());
                     n += 1;
@@ -582,12 +584,12 @@ pub fn csv_row(line: &mut String, x: f64, r: &ModalRoots, id: ModelId, stable: b
             }
         }
     }
-    line.push('\n');
+    line.push(b'\n');
 }
 
-/// Appends `line[range]` to `line` (a number's digits, ASCII).
+/// Appends `line[range]` to `line` (a number's digits).
 #[inline]
-fn copy_within(line: &mut String, range: std::ops::Range<usize>) {
+fn copy_within(line: &mut Vec<u8>, range: std::ops::Range<usize>) {
     line.extend_from_within(range);
 }
 

@@ -360,8 +360,9 @@ fn every_csv_number_of_a_sweep_reads_back_to_its_root() {
         let (_, built) = Subject::load_built(bike, Some(model)).unwrap();
         let speeds: Vec<f64> = (1..200).map(|k| 0.1 * k as f64).collect();
         for r in sweep(&built.model, &speeds).unwrap() {
-            let mut line = String::new();
-            bikestab_analysis::roots::csv_row(&mut line, r.speed, &r, model, r.is_stable());
+            let mut bytes = Vec::new();
+            bikestab_analysis::roots::csv_row(&mut bytes, r.speed, &r, model, r.is_stable());
+            let line = String::from_utf8(bytes).unwrap();
             let f: Vec<&str> = line.trim_end().split(',').collect();
             assert_eq!(f[0].parse::<f64>().unwrap(), r.speed);
             assert_eq!(f[4].parse::<f64>().unwrap(), r.max_real());

@@ -398,7 +398,7 @@ fn unknown(origin: &str, key: &str) -> InputError {
         origin: origin.to_string(),
         key: crate::hints::shorten(key),
         suggestion,
-        known: known.join(", "),
+        known: format!("name, notes, {}", known.join(", ")),
     }
 }
 

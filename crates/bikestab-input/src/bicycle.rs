@@ -242,7 +242,7 @@ pub enum InputError {
         message: String,
     },
     /// A key the schema does not have.
-    #[error("{origin}: unknown key `{key}`{suggestion}. Known keys: name, notes, {known}")]
+    #[error("{origin}: unknown key `{key}`{suggestion}. Known keys: {known}")]
     UnknownKey {
         /// Where.
         origin: String,
@@ -329,7 +329,7 @@ pub enum InputError {
     Several {
         /// Where.
         origin: String,
-        /// The problems: unknown keys first, then the schema's keys in order (at most
+        /// The problems: unknown keys first, then invalid values and missing keys (at most
         /// [`crate::problems::MAX_LISTED`]).
         problems: Vec<InputError>,
         /// How many more there are, not listed.
@@ -421,7 +421,11 @@ pub fn parse_bicycle(text: &str, origin: &str) -> Result<LoadedBicycle, InputErr
             origin: origin.to_string(),
             key: crate::hints::shorten(key),
             suggestion,
-            known: format!("{}, {}", known.join(", "), crate::plausibility::KEY),
+            known: format!(
+                "name, notes, {}, {}",
+                known.join(", "),
+                crate::plausibility::KEY
+            ),
         });
     }
     let text_of = |key: &str| -> Result<Option<String>, InputError> {
@@ -458,7 +462,8 @@ pub fn parse_bicycle(text: &str, origin: &str) -> Result<LoadedBicycle, InputErr
 
     // Raw text of each parameter, keyed by the key actually written.
     let mut raw: Vec<(&'static str, String)> = Vec::new();
-    let mut get = |spec: &KeySpec| -> Result<Option<(f64, &'static str)>, InputError> {
+    let mut missing: Vec<&'static KeySpec> = Vec::new();
+    let mut get = |spec: &'static KeySpec| -> Result<Option<(f64, &'static str)>, InputError> {
         let a = text_of(spec.key)?;
         let b = match spec.alias {
             Some(alias) => text_of(alias)?,
@@ -476,15 +481,8 @@ pub fn parse_bicycle(text: &str, origin: &str) -> Result<LoadedBicycle, InputErr
             (None, Some(t)) => (spec.alias.unwrap_or(spec.key), t),
             (None, None) => match spec.presence {
                 Presence::Required => {
-                    return Err(InputError::MissingKey {
-                        origin: origin.to_string(),
-                        key: match spec.alias {
-                            Some(a) => format!("{}` (or `{a}", spec.key),
-                            None => spec.key.to_string(),
-                        },
-                        meaning: spec.meaning,
-                        expected: kind_of(spec.key).describe(),
-                    })
+                    missing.push(spec);
+                    return Ok(None);
                 }
                 Presence::Default(d) => (spec.key, d.to_string()),
                 Presence::Optional => return Ok(None),
@@ -501,6 +499,33 @@ pub fn parse_bicycle(text: &str, origin: &str) -> Result<LoadedBicycle, InputErr
     let mut values = Vec::with_capacity(KEYS.len());
     for spec in KEYS {
         values.push(problems.take(get(spec)).flatten());
+    }
+    let key_of = |spec: &KeySpec| match spec.alias {
+        Some(a) => format!("{}` (or `{a}", spec.key),
+        None => spec.key.to_string(),
+    };
+    if missing.len() <= 3 {
+        // Each with what it means and what a value looks like.
+        for spec in &missing {
+            problems.push(InputError::MissingKey {
+                origin: origin.to_string(),
+                key: key_of(spec),
+                meaning: spec.meaning,
+                expected: kind_of(spec.key).describe(),
+            });
+        }
+    } else {
+        // Many: one line naming them all.
+        problems.push(InputError::MissingKey {
+            origin: origin.to_string(),
+            key: missing
+                .iter()
+                .map(|s| key_of(s))
+                .collect::<Vec<_>>()
+                .join("`, `"),
+            meaning: "Calspan parameters",
+            expected: "each a string with its unit; `bikestab show baseline --format toml` prints a complete file",
+        });
     }
     // Nothing is computed from the values unless every key was read.
     problems.finish()?;

@@ -170,6 +170,26 @@ fn path(prefix: &str, key: &str) -> String {
 }
 
 impl Reader<'_> {
+    /// Every unknown key of `table` recorded in `problems`.
+    fn check_keys_all(
+        &self,
+        table: &toml::Table,
+        prefix: &str,
+        allowed: &[&str],
+        problems: &mut crate::problems::Problems,
+    ) {
+        for key in table.keys() {
+            if !allowed.contains(&key.as_str()) {
+                problems.push(InputError::UnknownKey {
+                    origin: self.origin.to_string(),
+                    key: shorten(&path(prefix, key)),
+                    suggestion: hints::suggest(key, Parameterisation::Geometry, allowed),
+                    known: allowed.join(", "),
+                });
+            }
+        }
+    }
+
     fn check_keys(
         &self,
         table: &toml::Table,
@@ -663,9 +683,136 @@ pub fn wheel_radius_from_size(size: &str) -> Result<f64, String> {
     Ok((bsd / 2.0 + width_mm) / 1000.0)
 }
 
+/// The kind of quantity a key of the geometry form holds (by the key's own name, the same
+/// in every section), or `None` for the keys that hold text.
+fn quantity_kind(key: &str) -> Option<Kind> {
+    match key {
+        "name"
+        | "notes"
+        | "parameterization"
+        | "size"
+        | "posture"
+        | "part_of"
+        | crate::plausibility::KEY => None,
+        "mass" => Some(Kind::Mass),
+        "head_angle" | "steer_axis_tilt" | "trunk_angle" => Some(Kind::Angle),
+        "gravity" => Some(Kind::Acceleration),
+        "xx" | "yy" | "zz" | "xz" | "spin_inertia" | "diametral_inertia" => Some(Kind::Inertia),
+        "front_cornering_stiffness" | "rear_cornering_stiffness" => Some(Kind::CorneringStiffness),
+        _ => Some(Kind::Length),
+    }
+}
+
+fn missing_steer_axis(origin: &str) -> InputError {
+    InputError::MissingKey {
+        origin: origin.to_string(),
+        key: "head_angle` (or `steer_axis_tilt".into(),
+        meaning: "the steer axis: head angle from the horizontal, or tilt from the vertical",
+        expected: Kind::Angle.describe(),
+    }
+}
+
+/// Every unknown key, every value that is not a quantity of its key's kind (in every
+/// section) and every missing top-level length or angle, recorded in `problems` (the
+/// reading itself stops at its first problem).
+fn lint(r: &Reader<'_>, root: &toml::Table, problems: &mut crate::problems::Problems) {
+    let lint_table = |t: &toml::Table,
+                      prefix: &str,
+                      allowed: &[&str],
+                      problems: &mut crate::problems::Problems| {
+        r.check_keys_all(t, prefix, allowed, problems);
+        for (key, value) in t {
+            if !allowed.contains(&key.as_str()) {
+                continue;
+            }
+            match value {
+                toml::Value::Table(inner) if key == "inertia" => {
+                    let p = path(prefix, key);
+                    r.check_keys_all(inner, &p, INERTIA_KEYS, problems);
+                    for k in INERTIA_KEYS {
+                        problems.take(r.q(inner, &p, k, Kind::Inertia));
+                    }
+                }
+                toml::Value::Table(_) | toml::Value::Array(_) => {}
+                _ => {
+                    if let Some(kind) = quantity_kind(key) {
+                        problems.take(r.q(t, prefix, key, kind));
+                    } else {
+                        problems.take(r.text(t, prefix, key));
+                    }
+                }
+            }
+        }
+    };
+    let top: Vec<&str> = TOP_KEYS.iter().map(|(k, _)| *k).collect();
+    lint_table(root, "", &top, problems);
+    for (key, meaning) in TOP_KEYS {
+        if matches!(*key, "wheelbase" | "fork_offset") && !root.contains_key(*key) {
+            problems.push(InputError::MissingKey {
+                origin: r.origin.to_string(),
+                key: key.to_string(),
+                meaning,
+                expected: Kind::Length.describe(),
+            });
+        }
+    }
+    if !root.contains_key("head_angle") && !root.contains_key("steer_axis_tilt") {
+        problems.push(missing_steer_axis(r.origin));
+    }
+    for (key, allowed) in [
+        ("rear_wheel", WHEEL_KEYS),
+        ("front_wheel", WHEEL_KEYS),
+        ("rear_frame", BODY_KEYS),
+        ("front_assembly", BODY_KEYS),
+        ("rider", RIDER_KEYS),
+        ("tyres", TYRE_KEYS),
+    ] {
+        if let Some(toml::Value::Table(t)) = root.get(key) {
+            lint_table(t, key, allowed, problems);
+        }
+    }
+    if let Some(toml::Value::Array(bodies)) = root.get("body") {
+        for (i, b) in bodies.iter().take(MAX_BODIES).enumerate() {
+            if let toml::Value::Table(t) = b {
+                lint_table(t, &format!("body[{i}]"), EXTRA_BODY_KEYS, problems);
+            }
+        }
+    }
+}
+
 /// Parses a bikestab TOML file in the geometry parameterisation.
+///
+/// Every unknown key and every invalid value of the file is reported in one run
+/// ([`InputError::Several`]), with the first missing key the reading finds.
 pub fn parse_geometry_toml(text: &str, origin: &str) -> Result<LoadedBenchmark, InputError> {
     let root = parse_toml(text, origin)?;
+    let mut problems = crate::problems::Problems::new(origin);
+    lint(
+        &Reader {
+            origin,
+            remarks: Vec::new(),
+        },
+        &root,
+        &mut problems,
+    );
+    let read = read_geometry(root, text, origin);
+    if problems.is_empty() {
+        return read;
+    }
+    if let Err(e) = read {
+        // The reading stops at its first problem: most often one already listed.
+        if !problems.mentions(&e.to_string()) {
+            problems.push(e);
+        }
+    }
+    Err(problems.into_error())
+}
+
+fn read_geometry(
+    root: toml::Table,
+    text: &str,
+    origin: &str,
+) -> Result<LoadedBenchmark, InputError> {
     let mut r = Reader {
         origin,
         remarks: Vec::new(),
@@ -725,15 +872,7 @@ pub fn parse_geometry_toml(text: &str, origin: &str) -> Result<LoadedBenchmark, 
             check_tilt(origin, "steer_axis_tilt", t)?;
             t
         }
-        (None, None) => {
-            return Err(InputError::MissingKey {
-                origin: origin.to_string(),
-                key: "head_angle` (or `steer_axis_tilt".into(),
-                meaning:
-                    "the steer axis: head angle from the horizontal, or tilt from the vertical",
-                expected: Kind::Angle.describe(),
-            })
-        }
+        (None, None) => return Err(missing_steer_axis(origin)),
     };
     let fork_offset = r.req(
         &root,

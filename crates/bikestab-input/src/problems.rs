@@ -48,26 +48,40 @@ impl Problems {
         self.list.is_empty()
     }
 
+    /// `true` when a recorded problem reads `text`.
+    pub(crate) fn mentions(&self, text: &str) -> bool {
+        self.list.iter().any(|e| e.to_string() == text)
+    }
+
     /// Nothing wrong; the one problem; or all of them.
-    pub(crate) fn finish(mut self) -> Result<(), InputError> {
-        match self.list.len() {
-            0 => Ok(()),
-            1 if self.more == 0 => Err(self.list.remove(0)),
-            _ => Err(InputError::Several {
+    pub(crate) fn finish(self) -> Result<(), InputError> {
+        if self.is_empty() {
+            Ok(())
+        } else {
+            Err(self.into_error())
+        }
+    }
+
+    /// The one problem, or all of them (for a list that is not empty).
+    pub(crate) fn into_error(mut self) -> InputError {
+        if self.list.len() == 1 && self.more == 0 {
+            self.list.remove(0)
+        } else {
+            InputError::Several {
                 origin: self.origin,
                 problems: self.list,
                 more: self.more,
-            }),
+            }
         }
     }
 }
 
 /// The problems as lines, each without the file's name (said once, above them); the known
-/// keys, which every unknown key's message lists, once at the end.
+/// keys of a section, which every unknown key's message lists, only the first time.
 pub(crate) fn listing(origin: &str, problems: &[InputError], more: usize) -> String {
     let prefix = format!("{origin}: ");
     let mut s = String::new();
-    let mut known_keys: Option<&str> = None;
+    let mut lists_said: Vec<&str> = Vec::new();
     for e in problems {
         s.push_str("\n  - ");
         if let InputError::UnknownKey {
@@ -78,7 +92,10 @@ pub(crate) fn listing(origin: &str, problems: &[InputError], more: usize) -> Str
         } = e
         {
             s.push_str(&format!("unknown key `{key}`{suggestion}"));
-            known_keys.get_or_insert(known);
+            if !lists_said.contains(&known.as_str()) {
+                s.push_str(&format!(". Known keys: {known}"));
+                lists_said.push(known);
+            }
             continue;
         }
         let text = e.to_string();
@@ -86,9 +103,6 @@ pub(crate) fn listing(origin: &str, problems: &[InputError], more: usize) -> Str
     }
     if more > 0 {
         s.push_str(&format!("\n  - … and {more} more"));
-    }
-    if let Some(k) = known_keys {
-        s.push_str(&format!("\n  Known keys: name, notes, {k}"));
     }
     s
 }

@@ -300,7 +300,8 @@ fn missing_files_and_presets_are_named() {
 fn every_problem_of_a_file_is_reported_in_one_run() {
     // An unknown key, a value without a unit, a value that is not a number, and two
     // missing keys: all five in one error, in that order (unknown keys first, then the
-    // schema's keys in order), the file named once.
+    // invalid values and the missing keys, each in the schema's order), the file named
+    // once.
     let text = presets::find("baseline").unwrap().text;
     let mut bad = String::new();
     for line in text.lines() {
@@ -333,9 +334,9 @@ fn every_problem_of_a_file_is_reported_in_one_run() {
         [
             "unknown steer_dampin",
             "invalid wheelbase",
+            "invalid yaw_inertia",
             "missing trail",
             "missing cg_height",
-            "invalid yaw_inertia"
         ]
     );
     let text = e.to_string();
@@ -347,6 +348,16 @@ fn every_problem_of_a_file_is_reported_in_one_run() {
         text.matches("bad.toml").count(),
         1,
         "the file named once: {text}"
+    );
+    // Many missing keys are named on one line.
+    let e = parse_bicycle("name = \"x\"\n", "bad.toml").unwrap_err();
+    let t = e.to_string();
+    assert!(matches!(e, InputError::MissingKey { .. }), "{t}");
+    assert!(
+        t.starts_with(
+            "bad.toml: missing key `wheelbase`, `steer_axis_tilt` (or `head_angle`, `trail`"
+        ),
+        "{t}"
     );
     // One problem alone is reported as itself, not as a list of one.
     let e = parse_bicycle(&with("trail", "\"3\""), "bad.toml").unwrap_err();
@@ -368,7 +379,11 @@ fn the_list_of_problems_is_bounded() {
     assert_eq!(problems.len(), bikestab_input::problems::MAX_LISTED);
     assert_eq!(problems.len() + more, 500);
     assert!(e.to_string().starts_with("bad.toml: 500 problems:"));
-    assert!(e
-        .to_string()
-        .contains("\n  - … and 480 more\n  Known keys: name, notes, "));
+    let text = e.to_string();
+    assert!(text.ends_with("\n  - … and 480 more"), "{text}");
+    assert_eq!(
+        text.matches("Known keys: name, notes, ").count(),
+        1,
+        "{text}"
+    );
 }

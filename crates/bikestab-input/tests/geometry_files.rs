@@ -382,3 +382,46 @@ fn the_calspan_parameters_come_from_the_benchmark_conversion() {
     // The trail shown is the Calspan model's t.
     assert!(rel(g.geometry.unwrap().trail.mechanical, a.trail) <= 1e-15);
 }
+
+#[test]
+fn every_unknown_or_invalid_key_of_a_geometry_file_in_one_run() {
+    // In three sections: a misspelt top-level key (so its parameter is missing too), a
+    // bare number, a mass that is not a number, and an unknown rider key.
+    let text = bikestab_input::templates::template(bikestab_input::templates::Template::Road);
+    let mut bad = String::new();
+    let mut section = String::new();
+    for line in text.lines() {
+        if line.starts_with('[') {
+            section = line.split(']').next().unwrap_or("").to_string();
+        }
+        let key = line.split(" =").next().unwrap_or("").trim();
+        let line = match (section.as_str(), key) {
+            ("", "wheelbase") => "wheelbase = \"1000\"".to_string(),
+            ("", "fork_offset") => line.replace("fork_offset", "fork_ofset"),
+            ("[rear_frame", "mass") => "mass = \"lots\"".to_string(),
+            _ => line.to_string(),
+        };
+        bad += &line;
+        bad += "\n";
+        if section == "[rider" && line.starts_with("[rider]") {
+            bad += "weight = \"80 kg\"\n";
+        }
+    }
+    let e = bikestab_input::parse_geometry_toml(&bad, "bad.toml").unwrap_err();
+    let t = e.to_string();
+    let InputError::Several { problems, .. } = &e else {
+        panic!("one error for every problem: {t}");
+    };
+    assert_eq!(problems.len(), 5, "{t}");
+    for part in [
+        "unknown key `fork_ofset` (did you mean `fork_offset`?)",
+        "`wheelbase`: \"1000\" has no unit",
+        "missing key `fork_offset`",
+        "`rear_frame.mass`: \"lots\"",
+        "unknown key `rider.weight`",
+    ] {
+        assert!(t.contains(part), "{part}: {t}");
+    }
+    // Each section's known keys once: the top level's and the rider's.
+    assert_eq!(t.matches("Known keys: ").count(), 2, "{t}");
+}
