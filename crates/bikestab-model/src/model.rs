@@ -293,28 +293,34 @@ impl RootFollower {
     /// [`RootFollower::next`] without copying the roots out: a reference to them, kept
     /// until the next call.
     pub fn advance(&mut self, v: f64) -> Result<&crate::roots::Roots, AnalysisError> {
-        // The common case, with no error plumbing and no copies: a warm start that
-        // Newton's method accepts, solved into the slot of the oldest set (the guess is
-        // made first). The roots keep the structure of their guess (reals stay real,
-        // pairs stay pairs, in place), which is the newest set's.
-        if self.len > 0 && self.model.check_speed(v).is_ok() {
-            let newest = self.ring[self.head].2;
-            let p = self.model.characteristic(v)?;
-            let guess = self.guess(v);
-            let slot = (self.head + 1) % 3;
-            if crate::roots::solve_warm_into(&p, &guess, &mut self.ring[slot].1) {
-                self.ring[slot].0 = v;
-                self.ring[slot].2 = newest;
-                self.head = slot;
-                self.len = (self.len + 1).min(3);
-                return Ok(&self.ring[slot].1);
-            }
+        if self.len == 0 {
+            let roots = self.model.roots(v)?;
+            self.push(v, roots);
+            return Ok(&self.ring[self.head].1);
         }
-        self.next_general(v)?;
+        let p = self.model.characteristic(v)?;
+        let guess = self.guess(v);
+        // The common case: a warm start that Newton's method accepts, solved into the slot
+        // of the oldest set (the guess is made first), with no copy. The roots keep the
+        // structure of their guess (reals stay real, pairs stay pairs, in place), which is
+        // the newest set's.
+        let slot = (self.head + 1) % 3;
+        if crate::roots::solve_warm_into(&p, &guess, &mut self.ring[slot].1) {
+            let newest = self.ring[self.head].2;
+            self.ring[slot].0 = v;
+            self.ring[slot].2 = newest;
+            self.head = slot;
+            self.len = (self.len + 1).min(3);
+            return Ok(&self.ring[slot].1);
+        }
+        let roots = crate::roots::solve_general(&p, Some(&guess))
+            .map_err(|source| AnalysisError::Roots { speed: v, source })?;
+        self.push(v, roots);
         Ok(&self.ring[self.head].1)
     }
 
-    /// The extrapolated starting guess at `v` (at least one set known).
+    /// The extrapolated starting guess at `v` (at least one set known): oldest first, as
+    /// `extrapolate` expects.
     #[inline]
     fn guess(&self, v: f64) -> crate::roots::Roots {
         let at = |k: usize| &self.ring[(self.head + 3 - k) % 3];
@@ -323,17 +329,6 @@ impl RootFollower {
             2 => crate::roots::extrapolate(&[at(1), at(0)], v),
             _ => crate::roots::extrapolate(&[at(2), at(1), at(0)], v),
         }
-    }
-
-    fn next_general(&mut self, v: f64) -> Result<crate::roots::Roots, AnalysisError> {
-        let roots = if self.len == 0 {
-            self.model.roots(v)?
-        } else {
-            let guess = self.guess(v);
-            self.model.roots_near(v, &guess)?
-        };
-        self.push(v, roots);
-        Ok(roots)
     }
 }
 

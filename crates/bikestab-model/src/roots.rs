@@ -326,6 +326,12 @@ fn solve_impl(p: &Poly, previous: Option<&Roots>) -> Result<Roots, RootError> {
             return Ok(r);
         }
     }
+    solve_general(p, previous)
+}
+
+/// [`solve_impl`] past its fast warm path (for a caller that has just tried it: the
+/// general warm path, then Aberth).
+pub(crate) fn solve_general(p: &Poly, previous: Option<&Roots>) -> Result<Roots, RootError> {
     let (degree, zeros) = validate(p)?;
     let mut out = Roots::new();
     for _ in 0..zeros {
@@ -576,105 +582,12 @@ fn distinct_and_complete(q: &[f64], z: &[Complex64]) -> bool {
     (sr - expected).abs() <= 1e-9 * abs_sum.max(expected.abs()) && si.abs() <= 1e-9 * abs_sum
 }
 
-/// The first iteration of [`newton_core`] for every root at once, and nothing more: `true`
-/// (with `z` set) only when each root is accepted by that first iteration, which is the
-/// common case of a dense sweep (the extrapolated guess is within ~1e-8 of the root, so
-/// one Newton step reaches machine precision). The result is then bit for bit the one
-/// [`newton_core`] returns: the same arithmetic in the same order, the same tests. The
-/// roots are done one after the other with no data-dependent exit, so the processor
-/// overlaps their Horner recurrences; when any root needs a second step this returns
-/// `false` and the caller runs [`newton_core`] from the same guess.
-#[inline(always)]
-fn newton_first_step<const D: usize>(q: &[f64], guess: &[Complex64], z: &mut [Complex64]) -> bool {
-    const TOL: f64 = 16.0 * f64::EPSILON;
-    const FINAL_STEP: f64 = 1e-8;
-    if guess.len() != D || z.len() != D || q.len() != D + 1 {
-        return false;
-    }
-    let mut qa = [0.0; 9];
-    qa[..=D].copy_from_slice(&q[..=D]);
-    let bound = |r: f64| {
-        let mut b = qa[D].abs();
-        for k in (0..D).rev() {
-            b = b * r + qa[k].abs();
-        }
-        b
-    };
-    let mut ok = true;
-    let mut i = 0;
-    while i < D {
-        let g = guess[i];
-        if g.im == 0.0 {
-            let x0 = g.re;
-            let b = bound(x0.abs());
-            let (mut p, mut d) = (qa[D], 0.0);
-            for k in (0..D).rev() {
-                d = d * x0 + p;
-                p = p * x0 + qa[k];
-            }
-            let x = if p.abs() <= TOL * b {
-                x0
-            } else {
-                let dx = p / d;
-                let x = x0 - dx;
-                ok &= p.abs() <= BACKWARD_ERROR_TOLERANCE * b
-                    && dx.abs() <= FINAL_STEP * x.abs()
-                    && d != 0.0;
-                x
-            };
-            ok &= x.is_finite() && (x - x0).abs() <= 1e-3 * x0.abs();
-            z[i] = Complex64::new(x, 0.0);
-            i += 1;
-        } else {
-            if i + 1 >= D || guess[i + 1] != g.conj() {
-                return false;
-            }
-            let w0 = Complex64::new(g.re, g.im.abs());
-            let b = bound(w0.norm_sqr().sqrt());
-            let (wr0, wi0) = (w0.re, w0.im);
-            let (mut pr, mut pi, mut dr, mut di) = (qa[D], 0.0, 0.0, 0.0);
-            for k in (0..D).rev() {
-                let ndr = dr * wr0 - di * wi0 + pr;
-                let ndi = dr * wi0 + di * wr0 + pi;
-                let npr = pr * wr0 - pi * wi0 + qa[k];
-                let npi = pr * wi0 + pi * wr0;
-                dr = ndr;
-                di = ndi;
-                pr = npr;
-                pi = npi;
-            }
-            let v2 = pr * pr + pi * pi;
-            let d2 = dr * dr + di * di;
-            let (wr, wi) = if v2 <= (TOL * b) * (TOL * b) {
-                (wr0, wi0)
-            } else {
-                let sr = (pr * dr + pi * di) / d2;
-                let si = (pi * dr - pr * di) / d2;
-                let (wr, wi) = (wr0 - sr, wi0 - si);
-                let tol = BACKWARD_ERROR_TOLERANCE * b;
-                let (step2, size2) = (sr * sr + si * si, wr * wr + wi * wi);
-                ok &= v2 <= tol * tol && step2 <= FINAL_STEP * FINAL_STEP * size2 && d2 != 0.0;
-                (wr, wi)
-            };
-            let w = Complex64::new(wr, wi.abs());
-            ok &= w.is_finite()
-                && w.im * w.im > 1e-12 * w.norm_sqr()
-                && (w - w0).norm_sqr() <= 1e-6 * w0.norm_sqr();
-            z[i] = w;
-            z[i + 1] = w.conj();
-            i += 2;
-        }
-    }
-    ok && distinct_and_complete(&qa[..=D], z)
-}
-
 /// Newton polishing of every previous root (see [`newton_core`]), with the degree made a
-/// compile-time constant for the Whipple (4) and Calspan (6) polynomials, trying first
-/// [`newton_first_step`] (the same result when it succeeds, with less work).
+/// compile-time constant for the Whipple (4) and Calspan (6) polynomials.
 fn newton_polish(q: &[f64], guess: &[Complex64], z: &mut [Complex64]) -> bool {
     match q.len().wrapping_sub(1) {
-        4 => newton_first_step::<4>(q, guess, z) || newton_core(q, 4, guess, z),
-        6 => newton_first_step::<6>(q, guess, z) || newton_core(q, 6, guess, z),
+        4 => newton_core(q, 4, guess, z),
+        6 => newton_core(q, 6, guess, z),
         d => newton_core(q, d, guess, z),
     }
 }
