@@ -715,13 +715,19 @@ pub fn eigenvalues_at(
     let mut t = Tracker::new(model)?;
     for (row, &v) in out.chunks_exact_mut(n.max(1)).zip(speeds) {
         t.move_to(v)?;
-        // The labels are not needed, only each root's track: the labelled roots are
-        // built only to explain a failure.
-        if !t.write_by_track(row) || row.iter().any(|z| !z.is_finite()) {
-            write_row(&t.current(), row)?;
-        }
+        write_tracked(&t, row)?;
     }
     Ok(out)
+}
+
+/// The tracker's roots into `row` by track, checked finite. The labels are not needed,
+/// only each root's track: the labelled roots are built only to explain a failure.
+fn write_tracked(t: &Tracker, row: &mut [num_complex::Complex64]) -> Result<()> {
+    if t.write_by_track(row) && row.iter().all(|z| z.is_finite()) {
+        Ok(())
+    } else {
+        write_row(&t.current(), row)
+    }
 }
 
 /// The roots of `r` into `row`, the root of track `k` to column `k`; checked finite.
@@ -791,9 +797,7 @@ pub fn eigenvalues_par(
                 if first.is_none() {
                     first = Some(t.current());
                 }
-                if !t.write_by_track(row) || row.iter().any(|z| !z.is_finite()) {
-                    write_row(&t.current(), row)?;
-                }
+                write_tracked(&t, row)?;
             }
             let first = first.ok_or_else(|| Error::Unsupported("an empty chunk".into()))?;
             Ok((out, first, t))

@@ -464,9 +464,6 @@ fn check_anchor(roots: &Roots) -> Result<(), AnalysisError> {
     Ok(())
 }
 
-/// The match `perm` is ambiguous when some old root of one lineage is within twice the
-/// larger of the two steps' motions of the successor of an old root of another lineage
-/// (the successor's conjugate, of the same pair, excluded).
 /// `d2[i][j]` = |new_j − old_i|², for the roots of one step (computed once, used by
 /// [`match_roots`] and [`ambiguous`]).
 fn distances(old: &[Complex64], new: &[Complex64]) -> [[f64; 8]; 8] {
@@ -480,6 +477,9 @@ fn distances(old: &[Complex64], new: &[Complex64]) -> [[f64; 8]; 8] {
     d2
 }
 
+/// The match `perm` is ambiguous when some old root of one lineage is within twice the
+/// larger of the two steps' motions of the successor of an old root of another lineage
+/// (the successor's conjugate, of the same pair, excluded).
 fn ambiguous(
     old: &[Complex64],
     new: &[Complex64],
@@ -574,15 +574,24 @@ fn reconcile(z: &[Complex64], lineage: &mut [Lineage; 8]) {
             i += 1;
         }
     }
-    let is_capsize = |i: usize| z[i].im == 0.0 && lineage[i] == Lineage::Capsize;
-    if (0..n).filter(|&i| is_capsize(i)).count() > 1 {
-        // The last of the largest, as `max_by` chooses.
-        let keep = (0..n)
-            .filter(|&i| is_capsize(i))
+    // The real capsize roots, in a fixed array (no allocation per step).
+    let mut capsize = [0usize; 8];
+    let mut m = 0;
+    for i in 0..n.min(8) {
+        if z[i].im == 0.0 && lineage[i] == Lineage::Capsize {
+            capsize[m] = i;
+            m += 1;
+        }
+    }
+    let capsize = &capsize[..m];
+    if capsize.len() > 1 {
+        let keep = capsize
+            .iter()
+            .copied()
             .max_by(|&a, &b| z[a].re.total_cmp(&z[b].re))
-            .unwrap_or(0);
-        for i in 0..n {
-            if i != keep && z[i].im == 0.0 && lineage[i] == Lineage::Capsize {
+            .unwrap_or(capsize[0]);
+        for &i in capsize {
+            if i != keep {
                 lineage[i] = Lineage::Castor;
             }
         }
