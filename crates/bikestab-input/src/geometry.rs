@@ -170,6 +170,24 @@ fn path(prefix: &str, key: &str) -> String {
 }
 
 impl Reader<'_> {
+    /// The unknown keys of `table`, each as its error.
+    fn unknown_keys<'t>(
+        &'t self,
+        table: &'t toml::Table,
+        prefix: &'t str,
+        allowed: &'t [&'t str],
+    ) -> impl Iterator<Item = InputError> + 't {
+        table
+            .keys()
+            .filter(|key| !allowed.contains(&key.as_str()))
+            .map(move |key| InputError::UnknownKey {
+                origin: self.origin.to_string(),
+                key: shorten(&path(prefix, key)),
+                suggestion: hints::suggest(key, Parameterisation::Geometry, allowed),
+                known: allowed.join(", "),
+            })
+    }
+
     /// Every unknown key of `table` recorded in `problems`.
     fn check_keys_all(
         &self,
@@ -178,35 +196,22 @@ impl Reader<'_> {
         allowed: &[&str],
         problems: &mut crate::problems::Problems,
     ) {
-        for key in table.keys() {
-            if !allowed.contains(&key.as_str()) {
-                problems.push(InputError::UnknownKey {
-                    origin: self.origin.to_string(),
-                    key: shorten(&path(prefix, key)),
-                    suggestion: hints::suggest(key, Parameterisation::Geometry, allowed),
-                    known: allowed.join(", "),
-                });
-            }
+        for e in self.unknown_keys(table, prefix, allowed) {
+            problems.push(e);
         }
     }
 
+    /// The first unknown key of `table`, as an error.
     fn check_keys(
         &self,
         table: &toml::Table,
         prefix: &str,
         allowed: &[&str],
     ) -> Result<(), InputError> {
-        for key in table.keys() {
-            if !allowed.contains(&key.as_str()) {
-                return Err(InputError::UnknownKey {
-                    origin: self.origin.to_string(),
-                    key: shorten(&path(prefix, key)),
-                    suggestion: hints::suggest(key, Parameterisation::Geometry, allowed),
-                    known: allowed.join(", "),
-                });
-            }
+        match self.unknown_keys(table, prefix, allowed).next() {
+            Some(e) => Err(e),
+            None => Ok(()),
         }
-        Ok(())
     }
 
     fn text(
