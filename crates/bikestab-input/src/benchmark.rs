@@ -759,43 +759,55 @@ pub fn parse_bicycleparameters_yaml(
         .ok_or_else(|| bad("no `values:` mapping".into()))?;
     let mut values = [None; 26];
     let mut remarks = Vec::new();
+    // Every bad entry is recorded and the reading goes on (one run reports them all).
+    let mut problems = crate::problems::Problems::new(origin);
+    let mut written = [false; 26];
     for (k, v) in values_map {
-        let key = k.as_str().ok_or_else(|| {
-            bad(format!(
-                "a key of `values` is not a name: {}",
-                crate::hints::shorten(&format!("{k:?}"))
-            ))
-        })?;
-        let extra = bicycleparameters_extra_key(key);
-        if extra == Some(IgnoredWhy::Speed) {
-            continue; // a speed, not a design parameter
-        }
-        let i = match extra {
-            Some(_) => None,
-            None => Some(key_index(key).ok_or_else(|| unknown(origin, key))?),
+        let mut one = || -> Result<(), InputError> {
+            let key = k.as_str().ok_or_else(|| {
+                bad(format!(
+                    "a key of `values` is not a name: {}",
+                    crate::hints::shorten(&format!("{k:?}"))
+                ))
+            })?;
+            let extra = bicycleparameters_extra_key(key);
+            if extra == Some(IgnoredWhy::Speed) {
+                return Ok(()); // a speed, not a design parameter
+            }
+            let i = match extra {
+                Some(_) => None,
+                None => Some(key_index(key).ok_or_else(|| unknown(origin, key))?),
+            };
+            if let Some(i) = i {
+                written[i] = true;
+            }
+            let x = match v {
+                Yaml::Real(s) => s.parse::<f64>().ok(),
+                Yaml::Integer(n) => Some(*n as f64),
+                _ => None,
+            }
+            .filter(|x| x.is_finite())
+            .ok_or_else(|| {
+                bad(format!(
+                    "`{key}`: {} is not a finite number (SI units)",
+                    crate::hints::shorten(&format!("{v:?}"))
+                ))
+            })?;
+            match (i, extra) {
+                (Some(i), _) => values[i] = Some(x),
+                (None, Some(why)) => remarks.push(Remark::Ignored {
+                    key: key.to_string(),
+                    value: x,
+                    why,
+                }),
+                (None, None) => {}
+            }
+            Ok(())
         };
-        let x = match v {
-            Yaml::Real(s) => s.parse::<f64>().ok(),
-            Yaml::Integer(n) => Some(*n as f64),
-            _ => None,
-        }
-        .filter(|x| x.is_finite())
-        .ok_or_else(|| {
-            bad(format!(
-                "`{key}`: {} is not a finite number (SI units)",
-                crate::hints::shorten(&format!("{v:?}"))
-            ))
-        })?;
-        match (i, extra) {
-            (Some(i), _) => values[i] = Some(x),
-            (None, Some(why)) => remarks.push(Remark::Ignored {
-                key: key.to_string(),
-                value: x,
-                why,
-            }),
-            (None, None) => {}
-        }
+        let r = one();
+        problems.take(r);
     }
+    finish_with_missing(problems, &values, &written, origin)?;
     let plausibility = match get(crate::plausibility::KEY) {
         None => Plausibility::Checked,
         Some(Yaml::String(s)) => Plausibility::parse(origin, s)?,

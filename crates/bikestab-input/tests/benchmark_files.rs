@@ -227,3 +227,42 @@ fn every_problem_of_a_benchmark_file_is_reported_in_one_run() {
     assert!(t.contains("`uncertainties.w`"), "{t}");
     assert!(t.contains("missing key `c`, `rR`, `mB` ("), "{t}");
 }
+
+#[test]
+fn every_problem_of_a_bicycleparameters_file_is_reported_in_one_run() {
+    // The same three problems in both of BicycleParameters' formats: a value that is not a
+    // number (`w`), a misspelt key (`rr`, so `rR` is missing) and a key left out (`c`).
+    let (yaml, _) = data("benchmark-benchmark.yml");
+    let (text, _) = data("BenchmarkBenchmark.txt");
+    let yaml: String = yaml
+        .lines()
+        .filter(|l| l.trim() != "c: 0.08")
+        .map(|l| {
+            l.replace("w: 1.02", "w: wide")
+                .replace("rR: 0.3", "rr: 0.3")
+                + "\n"
+        })
+        .collect();
+    let text: String = text
+        .lines()
+        .filter(|l| !l.starts_with("c ="))
+        .map(|l| {
+            l.replace("w = 1.02", "w = wide")
+                .replace("rR = 0.3", "rr = 0.3")
+                + "\n"
+        })
+        .collect();
+    for e in [
+        parse_bicycleparameters_yaml(&yaml, "bad.yml").unwrap_err(),
+        parse_bicycleparameters_text(&text, "badBenchmark.txt").unwrap_err(),
+    ] {
+        let t = e.to_string();
+        let InputError::Several { problems, .. } = &e else {
+            panic!("one error for every problem: {t}");
+        };
+        assert_eq!(problems.len(), 3, "{t}");
+        assert!(t.contains("`w`"), "{t}");
+        assert!(t.contains("unknown key `rr`"), "{t}");
+        assert!(t.contains("missing key `c`, `rR` ("), "{t}");
+    }
+}
