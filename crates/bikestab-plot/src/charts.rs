@@ -41,12 +41,7 @@ pub(crate) fn bars(c: &mut Canvas, d: &Bars) -> Pass {
         let xr = (lo.min(0.0) - 0.05 * span, hi.max(0.0) + 0.05 * span);
         check_view_against_data("bar chart, value axis", xr, Some((lo, hi)))?;
         let n = d.bars.len() as f64;
-        let x = AxisSpec {
-            range: xr,
-            log: false,
-            title: &d.value_label,
-            labelled: true,
-        };
+        let x = AxisSpec::linear(xr, &d.value_label);
         let y = AxisSpec {
             range: (0.0, n),
             log: false,
@@ -108,18 +103,8 @@ pub(crate) fn bars(c: &mut Canvas, d: &Bars) -> Pass {
         }
     } else {
         let top = d.bars.iter().map(|b| b.height).fold(0.0, f64::max).max(1.0);
-        let x = AxisSpec {
-            range: padded((lo, hi)),
-            log: false,
-            title: &d.value_label,
-            labelled: true,
-        };
-        let y = AxisSpec {
-            range: (0.0, 1.08 * top),
-            log: false,
-            title: &d.count_label,
-            labelled: true,
-        };
+        let x = AxisSpec::linear(padded((lo, hi)), &d.value_label);
+        let y = AxisSpec::linear((0.0, 1.08 * top), &d.count_label);
         let a = layout_axes(cell, &x, &y, c.fs, Reserve::default(), 0.0);
         draw_axes(c, &a, &x, &y);
         for b in &d.bars {

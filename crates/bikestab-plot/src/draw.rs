@@ -150,6 +150,18 @@ pub(crate) struct AxisSpec<'a> {
     pub(crate) labelled: bool,
 }
 
+impl<'a> AxisSpec<'a> {
+    /// A linear axis over `range`, with its tick labels and title.
+    pub(crate) fn linear(range: (f64, f64), title: &'a str) -> AxisSpec<'a> {
+        AxisSpec {
+            range,
+            log: false,
+            title,
+            labelled: true,
+        }
+    }
+}
+
 /// The plot area of one panel with its scales and ticks.
 pub(crate) struct Axes {
     pub(crate) area: Rect,
@@ -741,18 +753,8 @@ fn root_locus(c: &mut Canvas, d: &RootLocus, reserve: Option<Reserve>) -> Pass {
         extent(points_of(&d.tracks).map(|p| p.1)),
     )?;
     let cell = frame(c, &d.title, &d.note);
-    let x = AxisSpec {
-        range: xr,
-        log: false,
-        title: "Re λ (1/s)",
-        labelled: true,
-    };
-    let y = AxisSpec {
-        range: yr,
-        log: false,
-        title: "Im λ (1/s)",
-        labelled: true,
-    };
+    let x = AxisSpec::linear(xr, "Re λ (1/s)");
+    let y = AxisSpec::linear(yr, "Im λ (1/s)");
     let a = layout_axes(cell, &x, &y, c.fs, reserve.unwrap_or_default(), 0.0);
     draw_axes(c, &a, &x, &y);
     let mut ink = Occupancy::new(a.area);
@@ -904,25 +906,10 @@ fn eigenvalues(c: &mut Canvas, d: &Eigenvalues, reserve: Option<Reserve>) -> Pas
     let mid = (cell.y0 + cell.y1) / 2.0;
     let upper = Rect::new(cell.x0, cell.y0, cell.x1, mid);
     let lower = Rect::new(cell.x0, mid, cell.x1, cell.y1);
-    let x_top = AxisSpec {
-        range: sx,
-        log: false,
-        title: &d.speed_label,
-        labelled: true,
-    };
+    let x_top = AxisSpec::linear(sx, &d.speed_label);
     let x_bottom = x_top;
-    let y_real = AxisSpec {
-        range: rr,
-        log: false,
-        title: "Re λ (1/s)",
-        labelled: true,
-    };
-    let y_freq = AxisSpec {
-        range: fr,
-        log: false,
-        title: "frequency |λ|/2π (Hz)",
-        labelled: true,
-    };
+    let y_real = AxisSpec::linear(rr, "Re λ (1/s)");
+    let y_freq = AxisSpec::linear(fr, "frequency |λ|/2π (Hz)");
     let res = reserve.unwrap_or_default();
     let top_res = res;
     let bottom_res = below(res);
@@ -1068,18 +1055,8 @@ fn bode(c: &mut Canvas, d: &Bode, reserve: Option<Reserve>) -> Pass {
         title: "frequency (Hz)",
         labelled: true,
     };
-    let ym = AxisSpec {
-        range: mr,
-        log: false,
-        title: &d.magnitude_label,
-        labelled: true,
-    };
-    let yp = AxisSpec {
-        range: pr,
-        log: false,
-        title: "phase (deg)",
-        labelled: true,
-    };
+    let ym = AxisSpec::linear(mr, &d.magnitude_label);
+    let yp = AxisSpec::linear(pr, "phase (deg)");
     let res = reserve.unwrap_or_default();
     let bres = below(res);
     let left = layout_axes(upper, &x, &ym, c.fs, res, 0.0)
@@ -1182,18 +1159,8 @@ fn response(c: &mut Canvas, d: &Response, notes: &Annotations, reserve: Option<R
         let pad = ((hi - lo) * 0.08).max(1e-9 * hi.abs().max(lo.abs()).max(1e-300));
         let yr = padded((lo - pad, hi + pad));
         check_range(&format!("y range of {}", p.label), yr)?;
-        let x = AxisSpec {
-            range: tr,
-            log: false,
-            title: "time (s)",
-            labelled: true,
-        };
-        let y = AxisSpec {
-            range: yr,
-            log: false,
-            title: &p.label,
-            labelled: true,
-        };
+        let x = AxisSpec::linear(tr, "time (s)");
+        let y = AxisSpec::linear(yr, &p.label);
         let a = layout_axes(pc, &x, &y, c.fs, reserve.unwrap_or_default(), 0.0);
         draw_axes(c, &a, &x, &y);
         let mut ink = Occupancy::new(a.area);
@@ -1246,18 +1213,8 @@ fn design_chart(c: &mut Canvas, d: &DesignChart, reserve: Option<Reserve>) -> Pa
     check_view_against_data("design-chart view, head angle", xr, extent(dx.into_iter()))?;
     check_view_against_data("design-chart view, trail", yr, extent(dy.into_iter()))?;
     let cell = frame(c, &d.title, &d.note);
-    let x = AxisSpec {
-        range: xr,
-        log: false,
-        title: "head angle (deg)",
-        labelled: true,
-    };
-    let y = AxisSpec {
-        range: yr,
-        log: false,
-        title: &d.trail_label,
-        labelled: true,
-    };
+    let x = AxisSpec::linear(xr, "head angle (deg)");
+    let y = AxisSpec::linear(yr, &d.trail_label);
     let a = layout_axes(cell, &x, &y, c.fs, reserve.unwrap_or_default(), 0.0);
     draw_axes(c, &a, &x, &y);
     let mut ink = Occupancy::new(a.area);
@@ -1509,18 +1466,8 @@ fn map(c: &mut Canvas, d: &Map) -> Pass {
         .max(8.0 * fs)
         .min(0.3 * cell.width());
     let plot_cell = Rect::new(cell.x0, cell.y0, cell.x1 - strip, cell.y1);
-    let x = AxisSpec {
-        range: xr,
-        log: false,
-        title: &d.x_label,
-        labelled: true,
-    };
-    let y = AxisSpec {
-        range: yr,
-        log: false,
-        title: &d.y_label,
-        labelled: true,
-    };
+    let x = AxisSpec::linear(xr, &d.x_label);
+    let y = AxisSpec::linear(yr, &d.y_label);
     let a = layout_axes(plot_cell, &x, &y, fs, Reserve::default(), 0.0);
     // Cells centred on the grid points (half cells at the edges).
     let edge = |v: &[f64], k: usize| -> (f64, f64) {
