@@ -250,14 +250,27 @@ impl Model {
 /// Follows the roots of a model along a sequence of speeds, starting each solve from the
 /// extrapolation of the last three (see [`crate::roots::extrapolate`]). The answer does not
 /// depend on the starting point (every root is residual-checked), only the work does.
+///
+/// For the reduced Calspan and the Whipple models the polynomial at each speed is
+/// evaluated from its coefficients collected by power of V (no trigonometry per speed;
+/// equal to [`Model::characteristic`] up to rounding, which near a speed where a
+/// coefficient passes through zero is the rounding of the terms that cancel there).
 #[derive(Clone, Debug)]
 pub struct RootFollower {
     model: Model,
+    /// The characteristic coefficients collected by power of V, for the models where
+    /// evaluating them is cheaper than the formulas (see [`SpeedForm`]).
+    speed_form: Option<SpeedForm>,
     /// The last three solved speeds, their roots and root structure, in a ring (the
     /// newest at `head`).
     ring: [(f64, crate::roots::Roots, u32); 3],
     head: usize,
     len: usize,
+    /// How many of the newest sets share the newest's structure (1 to `len`): the sets
+    /// the next guess is extrapolated from.
+    run: usize,
+    /// Where the newest set's distinct roots are, when the warm step can follow them.
+    shape: Option<crate::roots::Shape>,
 }
 
 impl RootFollower {
@@ -265,9 +278,12 @@ impl RootFollower {
     pub fn new(model: &Model) -> RootFollower {
         RootFollower {
             model: *model,
+            speed_form: SpeedForm::new(model),
             ring: [(0.0, crate::roots::Roots::default(), 0); 3],
             head: 0,
             len: 0,
+            run: 0,
+            shape: None,
         }
     }
 
@@ -278,10 +294,24 @@ impl RootFollower {
         f
     }
 
+    /// Forgets the history and starts it again at `v` with known roots, keeping what was
+    /// precomputed for the model.
+    pub fn restart(&mut self, v: f64, roots: crate::roots::Roots) {
+        self.len = 0;
+        self.push(v, roots);
+    }
+
     fn push(&mut self, v: f64, roots: crate::roots::Roots) {
+        let sig = roots.structure();
+        self.run = if self.len > 0 && self.ring[self.head].2 == sig {
+            (self.run + 1).min(3)
+        } else {
+            1
+        };
         self.head = (self.head + 1) % 3;
-        self.ring[self.head] = (v, roots, roots.structure());
+        self.ring[self.head] = (v, roots, sig);
         self.len = (self.len + 1).min(3);
+        self.shape = crate::roots::Shape::of(&roots);
     }
 
     /// The roots at `v`, in the order of the previous call's roots wherever the warm start
@@ -298,21 +328,42 @@ impl RootFollower {
             self.push(v, roots);
             return Ok(&self.ring[self.head].1);
         }
-        let p = self.model.characteristic(v)?;
-        let guess = self.guess(v);
-        // The common case: a warm start that Newton's method accepts, solved into the slot
-        // of the oldest set (the guess is made first), with no copy. The roots keep the
-        // structure of their guess (reals stay real, pairs stay pairs, in place), which is
-        // the newest set's.
-        let slot = (self.head + 1) % 3;
-        if crate::roots::solve_warm_into(&p, &guess, &mut self.ring[slot].1) {
-            let newest = self.ring[self.head].2;
-            self.ring[slot].0 = v;
-            self.ring[slot].2 = newest;
-            self.head = slot;
-            self.len = (self.len + 1).min(3);
-            return Ok(&self.ring[slot].1);
-        }
+        let p = match &self.speed_form {
+            Some(form) => {
+                self.model.check_speed(v)?;
+                form.at(v)
+            }
+            None => self.model.characteristic(v)?,
+        };
+        // Oldest first (`head` < 3).
+        let i2 = self.head;
+        let i1 = if i2 == 0 { 2 } else { i2 - 1 };
+        let i0 = if i1 == 0 { 2 } else { i1 - 1 };
+        let weights = crate::roots::extrapolation_weights(
+            [self.ring[i0].0, self.ring[i1].0, self.ring[i2].0],
+            self.run,
+            v,
+        );
+        let history = [&self.ring[i0].1, &self.ring[i1].1, &self.ring[i2].1];
+        let guess = match &self.shape {
+            Some(shape) => {
+                let mut w = [num_complex::Complex64::new(0.0, 0.0); 8];
+                if crate::roots::warm_step(&p, shape, history, weights, &mut w) {
+                    // The common case: Newton's method accepts the guesses; the roots go
+                    // into the slot of the oldest set with the newest set's structure
+                    // (reals stay real, pairs stay pairs, in place).
+                    crate::roots::write_shape(shape, &w, &mut self.ring[i0].1);
+                    self.ring[i0].0 = v;
+                    self.ring[i0].2 = self.ring[i2].2;
+                    self.head = i0;
+                    self.len = (self.len + 1).min(3);
+                    self.run = (self.run + 1).min(3);
+                    return Ok(&self.ring[i0].1);
+                }
+                shape.expand(&w)
+            }
+            None => self.guess(v),
+        };
         let roots = crate::roots::solve_general(&p, Some(&guess))
             .map_err(|source| AnalysisError::Roots { speed: v, source })?;
         self.push(v, roots);
@@ -329,6 +380,68 @@ impl RootFollower {
             2 => crate::roots::extrapolate(&[at(1), at(0)], v),
             _ => crate::roots::extrapolate(&[at(2), at(1), at(0)], v),
         }
+    }
+}
+
+/// The characteristic coefficients as polynomials in V, `a_k(V) = Σ_j c[k][j] V^j`, taken
+/// from [`crate::boundaries::SpeedCharacteristic`] (the formulas collected by power of V;
+/// equal to [`Model::characteristic`] up to rounding). For the reduced Calspan model and
+/// the Whipple model, evaluating these is several times cheaper than the formulas (no
+/// sine or cosine per speed), which matters in a sweep.
+#[derive(Clone, Copy, Debug)]
+struct SpeedForm {
+    c: [[f64; SpeedForm::TERMS]; 7],
+    /// Degree in s.
+    n: usize,
+}
+
+impl SpeedForm {
+    /// Powers of V per coefficient (V⁰ … V⁴: the Whipple a_0 has V⁴, the reduced F_Δ V³).
+    const TERMS: usize = 5;
+
+    /// The form for the reduced Calspan and Whipple models; `None` for the full Calspan
+    /// model (its collection takes longer than most sweeps) or when the coefficients do not
+    /// fit.
+    fn new(model: &Model) -> Option<SpeedForm> {
+        if model.id() == ModelId::CalspanFull {
+            return None;
+        }
+        let ch = crate::boundaries::SpeedCharacteristic::new(model).ok()?;
+        let n = ch.degree();
+        if n >= 7 {
+            return None;
+        }
+        let mut c = [[0.0; Self::TERMS]; 7];
+        for (k, row) in c.iter_mut().enumerate().take(n + 1) {
+            let a = ch.coefficient(k);
+            if a.degree().is_some_and(|d| d >= Self::TERMS) || !a.is_finite() {
+                return None;
+            }
+            for (j, x) in row.iter_mut().enumerate() {
+                *x = a.coeff(j).v;
+            }
+        }
+        Some(SpeedForm { c, n })
+    }
+
+    /// The characteristic polynomial at `v`.
+    #[inline]
+    fn at(&self, v: f64) -> Poly {
+        // The degree as a constant for the models' (4 and 6), so that the loop unrolls.
+        match self.n {
+            4 => Self::eval(&self.c, 4, v),
+            6 => Self::eval(&self.c, 6, v),
+            n => Self::eval(&self.c, n, v),
+        }
+    }
+
+    #[inline(always)]
+    fn eval(c: &[[f64; Self::TERMS]; 7], n: usize, v: f64) -> Poly {
+        let mut out = [0.0; Poly::CAPACITY];
+        for (o, row) in out.iter_mut().zip(c).take(n + 1) {
+            *o = (((row[4] * v + row[3]) * v + row[2]) * v + row[1]) * v + row[0];
+        }
+        Poly::from_array(out)
     }
 }
 

@@ -337,8 +337,7 @@ impl Tracker {
             let mid = (self.speed * v).sqrt();
             // Restart the warm-start history from the current roots (the follower has
             // already moved to v).
-            self.follower =
-                crate::model::RootFollower::with_start(&self.model, self.speed, self.roots);
+            self.follower.restart(self.speed, self.roots);
             self.step_refined(mid, depth + 1)?;
             return self.step_refined(v, depth + 1);
         }

@@ -47,6 +47,11 @@ impl Poly {
         Some(p)
     }
 
+    /// A polynomial from all its ascending coefficients.
+    pub const fn from_array(c: [f64; Self::CAPACITY]) -> Self {
+        Poly { c }
+    }
+
     /// `c0 + c1 s + c2 s²`: the shape of every entry of the equations of motion.
     pub const fn quadratic(c0: f64, c1: f64, c2: f64) -> Self {
         let mut c = [0.0; Self::CAPACITY];

@@ -12,11 +12,14 @@
 //!   circles given by the Newton polygon of `q` (the upper convex hull of `(k, log|q_k|)`),
 //!   at most [`MAX_ABERTH_ITERATIONS`] sweeps.
 //! * **Warm start** ([`solve_near`]) — roots move continuously with speed, so each previous
-//!   root is polished by Newton's method: real roots in real arithmetic, one member of each
-//!   conjugate pair in complex arithmetic, at most [`MAX_NEWTON_ITERATIONS`] steps. The
-//!   result is accepted only when every root converged, the roots are distinct, and their
-//!   sum equals `−a_{n−1}/a_n` (Vieta); otherwise the solve falls back to Aberth started
-//!   from the previous roots, then to a cold start.
+//!   root is polished by Newton's method: real roots by Horner's rule, one member `w` of
+//!   each conjugate pair by division by the real quadratic `(x − w)(x − w̄)` (Knuth's
+//!   method: real arithmetic, half the operations of complex Horner), at most
+//!   [`MAX_NEWTON_ITERATIONS`] steps. The result is accepted only when every root
+//!   converged, the roots are distinct, and their sum equals `−a_{n−1}/a_n` (Vieta);
+//!   otherwise the solve falls back to Aberth started from the previous roots, then to a
+//!   cold start. A sweep ([`crate::model::RootFollower`]) runs the same polish on the
+//!   distinct roots only, with the degree and the number of pairs fixed at compile time.
 //!
 //! Every accepted root has a backward error `|q(z)| / Σ|q_k||z|^k` below
 //! [`BACKWARD_ERROR_TOLERANCE`]; a solve that cannot reach it returns
@@ -438,148 +441,502 @@ fn small_degree(q: &[f64], z: &mut [Complex64]) {
     }
 }
 
-/// Newton polishing of every previous root of the polynomial `q` (`q[k]` multiplies `s^k`)
-/// of degree `deg`, one root at a time; `true` when the result is trustworthy: every root
-/// converged to the residual bound, stayed near its start, the roots are distinct and
-/// their sum is Vieta's. Inlined into [`newton_polish`], which calls it with a constant
-/// degree for the common cases so that Horner's recurrences unroll.
+/// Convergence: a residual within a few ulps of its bound needs no further step.
+const NEWTON_TOL: f64 = 16.0 * f64::EPSILON;
+/// A Newton step this small (relative) from a point within the residual bound ends it.
+const NEWTON_FINAL_STEP: f64 = 1e-8;
+
+/// `Σ |q_k| r^k` from the absolute coefficients `qa`: the denominator of the backward error.
 #[inline(always)]
-fn newton_core(q: &[f64], deg: usize, guess: &[Complex64], z: &mut [Complex64]) -> bool {
-    const TOL: f64 = 16.0 * f64::EPSILON;
-    const FINAL_STEP: f64 = 1e-8;
-    if guess.len() != deg || z.len() != deg || q.len() <= deg {
+fn magnitude_bound(qa: &[f64], deg: usize, r: f64) -> f64 {
+    let mut b = qa[deg];
+    for k in (0..deg).rev() {
+        b = b * r + qa[k];
+    }
+    b
+}
+
+/// Newton's method in real arithmetic from the real guess `x0`: the root when it converged
+/// to the residual bound and stayed within 1e-3 (relative) of its start.
+#[inline(always)]
+fn polish_real(q: &[f64], qa: &[f64], deg: usize, x0: f64) -> Option<f64> {
+    // The first evaluation computes the bound alongside (the same loop, independent
+    // chains).
+    // (Horner's first step is written out: it would multiply a zero derivative.)
+    let r0 = x0.abs();
+    let (mut p, mut d, mut b) = (q[deg] * x0 + q[deg - 1], q[deg], qa[deg] * r0 + qa[deg - 1]);
+    for k in (0..deg - 1).rev() {
+        d = d * x0 + p;
+        p = p * x0 + q[k];
+        b = b * r0 + qa[k];
+    }
+    let mut x = x0;
+    let mut ok = false;
+    for it in 0..MAX_NEWTON_ITERATIONS {
+        if it > 0 {
+            (p, d) = (q[deg] * x + q[deg - 1], q[deg]);
+            for k in (0..deg - 1).rev() {
+                d = d * x + p;
+                p = p * x + q[k];
+            }
+        }
+        // At the rounding floor the point is accepted, after one more step when that step
+        // is small (it can only sharpen the root; near a double root, where q' is tiny, a
+        // step from rounding noise could be large, and is not taken).
+        let floor = p.abs() <= NEWTON_TOL * b;
+        if d == 0.0 {
+            ok = floor;
+            break;
+        }
+        let dx = p / d;
+        let small = dx.abs() <= NEWTON_FINAL_STEP * x.abs();
+        if floor {
+            if small {
+                x -= dx;
+            }
+            ok = true;
+            break;
+        }
+        x -= dx;
+        let within = p.abs() <= BACKWARD_ERROR_TOLERANCE * b;
+        if (within && small) || dx.abs() <= NEWTON_TOL * x.abs() {
+            ok = within;
+            break;
+        }
+    }
+    (ok && x.is_finite() && (x - x0).abs() <= 1e-3 * x0.abs()).then_some(x)
+}
+
+/// Newton's method on the member with Im > 0 of a conjugate pair, from `g` (either
+/// member): that member when it converged to the residual bound, stayed within 1e-3
+/// (relative) of its start and is clearly not real.
+#[inline(always)]
+fn polish_pair(q: &[f64], qa: &[f64], deg: usize, g: Complex64) -> Option<Complex64> {
+    let w0 = Complex64::new(g.re, g.im.abs());
+    let b = magnitude_bound(qa, deg, w0.norm_sqr().sqrt());
+    let (mut wr, mut wi) = (w0.re, w0.im);
+    let mut ok = false;
+    for _ in 0..MAX_NEWTON_ITERATIONS {
+        // q(w) and q'(w) in real arithmetic, by division by the real quadratic
+        // D(x) = x² − r x − t = (x − w)(x − w̄) (Knuth, TAOCP 4.6.4): with
+        // b_k = q_k + r b_{k+1} + t b_{k+2}, q(x) = D(x) Q(x) + b_1 (x − r) + b_0,
+        // Q(x) = Σ_{k≥2} b_k x^{k−2}, so q(w) = b_0 − b_1 w̄, and
+        // q'(w) = D'(w) Q(w) + b_1 = 2i Im(w) Q(w) + b_1, with Q(w) from the same
+        // recurrence on the b_k (c_k). The rounding errors of a second-order recurrence
+        // are amplified by |sin kθ / sin θ| ≤ k at most, so the evaluation is as accurate
+        // as complex Horner's to a factor of the degree.
+        let (r, t) = (2.0 * wr, -(wr * wr + wi * wi));
+        // The first two steps written out (they would multiply zeros): b_n = c_n = q_n,
+        // b_{n−1} = q_{n−1} + r q_n, c_{n−1} = b_{n−1} + r q_n.
+        let b2 = q[deg];
+        let b1 = q[deg - 1] + r * b2;
+        let (mut b1, mut b2, mut c1, mut c2) = (b1, b2, b1 + r * b2, b2);
+        for k in (2..deg - 1).rev() {
+            let bk = q[k] + t * b2 + r * b1;
+            let ck = bk + t * c2 + r * c1;
+            b2 = b1;
+            b1 = bk;
+            c2 = c1;
+            c1 = ck;
+        }
+        // b1 = b_2, b2 = b_3, c1 = c_2, c2 = c_3.
+        let bq1 = q[1] + t * b2 + r * b1;
+        let bq0 = q[0] + t * b1 + r * bq1;
+        let (pr, pi) = (bq0 - bq1 * wr, bq1 * wi);
+        let (dr, di) = (bq1 - 2.0 * wi * wi * c2, 2.0 * wi * (c1 - c2 * wr));
+        let v2 = pr * pr + pi * pi;
+        let d2 = dr * dr + di * di;
+        // At the rounding floor: accepted, after one more step when it is small (as for a
+        // real root).
+        let floor = v2 <= (NEWTON_TOL * b) * (NEWTON_TOL * b);
+        if d2 == 0.0 {
+            ok = floor;
+            break;
+        }
+        // (pr + i pi) / (dr + i di)
+        let inv = 1.0 / d2;
+        let sr = (pr * dr + pi * di) * inv;
+        let si = (pi * dr - pr * di) * inv;
+        let (step2, size2) = (sr * sr + si * si, wr * wr + wi * wi);
+        let small = step2 <= NEWTON_FINAL_STEP * NEWTON_FINAL_STEP * size2;
+        if floor {
+            if small {
+                wr -= sr;
+                wi -= si;
+            }
+            ok = true;
+            break;
+        }
+        wr -= sr;
+        wi -= si;
+        let tol = BACKWARD_ERROR_TOLERANCE * b;
+        let within = v2 <= tol * tol;
+        if (within && small) || step2 <= NEWTON_TOL * NEWTON_TOL * (wr * wr + wi * wi) {
+            ok = within;
+            break;
+        }
+    }
+    let w = Complex64::new(wr, wi.abs());
+    (ok && w.is_finite()
+        && w.im * w.im > 1e-12 * w.norm_sqr()
+        && (w - w0).norm_sqr() <= 1e-6 * w0.norm_sqr())
+    .then_some(w)
+}
+
+/// Newton polishing of the distinct roots of a conjugate-symmetric set (each real root,
+/// and one member of each pair, `pair[u]` telling which) of the polynomial `q`
+/// (`q[k]` multiplies `s^k`) of degree `deg`, into `out` (each pair as its member with
+/// Im > 0); `true` when the result is trustworthy: every root converged to the residual
+/// bound and stayed near its start, the roots (conjugates included) are distinct, and
+/// their sum is Vieta's. The caller has checked that the reals and pairs number `deg`.
+/// Inlined where it is called with a constant degree, so that the recurrences unroll.
+#[inline(always)]
+fn polish_distinct(
+    q: &[f64],
+    deg: usize,
+    guess: &[Complex64],
+    pair: &[bool],
+    out: &mut [Complex64],
+) -> bool {
+    let m = guess.len();
+    if q.len() <= deg || pair.len() < m || out.len() < m {
         return false;
     }
     let q = &q[..=deg];
-    let bound = |r: f64| {
-        let mut b = q[deg].abs();
-        for k in (0..deg).rev() {
-            b = b * r + q[k].abs();
-        }
-        b
-    };
-    let mut i = 0;
-    while i < deg {
-        let g = guess[i];
-        if g.im == 0.0 {
-            let x0 = g.re;
-            let b = bound(x0.abs());
-            let mut x = x0;
-            let mut ok = false;
-            for _ in 0..MAX_NEWTON_ITERATIONS {
-                let (mut p, mut d) = (q[deg], 0.0);
-                for k in (0..deg).rev() {
-                    d = d * x + p;
-                    p = p * x + q[k];
-                }
-                if p.abs() <= TOL * b {
-                    ok = true;
-                    break;
-                }
-                if d == 0.0 {
-                    break;
-                }
-                let dx = p / d;
-                x -= dx;
-                let within = p.abs() <= BACKWARD_ERROR_TOLERANCE * b;
-                if (within && dx.abs() <= FINAL_STEP * x.abs()) || dx.abs() <= TOL * x.abs() {
-                    ok = within;
-                    break;
-                }
-            }
-            if !ok || !x.is_finite() || (x - x0).abs() > 1e-3 * x0.abs() {
-                return false;
-            }
-            z[i] = Complex64::new(x, 0.0);
-            i += 1;
+    let mut qa = [0.0; 9];
+    for (a, c) in qa.iter_mut().zip(q) {
+        *a = c.abs();
+    }
+    let qa = &qa[..=deg];
+    for u in 0..m {
+        let found = if pair[u] {
+            polish_pair(q, qa, deg, guess[u])
         } else {
-            if i + 1 >= deg || guess[i + 1] != g.conj() {
-                return false;
-            }
-            let w0 = Complex64::new(g.re, g.im.abs());
-            let b = bound(w0.norm_sqr().sqrt());
-            let (mut wr, mut wi) = (w0.re, w0.im);
-            let mut ok = false;
-            for _ in 0..MAX_NEWTON_ITERATIONS {
-                let (mut pr, mut pi, mut dr, mut di) = (q[deg], 0.0, 0.0, 0.0);
-                for k in (0..deg).rev() {
-                    let ndr = dr * wr - di * wi + pr;
-                    let ndi = dr * wi + di * wr + pi;
-                    let npr = pr * wr - pi * wi + q[k];
-                    let npi = pr * wi + pi * wr;
-                    dr = ndr;
-                    di = ndi;
-                    pr = npr;
-                    pi = npi;
-                }
-                let v2 = pr * pr + pi * pi;
-                let d2 = dr * dr + di * di;
-                if v2 <= (TOL * b) * (TOL * b) {
-                    ok = true;
-                    break;
-                }
-                if d2 == 0.0 {
-                    break;
-                }
-                // (pr + i pi) / (dr + i di)
-                let sr = (pr * dr + pi * di) / d2;
-                let si = (pi * dr - pr * di) / d2;
-                wr -= sr;
-                wi -= si;
-                let tol = BACKWARD_ERROR_TOLERANCE * b;
-                let within = v2 <= tol * tol;
-                let (step2, size2) = (sr * sr + si * si, wr * wr + wi * wi);
-                if (within && step2 <= FINAL_STEP * FINAL_STEP * size2)
-                    || step2 <= TOL * TOL * size2
-                {
-                    ok = within;
-                    break;
-                }
-            }
-            let w = Complex64::new(wr, wi.abs());
-            if !ok
-                || !w.is_finite()
-                || w.im * w.im <= 1e-12 * w.norm_sqr()
-                || (w - w0).norm_sqr() > 1e-6 * w0.norm_sqr()
-            {
-                return false;
-            }
-            z[i] = w;
-            z[i + 1] = w.conj();
-            i += 2;
+            polish_real(q, qa, deg, guess[u].re).map(|x| Complex64::new(x, 0.0))
+        };
+        match found {
+            Some(w) => out[u] = w,
+            None => return false,
         }
     }
-    distinct_and_complete(&q[..=deg], z)
+    distinct_and_complete(q, &out[..m], &pair[..m])
 }
 
 /// The polished roots are distinct, and none is lost: their sum is −q_{n−1}/q_n (Vieta).
+/// `z` lists each real root and one member of each pair (`pair`); a pair's members are
+/// apart by construction (|Im| is checked), a real root is as far from a pair's two members,
+/// and two pairs need both `|z_a − z_b|` and `|z_a − z̄_b|`.
 #[inline(always)]
-fn distinct_and_complete(q: &[f64], z: &[Complex64]) -> bool {
-    let n = z.len();
-    // The same comparisons as `|z_a − z_b|² ≤ 1e-12 max(|z_a|², |z_b|²)` on every pair,
-    // with the squared moduli computed once (the roots are finite here).
+fn distinct_and_complete(q: &[f64], z: &[Complex64], pair: &[bool]) -> bool {
+    let n = q.len() - 1;
+    let m = z.len();
+    // `|z_a − z_b|² ≤ 1e-12 max(|z_a|², |z_b|²)` fails, with the squared moduli computed
+    // once (the roots are finite here).
     let mut norm = [0.0f64; 8];
-    for (m, w) in norm.iter_mut().zip(z) {
-        *m = w.re * w.re + w.im * w.im;
+    for (r, w) in norm.iter_mut().zip(z) {
+        *r = w.re * w.re + w.im * w.im;
     }
-    for a in 0..n {
-        for b in a + 1..n {
-            let scale = if norm[a] > norm[b] { norm[a] } else { norm[b] };
-            let (dr, di) = (z[a].re - z[b].re, z[a].im - z[b].im);
-            if dr * dr + di * di <= 1e-12 * scale {
+    for a in 0..m {
+        for b in a + 1..m {
+            let scale = 1e-12 * if norm[a] > norm[b] { norm[a] } else { norm[b] };
+            let dr = z[a].re - z[b].re;
+            let (di, dc) = (z[a].im - z[b].im, z[a].im + z[b].im);
+            if dr * dr + di * di <= scale || (pair[a] && pair[b] && dr * dr + dc * dc <= scale) {
                 return false;
             }
         }
     }
-    let (mut sr, mut si, mut abs_sum) = (0.0, 0.0, 0.0);
-    for w in z {
-        sr += w.re;
-        si += w.im;
-        // Σ|z| bounded by the 1-norm (no square roots).
-        abs_sum += w.re.abs() + w.im.abs();
+    let (mut sum, mut abs_sum) = (0.0, 0.0);
+    for (w, &p) in z.iter().zip(pair) {
+        // A pair contributes 2 Re w (the imaginary parts cancel exactly); Σ|z| is bounded
+        // by the 1-norm (no square roots).
+        let k = if p { 2.0 } else { 1.0 };
+        sum += k * w.re;
+        abs_sum += k * (w.re.abs() + w.im.abs());
     }
     let expected = -q[n - 1] / q[n];
-    (sr - expected).abs() <= 1e-9 * abs_sum.max(expected.abs()) && si.abs() <= 1e-9 * abs_sum
+    (sum - expected).abs() <= 1e-9 * abs_sum.max(expected.abs())
+}
+
+/// Newton polishing of every previous root of `q` of degree `deg` (see
+/// [`polish_distinct`]): `guess` holds reals and adjacent conjugate pairs, and so does the
+/// result in `z`, each pair as `(w, w̄)` with Im w > 0.
+#[inline(always)]
+fn newton_core(q: &[f64], deg: usize, guess: &[Complex64], z: &mut [Complex64]) -> bool {
+    // (Degree 3 at least: the pair evaluation writes out its first two steps.)
+    if guess.len() != deg || z.len() != deg || q.len() <= deg || !(3..=8).contains(&deg) {
+        return false;
+    }
+    let mut at = [0usize; 8];
+    let mut pair = [false; 8];
+    let mut g = [Complex64::new(0.0, 0.0); 8];
+    let (mut i, mut m) = (0, 0);
+    while i < deg {
+        let gi = guess[i];
+        at[m] = i;
+        g[m] = gi;
+        if gi.im == 0.0 {
+            i += 1;
+        } else {
+            if i + 1 >= deg || guess[i + 1] != gi.conj() {
+                return false;
+            }
+            pair[m] = true;
+            i += 2;
+        }
+        m += 1;
+    }
+    let mut w = [Complex64::new(0.0, 0.0); 8];
+    if !polish_distinct(q, deg, &g[..m], &pair[..m], &mut w[..m]) {
+        return false;
+    }
+    for u in 0..m {
+        z[at[u]] = w[u];
+        if pair[u] {
+            z[at[u] + 1] = w[u].conj();
+        }
+    }
+    true
+}
+
+/// Where the distinct roots of a root set sit, for the warm step of a sweep
+/// ([`warm_step`]): each real root, then the member with Im > 0 of each pair (whose
+/// conjugate follows it in the set).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(crate) struct Shape {
+    /// Index in the set of each distinct root: the reals first, then the pairs.
+    at: [usize; 8],
+    /// Number of real roots.
+    reals: usize,
+    /// Number of pairs.
+    pairs: usize,
+    /// Number of roots (the degree).
+    n: usize,
+}
+
+impl Shape {
+    /// The shape of `r` when the warm step can follow it: degree 4 or 6 (the models'), no
+    /// root exactly zero, each pair adjacent as `(w, w̄)` with Im w > 0.
+    pub(crate) fn of(r: &Roots) -> Option<Shape> {
+        let n = r.n;
+        if n != 4 && n != 6 {
+            return None;
+        }
+        let mut shape = Shape {
+            n,
+            ..Shape::default()
+        };
+        let mut pair_at = [0usize; 4];
+        let mut i = 0;
+        while i < n {
+            let z = r.z[i];
+            if z.norm_sqr() == 0.0 || !z.is_finite() {
+                return None;
+            }
+            if z.im == 0.0 {
+                shape.at[shape.reals] = i;
+                shape.reals += 1;
+                i += 1;
+            } else if z.im > 0.0 && i + 1 < n && r.z[i + 1] == z.conj() {
+                pair_at[shape.pairs] = i;
+                shape.pairs += 1;
+                i += 2;
+            } else {
+                return None;
+            }
+        }
+        for (u, &i) in pair_at[..shape.pairs].iter().enumerate() {
+            shape.at[shape.reals + u] = i;
+        }
+        Some(shape)
+    }
+
+    /// The full root set of distinct roots `w` (in the shape's order).
+    pub(crate) fn expand(&self, w: &[Complex64; 8]) -> Roots {
+        let mut out = Roots::new();
+        self.write(w, &mut out);
+        out
+    }
+
+    #[inline(always)]
+    fn write(&self, w: &[Complex64; 8], out: &mut Roots) {
+        out.n = self.n;
+        for u in 0..self.reals.min(8) {
+            out.z[self.at[u].min(7)] = Complex64::new(w[u].re, 0.0);
+        }
+        for u in self.reals..(self.reals + self.pairs).min(8) {
+            let i = self.at[u].min(6);
+            out.z[i] = w[u];
+            out.z[i + 1] = w[u].conj();
+        }
+    }
+}
+
+/// Lagrange weights at `v` for the last `usable` (1 to 3) sets of `speeds` (oldest first):
+/// quadratic through three, linear through two, the newest alone for one or when the
+/// speeds do not allow the others.
+#[inline(always)]
+pub(crate) fn extrapolation_weights(speeds: [f64; 3], usable: usize, v: f64) -> [f64; 3] {
+    let [v0, v1, v2] = speeds;
+    let w = match usable {
+        3 => {
+            let (d01, d02, d12) = (v0 - v1, v0 - v2, v1 - v2);
+            let inv = 1.0 / (d01 * d02 * d12);
+            [
+                (v - v1) * (v - v2) * d12 * inv,
+                -(v - v0) * (v - v2) * d02 * inv,
+                (v - v0) * (v - v1) * d01 * inv,
+            ]
+        }
+        2 => {
+            let t = (v - v2) / (v2 - v1);
+            [0.0, -t, 1.0 + t]
+        }
+        _ => [0.0, 0.0, 1.0],
+    };
+    if w.iter().all(|x| x.is_finite()) {
+        w
+    } else {
+        [0.0, 0.0, 1.0]
+    }
+}
+
+/// One warm step of a sweep: guesses for the distinct roots of `shape` at a new speed,
+/// `Σ weights[j] history[j]` over the earlier sets of that shape (oldest first; see
+/// [`extrapolation_weights`]), polished by Newton's method on `p` (see
+/// [`polish_distinct`]), into `w` in the shape's order (see [`Shape::expand`]). `true`
+/// when every root was accepted; `false` leaves starting points for a general solve in
+/// `w` (the roots polished so far and the guesses of the rest). `p` must have the shape's
+/// degree, with non-zero, finite end coefficients, or the step fails.
+#[inline]
+pub(crate) fn warm_step(
+    p: &Poly,
+    shape: &Shape,
+    history: [&Roots; 3],
+    weights: [f64; 3],
+    w: &mut [Complex64; 8],
+) -> bool {
+    match (shape.n, shape.pairs) {
+        (4, 0) => warm_kernel::<4, 0>(p, shape, history, weights, w),
+        (4, 1) => warm_kernel::<4, 1>(p, shape, history, weights, w),
+        (4, 2) => warm_kernel::<4, 2>(p, shape, history, weights, w),
+        (6, 0) => warm_kernel::<6, 0>(p, shape, history, weights, w),
+        (6, 1) => warm_kernel::<6, 1>(p, shape, history, weights, w),
+        (6, 2) => warm_kernel::<6, 2>(p, shape, history, weights, w),
+        (6, 3) => warm_kernel::<6, 3>(p, shape, history, weights, w),
+        _ => {
+            warm_guess(shape, history, weights, 8, w);
+            false
+        }
+    }
+}
+
+/// The guesses of [`warm_step`] for the first `m` distinct roots (a constant where the
+/// kernel inlines it), into `g`.
+#[inline(always)]
+fn warm_guess(
+    shape: &Shape,
+    history: [&Roots; 3],
+    weights: [f64; 3],
+    m: usize,
+    g: &mut [Complex64; 8],
+) {
+    let [h0, h1, h2] = history;
+    let [w0, w1, w2] = weights;
+    for u in 0..m.min(8) {
+        let i = shape.at[u].min(7);
+        g[u] = if w0 != 0.0 {
+            h0.z[i] * w0 + h1.z[i] * w1 + h2.z[i] * w2
+        } else if w1 != 0.0 {
+            h1.z[i] * w1 + h2.z[i] * w2
+        } else {
+            h2.z[i]
+        };
+    }
+}
+
+/// [`warm_step`] for degree `N` with `P` pairs (the reals first), every loop of a fixed
+/// length. The checks are [`polish_distinct`]'s, with the kinds of the roots known.
+#[inline(always)]
+fn warm_kernel<const N: usize, const P: usize>(
+    p: &Poly,
+    shape: &Shape,
+    history: [&Roots; 3],
+    weights: [f64; 3],
+    w: &mut [Complex64; 8],
+) -> bool {
+    let r = N - 2 * P;
+    warm_guess(shape, history, weights, r + P, w);
+    let c = p.coeffs();
+    if shape.reals != r || c[0] == 0.0 || c[N] == 0.0 {
+        return false;
+    }
+    if !c[..=N].iter().all(|v| v.is_finite()) || c[N + 1..].iter().any(|&v| v != 0.0) {
+        return false;
+    }
+    let q = &c[..=N];
+    let mut qa = [0.0; 9];
+    for (a, c) in qa.iter_mut().zip(q) {
+        *a = c.abs();
+    }
+    let qa = &qa[..=N];
+    for x in &mut w[..r] {
+        match polish_real(q, qa, N, x.re) {
+            Some(y) => *x = Complex64::new(y, 0.0),
+            None => return false,
+        }
+    }
+    for z in &mut w[r..r + P] {
+        match polish_pair(q, qa, N, *z) {
+            Some(y) => *z = y,
+            None => return false,
+        }
+    }
+    // Distinct (see `distinct_and_complete`): `|a − b|² ≤ 1e-12 max(|a|², |b|²)` fails.
+    let mut norm = [0.0f64; 8];
+    for (m, z) in norm.iter_mut().zip(&w[..r + P]) {
+        *m = z.re * z.re + z.im * z.im;
+    }
+    for a in 0..r + P {
+        for b in a + 1..r + P {
+            let scale = 1e-12 * if norm[a] > norm[b] { norm[a] } else { norm[b] };
+            let dr = w[a].re - w[b].re;
+            if b < r {
+                // Two reals.
+                if dr * dr <= scale {
+                    return false;
+                }
+            } else if a < r {
+                // A real and a pair: as far from both members.
+                if dr * dr + w[b].im * w[b].im <= scale {
+                    return false;
+                }
+            } else {
+                let (di, dc) = (w[a].im - w[b].im, w[a].im + w[b].im);
+                if dr * dr + di * di <= scale || dr * dr + dc * dc <= scale {
+                    return false;
+                }
+            }
+        }
+    }
+    // Complete (Vieta): the roots sum to −q_{n−1}/q_n; Σ|z| bounded by the 1-norm.
+    let (mut sum, mut abs_sum) = (0.0, 0.0);
+    for z in &w[..r] {
+        sum += z.re;
+        abs_sum += z.re.abs();
+    }
+    for z in &w[r..r + P] {
+        sum += 2.0 * z.re;
+        abs_sum += 2.0 * (z.re.abs() + z.im.abs());
+    }
+    let expected = -q[N - 1] / q[N];
+    (sum - expected).abs() <= 1e-9 * abs_sum.max(expected.abs())
+}
+
+/// Writes the distinct roots `w` of [`warm_step`] into `out` as a full set.
+#[inline]
+pub(crate) fn write_shape(shape: &Shape, w: &[Complex64; 8], out: &mut Roots) {
+    shape.write(w, out);
 }
 
 /// Newton polishing of every previous root (see [`newton_core`]), with the degree made a

@@ -427,3 +427,59 @@ fn reduced_transfer_function_is_table1_over_delta_t() {
     let other = transfer_function(&m, 12.0 * MPH, Input::SteerTorque, Output::Roll);
     assert!(matches!(other, Err(AnalysisError::Unsupported(_))));
 }
+
+#[test]
+fn follower_sweeps_agree_with_cold_solves_in_every_model() {
+    // The follower's fast path (coefficients from their polynomials in V, extrapolated
+    // guesses, one Newton step per distinct root, pairs evaluated in real arithmetic) must
+    // give the roots that a cold Aberth solve of the formula polynomial gives, on coarse
+    // and dense sweeps. Tolerances: each root within 1e-12 of a cold root, relative to
+    // max(|z|, 1) (measured worst 1.7e-13, two near-equal real roots of the reduced model
+    // at 5.5 m/s, conditioned at ~1e3; a wrong or lost root is off by more than 1e-6), and a
+    // backward error within 1e-12 for the formula polynomial (measured worst 1.5e-13, the
+    // Whipple capsize root near 6 m/s, where a_0 passes through zero and the formula and
+    // the collected form round terms ~10^4 times larger than it differently; the bound a
+    // solve accepts is 1e-10).
+    use crate::whipple::WhippleBicycle;
+    let models = [
+        Model::new(ModelId::CalspanReduced, baseline()).unwrap(),
+        Model::new(ModelId::CalspanFull, baseline()).unwrap(),
+        Model::whipple(WhippleBicycle::BENCHMARK).unwrap(),
+    ];
+    for m in models {
+        for n in [50usize, 3000, 40_000] {
+            let mut follow = crate::model::RootFollower::new(&m);
+            for k in 0..n {
+                let v = 0.5 + 17.0 * k as f64 / (n - 1) as f64;
+                let warm = *follow.advance(v).unwrap();
+                if k % 37 != 0 {
+                    continue;
+                }
+                let cold = m.roots(v).unwrap();
+                let p = m.characteristic(v).unwrap();
+                assert_eq!(warm.len(), cold.len());
+                for z in cold.as_slice() {
+                    let best = warm
+                        .as_slice()
+                        .iter()
+                        .map(|w| (w - z).norm())
+                        .fold(f64::INFINITY, f64::min);
+                    assert!(
+                        best <= 1e-12 * z.norm().max(1.0),
+                        "{} at {v} m/s ({n} speeds): cold root {z} is {best:e} from every warm root {:?}",
+                        m.id(),
+                        warm.as_slice()
+                    );
+                }
+                for w in warm.as_slice() {
+                    let be = crate::roots::backward_error(&p, *w);
+                    assert!(
+                        be <= 1e-12,
+                        "{} at {v} m/s: {w} has backward error {be:e}",
+                        m.id()
+                    );
+                }
+            }
+        }
+    }
+}
