@@ -261,17 +261,30 @@ pub struct RootFollower {
     /// The characteristic coefficients collected by power of V, for the models where
     /// evaluating them is cheaper than the formulas (see [`SpeedForm`]).
     speed_form: Option<SpeedForm>,
-    /// The last three solved speeds, their roots and root structure, in a ring (the
+    /// The last four solved speeds, their roots and root structure, in a ring (the
     /// newest at `head`).
-    ring: [(f64, crate::roots::Roots, u32); 3],
+    ring: [(f64, crate::roots::Roots, u32); RING],
     head: usize,
     len: usize,
     /// How many of the newest sets share the newest's structure (1 to `len`): the sets
-    /// the next guess is extrapolated from.
+    /// the next guess can be extrapolated from.
     run: usize,
     /// Where the newest set's distinct roots are, when the warm step can follow them.
     shape: Option<crate::roots::Shape>,
+    /// The newest set's spacing when it came from the warm step (see
+    /// [`RootFollower::last_spacing`]).
+    warm: Option<crate::roots::Spacing>,
+    /// Extrapolate from four sets rather than three: set when the last warm step had a
+    /// guess outside the residual bound (steps that are coarse for the roots' curvature),
+    /// cleared when one is within it. Dense sweeps stay quadratic, which is cheaper.
+    cubic: bool,
+    /// Whether the warm step reports the spacing of its roots (see
+    /// [`RootFollower::with_spacing`]).
+    spacing: bool,
 }
+
+/// Sets kept by a [`RootFollower`].
+const RING: usize = 4;
 
 impl RootFollower {
     /// A follower with no history.
@@ -279,11 +292,14 @@ impl RootFollower {
         RootFollower {
             model: *model,
             speed_form: SpeedForm::new(model),
-            ring: [(0.0, crate::roots::Roots::default(), 0); 3],
+            ring: [(0.0, crate::roots::Roots::default(), 0); RING],
             head: 0,
             len: 0,
             run: 0,
             shape: None,
+            warm: None,
+            cubic: false,
+            spacing: false,
         }
     }
 
@@ -294,6 +310,13 @@ impl RootFollower {
         f
     }
 
+    /// The follower, with [`RootFollower::last_spacing`] reported after each warm step
+    /// (what a tracker needs; it costs a sweep a few per cent, so it is not the default).
+    pub fn with_spacing(mut self) -> RootFollower {
+        self.spacing = true;
+        self
+    }
+
     /// Forgets the history and starts it again at `v` with known roots, keeping what was
     /// precomputed for the model.
     pub fn restart(&mut self, v: f64, roots: crate::roots::Roots) {
@@ -301,17 +324,37 @@ impl RootFollower {
         self.push(v, roots);
     }
 
+    /// Index of the set `k` places older than the newest (`k` < [`RING`]).
+    #[inline(always)]
+    fn back(&self, k: usize) -> usize {
+        (self.head + RING - k) % RING
+    }
+
     fn push(&mut self, v: f64, roots: crate::roots::Roots) {
         let sig = roots.structure();
         self.run = if self.len > 0 && self.ring[self.head].2 == sig {
-            (self.run + 1).min(3)
+            (self.run + 1).min(RING)
         } else {
             1
         };
-        self.head = (self.head + 1) % 3;
+        self.head = (self.head + 1) % RING;
         self.ring[self.head] = (v, roots, sig);
-        self.len = (self.len + 1).min(3);
+        self.len = (self.len + 1).min(RING);
         self.shape = crate::roots::Shape::of(&roots);
+        self.warm = None;
+    }
+
+    /// After the last [`RootFollower::advance`] of a follower made
+    /// [`RootFollower::with_spacing`]: `Some` when its roots came from the warm step, each root the continuation of the root in the same place of the set before
+    /// (same structure), with their [`crate::roots::Spacing`]; `None` after a general
+    /// solve (whose order need not follow the previous set's).
+    pub fn last_spacing(&self) -> Option<crate::roots::Spacing> {
+        self.warm
+    }
+
+    /// The newest roots (those the last [`RootFollower::advance`] returned, or the start).
+    pub fn newest(&self) -> &crate::roots::Roots {
+        &self.ring[self.head].1
     }
 
     /// The roots at `v`, in the order of the previous call's roots wherever the warm start
@@ -335,30 +378,57 @@ impl RootFollower {
             }
             None => self.model.characteristic(v)?,
         };
-        // Oldest first (`head` < 3).
-        let i2 = self.head;
-        let i1 = if i2 == 0 { 2 } else { i2 - 1 };
-        let i0 = if i1 == 0 { 2 } else { i1 - 1 };
+        // Oldest first; the slot after the newest (the oldest set, or a free one) takes
+        // the result.
+        let (ia, i0, i1, i2) = (self.back(3), self.back(2), self.back(1), self.head);
+        let usable = if self.cubic {
+            self.run
+        } else {
+            self.run.min(3)
+        };
         let weights = crate::roots::extrapolation_weights(
-            [self.ring[i0].0, self.ring[i1].0, self.ring[i2].0],
-            self.run,
+            [
+                self.ring[ia].0,
+                self.ring[i0].0,
+                self.ring[i1].0,
+                self.ring[i2].0,
+            ],
+            usable,
             v,
         );
-        let history = [&self.ring[i0].1, &self.ring[i1].1, &self.ring[i2].1];
+        let history = [
+            &self.ring[ia].1,
+            &self.ring[i0].1,
+            &self.ring[i1].1,
+            &self.ring[i2].1,
+        ];
         let guess = match &self.shape {
             Some(shape) => {
                 let mut w = [num_complex::Complex64::new(0.0, 0.0); 8];
-                if crate::roots::warm_step(&p, shape, history, weights, &mut w) {
+                let mut report = crate::roots::WarmReport::default();
+                let spacing = self.spacing;
+                if crate::roots::warm_step(
+                    &p,
+                    shape,
+                    history,
+                    weights,
+                    &mut w,
+                    spacing,
+                    &mut report,
+                ) {
+                    self.warm = Some(report.spacing).filter(|_| spacing);
+                    self.cubic = report.extra;
                     // The common case: Newton's method accepts the guesses; the roots go
-                    // into the slot of the oldest set with the newest set's structure
+                    // into the slot after the newest with the newest set's structure
                     // (reals stay real, pairs stay pairs, in place).
-                    crate::roots::write_shape(shape, &w, &mut self.ring[i0].1);
-                    self.ring[i0].0 = v;
-                    self.ring[i0].2 = self.ring[i2].2;
-                    self.head = i0;
-                    self.len = (self.len + 1).min(3);
-                    self.run = (self.run + 1).min(3);
-                    return Ok(&self.ring[i0].1);
+                    let slot = (self.head + 1) % RING;
+                    crate::roots::write_shape(shape, &w, &mut self.ring[slot].1);
+                    self.ring[slot].0 = v;
+                    self.ring[slot].2 = self.ring[i2].2;
+                    self.head = slot;
+                    self.len = (self.len + 1).min(RING);
+                    self.run = (self.run + 1).min(RING);
+                    return Ok(&self.ring[slot].1);
                 }
                 shape.expand(&w)
             }
@@ -374,7 +444,7 @@ impl RootFollower {
     /// `extrapolate` expects.
     #[inline]
     fn guess(&self, v: f64) -> crate::roots::Roots {
-        let at = |k: usize| &self.ring[(self.head + 3 - k) % 3];
+        let at = |k: usize| &self.ring[self.back(k)];
         match self.len {
             1 => at(0).1,
             2 => crate::roots::extrapolate(&[at(1), at(0)], v),

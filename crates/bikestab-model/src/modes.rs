@@ -232,7 +232,8 @@ impl Tracker {
         }
         Ok(Tracker {
             model: *model,
-            follower: crate::model::RootFollower::with_start(model, ANCHOR_SPEED, roots),
+            follower: crate::model::RootFollower::with_start(model, ANCHOR_SPEED, roots)
+                .with_spacing(),
             speed: ANCHOR_SPEED,
             roots,
             lineage,
@@ -318,7 +319,22 @@ impl Tracker {
     /// [`MAX_REFINED_STEPS`] sub-steps per tracker; past those bounds the least-distance
     /// match is kept.
     fn step_refined(&mut self, v: f64, depth: usize) -> Result<(), AnalysisError> {
-        let new = *self.follower.advance(v)?;
+        self.follower.advance(v)?;
+        // When the warm step continued every root in place, the match is the identity,
+        // and unambiguous, as soon as the new roots are at least three times the largest
+        // motion apart: then |new_k − old_i| ≥ |new_k − new_i| − |new_i − old_i| ≥ 2·motion
+        // for every k ≠ i (conjugates included), which is what `match_roots` picks and
+        // what `ambiguous` asks. Lineages and tracks stay in place; `reconcile` has nothing
+        // to change on an unchanged structure.
+        if let Some(s) = self.follower.last_spacing() {
+            if self.follower.newest().len() == self.roots.len() && s.separation2 >= 9.0 * s.motion2
+            {
+                self.roots = *self.follower.newest();
+                self.speed = v;
+                return Ok(());
+            }
+        }
+        let new = *self.follower.newest();
         let d2 = distances(self.roots.as_slice(), new.as_slice());
         let perm = match_roots(self.roots.as_slice(), new.as_slice(), &d2);
         if depth < MAX_STEP_REFINEMENTS

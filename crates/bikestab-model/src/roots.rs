@@ -459,7 +459,7 @@ fn magnitude_bound(qa: &[f64], deg: usize, r: f64) -> f64 {
 /// Newton's method in real arithmetic from the real guess `x0`: the root when it converged
 /// to the residual bound and stayed within 1e-3 (relative) of its start.
 #[inline(always)]
-fn polish_real(q: &[f64], qa: &[f64], deg: usize, x0: f64) -> Option<f64> {
+fn polish_real(q: &[f64], qa: &[f64], deg: usize, x0: f64, extra: &mut bool) -> Option<f64> {
     // The first evaluation computes the bound alongside (the same loop, independent
     // chains).
     // (Horner's first step is written out: it would multiply a zero derivative.)
@@ -474,6 +474,7 @@ fn polish_real(q: &[f64], qa: &[f64], deg: usize, x0: f64) -> Option<f64> {
     let mut ok = false;
     for it in 0..MAX_NEWTON_ITERATIONS {
         if it > 0 {
+            *extra = true;
             (p, d) = (q[deg] * x + q[deg - 1], q[deg]);
             for k in (0..deg - 1).rev() {
                 d = d * x + p;
@@ -511,12 +512,21 @@ fn polish_real(q: &[f64], qa: &[f64], deg: usize, x0: f64) -> Option<f64> {
 /// member): that member when it converged to the residual bound, stayed within 1e-3
 /// (relative) of its start and is clearly not real.
 #[inline(always)]
-fn polish_pair(q: &[f64], qa: &[f64], deg: usize, g: Complex64) -> Option<Complex64> {
+fn polish_pair(
+    q: &[f64],
+    qa: &[f64],
+    deg: usize,
+    g: Complex64,
+    extra: &mut bool,
+) -> Option<Complex64> {
     let w0 = Complex64::new(g.re, g.im.abs());
     let b = magnitude_bound(qa, deg, w0.norm_sqr().sqrt());
     let (mut wr, mut wi) = (w0.re, w0.im);
     let mut ok = false;
-    for _ in 0..MAX_NEWTON_ITERATIONS {
+    for it in 0..MAX_NEWTON_ITERATIONS {
+        if it > 0 {
+            *extra = true;
+        }
         // q(w) and q'(w) in real arithmetic, by division by the real quadratic
         // D(x) = x² − r x − t = (x − w)(x − w̄) (Knuth, TAOCP 4.6.4): with
         // b_k = q_k + r b_{k+1} + t b_{k+2}, q(x) = D(x) Q(x) + b_1 (x − r) + b_0,
@@ -608,11 +618,12 @@ fn polish_distinct(
         *a = c.abs();
     }
     let qa = &qa[..=deg];
+    let mut extra = false;
     for u in 0..m {
         let found = if pair[u] {
-            polish_pair(q, qa, deg, guess[u])
+            polish_pair(q, qa, deg, guess[u], &mut extra)
         } else {
-            polish_real(q, qa, deg, guess[u].re).map(|x| Complex64::new(x, 0.0))
+            polish_real(q, qa, deg, guess[u].re, &mut extra).map(|x| Complex64::new(x, 0.0))
         };
         match found {
             Some(w) => out[u] = w,
@@ -772,17 +783,28 @@ impl Shape {
     }
 }
 
-/// Lagrange weights at `v` for the last `usable` (1 to 3) sets of `speeds` (oldest first):
-/// quadratic through three, linear through two, the newest alone for one or when the
-/// speeds do not allow the others.
+/// Lagrange weights at `v` for the last `usable` (1 to 4) sets of `speeds` (oldest first):
+/// cubic through four, quadratic through three, linear through two, the newest alone for
+/// one or when the speeds do not allow the others.
 #[inline(always)]
-pub(crate) fn extrapolation_weights(speeds: [f64; 3], usable: usize, v: f64) -> [f64; 3] {
-    let [v0, v1, v2] = speeds;
+pub(crate) fn extrapolation_weights(speeds: [f64; 4], usable: usize, v: f64) -> [f64; 4] {
+    let [va, v0, v1, v2] = speeds;
     let w = match usable {
+        4.. => {
+            // Each weight is Π_{k≠j} (v − v_k)/(v_j − v_k).
+            let (ea, e0, e1, e2) = (v - va, v - v0, v - v1, v - v2);
+            [
+                e0 * e1 * e2 / ((va - v0) * (va - v1) * (va - v2)),
+                ea * e1 * e2 / ((v0 - va) * (v0 - v1) * (v0 - v2)),
+                ea * e0 * e2 / ((v1 - va) * (v1 - v0) * (v1 - v2)),
+                ea * e0 * e1 / ((v2 - va) * (v2 - v0) * (v2 - v1)),
+            ]
+        }
         3 => {
             let (d01, d02, d12) = (v0 - v1, v0 - v2, v1 - v2);
             let inv = 1.0 / (d01 * d02 * d12);
             [
+                0.0,
                 (v - v1) * (v - v2) * d12 * inv,
                 -(v - v0) * (v - v2) * d02 * inv,
                 (v - v0) * (v - v1) * d01 * inv,
@@ -790,40 +812,51 @@ pub(crate) fn extrapolation_weights(speeds: [f64; 3], usable: usize, v: f64) -> 
         }
         2 => {
             let t = (v - v2) / (v2 - v1);
-            [0.0, -t, 1.0 + t]
+            [0.0, 0.0, -t, 1.0 + t]
         }
-        _ => [0.0, 0.0, 1.0],
+        _ => [0.0, 0.0, 0.0, 1.0],
     };
     if w.iter().all(|x| x.is_finite()) {
         w
     } else {
-        [0.0, 0.0, 1.0]
+        [0.0, 0.0, 0.0, 1.0]
     }
 }
 
 /// One warm step of a sweep: guesses for the distinct roots of `shape` at a new speed,
 /// `Σ weights[j] history[j]` over the earlier sets of that shape (oldest first; see
 /// [`extrapolation_weights`]), polished by Newton's method on `p` (see
-/// [`polish_distinct`]), into `w` in the shape's order (see [`Shape::expand`]). `true`
-/// when every root was accepted; `false` leaves starting points for a general solve in
+/// [`polish_distinct`]), into `w` in the shape's order (see [`Shape::expand`]), with what
+/// the step learnt in `report` (valid when it succeeded; the spacing only with `spacing`). `true` when every root was
+/// accepted; `false` leaves starting points for a general solve in
 /// `w` (the roots polished so far and the guesses of the rest). `p` must have the shape's
 /// degree, with non-zero, finite end coefficients, or the step fails.
 #[inline]
 pub(crate) fn warm_step(
     p: &Poly,
     shape: &Shape,
-    history: [&Roots; 3],
-    weights: [f64; 3],
+    history: [&Roots; 4],
+    weights: [f64; 4],
     w: &mut [Complex64; 8],
+    spacing: bool,
+    report: &mut WarmReport,
 ) -> bool {
-    match (shape.n, shape.pairs) {
-        (4, 0) => warm_kernel::<4, 0>(p, shape, history, weights, w),
-        (4, 1) => warm_kernel::<4, 1>(p, shape, history, weights, w),
-        (4, 2) => warm_kernel::<4, 2>(p, shape, history, weights, w),
-        (6, 0) => warm_kernel::<6, 0>(p, shape, history, weights, w),
-        (6, 1) => warm_kernel::<6, 1>(p, shape, history, weights, w),
-        (6, 2) => warm_kernel::<6, 2>(p, shape, history, weights, w),
-        (6, 3) => warm_kernel::<6, 3>(p, shape, history, weights, w),
+    // The spacing only when asked for (a tracker asks; a plain sweep does not pay).
+    match (shape.n, shape.pairs, spacing) {
+        (4, 0, false) => warm_kernel::<4, 0, false>(p, shape, history, weights, w, report),
+        (4, 1, false) => warm_kernel::<4, 1, false>(p, shape, history, weights, w, report),
+        (4, 2, false) => warm_kernel::<4, 2, false>(p, shape, history, weights, w, report),
+        (6, 0, false) => warm_kernel::<6, 0, false>(p, shape, history, weights, w, report),
+        (6, 1, false) => warm_kernel::<6, 1, false>(p, shape, history, weights, w, report),
+        (6, 2, false) => warm_kernel::<6, 2, false>(p, shape, history, weights, w, report),
+        (6, 3, false) => warm_kernel::<6, 3, false>(p, shape, history, weights, w, report),
+        (4, 0, true) => warm_kernel::<4, 0, true>(p, shape, history, weights, w, report),
+        (4, 1, true) => warm_kernel::<4, 1, true>(p, shape, history, weights, w, report),
+        (4, 2, true) => warm_kernel::<4, 2, true>(p, shape, history, weights, w, report),
+        (6, 0, true) => warm_kernel::<6, 0, true>(p, shape, history, weights, w, report),
+        (6, 1, true) => warm_kernel::<6, 1, true>(p, shape, history, weights, w, report),
+        (6, 2, true) => warm_kernel::<6, 2, true>(p, shape, history, weights, w, report),
+        (6, 3, true) => warm_kernel::<6, 3, true>(p, shape, history, weights, w, report),
         _ => {
             warm_guess(shape, history, weights, 8, w);
             false
@@ -831,22 +864,49 @@ pub(crate) fn warm_step(
     }
 }
 
+/// How far apart the roots of a set are and how far they moved from the set before, in
+/// squared distances: enough for a tracker to know that matching each root to its own
+/// continuation is unambiguous (see [`crate::modes::Tracker`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Spacing {
+    /// Smallest |z_a − z_b|² over two roots of the set (the two members of a pair
+    /// included).
+    pub separation2: f64,
+    /// Largest |z − z_prev|² of a root from the root in its place in the set before.
+    pub motion2: f64,
+}
+
+/// What a successful [`warm_step`] learnt besides the roots.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(crate) struct WarmReport {
+    /// Some root needed more than one evaluation (its guess was not within the residual
+    /// bound): a cue to extrapolate from more sets.
+    pub(crate) extra: bool,
+    /// The new roots' spacing, and their motion from the newest earlier set.
+    pub(crate) spacing: Spacing,
+}
+
 /// The guesses of [`warm_step`] for the first `m` distinct roots (a constant where the
-/// kernel inlines it), into `g`.
+/// kernel inlines it), into `g`: the sets of zero weight are not read.
 #[inline(always)]
 fn warm_guess(
     shape: &Shape,
-    history: [&Roots; 3],
-    weights: [f64; 3],
+    history: [&Roots; 4],
+    weights: [f64; 4],
     m: usize,
     g: &mut [Complex64; 8],
 ) {
-    let [h0, h1, h2] = history;
-    let [w0, w1, w2] = weights;
+    let [ha, h0, h1, h2] = history;
+    let [wa, w0, w1, w2] = weights;
     for u in 0..m.min(8) {
         let i = shape.at[u].min(7);
         g[u] = if w0 != 0.0 {
-            h0.z[i] * w0 + h1.z[i] * w1 + h2.z[i] * w2
+            let q = h0.z[i] * w0 + h1.z[i] * w1 + h2.z[i] * w2;
+            if wa != 0.0 {
+                q + ha.z[i] * wa
+            } else {
+                q
+            }
         } else if w1 != 0.0 {
             h1.z[i] * w1 + h2.z[i] * w2
         } else {
@@ -858,14 +918,16 @@ fn warm_guess(
 /// [`warm_step`] for degree `N` with `P` pairs (the reals first), every loop of a fixed
 /// length. The checks are [`polish_distinct`]'s, with the kinds of the roots known.
 #[inline(always)]
-fn warm_kernel<const N: usize, const P: usize>(
+fn warm_kernel<const N: usize, const P: usize, const S: bool>(
     p: &Poly,
     shape: &Shape,
-    history: [&Roots; 3],
-    weights: [f64; 3],
+    history: [&Roots; 4],
+    weights: [f64; 4],
     w: &mut [Complex64; 8],
+    report: &mut WarmReport,
 ) -> bool {
     let r = N - 2 * P;
+    let extra = &mut report.extra;
     warm_guess(shape, history, weights, r + P, w);
     let c = p.coeffs();
     if shape.reals != r || c[0] == 0.0 || c[N] == 0.0 {
@@ -881,18 +943,28 @@ fn warm_kernel<const N: usize, const P: usize>(
     }
     let qa = &qa[..=N];
     for x in &mut w[..r] {
-        match polish_real(q, qa, N, x.re) {
+        match polish_real(q, qa, N, x.re, extra) {
             Some(y) => *x = Complex64::new(y, 0.0),
             None => return false,
         }
     }
     for z in &mut w[r..r + P] {
-        match polish_pair(q, qa, N, *z) {
+        match polish_pair(q, qa, N, *z, extra) {
             Some(y) => *z = y,
             None => return false,
         }
     }
     // Distinct (see `distinct_and_complete`): `|a − b|² ≤ 1e-12 max(|a|², |b|²)` fails.
+    // The smallest squared distance is kept (a pair's members are 2 |Im w| apart).
+    let mut sep2 = f64::INFINITY;
+    if S {
+        for z in &w[r..r + P] {
+            let d2 = 4.0 * z.im * z.im;
+            if d2 < sep2 {
+                sep2 = d2;
+            }
+        }
+    }
     let mut norm = [0.0f64; 8];
     for (m, z) in norm.iter_mut().zip(&w[..r + P]) {
         *m = z.re * z.re + z.im * z.im;
@@ -901,21 +973,21 @@ fn warm_kernel<const N: usize, const P: usize>(
         for b in a + 1..r + P {
             let scale = 1e-12 * if norm[a] > norm[b] { norm[a] } else { norm[b] };
             let dr = w[a].re - w[b].re;
-            if b < r {
+            let d2 = if b < r {
                 // Two reals.
-                if dr * dr <= scale {
-                    return false;
-                }
+                dr * dr
             } else if a < r {
                 // A real and a pair: as far from both members.
-                if dr * dr + w[b].im * w[b].im <= scale {
-                    return false;
-                }
+                dr * dr + w[b].im * w[b].im
             } else {
                 let (di, dc) = (w[a].im - w[b].im, w[a].im + w[b].im);
-                if dr * dr + di * di <= scale || dr * dr + dc * dc <= scale {
-                    return false;
-                }
+                (dr * dr + di * di).min(dr * dr + dc * dc)
+            };
+            if d2 <= scale {
+                return false;
+            }
+            if S && d2 < sep2 {
+                sep2 = d2;
             }
         }
     }
@@ -930,7 +1002,25 @@ fn warm_kernel<const N: usize, const P: usize>(
         abs_sum += 2.0 * (z.re.abs() + z.im.abs());
     }
     let expected = -q[N - 1] / q[N];
-    (sum - expected).abs() <= 1e-9 * abs_sum.max(expected.abs())
+    if (sum - expected).abs() > 1e-9 * abs_sum.max(expected.abs()) {
+        return false;
+    }
+    if !S {
+        return true;
+    }
+    // Motion from the newest earlier set (a pair's members move alike).
+    let mut motion2 = 0.0f64;
+    for (u, z) in w[..r + P].iter().enumerate() {
+        let d2 = (z - history[3].z[shape.at[u].min(7)]).norm_sqr();
+        if d2 > motion2 {
+            motion2 = d2;
+        }
+    }
+    report.spacing = Spacing {
+        separation2: sep2,
+        motion2,
+    };
+    true
 }
 
 /// Writes the distinct roots `w` of [`warm_step`] into `out` as a full set.
