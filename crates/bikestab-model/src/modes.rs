@@ -210,6 +210,9 @@ pub struct Tracker {
     lineage: [Lineage; 8],
     track: [usize; 8],
     refined: usize,
+    /// Whether a step whose roots kept their places and spacing skips the matching (off
+    /// only in the test that shows the shortcut changes nothing).
+    shortcut: bool,
 }
 
 impl Tracker {
@@ -239,6 +242,7 @@ impl Tracker {
             lineage,
             track,
             refined: 0,
+            shortcut: true,
         })
     }
 
@@ -326,7 +330,7 @@ impl Tracker {
         // for every k ≠ i (conjugates included), which is what `match_roots` picks and
         // what `ambiguous` asks. Lineages and tracks stay in place; `reconcile` has nothing
         // to change on an unchanged structure.
-        if let Some(s) = self.follower.last_spacing() {
+        if let Some(s) = self.follower.last_spacing().filter(|_| self.shortcut) {
             if self.follower.newest().len() == self.roots.len() && s.separation2 >= 9.0 * s.motion2
             {
                 self.roots = *self.follower.newest();
@@ -608,6 +612,48 @@ fn reconcile(z: &[Complex64], lineage: &mut [Lineage; 8]) {
         for &i in capsize {
             if i != keep {
                 lineage[i] = Lineage::Castor;
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::calspan::CalspanBicycle;
+
+    #[test]
+    fn the_matching_shortcut_changes_no_root_track_or_label() {
+        // The shortcut skips matching when the identity is provably what matching and the
+        // ambiguity test would give (the triangle inequality in `step_refined`); run the
+        // same sweeps with it off and require the same roots, tracks and lineages bit for
+        // bit, over coarse and dense speed grids. This guards the wiring (history, restart,
+        // the spacing reported); on these bicycles matching agrees with the identity
+        // wherever a warm step succeeded, so the inequality itself is argued, not tested.
+        let models = [
+            Model::new(ModelId::CalspanReduced, CalspanBicycle::TABLE6).unwrap(),
+            Model::new(ModelId::CalspanFull, CalspanBicycle::TABLE6).unwrap(),
+            Model::whipple(crate::whipple::WhippleBicycle::BENCHMARK).unwrap(),
+        ];
+        for m in models {
+            for n in [40usize, 700, 20_000] {
+                let mut fast = Tracker::new(&m).unwrap();
+                let mut slow = Tracker::new(&m).unwrap();
+                slow.shortcut = false;
+                let mut shortcuts = 0;
+                for k in 0..n {
+                    let v = 0.2 + 19.8 * k as f64 / (n - 1) as f64;
+                    fast.move_to(v).unwrap();
+                    slow.move_to(v).unwrap();
+                    shortcuts += usize::from(fast.follower.last_spacing().is_some());
+                    assert_eq!(fast.roots, slow.roots, "{} at {v} m/s", m.id());
+                    assert_eq!(fast.track, slow.track, "{} at {v} m/s", m.id());
+                    assert_eq!(fast.lineage, slow.lineage, "{} at {v} m/s", m.id());
+                }
+                // The dense sweeps do take the shortcut (else this test shows nothing).
+                if n == 20_000 {
+                    assert!(shortcuts > n / 2, "{}: {shortcuts} shortcuts", m.id());
+                }
             }
         }
     }
