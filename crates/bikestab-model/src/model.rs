@@ -458,11 +458,20 @@ impl RootFollower {
 /// equal to [`Model::characteristic`] up to rounding). For the reduced Calspan model and
 /// the Whipple model, evaluating these is several times cheaper than the formulas (no
 /// sine or cosine per speed), which matters in a sweep.
+///
+/// Each coefficient of those two models is even or odd in V with at most three terms
+/// (section 2.2's A_Δ … G_Δ; the benchmark's `det(M s² + V C1 s + g K0 + V² K2)`), so it is
+/// evaluated as a polynomial in u = V², times V when odd: [`SpeedForm::PATTERN`] lists the
+/// powers each may hold, checked when the form is built (any other term keeps the dense
+/// Horner form).
 #[derive(Clone, Copy, Debug)]
 struct SpeedForm {
     c: [[f64; SpeedForm::TERMS]; 7],
     /// Degree in s.
     n: usize,
+    /// `Some(p)` when coefficient k is `V^{p_k} (c[k][0] + c[k][1] u + c[k][2] u²)`, the
+    /// even-or-odd form (then `c[k]` holds those three numbers).
+    parity: Option<[usize; 7]>,
 }
 
 impl SpeedForm {
@@ -491,18 +500,51 @@ impl SpeedForm {
                 *x = a.coeff(j).v;
             }
         }
-        Some(SpeedForm { c, n })
+        // Even or odd in V, coefficient by coefficient: then c[k] becomes the coefficients
+        // of u = V² (at most three: V⁰, V², V⁴ or V¹, V³).
+        let mut parity = [0usize; 7];
+        let mut split = c;
+        for k in 0..=n {
+            let odd = c[k].iter().skip(1).step_by(2).any(|&x| x != 0.0);
+            let even = c[k].iter().step_by(2).any(|&x| x != 0.0);
+            if odd && even {
+                return Some(SpeedForm { c, n, parity: None });
+            }
+            let p = usize::from(odd);
+            parity[k] = p;
+            split[k] = [0.0; Self::TERMS];
+            for (i, j) in (p..Self::TERMS).step_by(2).enumerate() {
+                split[k][i] = c[k][j];
+            }
+        }
+        Some(SpeedForm {
+            c: split,
+            n,
+            parity: Some(parity),
+        })
     }
 
     /// The characteristic polynomial at `v`.
     #[inline]
     fn at(&self, v: f64) -> Poly {
         // The degree as a constant for the models' (4 and 6), so that the loop unrolls.
-        match self.n {
-            4 => Self::eval(&self.c, 4, v),
-            6 => Self::eval(&self.c, 6, v),
-            n => Self::eval(&self.c, n, v),
+        match (self.n, &self.parity) {
+            (4, Some(p)) => Self::eval_parity(&self.c, p, 4, v),
+            (6, Some(p)) => Self::eval_parity(&self.c, p, 6, v),
+            (n, Some(p)) => Self::eval_parity(&self.c, p, n, v),
+            (n, None) => Self::eval(&self.c, n, v),
         }
+    }
+
+    #[inline(always)]
+    fn eval_parity(c: &[[f64; Self::TERMS]; 7], parity: &[usize; 7], n: usize, v: f64) -> Poly {
+        let u = v * v;
+        let scale = [1.0, v];
+        let mut out = [0.0; Poly::CAPACITY];
+        for ((o, row), &p) in out.iter_mut().zip(c).zip(parity).take(n + 1) {
+            *o = ((row[2] * u + row[1]) * u + row[0]) * scale[p & 1];
+        }
+        Poly::from_array(out)
     }
 
     #[inline(always)]

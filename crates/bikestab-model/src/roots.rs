@@ -612,12 +612,12 @@ fn polish_distinct(
     if q.len() <= deg || pair.len() < m || out.len() < m {
         return false;
     }
-    let q = &q[..=deg];
+    let q = &q[..deg + 1];
     let mut qa = [0.0; 9];
     for (a, c) in qa.iter_mut().zip(q) {
         *a = c.abs();
     }
-    let qa = &qa[..=deg];
+    let qa = &qa[..deg + 1];
     let mut extra = false;
     for u in 0..m {
         let found = if pair[u] {
@@ -933,15 +933,15 @@ fn warm_kernel<const N: usize, const P: usize, const S: bool>(
     if shape.reals != r || c[0] == 0.0 || c[N] == 0.0 {
         return false;
     }
-    if !c[..=N].iter().all(|v| v.is_finite()) || c[N + 1..].iter().any(|&v| v != 0.0) {
+    if !c[..N + 1].iter().all(|v| v.is_finite()) || c[N + 1..].iter().any(|&v| v != 0.0) {
         return false;
     }
-    let q = &c[..=N];
+    let q = &c[..N + 1];
     let mut qa = [0.0; 9];
     for (a, c) in qa.iter_mut().zip(q) {
         *a = c.abs();
     }
-    let qa = &qa[..=N];
+    let qa = &qa[..N + 1];
     for x in &mut w[..r] {
         match polish_real(q, qa, N, x.re, extra) {
             Some(y) => *x = Complex64::new(y, 0.0),
