@@ -3,13 +3,13 @@
 //! cold-start baseline measured in the same run.
 //!
 //! A sweep is the inner loop of every later feature (plots, maps, the web page), so this
-//! is the figure the README states. Each measurement is the best of several repetitions
-//! (the minimum is the least noisy estimate of the cost on an otherwise idle core), taken
-//! on each CPU the process may use in turn: on a shared virtual machine one virtual CPU
-//! can run at a fraction of the other's speed for seconds at a time (measured here: the
-//! same binary at 66 and 100 ns per speed, by CPU), and every column gets the same
-//! treatment, so the ratios stand either way.
-
+//! is the figure the README states. Each figure is the best of many repetitions (the
+//! minimum is the least noisy estimate of the cost on an otherwise idle core). On this
+//! shared virtual machine both CPUs at times run the same binary 1.5x slower for seconds
+//! (measured: the cold column at 2.8 and 3.9 us in two runs a minute apart), so the
+//! repetitions are interleaved: each round measures every figure once, on one CPU, the
+//! next round on the next CPU, for at least [`MIN_ROUNDS`] rounds and [`MIN_TIME`]. Every
+//! column gets the same treatment, so the ratios stand either way.
 use bikestab_model::calspan::CalspanBicycle;
 use bikestab_model::model::{Model, ModelId, RootFollower};
 use bikestab_model::roots::{self, Roots};
@@ -17,7 +17,6 @@ use std::hint::black_box;
 use std::time::Instant;
 
 const N: usize = 100_000;
-const REPS: usize = 7;
 
 fn speeds() -> Vec<f64> {
     // 1 to 40 mph.
@@ -26,16 +25,30 @@ fn speeds() -> Vec<f64> {
         .collect()
 }
 
-fn best_ns_per_speed(mut f: impl FnMut() -> f64) -> f64 {
+/// Fewest rounds of the interleaved measurement.
+const MIN_ROUNDS: usize = 14;
+/// Least time spent measuring.
+const MIN_TIME: std::time::Duration = std::time::Duration::from_secs(20);
+/// Most rounds.
+const MAX_ROUNDS: usize = 400;
+
+/// One figure: a name and what it times (N speeds per call).
+type Job<'a> = Box<dyn FnMut() -> f64 + 'a>;
+
+/// The best ns per speed of each job, over interleaved rounds on each CPU in turn.
+fn best_ns_per_speed(jobs: &mut [Job<'_>]) -> Vec<f64> {
     let cpus = cpus::available();
-    let mut best = f64::INFINITY;
-    for &cpu in &cpus {
-        cpus::pin(cpu);
-        for _ in 0..REPS {
+    let mut best = vec![f64::INFINITY; jobs.len()];
+    let start = Instant::now();
+    let mut round = 0;
+    while round < MAX_ROUNDS && (round < MIN_ROUNDS || start.elapsed() < MIN_TIME) {
+        cpus::pin(cpus[round % cpus.len()]);
+        for (job, b) in jobs.iter_mut().zip(&mut best) {
             let t = Instant::now();
-            black_box(f());
-            best = best.min(t.elapsed().as_nanos() as f64 / N as f64);
+            black_box(job());
+            *b = b.min(t.elapsed().as_nanos() as f64 / N as f64);
         }
+        round += 1;
     }
     cpus::unpin(&cpus);
     best
@@ -131,55 +144,52 @@ fn polynomial_only(model: &Model, v: &[f64]) -> f64 {
 }
 
 fn main() {
+    use bikestab_model::whipple::WhippleBicycle;
     let v = speeds();
     let bike = CalspanBicycle::TABLE6;
+    let models = [
+        Model::new(ModelId::CalspanReduced, bike).expect("valid preset"),
+        Model::new(ModelId::CalspanFull, bike).expect("valid preset"),
+        // 0.45 to 17.9 m/s, the same range as the Calspan sweeps.
+        Model::whipple(WhippleBicycle::BENCHMARK).expect("benchmark is valid"),
+    ];
+    // Reference point: one cold Aberth solve of a fixed polynomial.
+    let p = models[0].characteristic(12.0 * 0.447_04).expect("poly");
+    let mut jobs: Vec<Job<'_>> = Vec::new();
+    for m in &models {
+        let v = &v;
+        jobs.push(Box::new(move || polynomial_only(m, v)));
+        jobs.push(Box::new(move || cold_sweep(m, v)));
+        jobs.push(Box::new(move || warm_sweep(m, v)));
+    }
+    jobs.push(Box::new(|| {
+        (0..N)
+            .map(|_| roots::solve(black_box(&p)).expect("roots").max_real())
+            .sum()
+    }));
     println!(
-        "bikestab sweep benchmark: {N} speeds from 1 to 40 mph, best of {REPS} on each of {} CPUs, one thread",
+        "bikestab sweep benchmark: {N} speeds from 1 to 40 mph, best of >= {MIN_ROUNDS} interleaved rounds (>= {} s) over {} CPUs, one thread",
+        MIN_TIME.as_secs(),
         cpus::available().len()
     );
+    let best = best_ns_per_speed(&mut jobs);
     println!(
         "{:<18} {:>14} {:>14} {:>16} {:>10}",
         "model", "poly only ns", "cold ns/speed", "sweep ns/speed", "speed-up"
     );
-    for id in ModelId::CALSPAN {
-        let model = Model::new(id, bike).expect("valid preset");
-        let poly = best_ns_per_speed(|| polynomial_only(&model, &v));
-        let cold = best_ns_per_speed(|| cold_sweep(&model, &v));
-        let warm = best_ns_per_speed(|| warm_sweep(&model, &v));
+    for (m, b) in models.iter().zip(best.chunks_exact(3)) {
+        let (poly, cold, warm) = (b[0], b[1], b[2]);
         println!(
             "{:<18} {:>14.1} {:>14.1} {:>16.1} {:>9.1}x",
-            id.name(),
+            m.id().name(),
             poly,
             cold,
             warm,
             cold / warm
         );
     }
-    {
-        use bikestab_model::whipple::WhippleBicycle;
-        let model = Model::whipple(WhippleBicycle::BENCHMARK).expect("benchmark is valid");
-        // 0.45 to 17.9 m/s, the same range as the Calspan sweeps.
-        let poly = best_ns_per_speed(|| polynomial_only(&model, &v));
-        let cold = best_ns_per_speed(|| cold_sweep(&model, &v));
-        let warm = best_ns_per_speed(|| warm_sweep(&model, &v));
-        println!(
-            "{:<18} {:>14.1} {:>14.1} {:>16.1} {:>9.1}x",
-            "whipple",
-            poly,
-            cold,
-            warm,
-            cold / warm
-        );
-    }
-    // Reference point: one cold Aberth solve of a fixed polynomial.
-    let p = Model::new(ModelId::CalspanReduced, bike)
-        .expect("valid")
-        .characteristic(12.0 * 0.447_04)
-        .expect("poly");
-    let fixed = best_ns_per_speed(|| {
-        (0..N)
-            .map(|_| roots::solve(black_box(&p)).expect("roots").max_real())
-            .sum()
-    });
-    println!("cold solve of one fixed degree-6 polynomial: {fixed:.1} ns");
+    println!(
+        "cold solve of one fixed degree-6 polynomial: {:.1} ns",
+        best[best.len() - 1]
+    );
 }
