@@ -9,9 +9,10 @@
 
 All three use the benchmark bicycle as BicycleParameters reads it from its own file
 (shared/data/bicycleparameters/BenchmarkBenchmark.txt). The roots are checked equal (as
-sets) before anything is timed. Best of N wall-clock runs each (the best run is the least
-disturbed on a shared machine). BicycleParameters and numpy's batched ``eigvals`` of 4x4
-matrices run on one thread.
+sets) before anything is timed. N rounds, each timing every method once (bikestab five
+times, numpy twice), interleaved so that a slow spell of a shared machine falls on all of
+them; the best run of each is kept (the least disturbed). BicycleParameters and numpy's
+batched ``eigvals`` of 4x4 matrices run on one thread.
 
 Run:  python python/bench/bench_eigenvalues.py [--shared DIR] [--speeds 10000]
 To measure numpy at its best, unset OPENBLAS_CORETYPE and OPENBLAS_L2_SIZE for that command
@@ -100,16 +101,26 @@ def main():
     dev_bp = max_set_distance(lam, ev_bp)
     dev_np = max_set_distance(lam, ev_np)
 
-    t_ours, _ = best_of(args.repeat, lambda: ours.eigenvalues(speeds))
     cores = os.cpu_count() or 1
-    t_par, lam_par = best_of(args.repeat, lambda: ours.eigenvalues(speeds, threads=0))
+    lam_par = ours.eigenvalues(speeds, threads=0)
     dev_par = max_set_distance(lam, lam_par)
-    t_bp, _ = best_of(max(1, args.repeat // 2), lambda: theirs.eig(speeds))
     A = state_matrices(M, C1, K0, K2, g, speeds)
-    t_np, _ = best_of(args.repeat, lambda: np.linalg.eigvals(A))
-    t_np_build, _ = best_of(
-        args.repeat, lambda: np.linalg.eigvals(state_matrices(M, C1, K0, K2, g, speeds))
-    )
+    # Interleaved: each round times every method once (the fast ones a few times), so a
+    # slow spell of this shared machine (they last seconds) falls on all of them alike
+    # rather than on whichever was being timed; the best of the rounds is kept.
+    methods = [
+        (lambda: ours.eigenvalues(speeds), 5),
+        (lambda: ours.eigenvalues(speeds, threads=0), 5),
+        (lambda: theirs.eig(speeds), 1),
+        (lambda: np.linalg.eigvals(A), 2),
+        (lambda: np.linalg.eigvals(state_matrices(M, C1, K0, K2, g, speeds)), 2),
+    ]
+    best = [float("inf")] * len(methods)
+    for _ in range(args.repeat):
+        for i, (f, times) in enumerate(methods):
+            t, _ = best_of(times, f)
+            best[i] = min(best[i], t)
+    t_ours, t_par, t_bp, t_np, t_np_build = best
 
     n = len(speeds)
     ns = lambda t: 1e9 * t / n  # noqa: E731
@@ -123,7 +134,10 @@ def main():
         )
     except ImportError:
         pools = "threadpoolctl not installed"
-    print(f"eigenvalues of the benchmark bicycle at {n} speeds, 0 to 10 m/s, best of {args.repeat}")
+    print(
+        f"eigenvalues of the benchmark bicycle at {n} speeds, 0 to 10 m/s, "
+        f"best of {args.repeat} interleaved rounds"
+    )
     print(f"numpy {np.__version__}, bicycleparameters {bp.__version__}, {env}")
     print(f"BLAS: {pools}")
     print(
@@ -141,8 +155,9 @@ def main():
     for name, t in rows:
         print(f"{name:52s} {1e3 * t:10.2f} {ns(t):10.0f} {t / t_ours:11.1f}x")
     print(
-        f"on {cores} threads bikestab is {t_bp / t_par:.1f}x BicycleParameters and "
-        f"{t_np / t_par:.1f}x numpy eigvals ({t_np_build / t_par:.1f}x incl. building)"
+        f"on one thread bikestab is {t_bp / t_ours:.1f}x BicycleParameters and "
+        f"{t_np / t_ours:.1f}x numpy eigvals ({t_np_build / t_ours:.1f}x incl. building); "
+        f"on {cores} threads {t_bp / t_par:.1f}x and {t_np / t_par:.1f}x"
     )
     shutil.rmtree(tmp, ignore_errors=True)
 
