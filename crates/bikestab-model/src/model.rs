@@ -248,8 +248,11 @@ impl Model {
 }
 
 /// Follows the roots of a model along a sequence of speeds, starting each solve from the
-/// extrapolation of the last three (see [`crate::roots::extrapolate`]). The answer does not
-/// depend on the starting point (every root is residual-checked), only the work does.
+/// Lagrange extrapolation of the last three sets of the same structure (four after a step
+/// whose guesses needed a second Newton evaluation), polished by the warm step of
+/// [`crate::roots`] (or, for a set it cannot follow, from [`crate::roots::extrapolate`] by
+/// the general solve). The answer does not depend on the starting point (every root is
+/// residual-checked), only the work does.
 ///
 /// For the reduced Calspan and the Whipple models the polynomial at each speed is
 /// evaluated from its coefficients collected by power of V (no trigonometry per speed;
@@ -274,9 +277,9 @@ pub struct RootFollower {
     /// The newest set's spacing when it came from the warm step (see
     /// [`RootFollower::last_spacing`]).
     warm: Option<crate::roots::Spacing>,
-    /// Extrapolate from four sets rather than three: set when the last warm step had a
-    /// guess outside the residual bound (steps that are coarse for the roots' curvature),
-    /// cleared when one is within it. Dense sweeps stay quadratic, which is cheaper.
+    /// Extrapolate from four sets rather than three: set when a root of the last warm
+    /// step needed a second Newton evaluation (steps that are coarse for the roots'
+    /// curvature), cleared when none did. Dense sweeps stay quadratic, which is cheaper.
     cubic: bool,
     /// Whether the warm step reports the spacing of its roots (see
     /// [`RootFollower::with_spacing`]).
@@ -344,10 +347,12 @@ impl RootFollower {
         self.warm = None;
     }
 
-    /// After the last [`RootFollower::advance`] of a follower made
-    /// [`RootFollower::with_spacing`]: `Some` when its roots came from the warm step, each root the continuation of the root in the same place of the set before
-    /// (same structure), with their [`crate::roots::Spacing`]; `None` after a general
-    /// solve (whose order need not follow the previous set's).
+    /// After a successful [`RootFollower::advance`] of a follower made
+    /// [`RootFollower::with_spacing`]: `Some` when its roots came from the warm step, each
+    /// the continuation of the root in the same place of the set before (same structure),
+    /// with their [`crate::roots::Spacing`]. `None` after a general solve (whose order need
+    /// not follow the previous set's), after a failed advance, and always for a follower
+    /// not made `with_spacing`.
     pub fn last_spacing(&self) -> Option<crate::roots::Spacing> {
         self.warm
     }
@@ -366,6 +371,7 @@ impl RootFollower {
     /// [`RootFollower::next`] without copying the roots out: a reference to them, kept
     /// until the next call.
     pub fn advance(&mut self, v: f64) -> Result<&crate::roots::Roots, AnalysisError> {
+        self.warm = None;
         if self.len == 0 {
             let roots = self.model.roots(v)?;
             self.push(v, roots);

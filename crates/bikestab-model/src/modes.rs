@@ -24,6 +24,9 @@ pub const ANCHOR_SPEED: f64 = 0.05;
 pub const MAX_STEP_RATIO: f64 = 1.02;
 /// Most halvings of one tracked step when the match of old to new roots is ambiguous.
 pub const MAX_STEP_REFINEMENTS: usize = 8;
+/// A tracked step needs no matching when its roots kept their places and are this many
+/// squared motions apart (9 would do in exact arithmetic; see `Tracker::step_refined`).
+const SHORTCUT_SEPARATION2: f64 = 10.0;
 /// Most refined sub-steps one [`Tracker`] spends in all (a bound on the work that
 /// persistent ambiguity, such as two roots of different lineages meeting, can cost).
 pub const MAX_REFINED_STEPS: usize = 4096;
@@ -328,10 +331,12 @@ impl Tracker {
         // and unambiguous, as soon as the new roots are at least three times the largest
         // motion apart: then |new_k − old_i| ≥ |new_k − new_i| − |new_i − old_i| ≥ 2·motion
         // for every k ≠ i (conjugates included), which is what `match_roots` picks and
-        // what `ambiguous` asks. Lineages and tracks stay in place; `reconcile` has nothing
-        // to change on an unchanged structure.
+        // what `ambiguous` asks. The test asks √10 ≈ 3.16 times, so that the rounding of
+        // the squared distances cannot tip a boundary case. Lineages and tracks stay in
+        // place; `reconcile` has nothing to change on an unchanged structure.
         if let Some(s) = self.follower.last_spacing().filter(|_| self.shortcut) {
-            if self.follower.newest().len() == self.roots.len() && s.separation2 >= 9.0 * s.motion2
+            if self.follower.newest().len() == self.roots.len()
+                && s.separation2 >= SHORTCUT_SEPARATION2 * s.motion2
             {
                 self.roots = *self.follower.newest();
                 self.speed = v;
@@ -645,7 +650,11 @@ mod tests {
                     let v = 0.2 + 19.8 * k as f64 / (n - 1) as f64;
                     fast.move_to(v).unwrap();
                     slow.move_to(v).unwrap();
-                    shortcuts += usize::from(fast.follower.last_spacing().is_some());
+                    shortcuts += usize::from(
+                        fast.follower
+                            .last_spacing()
+                            .is_some_and(|s| s.separation2 >= SHORTCUT_SEPARATION2 * s.motion2),
+                    );
                     assert_eq!(fast.roots, slow.roots, "{} at {v} m/s", m.id());
                     assert_eq!(fast.track, slow.track, "{} at {v} m/s", m.id());
                     assert_eq!(fast.lineage, slow.lineage, "{} at {v} m/s", m.id());

@@ -609,7 +609,8 @@ fn polish_distinct(
     out: &mut [Complex64],
 ) -> bool {
     let m = guess.len();
-    if q.len() <= deg || pair.len() < m || out.len() < m {
+    // (Degree 3 at least: the pair evaluation writes out its first two steps.)
+    if deg < 3 || q.len() <= deg || pair.len() < m || out.len() < m {
         return false;
     }
     let q = &q[..deg + 1];
@@ -879,8 +880,8 @@ pub struct Spacing {
 /// What a successful [`warm_step`] learnt besides the roots.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub(crate) struct WarmReport {
-    /// Some root needed more than one evaluation (its guess was not within the residual
-    /// bound): a cue to extrapolate from more sets.
+    /// Some root needed more than one evaluation (its guess was outside the residual
+    /// bound, or its first Newton step was not small): a cue to extrapolate from more sets.
     pub(crate) extra: bool,
     /// The new roots' spacing, and their motion from the newest earlier set.
     pub(crate) spacing: Spacing,
