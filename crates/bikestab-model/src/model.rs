@@ -428,7 +428,7 @@ impl RootFollower {
                     // into the slot after the newest with the newest set's structure
                     // (reals stay real, pairs stay pairs, in place).
                     let slot = (self.head + 1) % RING;
-                    crate::roots::write_shape(shape, &w, &mut self.ring[slot].1);
+                    shape.write(&w, &mut self.ring[slot].1);
                     self.ring[slot].0 = v;
                     self.ring[slot].2 = self.ring[i2].2;
                     self.head = slot;

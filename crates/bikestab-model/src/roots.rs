@@ -593,25 +593,27 @@ fn polish_pair(
     .then_some(w)
 }
 
-/// Newton polishing of the distinct roots of a conjugate-symmetric set (each real root,
-/// and one member of each pair, `pair[u]` telling which) of the polynomial `q`
-/// (`q[k]` multiplies `s^k`) of degree `deg`, into `out` (each pair as its member with
-/// Im > 0); `true` when the result is trustworthy: every root converged to the residual
-/// bound and stayed near its start, the roots (conjugates included) are distinct, and
-/// their sum is Vieta's. The caller has checked that the reals and pairs number `deg`.
-/// Inlined where it is called with a constant degree, so that the recurrences unroll.
+/// Newton polishing, in place, of the distinct roots `z` of a conjugate-symmetric set of
+/// the polynomial `q` (`q[k]` multiplies `s^k`) of degree `deg`: the first `reals` real,
+/// each of the rest one member of a pair (returned as its member with Im > 0). `Some` (the
+/// smallest squared distance between two roots of the whole set, see
+/// [`distinct_and_complete`]) when the result is trustworthy: every root converged to the
+/// residual bound and stayed near its start, the roots (conjugates included) are distinct,
+/// and their sum is Vieta's; `None` leaves the roots polished so far and the guesses of the
+/// rest. `extra` is set when some root needed more than one evaluation. The caller has
+/// checked that the reals and pairs number `deg`. Inlined where it is called with a
+/// constant degree and count, so that the recurrences and loops unroll.
 #[inline(always)]
 fn polish_distinct(
     q: &[f64],
     deg: usize,
-    guess: &[Complex64],
-    pair: &[bool],
-    out: &mut [Complex64],
-) -> bool {
-    let m = guess.len();
+    z: &mut [Complex64],
+    reals: usize,
+    extra: &mut bool,
+) -> Option<f64> {
     // (Degree 3 at least: the pair evaluation writes out its first two steps.)
-    if deg < 3 || q.len() <= deg || pair.len() < m || out.len() < m {
-        return false;
+    if deg < 3 || q.len() <= deg || reals > z.len() {
+        return None;
     }
     let q = &q[..deg + 1];
     let mut qa = [0.0; 9];
@@ -619,29 +621,32 @@ fn polish_distinct(
         *a = c.abs();
     }
     let qa = &qa[..deg + 1];
-    let mut extra = false;
-    for u in 0..m {
-        let found = if pair[u] {
-            polish_pair(q, qa, deg, guess[u], &mut extra)
-        } else {
-            polish_real(q, qa, deg, guess[u].re, &mut extra).map(|x| Complex64::new(x, 0.0))
-        };
-        match found {
-            Some(w) => out[u] = w,
-            None => return false,
-        }
+    for x in &mut z[..reals] {
+        *x = Complex64::new(polish_real(q, qa, deg, x.re, extra)?, 0.0);
     }
-    distinct_and_complete(q, &out[..m], &pair[..m])
+    for w in &mut z[reals..] {
+        *w = polish_pair(q, qa, deg, *w, extra)?;
+    }
+    distinct_and_complete(q, z, reals)
 }
 
 /// The polished roots are distinct, and none is lost: their sum is −q_{n−1}/q_n (Vieta).
-/// `z` lists each real root and one member of each pair (`pair`); a pair's members are
+/// `z` lists the `reals` real roots, then one member of each pair; a pair's members are
 /// apart by construction (|Im| is checked), a real root is as far from a pair's two members,
-/// and two pairs need both `|z_a − z_b|` and `|z_a − z̄_b|`.
+/// and two pairs need both `|z_a − z_b|` and `|z_a − z̄_b|`. `Some` holds the smallest
+/// squared distance between two roots of the whole set (a pair's members are 2 |Im w|
+/// apart); a caller that drops it does not pay for it once inlined.
 #[inline(always)]
-fn distinct_and_complete(q: &[f64], z: &[Complex64], pair: &[bool]) -> bool {
+fn distinct_and_complete(q: &[f64], z: &[Complex64], reals: usize) -> Option<f64> {
     let n = q.len() - 1;
     let m = z.len();
+    let mut sep2 = f64::INFINITY;
+    for w in &z[reals..] {
+        let d2 = 4.0 * w.im * w.im;
+        if d2 < sep2 {
+            sep2 = d2;
+        }
+    }
     // `|z_a − z_b|² ≤ 1e-12 max(|z_a|², |z_b|²)` fails, with the squared moduli computed
     // once (the roots are finite here).
     let mut norm = [0.0f64; 8];
@@ -652,22 +657,37 @@ fn distinct_and_complete(q: &[f64], z: &[Complex64], pair: &[bool]) -> bool {
         for b in a + 1..m {
             let scale = 1e-12 * if norm[a] > norm[b] { norm[a] } else { norm[b] };
             let dr = z[a].re - z[b].re;
-            let (di, dc) = (z[a].im - z[b].im, z[a].im + z[b].im);
-            if dr * dr + di * di <= scale || (pair[a] && pair[b] && dr * dr + dc * dc <= scale) {
-                return false;
+            let d2 = if b < reals {
+                // Two reals.
+                dr * dr
+            } else if a < reals {
+                // A real and a pair: as far from both members.
+                dr * dr + z[b].im * z[b].im
+            } else {
+                let (di, dc) = (z[a].im - z[b].im, z[a].im + z[b].im);
+                (dr * dr + di * di).min(dr * dr + dc * dc)
+            };
+            if d2 <= scale {
+                return None;
+            }
+            if d2 < sep2 {
+                sep2 = d2;
             }
         }
     }
+    // A pair contributes 2 Re w (the imaginary parts cancel exactly); Σ|z| is bounded by
+    // the 1-norm (no square roots).
     let (mut sum, mut abs_sum) = (0.0, 0.0);
-    for (w, &p) in z.iter().zip(pair) {
-        // A pair contributes 2 Re w (the imaginary parts cancel exactly); Σ|z| is bounded
-        // by the 1-norm (no square roots).
-        let k = if p { 2.0 } else { 1.0 };
-        sum += k * w.re;
-        abs_sum += k * (w.re.abs() + w.im.abs());
+    for w in &z[..reals] {
+        sum += w.re;
+        abs_sum += w.re.abs();
+    }
+    for w in &z[reals..] {
+        sum += 2.0 * w.re;
+        abs_sum += 2.0 * (w.re.abs() + w.im.abs());
     }
     let expected = -q[n - 1] / q[n];
-    (sum - expected).abs() <= 1e-9 * abs_sum.max(expected.abs())
+    ((sum - expected).abs() <= 1e-9 * abs_sum.max(expected.abs())).then_some(sep2)
 }
 
 /// Newton polishing of every previous root of `q` of degree `deg` (see
@@ -679,33 +699,41 @@ fn newton_core(q: &[f64], deg: usize, guess: &[Complex64], z: &mut [Complex64]) 
     if guess.len() != deg || z.len() != deg || q.len() <= deg || !(3..=8).contains(&deg) {
         return false;
     }
-    let mut at = [0usize; 8];
-    let mut pair = [false; 8];
-    let mut g = [Complex64::new(0.0, 0.0); 8];
-    let (mut i, mut m) = (0, 0);
+    // The distinct roots, the reals first (as `polish_distinct` takes them), and where
+    // each sits in the set.
+    let (mut reals, mut pairs) = ([0usize; 8], [0usize; 4]);
+    let (mut nr, mut np) = (0, 0);
+    let mut i = 0;
     while i < deg {
         let gi = guess[i];
-        at[m] = i;
-        g[m] = gi;
         if gi.im == 0.0 {
+            reals[nr] = i;
+            nr += 1;
             i += 1;
         } else {
-            if i + 1 >= deg || guess[i + 1] != gi.conj() {
+            if i + 1 >= deg || guess[i + 1] != gi.conj() || np == pairs.len() {
                 return false;
             }
-            pair[m] = true;
+            pairs[np] = i;
+            np += 1;
             i += 2;
         }
-        m += 1;
     }
+    let mut at = [0usize; 8];
+    at[..nr].copy_from_slice(&reals[..nr]);
+    at[nr..nr + np].copy_from_slice(&pairs[..np]);
+    let m = nr + np;
     let mut w = [Complex64::new(0.0, 0.0); 8];
-    if !polish_distinct(q, deg, &g[..m], &pair[..m], &mut w[..m]) {
+    for (wu, &a) in w.iter_mut().zip(&at[..m]) {
+        *wu = guess[a];
+    }
+    if polish_distinct(q, deg, &mut w[..m], nr, &mut false).is_none() {
         return false;
     }
-    for u in 0..m {
-        z[at[u]] = w[u];
-        if pair[u] {
-            z[at[u] + 1] = w[u].conj();
+    for (u, &a) in at[..m].iter().enumerate() {
+        z[a] = w[u];
+        if u >= nr {
+            z[a + 1] = w[u].conj();
         }
     }
     true
@@ -770,8 +798,10 @@ impl Shape {
         out
     }
 
+    /// Writes the distinct roots `w` (in the shape's order, as [`warm_step`] leaves them)
+    /// into `out` as a full set.
     #[inline(always)]
-    fn write(&self, w: &[Complex64; 8], out: &mut Roots) {
+    pub(crate) fn write(&self, w: &[Complex64; 8], out: &mut Roots) {
         out.n = self.n;
         for u in 0..self.reals.min(8) {
             out.z[self.at[u].min(7)] = Complex64::new(w[u].re, 0.0);
@@ -917,7 +947,7 @@ fn warm_guess(
 }
 
 /// [`warm_step`] for degree `N` with `P` pairs (the reals first), every loop of a fixed
-/// length. The checks are [`polish_distinct`]'s, with the kinds of the roots known.
+/// length: the guesses polished by [`polish_distinct`], and with `S` their motion.
 #[inline(always)]
 fn warm_kernel<const N: usize, const P: usize, const S: bool>(
     p: &Poly,
@@ -928,7 +958,6 @@ fn warm_kernel<const N: usize, const P: usize, const S: bool>(
     report: &mut WarmReport,
 ) -> bool {
     let r = N - 2 * P;
-    let extra = &mut report.extra;
     warm_guess(shape, history, weights, r + P, w);
     let c = p.coeffs();
     if shape.reals != r || c[0] == 0.0 || c[N] == 0.0 {
@@ -937,75 +966,9 @@ fn warm_kernel<const N: usize, const P: usize, const S: bool>(
     if !c[..N + 1].iter().all(|v| v.is_finite()) || c[N + 1..].iter().any(|&v| v != 0.0) {
         return false;
     }
-    let q = &c[..N + 1];
-    let mut qa = [0.0; 9];
-    for (a, c) in qa.iter_mut().zip(q) {
-        *a = c.abs();
-    }
-    let qa = &qa[..N + 1];
-    for x in &mut w[..r] {
-        match polish_real(q, qa, N, x.re, extra) {
-            Some(y) => *x = Complex64::new(y, 0.0),
-            None => return false,
-        }
-    }
-    for z in &mut w[r..r + P] {
-        match polish_pair(q, qa, N, *z, extra) {
-            Some(y) => *z = y,
-            None => return false,
-        }
-    }
-    // Distinct (see `distinct_and_complete`): `|a − b|² ≤ 1e-12 max(|a|², |b|²)` fails.
-    // The smallest squared distance is kept (a pair's members are 2 |Im w| apart).
-    let mut sep2 = f64::INFINITY;
-    if S {
-        for z in &w[r..r + P] {
-            let d2 = 4.0 * z.im * z.im;
-            if d2 < sep2 {
-                sep2 = d2;
-            }
-        }
-    }
-    let mut norm = [0.0f64; 8];
-    for (m, z) in norm.iter_mut().zip(&w[..r + P]) {
-        *m = z.re * z.re + z.im * z.im;
-    }
-    for a in 0..r + P {
-        for b in a + 1..r + P {
-            let scale = 1e-12 * if norm[a] > norm[b] { norm[a] } else { norm[b] };
-            let dr = w[a].re - w[b].re;
-            let d2 = if b < r {
-                // Two reals.
-                dr * dr
-            } else if a < r {
-                // A real and a pair: as far from both members.
-                dr * dr + w[b].im * w[b].im
-            } else {
-                let (di, dc) = (w[a].im - w[b].im, w[a].im + w[b].im);
-                (dr * dr + di * di).min(dr * dr + dc * dc)
-            };
-            if d2 <= scale {
-                return false;
-            }
-            if S && d2 < sep2 {
-                sep2 = d2;
-            }
-        }
-    }
-    // Complete (Vieta): the roots sum to −q_{n−1}/q_n; Σ|z| bounded by the 1-norm.
-    let (mut sum, mut abs_sum) = (0.0, 0.0);
-    for z in &w[..r] {
-        sum += z.re;
-        abs_sum += z.re.abs();
-    }
-    for z in &w[r..r + P] {
-        sum += 2.0 * z.re;
-        abs_sum += 2.0 * (z.re.abs() + z.im.abs());
-    }
-    let expected = -q[N - 1] / q[N];
-    if (sum - expected).abs() > 1e-9 * abs_sum.max(expected.abs()) {
+    let Some(sep2) = polish_distinct(c, N, &mut w[..r + P], r, &mut report.extra) else {
         return false;
-    }
+    };
     if !S {
         return true;
     }
@@ -1022,12 +985,6 @@ fn warm_kernel<const N: usize, const P: usize, const S: bool>(
         motion2,
     };
     true
-}
-
-/// Writes the distinct roots `w` of [`warm_step`] into `out` as a full set.
-#[inline]
-pub(crate) fn write_shape(shape: &Shape, w: &[Complex64; 8], out: &mut Roots) {
-    shape.write(w, out);
 }
 
 /// Newton polishing of every previous root (see [`newton_core`]), with the degree made a
