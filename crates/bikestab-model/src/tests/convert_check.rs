@@ -27,10 +27,7 @@ fn sorted_slow(m: &Model, v: f64) -> Vec<num_complex::Complex64> {
 fn close(got: &[num_complex::Complex64], want: &[(f64, f64)], tol: f64) {
     for &(re, im) in want {
         let w = num_complex::Complex64::new(re, im);
-        let best = got
-            .iter()
-            .map(|z| (z - w).norm())
-            .fold(f64::INFINITY, f64::min);
+        let best = super::distance_to_nearest(got, w);
         assert!(best <= tol, "{w} not in {got:?}");
     }
 }

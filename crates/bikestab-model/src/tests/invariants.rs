@@ -1,5 +1,6 @@
 //! Invariants: properties that hold for any correct implementation, whatever the bicycle.
 
+use super::distance_to_nearest;
 use crate::calspan::{equations_of_motion, reduced_coefficients, CalspanBicycle};
 use crate::gains::{self, steady_state_gains};
 use crate::indices::{stability_indices, IndexSettings};
@@ -102,11 +103,7 @@ fn warm_started_sweep_agrees_with_cold_solves() {
             let warm = m.roots_near(v, &prev).unwrap();
             let cold = m.roots(v).unwrap();
             for z in cold.as_slice() {
-                let best = warm
-                    .as_slice()
-                    .iter()
-                    .map(|w| (w - z).norm())
-                    .fold(f64::INFINITY, f64::min);
+                let best = distance_to_nearest(warm.as_slice(), *z);
                 assert!(best <= 1e-7 * z.norm().max(1.0), "{id} {v}: {z}");
             }
             prev = warm;
@@ -152,12 +149,7 @@ fn transfer_function_poles_are_the_characteristic_roots() {
             let tf = transfer_function(&m, mph * MPH, input, output).unwrap();
             let r = m.roots(mph * MPH).unwrap();
             for z in r.as_slice() {
-                let best = tf
-                    .poles
-                    .as_slice()
-                    .iter()
-                    .map(|p| (p - z).norm())
-                    .fold(f64::INFINITY, f64::min);
+                let best = distance_to_nearest(tf.poles.as_slice(), *z);
                 assert!(best <= 1e-9 * z.norm().max(1.0));
             }
         }
@@ -459,11 +451,7 @@ fn follower_sweeps_agree_with_cold_solves_in_every_model() {
                 let p = m.characteristic(v).unwrap();
                 assert_eq!(warm.len(), cold.len());
                 for z in cold.as_slice() {
-                    let best = warm
-                        .as_slice()
-                        .iter()
-                        .map(|w| (w - z).norm())
-                        .fold(f64::INFINITY, f64::min);
+                    let best = distance_to_nearest(warm.as_slice(), *z);
                     assert!(
                         best <= 1e-12 * z.norm().max(1.0),
                         "{} at {v} m/s ({n} speeds): cold root {z} is {best:e} from every warm root {:?}",

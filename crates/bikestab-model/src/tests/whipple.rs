@@ -140,11 +140,7 @@ fn table2_eigenvalues_at_every_listed_speed() {
         }
         assert_eq!(roots.len(), 4);
         for w in &want {
-            let best = roots
-                .as_slice()
-                .iter()
-                .map(|z| (z - w).norm() / w.norm())
-                .fold(f64::INFINITY, f64::min);
+            let best = super::distance_to_nearest(roots.as_slice(), *w) / w.norm();
             // The capsize root at 6 m/s (−0.0041) is near a crossing; relative to the
             // modulus of the quartic's roots its error is still at rounding level, so the
             // bound is taken relative to max(|λ|, 1).
