@@ -221,6 +221,18 @@ fn units(value: Option<&str>) -> PyResult<Option<UnitSystem>> {
 
 /// The JSON text of an analysis result and, when the command has one, its table (the CLI's
 /// default output, for notebooks), both cleaned of private paths.
+/// The criteria a call names: a file's path, else its text, else `None` (the default set).
+fn criteria_from(
+    path: Option<PathBuf>,
+    text: Option<&str>,
+) -> Option<an::Result<an::check::Criteria>> {
+    match (path, text) {
+        (Some(p), _) => Some(an::check::read_criteria(&p)),
+        (None, Some(t)) => Some(an::check::parse_criteria(t, "criteria")),
+        (None, None) => None,
+    }
+}
+
 fn json<T: an::Output>(bikes: &[&Inner], r: an::Result<T>) -> PyResult<(String, Option<String>)> {
     let r = r.map_err(|e| fail(bikes, e))?;
     let mut text = an::export::json(&r).map_err(|e| fail(bikes, e))?;
@@ -748,11 +760,7 @@ impl PyBicycle {
         criteria_text: Option<&str>,
     ) -> PyResult<(String, Option<String>)> {
         let target = self.target(model, None)?;
-        let criteria = match (criteria_path, criteria_text) {
-            (Some(p), _) => Some(an::check::read_criteria(&p)),
-            (None, Some(t)) => Some(an::check::parse_criteria(t, "criteria")),
-            (None, None) => None,
-        };
+        let criteria = criteria_from(criteria_path, criteria_text);
         let r = criteria
             .transpose()
             .and_then(|criteria| an::check::check(&an::check::CheckRequest { target, criteria }));
@@ -773,11 +781,7 @@ impl PyBicycle {
         criteria_text: Option<&str>,
     ) -> PyResult<(String, Option<String>)> {
         let target = self.target(model, None)?;
-        let criteria = match (criteria_path, criteria_text) {
-            (Some(p), _) => Some(an::check::read_criteria(&p)),
-            (None, Some(t)) => Some(an::check::parse_criteria(t, "criteria")),
-            (None, None) => None,
-        };
+        let criteria = criteria_from(criteria_path, criteria_text);
         let r = criteria.transpose().and_then(|criteria| {
             py.detach(|| {
                 an::improve::improve(&an::improve::ImproveRequest {

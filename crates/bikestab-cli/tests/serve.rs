@@ -285,13 +285,10 @@ fn every_command_answers_what_the_cli_prints() {
     );
     // `improve` answers the CLI's JSON (the CLI also writes the file; the server only
     // answers it, in "file").
-    let r = api(
+    same(
+        &dir,
         Api::Improve,
         json!({"bicycle": "short-trail", "vary": "trail", "within": ["trail=0.5 in..5 in"]}),
-    );
-    assert_eq!(r.status, 200);
-    let out = bikestab_in(
-        &dir,
         &[
             "improve",
             "short-trail",
@@ -304,12 +301,6 @@ fn every_command_answers_what_the_cli_prints() {
             "--format",
             "json",
         ],
-    );
-    assert_eq!(
-        String::from_utf8_lossy(&r.body),
-        String::from_utf8_lossy(&out.stdout),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
     );
     let _ = std::fs::remove_dir_all(&dir);
     same(
