@@ -1335,10 +1335,16 @@ fn a_bicycle_as_built_end_to_end() {
         let (x, y) = (a[key].as_f64().unwrap(), b[key].as_f64().unwrap());
         assert!((x - y).abs() <= 1e-9 * x, "{key}: {x} vs {y}");
     }
-    // JBike6's example file reproduces its stated speeds (stated to 4 decimals).
-    let ex = "../../../shared/data/jbike6/JBini_Benchmark_Paper.m";
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(ex);
-    if path.exists() {
+    // JBike6's example file reproduces its stated speeds (stated to 4 decimals). It is in
+    // the shared data (`$BIKESTAB_SHARED`, else beside the repository, else /work/shared),
+    // not in the repository (JBike6's licence); `bikestab-input`'s JBike6 tests require it.
+    let beside = format!("{}/../../../shared", env!("CARGO_MANIFEST_DIR"));
+    let found = std::env::var("BIKESTAB_SHARED")
+        .into_iter()
+        .chain([beside, "/work/shared".to_string()])
+        .map(|r| std::path::PathBuf::from(r).join("data/jbike6/JBini_Benchmark_Paper.m"))
+        .find(|p| p.is_file());
+    if let Some(path) = found {
         let v = json(&["indices", path.to_str().unwrap(), "--format", "json"]);
         assert!((v["weave_speed_m_per_s"].as_f64().unwrap() - 4.2924).abs() < 5e-5);
         assert!((v["capsize_speed_m_per_s"].as_f64().unwrap() - 6.0243).abs() < 5e-5);

@@ -8,13 +8,25 @@ use bikestab_model::model::Model;
 use bikestab_model::whipple::WhippleBicycle;
 
 /// JBike6's example file for the benchmark bicycle, from the project's shared example data
-/// (`../shared/data/jbike6/`, beside the repository, as the issue names it). It is read there,
-/// not copied into the repository: JBike6's licence does not allow copies of its files.
+/// (`shared/data/jbike6/`: under `$BIKESTAB_SHARED`, else beside the repository, as the
+/// issue names it, else `/work/shared`; the order the Python tests' `conftest.py` uses). It
+/// is read there, not copied into the repository: JBike6's licence does not allow copies of
+/// its files.
 fn example() -> (String, String) {
-    let path = format!(
-        "{}/../../../shared/data/jbike6/JBini_Benchmark_Paper.m",
-        env!("CARGO_MANIFEST_DIR")
-    );
+    let beside = format!("{}/../../../shared", env!("CARGO_MANIFEST_DIR"));
+    let roots: Vec<String> = std::env::var("BIKESTAB_SHARED")
+        .into_iter()
+        .chain([beside, "/work/shared".to_string()])
+        .collect();
+    let tried: Vec<String> = roots
+        .iter()
+        .map(|r| format!("{r}/data/jbike6/JBini_Benchmark_Paper.m"))
+        .collect();
+    let path = tried
+        .iter()
+        .find(|p| std::path::Path::new(p).is_file())
+        .unwrap_or_else(|| panic!("the shared JBike6 example is in none of {tried:?}"))
+        .clone();
     let text = std::fs::read_to_string(&path)
         .unwrap_or_else(|e| panic!("the shared JBike6 example {path}: {e}"));
     (text, path)
