@@ -1,0 +1,693 @@
+//! The nonlinear Carvallo–Whipple bicycle: the benchmark bicycle of Meijaard et al. (2007)
+//! without linearisation — four rigid bodies (rear wheel R, rear frame with rider B, front
+//! frame H, front wheel F), knife-edge wheels rolling without slip on flat, level ground.
+//!
+//! # Coordinates and speeds
+//!
+//! Meijaard's axes: x forward, y right, z down. Coordinates `q = (x, y, ψ, φ, θ, δ, θ_R,
+//! θ_F)`: the rear contact point, yaw, lean (positive right), pitch (positive nose up),
+//! steer (positive right), and the wheels' rotations relative to the frame that carries each
+//! (negative when rolling forward). The frames and points are in [`kinematics`].
+//!
+//! * Holonomic constraint: the front wheel touches the ground, `z(P_F)(φ, θ, δ) = 0`, which
+//!   fixes the pitch θ; it is solved by Newton's method to machine precision
+//!   ([`NonlinearWhipple::pitch`]).
+//! * Nonholonomic constraints: the material points of both wheels at their contact points
+//!   have zero velocity. For the rear wheel this gives `ẋ = −r_R (θ̇ + θ̇_R) cos ψ`,
+//!   `ẏ = −r_R (θ̇ + θ̇_R) sin ψ`; for the front wheel `v(C_F) + ω_F × (P_F − C_F) = 0`, three
+//!   equations (the vertical one is the derivative of the holonomic constraint), linear in
+//!   `(ψ̇, θ̇, θ̇_F)`.
+//! * Independent speeds `u = (φ̇, δ̇, θ̇_R)`: every coordinate rate is `q̇ = B(q) u`, the
+//!   dependent block `B = −A_dep⁻¹ A_ind` from the front constraint's columns.
+//!
+//! # Equations of motion (Kane's method)
+//!
+//! For each body i with mass `m_i`, mass centre velocity `v_i`, angular velocity `ω_i` and
+//! central inertia `I_i` (ground axes), the partial velocities are `V_ik = ∂v_i/∂u_k`,
+//! `W_ik = ∂ω_i/∂u_k`. Writing the accelerations as `a_i = a_i⁰ + Σ_k V_ik u̇_k` and
+//! `α_i = α_i⁰ + Σ_k W_ik u̇_k` (the `⁰` parts at `u̇ = 0`, the dependent accelerations then
+//! taken from the differentiated constraints), Kane's equations `F_k + F*_k = 0` read
+//!
+//! ```text
+//! Σ_l M_kl u̇_l = F_k,
+//! M_kl = Σ_i ( m_i V_ik · V_il + W_ik · I_i W_il ),
+//! F_k  = Σ_i ( V_ik · m_i (g ẑ − a_i⁰) − W_ik · (I_i α_i⁰ + ω_i × I_i ω_i) ) + Q_k,
+//! ```
+//!
+//! with the applied generalised forces `Q = (0, T_δ, T_R) + F_y ŷ_ψ · V_p` (steer torque
+//! between the frames, drive torque between the rear frame and wheel, a lateral force at a
+//! point p of the rear frame). Velocities and accelerations are not written out by hand:
+//! positions and orientations are evaluated on second-order [`jet::Jet`]s of the
+//! coordinates, so `v = ∂r/∂q · q̇` and `a = ∂r/∂q · q̈ + ∂²r/∂q² (q̇, q̇)` come out exactly
+//! (forward-mode differentiation; `ω̃ = Ṙ Rᵀ`, `α̃ = R̈ Rᵀ + Ṙ Ṙᵀ`). The partial velocities
+//! are the first-order parts along each coordinate direction, combined with `B`.
+//!
+//! With the rear wheel's rate held (`SpeedMode::HeldRearWheelRate`), `u̇_3 = 0` and the
+//! third equation gives the drive torque that holds it.
+//!
+//! # Checks (in the tests)
+//!
+//! Basu-Mandal, Chatterjee & Papadopoulos (2007) Table 1 (one state with its accelerations,
+//! 13 digits); the Jacobian about upright straight running equals the benchmark's linear
+//! model (`M`, `C1`, `K0`, `K2`, Appendix A, an independent derivation); the power balance
+//! `dE/dt = T_δ δ̇ + T_R θ̇_R + F_y ŷ_ψ · v_p` (an independent check of Kane's equations);
+//! mirror symmetry.
+
+pub(crate) mod jet;
+pub(crate) mod kinematics;
+
+use crate::whipple::WhippleBicycle;
+use jet::{add, angular, cross, dot, dot1, dot2, matvec, rotate_inertia, scale, sub, val, Jet};
+use kinematics::{front_contact_z, kinematics, Coords, Geometry};
+
+/// Why the nonlinear equations have no answer at a state.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum NonlinearError {
+    /// A state value is NaN or infinite.
+    #[error("{field} = {value} is not a finite number")]
+    NotFinite {
+        /// The state variable.
+        field: &'static str,
+        /// Its value.
+        value: f64,
+    },
+    /// No pitch puts the front wheel on the ground.
+    #[error("no pitch angle puts the front wheel on the ground at lean {lean_rad} rad and steer {steer_rad} rad ({why})")]
+    NoContact {
+        /// Lean (rad).
+        lean_rad: f64,
+        /// Steer (rad).
+        steer_rad: f64,
+        /// What failed.
+        why: &'static str,
+    },
+    /// The front wheel lies flat (its axle vertical): its contact point is undefined.
+    #[error("the front wheel lies flat on the ground at lean {lean_rad} rad and steer {steer_rad} rad: its contact point is undefined")]
+    WheelFlat {
+        /// Lean (rad).
+        lean_rad: f64,
+        /// Steer (rad).
+        steer_rad: f64,
+    },
+    /// The rolling constraints do not determine the dependent rates.
+    #[error("the rolling constraints are singular at lean {lean_rad} rad and steer {steer_rad} rad (the front wheel's rolling direction is parallel to the rear's, e.g. steer ±90°)")]
+    SingularConstraints {
+        /// Lean (rad).
+        lean_rad: f64,
+        /// Steer (rad).
+        steer_rad: f64,
+    },
+    /// The generalised mass matrix is not positive definite.
+    #[error("the mass matrix of the bicycle is not positive definite at this state (a massless, inertialess part carries no dynamics)")]
+    SingularMass,
+}
+
+/// A state of the bicycle: configuration and independent speeds (SI, Meijaard's axes).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct State {
+    /// Rear contact point, forward (m).
+    pub x: f64,
+    /// Rear contact point, right (m).
+    pub y: f64,
+    /// Yaw ψ (rad).
+    pub yaw: f64,
+    /// Lean φ (rad), positive to the right.
+    pub lean: f64,
+    /// Steer δ (rad), positive to the right.
+    pub steer: f64,
+    /// Rear wheel rotation relative to the rear frame (rad).
+    pub rear_wheel_angle: f64,
+    /// Front wheel rotation relative to the front frame (rad).
+    pub front_wheel_angle: f64,
+    /// Lean rate (rad/s).
+    pub lean_rate: f64,
+    /// Steer rate (rad/s).
+    pub steer_rate: f64,
+    /// Rear wheel rate relative to the rear frame (rad/s), negative rolling forward.
+    pub rear_wheel_rate: f64,
+}
+
+impl State {
+    /// The state as the integrator's vector `(x, y, ψ, φ, δ, θ_R, θ_F, φ̇, δ̇, θ̇_R)`.
+    pub fn to_array(&self) -> [f64; 10] {
+        [
+            self.x,
+            self.y,
+            self.yaw,
+            self.lean,
+            self.steer,
+            self.rear_wheel_angle,
+            self.front_wheel_angle,
+            self.lean_rate,
+            self.steer_rate,
+            self.rear_wheel_rate,
+        ]
+    }
+
+    /// The inverse of [`State::to_array`].
+    pub fn from_array(a: &[f64; 10]) -> State {
+        State {
+            x: a[0],
+            y: a[1],
+            yaw: a[2],
+            lean: a[3],
+            steer: a[4],
+            rear_wheel_angle: a[5],
+            front_wheel_angle: a[6],
+            lean_rate: a[7],
+            steer_rate: a[8],
+            rear_wheel_rate: a[9],
+        }
+    }
+
+    /// Upright, straight running at `speed` (m/s) on wheel radius `r_r`.
+    pub fn upright(speed: f64, r_r: f64) -> State {
+        State {
+            rear_wheel_rate: -speed / r_r,
+            ..State::default()
+        }
+    }
+
+    fn check(&self) -> Result<(), NonlinearError> {
+        let named = [
+            ("x", self.x),
+            ("y", self.y),
+            ("yaw", self.yaw),
+            ("lean", self.lean),
+            ("steer", self.steer),
+            ("rear_wheel_angle", self.rear_wheel_angle),
+            ("front_wheel_angle", self.front_wheel_angle),
+            ("lean_rate", self.lean_rate),
+            ("steer_rate", self.steer_rate),
+            ("rear_wheel_rate", self.rear_wheel_rate),
+        ];
+        for (field, value) in named {
+            if !value.is_finite() {
+                return Err(NonlinearError::NotFinite { field, value });
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Applied loads (SI).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Loads {
+    /// Steer torque T_δ on the front frame, reacted on the rear frame (N·m), positive right.
+    pub steer_torque: f64,
+    /// Torque on the rear wheel about its axle from the rear frame (N·m); negative drives
+    /// forward. Ignored when the rear wheel's rate is held.
+    pub drive_torque: f64,
+    /// Lateral force on the rear frame (N), horizontal, perpendicular to the heading,
+    /// positive to the right.
+    pub lateral_force: f64,
+    /// Height of the lateral force's point above the ground in the upright reference
+    /// configuration, at the rear frame's mass centre's x (m).
+    pub lateral_force_height: f64,
+}
+
+/// What holds the forward motion.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum SpeedMode {
+    /// The rear wheel rolls freely: its rate follows from the equations (no drive torque
+    /// unless one is applied).
+    #[default]
+    FreeRolling,
+    /// The rear wheel's rate relative to the rear frame is held constant by whatever drive
+    /// torque that takes (reported).
+    HeldRearWheelRate,
+}
+
+/// Everything one evaluation of the equations gives (SI).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Evaluation {
+    /// The state evaluated.
+    pub state: State,
+    /// Pitch θ (rad) that keeps the front wheel on the ground.
+    pub pitch: f64,
+    /// Yaw rate (rad/s).
+    pub yaw_rate: f64,
+    /// Pitch rate (rad/s).
+    pub pitch_rate: f64,
+    /// Front wheel rate relative to the front frame (rad/s).
+    pub front_wheel_rate: f64,
+    /// Velocity of the rear contact point (m/s): `(ẋ, ẏ)`.
+    pub rear_contact_velocity: [f64; 2],
+    /// Forward speed of the rear contact point along the heading (m/s).
+    pub forward_speed: f64,
+    /// Rear wheel centre (m).
+    pub rear_wheel_centre: [f64; 3],
+    /// Rear wheel centre velocity (m/s).
+    pub rear_wheel_centre_velocity: [f64; 3],
+    /// Front contact point (m).
+    pub front_contact: [f64; 3],
+    /// Second derivatives (rad/s², m/s²).
+    pub accelerations: Accelerations,
+    /// The drive torque on the rear wheel (N·m): the one applied, or the one that holds the
+    /// rate.
+    pub drive_torque: f64,
+    /// Kinetic plus potential energy (J), the ground as zero.
+    pub energy: f64,
+    /// Generalised mass matrix `M` in the speeds `(φ̇, δ̇, θ̇_R)`.
+    pub mass_matrix: [[f64; 3]; 3],
+}
+
+/// Second derivatives of the coordinates.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Accelerations {
+    /// ψ̈ (rad/s²).
+    pub yaw: f64,
+    /// φ̈ (rad/s²).
+    pub lean: f64,
+    /// θ̈ (rad/s²).
+    pub pitch: f64,
+    /// δ̈ (rad/s²).
+    pub steer: f64,
+    /// θ̈_R (rad/s²).
+    pub rear_wheel: f64,
+    /// θ̈_F (rad/s²).
+    pub front_wheel: f64,
+    /// Rear wheel centre `(ẍ, ÿ, z̈)` (m/s²).
+    pub rear_wheel_centre: [f64; 3],
+}
+
+/// The nonlinear Whipple bicycle of one set of benchmark parameters.
+#[derive(Clone, Debug)]
+pub struct NonlinearWhipple {
+    bike: WhippleBicycle,
+    geo: Geometry,
+    /// Masses R, B, H, F.
+    mass: [f64; 4],
+    /// Central inertia tensors in body axes, R, B, H, F.
+    inertia: [[[f64; 3]; 3]; 4],
+}
+
+/// Bodies, in the order of `mass` and `inertia`.
+const R: usize = 0;
+const B: usize = 1;
+#[allow(dead_code)]
+const H: usize = 2;
+const F: usize = 3;
+
+/// Columns of the coordinate rates: dependent (yaw, pitch, front wheel), then independent
+/// (lean, steer, rear wheel).
+const YAW: usize = 0;
+const PITCH: usize = 1;
+const FRONT: usize = 2;
+const LEAN: usize = 3;
+const STEER: usize = 4;
+const REAR: usize = 5;
+
+/// Per unit rate of one coordinate: each body's mass-centre velocity and angular velocity,
+/// and the front wheel's contact material-point velocity.
+#[derive(Clone, Copy, Default)]
+struct Column {
+    v: [[f64; 3]; 4],
+    w: [[f64; 3]; 4],
+    contact: [f64; 3],
+}
+
+/// `a x = b` for 3 × 3 by Gaussian elimination with partial pivoting.
+fn solve3(a: [[f64; 3]; 3], b: [f64; 3]) -> Option<[f64; 3]> {
+    crate::linalg::solve(a, b)
+}
+
+impl NonlinearWhipple {
+    /// The model of a benchmark bicycle (validated by [`WhippleBicycle::validate`] first).
+    pub fn new(bike: &WhippleBicycle) -> NonlinearWhipple {
+        let b = bike;
+        let diag = |xx: f64, yy: f64| [[xx, 0.0, 0.0], [0.0, yy, 0.0], [0.0, 0.0, xx]];
+        NonlinearWhipple {
+            bike: *b,
+            geo: Geometry::new(b),
+            mass: [b.m_r, b.m_b, b.m_h, b.m_f],
+            inertia: [
+                diag(b.i_rxx, b.i_ryy),
+                [
+                    [b.i_bxx, 0.0, b.i_bxz],
+                    [0.0, b.i_byy, 0.0],
+                    [b.i_bxz, 0.0, b.i_bzz],
+                ],
+                [
+                    [b.i_hxx, 0.0, b.i_hxz],
+                    [0.0, b.i_hyy, 0.0],
+                    [b.i_hxz, 0.0, b.i_hzz],
+                ],
+                diag(b.i_fxx, b.i_fyy),
+            ],
+        }
+    }
+
+    /// The parameters.
+    pub fn bicycle(&self) -> &WhippleBicycle {
+        &self.bike
+    }
+
+    /// The pitch θ that puts the front wheel on the ground at this lean and steer: Newton's
+    /// method on `z(P_F)(θ) = 0` from θ = 0 (the upright branch), steps limited to 0.5 rad,
+    /// at most 60 iterations, converged when the step is below 4 ulp of max(|θ|, 1); the
+    /// residual is then checked against 1e-12 of the bicycle's size.
+    pub fn pitch(&self, lean: f64, steer: f64) -> Result<f64, NonlinearError> {
+        let g = &self.geo;
+        let size = self.bike.w + g.r_r + g.r_f;
+        let mut theta = 0.0;
+        for _ in 0..60 {
+            let (f, flat) = front_contact_z(g, lean, Jet::new(theta, 1.0, 0.0), steer);
+            if flat <= 1e-24 {
+                return Err(NonlinearError::WheelFlat {
+                    lean_rad: lean,
+                    steer_rad: steer,
+                });
+            }
+            if !(f.d.abs() > 1e-300) {
+                return Err(NonlinearError::NoContact {
+                    lean_rad: lean,
+                    steer_rad: steer,
+                    why: "the contact height does not depend on pitch there",
+                });
+            }
+            let step = (f.v / f.d).clamp(-0.5, 0.5);
+            theta -= step;
+            if step.abs() <= 4.0 * f64::EPSILON * theta.abs().max(1.0) {
+                let (f, _) = front_contact_z(g, lean, Jet::c(theta), steer);
+                if f.v.abs() <= 1e-12 * size {
+                    return Ok(theta);
+                }
+                break;
+            }
+        }
+        Err(NonlinearError::NoContact {
+            lean_rad: lean,
+            steer_rad: steer,
+            why: "Newton's method did not converge from upright within 60 iterations",
+        })
+    }
+
+    /// The rates of the bodies per unit rate of one coordinate at configuration `q0`.
+    fn column(&self, q0: &Coords, which: usize) -> Column {
+        let g = &self.geo;
+        let (sy, cy) = q0.yaw.v.sin_cos();
+        let mut c = Column::default();
+        let mut q = *q0;
+        match which {
+            YAW => q.yaw.d = 1.0,
+            PITCH => {
+                q.pitch.d = 1.0;
+                q.x.d = -g.r_r * cy;
+                q.y.d = -g.r_r * sy;
+            }
+            LEAN => q.lean.d = 1.0,
+            STEER => q.steer.d = 1.0,
+            _ => {}
+        }
+        let k = kinematics(g, &q);
+        match which {
+            FRONT => {
+                let axle = [k.rot_h[0][1].v, k.rot_h[1][1].v, k.rot_h[2][1].v];
+                c.w[F] = axle;
+                c.contact = cross(axle, val(&k.d_f));
+            }
+            REAR => {
+                let t = [-g.r_r * cy, -g.r_r * sy, 0.0];
+                c.v = [t; 4];
+                c.w[R] = [k.rot_b[0][1].v, k.rot_b[1][1].v, k.rot_b[2][1].v];
+                c.contact = t;
+            }
+            _ => {
+                let (wb, _) = angular(&k.rot_b);
+                let (wh, _) = angular(&k.rot_h);
+                c.v = [dot1(&k.c_r), dot1(&k.r_b), dot1(&k.r_h), dot1(&k.c_f)];
+                c.w = [wb, wb, wh, wh];
+                c.contact = add(dot1(&k.c_f), cross(wh, val(&k.d_f)));
+            }
+        }
+        c
+    }
+
+    /// Evaluates the equations of motion at a state under loads.
+    pub fn evaluate(
+        &self,
+        state: &State,
+        loads: &Loads,
+        mode: SpeedMode,
+    ) -> Result<Evaluation, NonlinearError> {
+        state.check()?;
+        let g = &self.geo;
+        let err_singular = || NonlinearError::SingularConstraints {
+            lean_rad: state.lean,
+            steer_rad: state.steer,
+        };
+        let pitch = self.pitch(state.lean, state.steer)?;
+        let q0 = Coords {
+            x: Jet::c(state.x),
+            y: Jet::c(state.y),
+            yaw: Jet::c(state.yaw),
+            lean: Jet::c(state.lean),
+            pitch: Jet::c(pitch),
+            steer: Jet::c(state.steer),
+        };
+        let cols: [Column; 6] = std::array::from_fn(|j| self.column(&q0, j));
+
+        // B = −A_dep⁻¹ A_ind, column by column (∂q̇_dep/∂u_k).
+        let a_dep = {
+            let mut a = [[0.0; 3]; 3];
+            for r in 0..3 {
+                for j in 0..3 {
+                    a[r][j] = cols[j].contact[r];
+                }
+            }
+            a
+        };
+        let mut bmat = [[0.0; 3]; 3];
+        for k in 0..3 {
+            let rhs = scale(cols[3 + k].contact, -1.0);
+            let x = solve3(a_dep, rhs).ok_or_else(err_singular)?;
+            for j in 0..3 {
+                bmat[j][k] = x[j];
+            }
+        }
+        let u = [state.lean_rate, state.steer_rate, state.rear_wheel_rate];
+        let dep: [f64; 3] = std::array::from_fn(|j| dot(bmat[j], u));
+        let (yaw_rate, pitch_rate, front_rate) = (dep[0], dep[1], dep[2]);
+
+        // Partial velocities with respect to u.
+        let mut pv = [[[0.0; 3]; 4]; 3];
+        let mut pw = [[[0.0; 3]; 4]; 3];
+        for k in 0..3 {
+            for i in 0..4 {
+                let mut v = cols[3 + k].v[i];
+                let mut w = cols[3 + k].w[i];
+                for j in 0..3 {
+                    v = add(v, scale(cols[j].v[i], bmat[j][k]));
+                    w = add(w, scale(cols[j].w[i], bmat[j][k]));
+                }
+                pv[k][i] = v;
+                pw[k][i] = w;
+            }
+        }
+
+        // Accelerations at u̇ = 0 with the dependent accelerations zero, then corrected by
+        // the differentiated constraints.
+        let (sy, cy) = state.yaw.sin_cos();
+        let spin = pitch_rate + state.rear_wheel_rate;
+        let q2 = Coords {
+            x: Jet::new(state.x, -g.r_r * spin * cy, g.r_r * spin * sy * yaw_rate),
+            y: Jet::new(state.y, -g.r_r * spin * sy, -g.r_r * spin * cy * yaw_rate),
+            yaw: Jet::new(state.yaw, yaw_rate, 0.0),
+            lean: Jet::new(state.lean, state.lean_rate, 0.0),
+            pitch: Jet::new(pitch, pitch_rate, 0.0),
+            steer: Jet::new(state.steer, state.steer_rate, 0.0),
+        };
+        let k2 = kinematics(g, &q2);
+        let (wb, ab) = angular(&k2.rot_b);
+        let (wh, ah) = angular(&k2.rot_h);
+        let yb = [k2.rot_b[0][1].v, k2.rot_b[1][1].v, k2.rot_b[2][1].v];
+        let yh = [k2.rot_h[0][1].v, k2.rot_h[1][1].v, k2.rot_h[2][1].v];
+        let w_r = add(wb, scale(yb, state.rear_wheel_rate));
+        let w_f = add(wh, scale(yh, front_rate));
+        let omega = [w_r, wb, wh, w_f];
+        let mut alpha = [
+            add(ab, scale(cross(wb, yb), state.rear_wheel_rate)),
+            ab,
+            ah,
+            add(ah, scale(cross(wh, yh), front_rate)),
+        ];
+        let mut acc = [dot2(&k2.c_r), dot2(&k2.r_b), dot2(&k2.r_h), dot2(&k2.c_f)];
+        let vel = [dot1(&k2.c_r), dot1(&k2.r_b), dot1(&k2.r_h), dot1(&k2.c_f)];
+        let d = val(&k2.d_f);
+        let contact_acc = add(
+            add(dot2(&k2.c_f), cross(alpha[F], d)),
+            cross(w_f, dot1(&k2.d_f)),
+        );
+        let dep_acc0 = solve3(a_dep, scale(contact_acc, -1.0)).ok_or_else(err_singular)?;
+        for i in 0..4 {
+            for j in 0..3 {
+                acc[i] = add(acc[i], scale(cols[j].v[i], dep_acc0[j]));
+                alpha[i] = add(alpha[i], scale(cols[j].w[i], dep_acc0[j]));
+            }
+        }
+
+        // Kane's equations.
+        let rots = [&k2.rot_b, &k2.rot_b, &k2.rot_h, &k2.rot_h];
+        let inertia: [[[f64; 3]; 3]; 4] =
+            std::array::from_fn(|i| rotate_inertia(rots[i], &self.inertia[i]));
+        let gz = [0.0, 0.0, self.bike.g];
+        let mut m = [[0.0; 3]; 3];
+        let mut f = [0.0; 3];
+        for k in 0..3 {
+            for l in 0..3 {
+                m[k][l] = (0..4)
+                    .map(|i| {
+                        self.mass[i] * dot(pv[k][i], pv[l][i])
+                            + dot(pw[k][i], matvec(&inertia[i], pw[l][i]))
+                    })
+                    .sum();
+            }
+            f[k] = (0..4)
+                .map(|i| {
+                    let lin = scale(sub(gz, acc[i]), self.mass[i]);
+                    let iw = matvec(&inertia[i], omega[i]);
+                    let rot = add(matvec(&inertia[i], alpha[i]), cross(omega[i], iw));
+                    dot(pv[k][i], lin) - dot(pw[k][i], rot)
+                })
+                .sum();
+        }
+        // Applied loads: the steer and drive torques act between bodies whose relative
+        // angular velocity is δ̇ ŝ and θ̇_R ŷ_B, so each enters its own equation alone.
+        f[1] += loads.steer_torque;
+        let p_b = [self.bike.x_b, 0.0, g.r_r - loads.lateral_force_height];
+        if loads.lateral_force != 0.0 {
+            let arm = jet::matvec(&values(&k2.rot_b), p_b);
+            let dir = [-sy, cy, 0.0];
+            for k in 0..3 {
+                let vp = add(pv[k][R], cross(pw[k][B], arm));
+                f[k] += loads.lateral_force * dot(dir, vp);
+            }
+        }
+        let (udot, drive) = match mode {
+            SpeedMode::FreeRolling => {
+                f[2] += loads.drive_torque;
+                (
+                    solve3(m, f).ok_or(NonlinearError::SingularMass)?,
+                    loads.drive_torque,
+                )
+            }
+            SpeedMode::HeldRearWheelRate => {
+                let x =
+                    crate::linalg::solve([[m[0][0], m[0][1]], [m[1][0], m[1][1]]], [f[0], f[1]])
+                        .ok_or(NonlinearError::SingularMass)?;
+                let u = [x[0], x[1], 0.0];
+                (u, m[2][0] * x[0] + m[2][1] * x[1] - f[2])
+            }
+        };
+        if !(m[0][0] > 0.0 && m[0][0] * m[1][1] - m[0][1] * m[1][0] > 0.0) {
+            return Err(NonlinearError::SingularMass);
+        }
+        let dep_acc: [f64; 3] = std::array::from_fn(|j| dep_acc0[j] + dot(bmat[j], udot));
+        let centre_acc = add(
+            acc[R],
+            add(
+                add(scale(pv[0][R], udot[0]), scale(pv[1][R], udot[1])),
+                scale(pv[2][R], udot[2]),
+            ),
+        );
+
+        // Energy: ½ m v² + ½ ω·Iω − m g z (z down).
+        let energy: f64 = (0..4)
+            .map(|i| {
+                let z = [k2.c_r[2].v, k2.r_b[2].v, k2.r_h[2].v, k2.c_f[2].v][i];
+                0.5 * self.mass[i] * dot(vel[i], vel[i])
+                    + 0.5 * dot(omega[i], matvec(&inertia[i], omega[i]))
+                    - self.mass[i] * self.bike.g * z
+            })
+            .sum();
+        let front_contact = add(val(&k2.c_f), d);
+        let rcv = [-g.r_r * spin * cy, -g.r_r * spin * sy];
+        Ok(Evaluation {
+            state: *state,
+            pitch,
+            yaw_rate,
+            pitch_rate,
+            front_wheel_rate: front_rate,
+            rear_contact_velocity: rcv,
+            forward_speed: -g.r_r * spin,
+            rear_wheel_centre: val(&k2.c_r),
+            rear_wheel_centre_velocity: vel[R],
+            front_contact,
+            accelerations: Accelerations {
+                yaw: dep_acc[0],
+                lean: udot[0],
+                pitch: dep_acc[1],
+                steer: udot[1],
+                rear_wheel: udot[2],
+                front_wheel: dep_acc[2],
+                rear_wheel_centre: centre_acc,
+            },
+            drive_torque: drive,
+            energy,
+            mass_matrix: m,
+        })
+    }
+
+    /// The state derivative for an integrator: `(ẋ, ẏ, ψ̇, φ̇, δ̇, θ̇_R, θ̇_F, φ̈, δ̈, θ̈_R)`.
+    pub fn derivative(
+        &self,
+        y: &[f64; 10],
+        loads: &Loads,
+        mode: SpeedMode,
+    ) -> Result<[f64; 10], NonlinearError> {
+        let e = self.evaluate(&State::from_array(y), loads, mode)?;
+        let a = &e.accelerations;
+        Ok([
+            e.rear_contact_velocity[0],
+            e.rear_contact_velocity[1],
+            e.yaw_rate,
+            y[7],
+            y[8],
+            y[9],
+            e.front_wheel_rate,
+            a.lean,
+            a.steer,
+            a.rear_wheel,
+        ])
+    }
+
+    /// The change of the speeds `(φ̇, δ̇, θ̇_R)` from an impulse `p` (N·s) applied like
+    /// [`Loads::lateral_force`] at height `h` (m): `M Δu = p ŷ_ψ · V_p` (the rear wheel's
+    /// rate unchanged when it is held).
+    pub fn push(
+        &self,
+        state: &State,
+        impulse: f64,
+        height: f64,
+        mode: SpeedMode,
+    ) -> Result<[f64; 3], NonlinearError> {
+        // The generalised impulse is the generalised force of a unit lateral force with
+        // everything else removed: the difference of two evaluations' right-hand sides,
+        // M (u̇₁ − u̇₀), computed exactly by evaluating both.
+        let base = self.evaluate(state, &Loads::default(), mode)?;
+        let pushed = self.evaluate(
+            state,
+            &Loads {
+                lateral_force: 1.0,
+                lateral_force_height: height,
+                ..Loads::default()
+            },
+            mode,
+        )?;
+        let a0 = &base.accelerations;
+        let a1 = &pushed.accelerations;
+        Ok([
+            impulse * (a1.lean - a0.lean),
+            impulse * (a1.steer - a0.steer),
+            impulse * (a1.rear_wheel - a0.rear_wheel),
+        ])
+    }
+}
+
+fn values(m: &jet::M3) -> [[f64; 3]; 3] {
+    std::array::from_fn(|i| std::array::from_fn(|j| m[i][j].v))
+}
+
+#[cfg(test)]
+mod tests;

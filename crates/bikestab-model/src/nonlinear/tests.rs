@@ -1,0 +1,377 @@
+//! The nonlinear equations against a published state and against invariants.
+
+use super::*;
+use crate::whipple::{BenchmarkMatrices, WhippleBicycle};
+
+/// Basu-Mandal, Chatterjee & Papadopoulos (2007), Table 1, in Meijaard's axes (the mapping
+/// from the paper's axes: lean = π/2 − ψ, steer = −ψ_f, pitch = π − φ; rates and
+/// accelerations change sign except y's). Values as printed (13–14 significant figures).
+fn table1_state() -> State {
+    State {
+        lean: 0.6206670416476966,
+        steer: -0.2311385135743,
+        lean_rate: -0.6068425835418,
+        steer_rate: -0.4859824687093,
+        rear_wheel_rate: -8.912989661489,
+        ..State::default()
+    }
+}
+
+#[test]
+fn basu_mandal_table_1_to_1e_10() {
+    let nl = NonlinearWhipple::new(&WhippleBicycle::BENCHMARK);
+    let e = nl
+        .evaluate(&table1_state(), &Loads::default(), SpeedMode::FreeRolling)
+        .unwrap();
+    let a = &e.accelerations;
+    // The paper prints 13 significant figures of quantities of order 1–10, so its rounding
+    // is below 5e-13; 1e-10 is the agreement and leaves room for the paper's own
+    // integration of its equations, not for any term of ours being wrong (a wrong term
+    // moves these by 1e-3 or more).
+    let cases = [
+        ("pitch", e.pitch, 0.015885352100393213),
+        ("yaw rate", e.yaw_rate, -0.7830033527065),
+        ("pitch rate", e.pitch_rate, 0.0119185528069),
+        ("front wheel rate", e.front_wheel_rate, -8.0133620584155),
+        (
+            "rear wheel centre height",
+            -e.rear_wheel_centre[2],
+            0.2440472102925,
+        ),
+        ("x''", a.rear_wheel_centre[0], 0.5041626315047),
+        ("y''", a.rear_wheel_centre[1], -0.3449706619454),
+        ("z''", a.rear_wheel_centre[2], 1.460452833298),
+        ("yaw''", a.yaw, -0.8353281706379),
+        ("lean''", a.lean, 7.8555281128244),
+        ("pitch''", a.pitch, -0.1205543897884),
+        ("steer''", a.steer, 4.6198904039403),
+        ("rear wheel''", a.rear_wheel, -1.8472554144217),
+        ("front wheel''", a.front_wheel, -2.454807290455),
+    ];
+    for (what, got, want) in cases {
+        assert!(
+            (got - want).abs() <= 1e-10,
+            "{what}: {got:.15} vs published {want:.13} (diff {:.2e})",
+            got - want
+        );
+    }
+}
+
+/// Three bicycles: the benchmark, BicycleParameters' Browser (rounded), and a benchmark
+/// with every body moved and reshaped (negative trail, forward-leaning frame products), so
+/// no term can hide behind a zero of the benchmark's own numbers.
+fn bicycles() -> Vec<WhippleBicycle> {
+    let b = WhippleBicycle::BENCHMARK;
+    let browser = WhippleBicycle {
+        w: 1.121,
+        c: 0.0686,
+        lambda: 0.3997,
+        r_r: 0.3404,
+        m_r: 3.121,
+        i_rxx: 0.0884,
+        i_ryy: 0.1581,
+        x_b: 0.3353,
+        z_b: -0.7533,
+        m_b: 9.86 + 72.0,
+        i_bxx: 7.2,
+        i_byy: 8.5,
+        i_bzz: 2.5,
+        i_bxz: 1.9,
+        x_h: 0.9,
+        z_h: -0.73,
+        m_h: 2.27,
+        i_hxx: 0.25,
+        i_hyy: 0.24,
+        i_hzz: 0.06,
+        i_hxz: -0.047,
+        r_f: 0.3404,
+        m_f: 2.02,
+        i_fxx: 0.0904,
+        i_fyy: 0.1528,
+        ..b
+    };
+    let odd = WhippleBicycle {
+        c: -0.03,
+        lambda: 0.2,
+        x_b: 0.45,
+        z_b: -1.1,
+        i_bxz: -1.3,
+        x_h: 0.95,
+        z_h: -0.55,
+        i_hxz: 0.02,
+        r_f: 0.28,
+        ..b
+    };
+    vec![b, browser, odd]
+}
+
+/// `f'(0)` by central differences extrapolated once (Richardson): error O(h⁴) ≈ 1e-12 at
+/// h = 1e-3 for these smooth functions, rounding ≈ 1e-16 / h = 1e-13.
+fn richardson(f: impl Fn(f64) -> f64, h: f64) -> f64 {
+    let d1 = (f(h) - f(-h)) / (2.0 * h);
+    let d2 = (f(h / 2.0) - f(-h / 2.0)) / h;
+    (4.0 * d2 - d1) / 3.0
+}
+
+/// About upright straight running at speed v the nonlinear equations linearise to the
+/// benchmark's `M q̈ + v C1 q̇ + (g K0 + v² K2) q = f` of Appendix A (an independent
+/// derivation in closed form): M from the nonlinear mass matrix, `v C1` and
+/// `g K0 + v² K2` from the Jacobian of the accelerations times M, K0 and K2 separated from
+/// two speeds. Tolerance 1e-9 relative to each matrix's largest entry: the Richardson
+/// derivatives are good to about 1e-12 relative, multiplied by M (entries up to 30) and,
+/// for K2, divided by the difference of two squared speeds.
+#[test]
+fn jacobian_about_upright_is_the_benchmark_linear_model() {
+    for bike in bicycles() {
+        let nl = NonlinearWhipple::new(&bike);
+        let lin = BenchmarkMatrices::from_bicycle(&bike);
+        let close = |what: &str, got: [[f64; 2]; 2], want: [[f64; 2]; 2]| {
+            let scale = want.iter().flatten().fold(0.0f64, |m, x| m.max(x.abs()));
+            for i in 0..2 {
+                for j in 0..2 {
+                    assert!(
+                        (got[i][j] - want[i][j]).abs() <= 1e-9 * scale,
+                        "{what}[{i}][{j}]: {} vs {} (bike {bike:?})",
+                        got[i][j],
+                        want[i][j]
+                    );
+                }
+            }
+        };
+        let mut stiffness = Vec::new();
+        for v in [2.0, 6.0] {
+            let up = State::upright(v, bike.r_r);
+            let e = nl
+                .evaluate(&up, &Loads::default(), SpeedMode::FreeRolling)
+                .unwrap();
+            let m = [
+                [e.mass_matrix[0][0], e.mass_matrix[0][1]],
+                [e.mass_matrix[1][0], e.mass_matrix[1][1]],
+            ];
+            close("M", m, lin.m);
+            // Upright symmetry: the rear wheel's speed decouples from lean and steer.
+            assert!(e.mass_matrix[0][2].abs() < 1e-12 && e.mass_matrix[1][2].abs() < 1e-12);
+            // ∂(φ̈, δ̈)/∂x for x = φ, δ, φ̇, δ̇ (state indices 3, 4, 7, 8).
+            let jac = |index: usize| {
+                let acc = |h: f64, which: usize| {
+                    let mut y = up.to_array();
+                    y[index] += h;
+                    let d = nl
+                        .derivative(&y, &Loads::default(), SpeedMode::FreeRolling)
+                        .unwrap();
+                    d[7 + which]
+                };
+                [
+                    richardson(|h| acc(h, 0), 1e-3),
+                    richardson(|h| acc(h, 1), 1e-3),
+                ]
+            };
+            let (jl, js, jlr, jsr) = (jac(3), jac(4), jac(7), jac(8));
+            // −M J gives the stiffness (columns φ, δ) and damping (φ̇, δ̇) matrices.
+            let times_m = |a: [f64; 2], b: [f64; 2]| {
+                let mut out = [[0.0; 2]; 2];
+                for i in 0..2 {
+                    for (j, col) in [a, b].iter().enumerate() {
+                        out[i][j] = -(m[i][0] * col[0] + m[i][1] * col[1]);
+                    }
+                }
+                out
+            };
+            let damping = times_m(jlr, jsr);
+            let mut vc1 = lin.c1;
+            for row in &mut vc1 {
+                for x in row {
+                    *x *= v;
+                }
+            }
+            close("v C1", damping, vc1);
+            stiffness.push((v, times_m(jl, js)));
+        }
+        let ((v1, s1), (v2, s2)) = (stiffness[0], stiffness[1]);
+        let mut k0 = [[0.0; 2]; 2];
+        let mut k2 = [[0.0; 2]; 2];
+        for i in 0..2 {
+            for j in 0..2 {
+                k2[i][j] = (s2[i][j] - s1[i][j]) / (v2 * v2 - v1 * v1);
+                k0[i][j] = (s1[i][j] - v1 * v1 * k2[i][j]) / bike.g;
+            }
+        }
+        close("K0", k0, lin.k0);
+        close("K2", k2, lin.k2);
+    }
+}
+
+/// A small deterministic generator (xorshift64*), so the random states are the same on
+/// every run.
+struct Rng(u64);
+impl Rng {
+    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        let u = (self.0.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 / (1u64 << 53) as f64;
+        lo + (hi - lo) * u
+    }
+}
+
+fn random_state(rng: &mut Rng) -> State {
+    State {
+        x: rng.uniform(-5.0, 5.0),
+        y: rng.uniform(-5.0, 5.0),
+        yaw: rng.uniform(-3.0, 3.0),
+        lean: rng.uniform(-0.9, 0.9),
+        steer: rng.uniform(-1.2, 1.2),
+        rear_wheel_angle: rng.uniform(-3.0, 3.0),
+        front_wheel_angle: rng.uniform(-3.0, 3.0),
+        lean_rate: rng.uniform(-2.0, 2.0),
+        steer_rate: rng.uniform(-3.0, 3.0),
+        rear_wheel_rate: rng.uniform(-30.0, 5.0),
+    }
+}
+
+/// Power balance, an independent check of Kane's equations: the energy (computed from the
+/// positions and velocities alone) changes along the motion at the rate the applied loads
+/// do work, `dE/dt = T_δ δ̇ + T_R θ̇_R + F ŷ_ψ · v_p`. dE/dt is the Richardson derivative
+/// of E along the state derivative. Tolerance 1e-10 relative to the largest power that
+/// flows between the bodies (Σ |m v · a|, hundreds of watts), which the difference
+/// derivative reaches to about 1e-12.
+#[test]
+fn power_balance_at_random_states() {
+    let mut rng = Rng(0x9E37_79B9_7F4A_7C15);
+    for bike in bicycles() {
+        let nl = NonlinearWhipple::new(&bike);
+        for trial in 0..40 {
+            let s = random_state(&mut rng);
+            let loads = if trial % 2 == 0 {
+                Loads::default()
+            } else {
+                Loads {
+                    steer_torque: rng.uniform(-20.0, 20.0),
+                    drive_torque: rng.uniform(-20.0, 20.0),
+                    lateral_force: rng.uniform(-100.0, 100.0),
+                    lateral_force_height: rng.uniform(0.2, 1.5),
+                }
+            };
+            let Ok(e) = nl.evaluate(&s, &loads, SpeedMode::FreeRolling) else {
+                continue; // a state whose front wheel cannot reach the ground
+            };
+            let y0 = s.to_array();
+            let f = nl.derivative(&y0, &loads, SpeedMode::FreeRolling).unwrap();
+            let energy = |h: f64| {
+                let y: [f64; 10] = std::array::from_fn(|i| y0[i] + h * f[i]);
+                nl.evaluate(&State::from_array(&y), &loads, SpeedMode::FreeRolling)
+                    .unwrap()
+                    .energy
+            };
+            let de_dt = richardson(energy, 1e-4);
+            // The push point's velocity: the difference quotient of the work of a unit
+            // force is not needed; its power is F ŷ_ψ · v_p, which the model gives as the
+            // generalised force times u. Computed here from positions instead: the point
+            // p = C_R + R_B p_B moves with the rear frame.
+            let push_power = if loads.lateral_force != 0.0 {
+                let p = |h: f64| {
+                    let y: [f64; 10] = std::array::from_fn(|i| y0[i] + h * f[i]);
+                    let st = State::from_array(&y);
+                    let pitch = nl.pitch(st.lean, st.steer).unwrap();
+                    let q = kinematics::Coords {
+                        x: Jet::c(st.x),
+                        y: Jet::c(st.y),
+                        yaw: Jet::c(st.yaw),
+                        lean: Jet::c(st.lean),
+                        pitch: Jet::c(pitch),
+                        steer: Jet::c(st.steer),
+                    };
+                    let k = kinematics::kinematics(&nl.geo, &q);
+                    let arm = matvec(
+                        &values(&k.rot_b),
+                        [bike.x_b, 0.0, bike.r_r - loads.lateral_force_height],
+                    );
+                    add(val(&k.c_r), arm)
+                };
+                let dir = [-s.yaw.sin(), s.yaw.cos(), 0.0];
+                let v: [f64; 3] = std::array::from_fn(|i| richardson(|h| p(h)[i], 1e-4));
+                loads.lateral_force * dot(dir, v)
+            } else {
+                0.0
+            };
+            let power = loads.steer_torque * s.steer_rate
+                + loads.drive_torque * s.rear_wheel_rate
+                + push_power;
+            let scale = e.energy.abs().max(100.0);
+            assert!(
+                (de_dt - power).abs() <= 1e-10 * scale,
+                "trial {trial}: dE/dt = {de_dt} W, loads deliver {power} W (state {s:?})"
+            );
+        }
+    }
+}
+
+/// Mirror symmetry: the bicycle is symmetric about its plane, so a state with lean, steer
+/// and their rates (and y, yaw) negated has negated lean, steer and yaw accelerations and
+/// the same pitch and wheel accelerations. Rounding only (1e-12).
+#[test]
+fn mirror_image_states_have_mirrored_accelerations() {
+    let mut rng = Rng(7);
+    let nl = NonlinearWhipple::new(&WhippleBicycle::BENCHMARK);
+    for _ in 0..100 {
+        let s = random_state(&mut rng);
+        let m = State {
+            y: -s.y,
+            yaw: -s.yaw,
+            lean: -s.lean,
+            steer: -s.steer,
+            lean_rate: -s.lean_rate,
+            steer_rate: -s.steer_rate,
+            ..s
+        };
+        let (Ok(a), Ok(b)) = (
+            nl.evaluate(&s, &Loads::default(), SpeedMode::FreeRolling),
+            nl.evaluate(&m, &Loads::default(), SpeedMode::FreeRolling),
+        ) else {
+            continue;
+        };
+        let (p, q) = (a.accelerations, b.accelerations);
+        for (what, x, y) in [
+            ("lean", p.lean, -q.lean),
+            ("steer", p.steer, -q.steer),
+            ("yaw", p.yaw, -q.yaw),
+            ("pitch", p.pitch, q.pitch),
+            ("rear", p.rear_wheel, q.rear_wheel),
+            ("front", p.front_wheel, q.front_wheel),
+            ("pitch angle", a.pitch, b.pitch),
+        ] {
+            assert!(
+                (x - y).abs() <= 1e-12 * x.abs().max(1.0),
+                "{what}: {x} vs {y}"
+            );
+        }
+    }
+}
+
+/// With the rear wheel's rate held, the lean and steer accelerations are those of the free
+/// bicycle driven by the torque the held mode reports (the two modes are one set of
+/// equations).
+#[test]
+fn held_rate_torque_reproduces_the_free_equations() {
+    let mut rng = Rng(99);
+    let nl = NonlinearWhipple::new(&WhippleBicycle::BENCHMARK);
+    for _ in 0..50 {
+        let s = random_state(&mut rng);
+        let Ok(held) = nl.evaluate(&s, &Loads::default(), SpeedMode::HeldRearWheelRate) else {
+            continue;
+        };
+        let free = nl
+            .evaluate(
+                &s,
+                &Loads {
+                    drive_torque: held.drive_torque,
+                    ..Loads::default()
+                },
+                SpeedMode::FreeRolling,
+            )
+            .unwrap();
+        let (h, f) = (held.accelerations, free.accelerations);
+        assert!(f.rear_wheel.abs() < 1e-9, "{}", f.rear_wheel);
+        assert!((h.lean - f.lean).abs() < 1e-9 && (h.steer - f.steer).abs() < 1e-9);
+    }
+}
