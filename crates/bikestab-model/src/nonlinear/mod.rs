@@ -55,6 +55,7 @@
 
 pub(crate) mod jet;
 pub(crate) mod kinematics;
+pub mod simulate;
 
 use crate::whipple::WhippleBicycle;
 use jet::{add, angular, cross, dot, dot1, dot2, matvec, rotate_inertia, scale, sub, val, Jet};

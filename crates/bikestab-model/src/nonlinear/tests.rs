@@ -375,3 +375,181 @@ fn held_rate_torque_reproduces_the_free_equations() {
         assert!((h.lean - f.lean).abs() < 1e-9 && (h.steer - f.steer).abs() < 1e-9);
     }
 }
+
+mod simulation {
+    use super::super::simulate::*;
+    use super::*;
+    use crate::model::Model;
+    use crate::response::{Excitation, ModalResponse};
+    use crate::transfer::{transfer_function, Input, Output};
+
+    fn benchmark() -> NonlinearWhipple {
+        NonlinearWhipple::new(&WhippleBicycle::BENCHMARK)
+    }
+
+    fn pushed(speed: f64, impulse: f64, duration: f64) -> Simulation {
+        Simulation {
+            duration,
+            samples: 501,
+            push: Some(Push {
+                impulse,
+                height: 1.0,
+                at: 0.0,
+            }),
+            ..Simulation::new(State::upright(speed, WhippleBicycle::BENCHMARK.r_r))
+        }
+    }
+
+    /// The samples are the requested grid, the front wheel is on the ground at every one
+    /// (the pitch is solved, not integrated: 1e-12 m is the constraint's own tolerance),
+    /// and with no torque the energy stays constant to the integrator's tolerance
+    /// (rtol 1e-10 per step over ~10³ steps: 1e-8 relative is its bound).
+    #[test]
+    fn free_run_keeps_the_grid_the_contact_and_the_energy() {
+        let nl = benchmark();
+        let sim = pushed(5.0, 20.0, 10.0);
+        let run = nl.simulate(&sim).unwrap();
+        assert!(run.event.is_none());
+        assert_eq!(run.time.len(), sim.samples);
+        for (k, t) in run.time.iter().enumerate() {
+            assert!((t - k as f64 * 0.02).abs() < 1e-12, "sample {k} at {t}");
+        }
+        let energy = |s: &State| {
+            nl.evaluate(s, &Loads::default(), SpeedMode::FreeRolling)
+                .unwrap()
+                .energy
+        };
+        let e0 = energy(&run.states[0]);
+        for s in &run.states {
+            let e = nl
+                .evaluate(s, &Loads::default(), SpeedMode::FreeRolling)
+                .unwrap();
+            assert!(e.front_contact[2].abs() < 1e-12, "{}", e.front_contact[2]);
+            assert!(
+                (e.energy - e0).abs() <= 1e-8 * e0.abs(),
+                "{} vs {e0}",
+                e.energy
+            );
+        }
+    }
+
+    /// Above the weave speed (benchmark: stable from 4.29 to 6.02 m/s) a push dies out;
+    /// below it the weave grows into a fall, which is reported with its time and a lean of
+    /// exactly the fall angle (the event is located to 1e-10 s, so to ~1e-10 rad).
+    #[test]
+    fn push_dies_out_above_the_weave_speed_and_falls_below_it() {
+        let nl = benchmark();
+        let stable = nl.simulate(&pushed(5.0, 20.0, 10.0)).unwrap();
+        assert!(stable.event.is_none());
+        let peak = stable
+            .states
+            .iter()
+            .map(|s| s.lean.abs())
+            .fold(0.0, f64::max);
+        let end = stable.states.last().unwrap().lean.abs();
+        assert!(peak > 0.01 && end < peak / 20.0, "peak {peak}, end {end}");
+
+        let falling = nl.simulate(&pushed(3.0, 20.0, 30.0)).unwrap();
+        let ev = falling.event.expect("the bicycle falls at 3 m/s");
+        assert!(ev.time > 1.0 && ev.time < 30.0, "fell at {}", ev.time);
+        // It falls steering into the fall: the steer reaches its limit (80°) as the lean
+        // nears 45°; whichever comes first is exactly at its limit.
+        let (l, d) = (ev.state.lean.abs(), ev.state.steer.abs());
+        match ev.kind {
+            EventKind::Fell => assert!((l - std::f64::consts::FRAC_PI_4).abs() < 1e-8, "{ev:?}"),
+            EventKind::SteerLimit => assert!((d - 80f64.to_radians()).abs() < 1e-8, "{ev:?}"),
+            _ => panic!("{ev:?}"),
+        }
+        assert!(l > 0.5, "{ev:?}");
+        assert!(*falling.time.last().unwrap() <= ev.time);
+    }
+
+    /// Small motions: a steer-torque pulse of amplitude a gives the linear model's exact
+    /// response (partial fractions of the benchmark transfer functions) plus terms of
+    /// order a³ (the motion is odd in a by mirror symmetry), so the relative difference
+    /// shrinks with a²: halving a divides it by 4 (3.5–4.5 allows the a⁵ terms; the
+    /// integrator's 1e-12 tolerance is far below the differences, ~1e-6 relative).
+    #[test]
+    fn small_motions_approach_the_linear_response_with_the_square_of_the_amplitude() {
+        let nl = benchmark();
+        let model = Model::whipple(WhippleBicycle::BENCHMARK).unwrap();
+        let v = 5.0;
+        let rel_diff = |a: f64| {
+            let sim = Simulation {
+                duration: 4.0,
+                samples: 201,
+                steer_torque: TorqueHistory::Pulse {
+                    amplitude: a,
+                    start: 0.0,
+                    length: 0.5,
+                },
+                mode: SpeedMode::HeldRearWheelRate,
+                rtol: 1e-12,
+                atol: 1e-14,
+                ..Simulation::new(State::upright(v, WhippleBicycle::BENCHMARK.r_r))
+            };
+            let run = nl.simulate(&sim).unwrap();
+            let mut worst = 0.0f64;
+            for (output, get) in [
+                (Output::Roll, (|s: &State| s.lean) as fn(&State) -> f64),
+                (Output::Steer, |s: &State| s.steer),
+            ] {
+                let h = transfer_function(&model, v, Input::SteerTorque, output).unwrap();
+                let lin = ModalResponse::new(&h)
+                    .unwrap()
+                    .evaluate(Excitation::Pulse(0.5), &run.time)
+                    .unwrap();
+                let scale = lin.iter().fold(0.0f64, |m, x| m.max(x.abs())) * a;
+                for (s, l) in run.states.iter().zip(&lin) {
+                    worst = worst.max((get(s) - a * l).abs() / scale);
+                }
+            }
+            worst
+        };
+        let (d1, d2) = (rel_diff(0.1), rel_diff(0.05));
+        assert!(d1 < 1e-2, "the linear response is not approached: {d1}");
+        let ratio = d1 / d2;
+        assert!((3.5..4.5).contains(&ratio), "ratio {ratio} ({d1} / {d2})");
+    }
+
+    #[test]
+    fn bad_settings_are_refused_by_name() {
+        let nl = benchmark();
+        let base = pushed(5.0, 1.0, 1.0);
+        for (sim, field) in [
+            (
+                Simulation {
+                    duration: 0.0,
+                    ..base.clone()
+                },
+                "duration",
+            ),
+            (
+                Simulation {
+                    samples: 1,
+                    ..base.clone()
+                },
+                "samples",
+            ),
+            (
+                Simulation {
+                    rtol: 0.5,
+                    ..base.clone()
+                },
+                "rtol",
+            ),
+            (
+                Simulation {
+                    fall_lean: 2.0,
+                    ..base.clone()
+                },
+                "fall_lean",
+            ),
+        ] {
+            match nl.simulate(&sim) {
+                Err(SimulationError::Setting { field: f, .. }) => assert_eq!(f, field),
+                other => panic!("{field}: {other:?}"),
+            }
+        }
+    }
+}
