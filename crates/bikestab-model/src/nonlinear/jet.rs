@@ -229,8 +229,8 @@ pub(crate) fn matvec(m: &[[f64; 3]; 3], a: [f64; 3]) -> [f64; 3] {
 }
 
 /// `R I Rᵀ`: a body-frame inertia tensor in world axes.
-pub(crate) fn rotate_inertia(r: &M3, i: &[[f64; 3]; 3]) -> [[f64; 3]; 3] {
-    let rv = |a: usize, b: usize| r[a][b].v;
+pub(crate) fn rotate_inertia(r: &[[f64; 3]; 3], i: &[[f64; 3]; 3]) -> [[f64; 3]; 3] {
+    let rv = |a: usize, b: usize| r[a][b];
     let mut ri = [[0.0; 3]; 3];
     for a in 0..3 {
         for b in 0..3 {

@@ -148,6 +148,7 @@ pub(crate) fn kinematics(g: &Geometry, q: &Coords) -> Kin {
 
 /// The holonomic constraint: the front contact point's z coordinate (z down), zero when the front wheel touches. Its `d` is ∂/∂θ when `pitch.d = 1`. Also
 /// returns `1 − a_z²` (zero when the front wheel lies flat).
+#[cfg(test)]
 pub(crate) fn front_contact_z(g: &Geometry, lean: f64, pitch: Jet, steer: f64) -> (Jet, f64) {
     let (_, rot_b, rot_h) = rotations(g, Jet::ZERO, Jet::c(lean), pitch, Jet::c(steer));
     let c_r = [Jet::ZERO, Jet::ZERO, Jet::c(-g.r_r * lean.cos())];

@@ -53,13 +53,14 @@
 //! `dE/dt = T_δ δ̇ + T_R θ̇_R + F_y ŷ_ψ · v_p` (an independent check of Kane's equations);
 //! mirror symmetry.
 
+mod analytic;
 pub(crate) mod jet;
 pub(crate) mod kinematics;
 pub mod simulate;
 
 use crate::whipple::WhippleBicycle;
 use jet::{add, angular, cross, dot, dot1, dot2, matvec, rotate_inertia, scale, sub, val, Jet};
-use kinematics::{front_contact_z, kinematics, Coords, Geometry};
+use kinematics::{kinematics, Coords, Geometry};
 
 /// Why the nonlinear equations have no answer at a state.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -302,15 +303,144 @@ const REAR: usize = 5;
 /// Per unit rate of one coordinate: each body's mass-centre velocity and angular velocity,
 /// and the front wheel's contact material-point velocity.
 #[derive(Clone, Copy, Default)]
-struct Column {
-    v: [[f64; 3]; 4],
-    w: [[f64; 3]; 4],
-    contact: [f64; 3],
+pub(crate) struct Column {
+    pub v: [[f64; 3]; 4],
+    pub w: [[f64; 3]; 4],
+    pub contact: [f64; 3],
 }
 
-/// `a x = b` for 3 × 3 by Gaussian elimination with partial pivoting.
-fn solve3(a: [[f64; 3]; 3], b: [f64; 3]) -> Option<[f64; 3]> {
-    crate::linalg::solve(a, b)
+/// How velocities and accelerations are derived.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Derivation {
+    /// Forward-mode differentiation of the positions ([`jet`]).
+    Jets,
+    /// The closed forms of [`analytic`].
+    Analytic,
+}
+
+/// Where the bodies are (values), for the dynamics and the outputs.
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct Place {
+    /// Rear frame orientation.
+    pub rot_b: [[f64; 3]; 3],
+    /// Front frame orientation.
+    pub rot_h: [[f64; 3]; 3],
+    /// Mass centres R, B, H, F (the wheels' at their centres).
+    pub centres: [[f64; 3]; 4],
+    /// Front contact point minus front wheel centre.
+    pub d_f: [f64; 3],
+    /// Rear contact point.
+    pub p: [f64; 3],
+    /// The steer axis's point A (where it meets the ground in the reference configuration).
+    pub a: [f64; 3],
+    /// The heading `x̂_ψ = (cos ψ, sin ψ, 0)`.
+    pub heading: [f64; 3],
+}
+
+/// Every coordinate rate.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Rates {
+    pub yaw: f64,
+    pub lean: f64,
+    pub pitch: f64,
+    pub steer: f64,
+    pub rear: f64,
+    pub front: f64,
+}
+
+/// The motion at `u̇ = 0` with the dependent accelerations zero: angular velocities and
+/// accelerations, mass-centre velocities and accelerations (R, B, H, F), and the front
+/// wheel's contact material-point acceleration.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Motion {
+    pub omega: [[f64; 3]; 4],
+    pub alpha: [[f64; 3]; 4],
+    pub vel: [[f64; 3]; 4],
+    pub acc: [[f64; 3]; 4],
+    pub contact_acc: [f64; 3],
+}
+
+/// A 3 × 3 LU factorisation with partial pivoting, for several right-hand sides; `None`
+/// when a pivot is below 1e-13 of the largest entry (singular to working precision).
+struct Lu3 {
+    a: [[f64; 3]; 3],
+    perm: [usize; 3],
+}
+
+impl Lu3 {
+    fn new(mut a: [[f64; 3]; 3]) -> Option<Lu3> {
+        let scale = a.iter().flatten().fold(0.0f64, |m, v| m.max(v.abs()));
+        if !(scale > 0.0 && scale.is_finite()) {
+            return None;
+        }
+        let mut perm = [0, 1, 2];
+        for c in 0..3 {
+            let mut p = c;
+            for r in c + 1..3 {
+                if a[r][c].abs() > a[p][c].abs() {
+                    p = r;
+                }
+            }
+            // (NaN fails the comparison, and is refused too.)
+            if a[p][c].abs().partial_cmp(&(1e-13 * scale)) != Some(std::cmp::Ordering::Greater) {
+                return None;
+            }
+            a.swap(p, c);
+            perm.swap(p, c);
+            for r in c + 1..3 {
+                let f = a[r][c] / a[c][c];
+                a[r][c] = f;
+                for k in c + 1..3 {
+                    a[r][k] -= f * a[c][k];
+                }
+            }
+        }
+        Some(Lu3 { a, perm })
+    }
+
+    fn solve(&self, b: [f64; 3]) -> [f64; 3] {
+        let a = &self.a;
+        let mut y = [b[self.perm[0]], b[self.perm[1]], b[self.perm[2]]];
+        y[1] -= a[1][0] * y[0];
+        y[2] -= a[2][0] * y[0] + a[2][1] * y[1];
+        let x2 = y[2] / a[2][2];
+        let x1 = (y[1] - a[1][2] * x2) / a[1][1];
+        let x0 = (y[0] - a[0][1] * x1 - a[0][2] * x2) / a[0][0];
+        [x0, x1, x2]
+    }
+}
+
+/// Solves `m x = f` for a symmetric matrix by Cholesky factorisation of its leading `n`
+/// rows and columns (n = 2 or 3); `None` unless it is positive definite with every pivot
+/// above 1e-13 of the largest diagonal entry.
+fn cholesky_solve(m: &[[f64; 3]; 3], f: [f64; 3], n: usize) -> Option<[f64; 3]> {
+    let scale = (0..n).fold(0.0f64, |s, i| s.max(m[i][i]));
+    if !(scale > 0.0 && scale.is_finite()) {
+        return None;
+    }
+    let mut l = [[0.0; 3]; 3];
+    for i in 0..n {
+        for j in 0..=i {
+            let s: f64 = m[i][j] - (0..j).map(|k| l[i][k] * l[j][k]).sum::<f64>();
+            if i == j {
+                if s.partial_cmp(&(1e-13 * scale)) != Some(std::cmp::Ordering::Greater) {
+                    return None;
+                }
+                l[i][i] = s.sqrt();
+            } else {
+                l[i][j] = s / l[j][j];
+            }
+        }
+    }
+    let mut y = [0.0; 3];
+    for i in 0..n {
+        y[i] = (f[i] - (0..i).map(|k| l[i][k] * y[k]).sum::<f64>()) / l[i][i];
+    }
+    let mut x = [0.0; 3];
+    for i in (0..n).rev() {
+        x[i] = (y[i] - (i + 1..n).map(|k| l[k][i] * x[k]).sum::<f64>()) / l[i][i];
+    }
+    x.iter().all(|v| v.is_finite()).then_some(x)
 }
 
 impl NonlinearWhipple {
@@ -346,36 +476,39 @@ impl NonlinearWhipple {
 
     /// The pitch θ that puts the front wheel on the ground at this lean and steer: Newton's
     /// method on `z(P_F)(θ) = 0` from θ = 0 (the upright branch), steps limited to 0.5 rad,
-    /// at most 60 iterations, converged when the step is below 4 ulp of max(|θ|, 1); the
-    /// residual is then checked against 1e-12 of the bicycle's size.
+    /// at most 60 iterations, converged when the step is below 4 ulp of max(|θ|, 1), with
+    /// the residual there checked against 1e-12 of the bicycle's size.
     pub fn pitch(&self, lean: f64, steer: f64) -> Result<f64, NonlinearError> {
         let g = &self.geo;
         let size = self.bike.w + g.r_r + g.r_f;
         let mut theta = 0.0;
+        let lean_sc = lean.sin_cos();
+        let rot = analytic::steer_rotation(g.s_hat, steer);
         for _ in 0..60 {
-            let (f, flat) = front_contact_z(g, lean, Jet::new(theta, 1.0, 0.0), steer);
+            let (z, dz, flat) = analytic::contact_z_with(g, lean_sc, theta, &rot);
             if flat <= 1e-24 {
                 return Err(NonlinearError::WheelFlat {
                     lean_rad: lean,
                     steer_rad: steer,
                 });
             }
-            if !(f.d.abs() > 1e-300) {
+            if dz.abs().partial_cmp(&1e-300) != Some(std::cmp::Ordering::Greater) {
                 return Err(NonlinearError::NoContact {
                     lean_rad: lean,
                     steer_rad: steer,
                     why: "the contact height does not depend on pitch there",
                 });
             }
-            let step = (f.v / f.d).clamp(-0.5, 0.5);
-            theta -= step;
+            let step = (z / dz).clamp(-0.5, 0.5);
+            // Converged when the step is at rounding: the residual z of this iterate (before
+            // the step) is then at rounding too, and is checked.
             if step.abs() <= 4.0 * f64::EPSILON * theta.abs().max(1.0) {
-                let (f, _) = front_contact_z(g, lean, Jet::c(theta), steer);
-                if f.v.abs() <= 1e-12 * size {
-                    return Ok(theta);
+                if z.abs() <= 1e-12 * size {
+                    return Ok(theta - step);
                 }
                 break;
             }
+            theta -= step;
         }
         Err(NonlinearError::NoContact {
             lean_rad: lean,
@@ -425,12 +558,94 @@ impl NonlinearWhipple {
         c
     }
 
-    /// Evaluates the equations of motion at a state under loads.
+    fn coords(state: &State, pitch: f64) -> Coords {
+        Coords {
+            x: Jet::c(state.x),
+            y: Jet::c(state.y),
+            yaw: Jet::c(state.yaw),
+            lean: Jet::c(state.lean),
+            pitch: Jet::c(pitch),
+            steer: Jet::c(state.steer),
+        }
+    }
+
+    fn columns_by_jets(&self, state: &State, pitch: f64) -> ([Column; 6], Place) {
+        let q0 = Self::coords(state, pitch);
+        let k = kinematics(&self.geo, &q0);
+        let place = Place {
+            rot_b: values(&k.rot_b),
+            rot_h: values(&k.rot_h),
+            centres: [val(&k.c_r), val(&k.r_b), val(&k.r_h), val(&k.c_f)],
+            d_f: val(&k.d_f),
+            p: [state.x, state.y, 0.0],
+            a: add(val(&k.c_r), matvec(&values(&k.rot_b), self.geo.a_b)),
+            heading: [state.yaw.cos(), state.yaw.sin(), 0.0],
+        };
+        (std::array::from_fn(|j| self.column(&q0, j)), place)
+    }
+
+    fn motion_by_jets(&self, state: &State, pitch: f64, r: &Rates) -> Motion {
+        let g = &self.geo;
+        let (sy, cy) = state.yaw.sin_cos();
+        let spin = r.pitch + r.rear;
+        let q2 = Coords {
+            x: Jet::new(state.x, -g.r_r * spin * cy, g.r_r * spin * sy * r.yaw),
+            y: Jet::new(state.y, -g.r_r * spin * sy, -g.r_r * spin * cy * r.yaw),
+            yaw: Jet::new(state.yaw, r.yaw, 0.0),
+            lean: Jet::new(state.lean, r.lean, 0.0),
+            pitch: Jet::new(pitch, r.pitch, 0.0),
+            steer: Jet::new(state.steer, r.steer, 0.0),
+        };
+        let k2 = kinematics(g, &q2);
+        let (wb, ab) = angular(&k2.rot_b);
+        let (wh, ah) = angular(&k2.rot_h);
+        let yb = [k2.rot_b[0][1].v, k2.rot_b[1][1].v, k2.rot_b[2][1].v];
+        let yh = [k2.rot_h[0][1].v, k2.rot_h[1][1].v, k2.rot_h[2][1].v];
+        let w_r = add(wb, scale(yb, r.rear));
+        let w_f = add(wh, scale(yh, r.front));
+        let alpha_f = add(ah, scale(cross(wh, yh), r.front));
+        let d = val(&k2.d_f);
+        Motion {
+            omega: [w_r, wb, wh, w_f],
+            alpha: [add(ab, scale(cross(wb, yb), r.rear)), ab, ah, alpha_f],
+            vel: [dot1(&k2.c_r), dot1(&k2.r_b), dot1(&k2.r_h), dot1(&k2.c_f)],
+            acc: [dot2(&k2.c_r), dot2(&k2.r_b), dot2(&k2.r_h), dot2(&k2.c_f)],
+            contact_acc: add(
+                add(dot2(&k2.c_f), cross(alpha_f, d)),
+                cross(w_f, dot1(&k2.d_f)),
+            ),
+        }
+    }
+
+    /// Evaluates the equations of motion at a state under loads (the analytic kinematics
+    /// of [`analytic`]).
     pub fn evaluate(
         &self,
         state: &State,
         loads: &Loads,
         mode: SpeedMode,
+    ) -> Result<Evaluation, NonlinearError> {
+        self.evaluate_by(state, loads, mode, Derivation::Analytic)
+    }
+
+    /// The same equations with every velocity and acceleration taken by forward-mode
+    /// differentiation of the positions ([`jet`]): the straightforward derivation, kept as
+    /// the cross-check of [`NonlinearWhipple::evaluate`] and as the benchmark's baseline.
+    pub fn evaluate_reference(
+        &self,
+        state: &State,
+        loads: &Loads,
+        mode: SpeedMode,
+    ) -> Result<Evaluation, NonlinearError> {
+        self.evaluate_by(state, loads, mode, Derivation::Jets)
+    }
+
+    fn evaluate_by(
+        &self,
+        state: &State,
+        loads: &Loads,
+        mode: SpeedMode,
+        how: Derivation,
     ) -> Result<Evaluation, NonlinearError> {
         state.check()?;
         let g = &self.geo;
@@ -439,15 +654,10 @@ impl NonlinearWhipple {
             steer_rad: state.steer,
         };
         let pitch = self.pitch(state.lean, state.steer)?;
-        let q0 = Coords {
-            x: Jet::c(state.x),
-            y: Jet::c(state.y),
-            yaw: Jet::c(state.yaw),
-            lean: Jet::c(state.lean),
-            pitch: Jet::c(pitch),
-            steer: Jet::c(state.steer),
+        let (cols, place) = match how {
+            Derivation::Jets => self.columns_by_jets(state, pitch),
+            Derivation::Analytic => analytic::columns(g, state, pitch),
         };
-        let cols: [Column; 6] = std::array::from_fn(|j| self.column(&q0, j));
 
         // B = −A_dep⁻¹ A_ind, column by column (∂q̇_dep/∂u_k).
         let a_dep = {
@@ -459,10 +669,10 @@ impl NonlinearWhipple {
             }
             a
         };
+        let lu = Lu3::new(a_dep).ok_or_else(err_singular)?;
         let mut bmat = [[0.0; 3]; 3];
         for k in 0..3 {
-            let rhs = scale(cols[3 + k].contact, -1.0);
-            let x = solve3(a_dep, rhs).ok_or_else(err_singular)?;
+            let x = lu.solve(scale(cols[3 + k].contact, -1.0));
             for j in 0..3 {
                 bmat[j][k] = x[j];
             }
@@ -470,6 +680,14 @@ impl NonlinearWhipple {
         let u = [state.lean_rate, state.steer_rate, state.rear_wheel_rate];
         let dep: [f64; 3] = std::array::from_fn(|j| dot(bmat[j], u));
         let (yaw_rate, pitch_rate, front_rate) = (dep[0], dep[1], dep[2]);
+        let rates = Rates {
+            yaw: yaw_rate,
+            lean: state.lean_rate,
+            pitch: pitch_rate,
+            steer: state.steer_rate,
+            rear: state.rear_wheel_rate,
+            front: front_rate,
+        };
 
         // Partial velocities with respect to u.
         let mut pv = [[[0.0; 3]; 4]; 3];
@@ -489,47 +707,28 @@ impl NonlinearWhipple {
 
         // Accelerations at u̇ = 0 with the dependent accelerations zero, then corrected by
         // the differentiated constraints.
-        let (sy, cy) = state.yaw.sin_cos();
-        let spin = pitch_rate + state.rear_wheel_rate;
-        let q2 = Coords {
-            x: Jet::new(state.x, -g.r_r * spin * cy, g.r_r * spin * sy * yaw_rate),
-            y: Jet::new(state.y, -g.r_r * spin * sy, -g.r_r * spin * cy * yaw_rate),
-            yaw: Jet::new(state.yaw, yaw_rate, 0.0),
-            lean: Jet::new(state.lean, state.lean_rate, 0.0),
-            pitch: Jet::new(pitch, pitch_rate, 0.0),
-            steer: Jet::new(state.steer, state.steer_rate, 0.0),
+        let Motion {
+            omega,
+            mut alpha,
+            vel,
+            mut acc,
+            contact_acc,
+        } = match how {
+            Derivation::Jets => self.motion_by_jets(state, pitch, &rates),
+            Derivation::Analytic => analytic::motion(g, &place, &rates),
         };
-        let k2 = kinematics(g, &q2);
-        let (wb, ab) = angular(&k2.rot_b);
-        let (wh, ah) = angular(&k2.rot_h);
-        let yb = [k2.rot_b[0][1].v, k2.rot_b[1][1].v, k2.rot_b[2][1].v];
-        let yh = [k2.rot_h[0][1].v, k2.rot_h[1][1].v, k2.rot_h[2][1].v];
-        let w_r = add(wb, scale(yb, state.rear_wheel_rate));
-        let w_f = add(wh, scale(yh, front_rate));
-        let omega = [w_r, wb, wh, w_f];
-        let mut alpha = [
-            add(ab, scale(cross(wb, yb), state.rear_wheel_rate)),
-            ab,
-            ah,
-            add(ah, scale(cross(wh, yh), front_rate)),
-        ];
-        let mut acc = [dot2(&k2.c_r), dot2(&k2.r_b), dot2(&k2.r_h), dot2(&k2.c_f)];
-        let vel = [dot1(&k2.c_r), dot1(&k2.r_b), dot1(&k2.r_h), dot1(&k2.c_f)];
-        let d = val(&k2.d_f);
-        let contact_acc = add(
-            add(dot2(&k2.c_f), cross(alpha[F], d)),
-            cross(w_f, dot1(&k2.d_f)),
-        );
-        let dep_acc0 = solve3(a_dep, scale(contact_acc, -1.0)).ok_or_else(err_singular)?;
+        let dep_acc0 = lu.solve(scale(contact_acc, -1.0));
         for i in 0..4 {
             for j in 0..3 {
                 acc[i] = add(acc[i], scale(cols[j].v[i], dep_acc0[j]));
                 alpha[i] = add(alpha[i], scale(cols[j].w[i], dep_acc0[j]));
             }
         }
+        let (sy, cy) = state.yaw.sin_cos();
+        let spin = pitch_rate + state.rear_wheel_rate;
 
         // Kane's equations.
-        let rots = [&k2.rot_b, &k2.rot_b, &k2.rot_h, &k2.rot_h];
+        let rots = [&place.rot_b, &place.rot_b, &place.rot_h, &place.rot_h];
         let inertia: [[[f64; 3]; 3]; 4] =
             std::array::from_fn(|i| rotate_inertia(rots[i], &self.inertia[i]));
         let gz = [0.0, 0.0, self.bike.g];
@@ -558,7 +757,7 @@ impl NonlinearWhipple {
         f[1] += loads.steer_torque;
         let p_b = [self.bike.x_b, 0.0, g.r_r - loads.lateral_force_height];
         if loads.lateral_force != 0.0 {
-            let arm = jet::matvec(&values(&k2.rot_b), p_b);
+            let arm = matvec(&place.rot_b, p_b);
             let dir = [-sy, cy, 0.0];
             for k in 0..3 {
                 let vp = add(pv[k][R], cross(pw[k][B], arm));
@@ -569,21 +768,15 @@ impl NonlinearWhipple {
             SpeedMode::FreeRolling => {
                 f[2] += loads.drive_torque;
                 (
-                    solve3(m, f).ok_or(NonlinearError::SingularMass)?,
+                    cholesky_solve(&m, f, 3).ok_or(NonlinearError::SingularMass)?,
                     loads.drive_torque,
                 )
             }
             SpeedMode::HeldRearWheelRate => {
-                let x =
-                    crate::linalg::solve([[m[0][0], m[0][1]], [m[1][0], m[1][1]]], [f[0], f[1]])
-                        .ok_or(NonlinearError::SingularMass)?;
-                let u = [x[0], x[1], 0.0];
-                (u, m[2][0] * x[0] + m[2][1] * x[1] - f[2])
+                let x = cholesky_solve(&m, f, 2).ok_or(NonlinearError::SingularMass)?;
+                (x, m[2][0] * x[0] + m[2][1] * x[1] - f[2])
             }
         };
-        if !(m[0][0] > 0.0 && m[0][0] * m[1][1] - m[0][1] * m[1][0] > 0.0) {
-            return Err(NonlinearError::SingularMass);
-        }
         let dep_acc: [f64; 3] = std::array::from_fn(|j| dep_acc0[j] + dot(bmat[j], udot));
         let centre_acc = add(
             acc[R],
@@ -596,13 +789,13 @@ impl NonlinearWhipple {
         // Energy: ½ m v² + ½ ω·Iω − m g z (z down).
         let energy: f64 = (0..4)
             .map(|i| {
-                let z = [k2.c_r[2].v, k2.r_b[2].v, k2.r_h[2].v, k2.c_f[2].v][i];
+                let z = place.centres[i][2];
                 0.5 * self.mass[i] * dot(vel[i], vel[i])
                     + 0.5 * dot(omega[i], matvec(&inertia[i], omega[i]))
                     - self.mass[i] * self.bike.g * z
             })
             .sum();
-        let front_contact = add(val(&k2.c_f), d);
+        let front_contact = add(place.centres[F], place.d_f);
         let rcv = [-g.r_r * spin * cy, -g.r_r * spin * sy];
         Ok(Evaluation {
             state: *state,
@@ -612,7 +805,7 @@ impl NonlinearWhipple {
             front_wheel_rate: front_rate,
             rear_contact_velocity: rcv,
             forward_speed: -g.r_r * spin,
-            rear_wheel_centre: val(&k2.c_r),
+            rear_wheel_centre: place.centres[R],
             rear_wheel_centre_velocity: vel[R],
             front_contact,
             accelerations: Accelerations {

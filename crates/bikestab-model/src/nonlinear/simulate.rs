@@ -20,6 +20,9 @@ use std::cell::Cell;
 
 type Vector = SVector<f64, 10>;
 
+/// One integration's outputs: states, their times, and (accepted, rejected) steps.
+type Piece = (Vec<Vector>, Vec<f64>, (u64, u64));
+
 /// The steer torque against time (N·m).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub enum TorqueHistory {
@@ -379,7 +382,10 @@ impl NonlinearWhipple {
             );
         }
         if let TorqueHistory::Table(rows) = &sim.steer_torque {
-            if rows.windows(2).any(|w| !(w[1].0 > w[0].0)) {
+            if rows
+                .windows(2)
+                .any(|w| w[1].0.partial_cmp(&w[0].0) != Some(std::cmp::Ordering::Greater))
+            {
                 return setting("steer_torque table", f64::NAN, "times strictly increasing");
             }
         }
@@ -556,7 +562,7 @@ impl NonlinearWhipple {
         dt: f64,
         sim: &Simulation,
         steps_left: &mut u32,
-    ) -> Result<(Vec<Vector>, Vec<f64>, (u64, u64)), SimulationError> {
+    ) -> Result<Piece, SimulationError> {
         let span = t1 - t0;
         let mut solver = Dop853::from_param(
             Lent(rhs),

@@ -376,6 +376,85 @@ fn held_rate_torque_reproduces_the_free_equations() {
     }
 }
 
+/// The two derivations agree: the closed-form kinematics (the fast path) against forward-mode
+/// differentiation of the positions, at random states of three bicycles. They share only
+/// the positions' formulas and Kane's sums, so a wrong axis, pivot or turning term in either
+/// shows here. Tolerance: rounding of sums of terms up to ~10³ (1e-11 relative to the
+/// largest acceleration).
+#[test]
+fn analytic_kinematics_equal_the_jet_derivation() {
+    let mut rng = Rng(4242);
+    for bike in bicycles() {
+        let nl = NonlinearWhipple::new(&bike);
+        let mut compared = 0;
+        for _ in 0..200 {
+            let s = random_state(&mut rng);
+            let loads = Loads {
+                steer_torque: 3.0,
+                drive_torque: -2.0,
+                lateral_force: 40.0,
+                lateral_force_height: 1.1,
+            };
+            let (Ok(a), Ok(b)) = (
+                nl.evaluate(&s, &loads, SpeedMode::FreeRolling),
+                nl.evaluate_reference(&s, &loads, SpeedMode::FreeRolling),
+            ) else {
+                continue;
+            };
+            compared += 1;
+            let (p, q) = (a.accelerations, b.accelerations);
+            let scale = [p.lean, p.steer, p.yaw, p.pitch, p.rear_wheel, p.front_wheel]
+                .iter()
+                .fold(1.0f64, |m, x| m.max(x.abs()));
+            let pairs = [
+                (p.lean, q.lean),
+                (p.steer, q.steer),
+                (p.yaw, q.yaw),
+                (p.pitch, q.pitch),
+                (p.rear_wheel, q.rear_wheel),
+                (p.front_wheel, q.front_wheel),
+                (p.rear_wheel_centre[0], q.rear_wheel_centre[0]),
+                (p.rear_wheel_centre[1], q.rear_wheel_centre[1]),
+                (p.rear_wheel_centre[2], q.rear_wheel_centre[2]),
+                (a.yaw_rate, b.yaw_rate),
+                (a.pitch_rate, b.pitch_rate),
+                (a.front_wheel_rate, b.front_wheel_rate),
+            ];
+            for (k, (x, y)) in pairs.iter().enumerate() {
+                assert!(
+                    (x - y).abs() <= 1e-11 * scale,
+                    "quantity {k}: {x} vs {y} at {s:?}"
+                );
+            }
+            assert!((a.energy - b.energy).abs() <= 1e-12 * a.energy.abs().max(1.0));
+        }
+        assert!(compared > 150, "only {compared} states had a solution");
+    }
+}
+
+/// The closed-form contact height and its pitch derivative against the jet evaluation of
+/// the full kinematics (rounding: 1e-14 m).
+#[test]
+fn closed_form_contact_height_equals_the_kinematics() {
+    let mut rng = Rng(5);
+    let nl = NonlinearWhipple::new(&WhippleBicycle::BENCHMARK);
+    for _ in 0..200 {
+        let (l, p, d) = (
+            rng.uniform(-1.0, 1.0),
+            rng.uniform(-0.3, 0.3),
+            rng.uniform(-1.3, 1.3),
+        );
+        let (z, dz, _) = analytic::contact_z(&nl.geo, l, p, d);
+        let (j, _) = kinematics::front_contact_z(&nl.geo, l, Jet::new(p, 1.0, 0.0), d);
+        assert!(
+            (z - j.v).abs() < 1e-14 && (dz - j.d).abs() < 1e-13,
+            "{z} {} / {dz} {}",
+            j.v,
+            j.d
+        );
+    }
+}
+
 mod simulation {
     use super::super::simulate::*;
     use super::*;
