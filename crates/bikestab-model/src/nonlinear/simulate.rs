@@ -149,6 +149,84 @@ pub struct Simulation {
     pub fall_steer: f64,
     /// Most accepted and rejected steps in all.
     pub max_steps: u32,
+    /// The nonlinear equations, or the benchmark's linearisation about upright.
+    pub dynamics: Dynamics,
+}
+
+/// Which equations a simulation integrates.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum Dynamics {
+    /// The nonlinear Whipple bicycle.
+    #[default]
+    Nonlinear,
+    /// The benchmark's linear equations `M q̈ + v C1 q̇ + (g K0 + v² K2) q = (0, T)` at the
+    /// initial speed (held: θ̈_R = 0), with the heading `ψ̇ = (v δ + c δ̇) cos λ / w` of the
+    /// linear theory and the rear contact moving at v along it (`ẋ = v cos ψ`,
+    /// `ẏ = v sin ψ`, so the track can be drawn); pushes and torque impulses change the
+    /// speeds as in the nonlinear model (the same to first order at upright).
+    Linear,
+}
+
+/// The linear equations at one speed.
+#[derive(Clone, Copy, Debug)]
+struct Linearised {
+    minv: [[f64; 2]; 2],
+    c1: [[f64; 2]; 2],
+    k: [[f64; 2]; 2],
+    v: f64,
+    heading: f64,
+    c: f64,
+    r_f: f64,
+}
+
+impl Linearised {
+    fn new(b: &crate::whipple::WhippleBicycle, v: f64) -> Option<Linearised> {
+        let m = crate::whipple::BenchmarkMatrices::from_bicycle(b);
+        let det = m.m[0][0] * m.m[1][1] - m.m[0][1] * m.m[1][0];
+        if det.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
+            return None;
+        }
+        let minv = [
+            [m.m[1][1] / det, -m.m[0][1] / det],
+            [-m.m[1][0] / det, m.m[0][0] / det],
+        ];
+        let k =
+            std::array::from_fn(|i| std::array::from_fn(|j| b.g * m.k0[i][j] + v * v * m.k2[i][j]));
+        Some(Linearised {
+            minv,
+            c1: m.c1,
+            k,
+            v,
+            heading: b.lambda.cos() / b.w,
+            c: b.c,
+            r_f: b.r_f,
+        })
+    }
+
+    /// `(ẋ, ẏ, ψ̇, φ̇, δ̇, θ̇_R, θ̇_F, φ̈, δ̈, 0)`.
+    fn derivative(&self, y: &[f64; 10], torque: f64) -> [f64; 10] {
+        let (q, qd) = ([y[3], y[4]], [y[7], y[8]]);
+        let f: [f64; 2] = std::array::from_fn(|i| {
+            let t = if i == 1 { torque } else { 0.0 };
+            t - self.v * (self.c1[i][0] * qd[0] + self.c1[i][1] * qd[1])
+                - (self.k[i][0] * q[0] + self.k[i][1] * q[1])
+        });
+        let acc: [f64; 2] =
+            std::array::from_fn(|i| self.minv[i][0] * f[0] + self.minv[i][1] * f[1]);
+        let (sy, cy) = y[2].sin_cos();
+        [
+            self.v * cy,
+            self.v * sy,
+            (self.v * y[4] + self.c * y[8]) * self.heading,
+            y[7],
+            y[8],
+            y[9],
+            -self.v / self.r_f,
+            acc[0],
+            acc[1],
+            0.0,
+        ]
+    }
 }
 
 impl Simulation {
@@ -167,6 +245,7 @@ impl Simulation {
             fall_lean: std::f64::consts::FRAC_PI_4,
             fall_steer: 80f64.to_radians(),
             max_steps: 1_000_000,
+            dynamics: Dynamics::Nonlinear,
         }
     }
 }
@@ -260,6 +339,8 @@ struct Rhs<'a> {
     model: &'a NonlinearWhipple,
     torque: &'a TorqueHistory,
     mode: SpeedMode,
+    /// The linear equations, when those are integrated.
+    linear: Option<Linearised>,
     /// The segment's torque is evaluated at `t` clamped into the segment, so an edge
     /// evaluated from either side takes the segment's own value.
     segment: (f64, f64),
@@ -307,6 +388,13 @@ impl Rhs<'_> {
             steer_torque: self.torque_at(t),
             ..Loads::default()
         };
+        if let Some(lin) = &self.linear {
+            let d = lin.derivative(&arr, loads.steer_torque);
+            for i in 0..10 {
+                dy[i] = d[i];
+            }
+            return;
+        }
         match self.model.derivative(&arr, &loads, self.mode) {
             Ok(d) => {
                 for i in 0..10 {
@@ -392,6 +480,16 @@ impl NonlinearWhipple {
         self.evaluate(&sim.initial, &Loads::default(), sim.mode)
             .map_err(SimulationError::Initial)?;
 
+        let linear = match sim.dynamics {
+            Dynamics::Nonlinear => None,
+            Dynamics::Linear => {
+                let v = -self.bicycle().r_r * sim.initial.rear_wheel_rate;
+                Some(
+                    Linearised::new(self.bicycle(), v)
+                        .ok_or(SimulationError::Initial(NonlinearError::SingularMass))?,
+                )
+            }
+        };
         let dt = sim.duration / (sim.samples - 1) as f64;
         let grid = |k: usize| {
             if k + 1 == sim.samples {
@@ -428,6 +526,7 @@ impl NonlinearWhipple {
                 model: self,
                 torque: &sim.steer_torque,
                 mode: sim.mode,
+                linear,
                 segment: (a, b),
                 failure: Cell::new(None),
                 fall_lean: sim.fall_lean,

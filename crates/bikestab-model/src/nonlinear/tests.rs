@@ -591,6 +591,55 @@ mod simulation {
         assert!((3.5..4.5).contains(&ratio), "ratio {ratio} ({d1} / {d2})");
     }
 
+    /// The linear ride is the benchmark's linear model: its lean after a small steer-torque
+    /// pulse equals the exact (partial-fraction) linear response to the integrator's
+    /// tolerance (1e-12 relative per step: 1e-9 of the peak over the run), and it keeps
+    /// close to the nonlinear ride for a small push (relative difference below 1 %).
+    #[test]
+    fn the_linear_ride_is_the_linear_model() {
+        let nl = benchmark();
+        let model = Model::whipple(WhippleBicycle::BENCHMARK).unwrap();
+        let v = 5.0;
+        let sim = Simulation {
+            duration: 4.0,
+            samples: 201,
+            steer_torque: TorqueHistory::Pulse {
+                amplitude: 1.0,
+                start: 0.0,
+                length: 0.5,
+            },
+            dynamics: Dynamics::Linear,
+            rtol: 1e-12,
+            atol: 1e-14,
+            ..Simulation::new(State::upright(v, WhippleBicycle::BENCHMARK.r_r))
+        };
+        let run = nl.simulate(&sim).unwrap();
+        let h = transfer_function(&model, v, Input::SteerTorque, Output::Roll).unwrap();
+        let lin = ModalResponse::new(&h)
+            .unwrap()
+            .evaluate(Excitation::Pulse(0.5), &run.time)
+            .unwrap();
+        let peak = lin.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        for (s, l) in run.states.iter().zip(&lin) {
+            assert!((s.lean - l).abs() <= 1e-9 * peak, "{} vs {l}", s.lean);
+        }
+        let small = |dynamics| Simulation {
+            dynamics,
+            ..pushed(v, 2.0, 5.0)
+        };
+        let a = nl.simulate(&small(Dynamics::Nonlinear)).unwrap();
+        let b = nl.simulate(&small(Dynamics::Linear)).unwrap();
+        let peak = a.states.iter().fold(0.0f64, |m, s| m.max(s.lean.abs()));
+        for (x, y) in a.states.iter().zip(&b.states) {
+            assert!(
+                (x.lean - y.lean).abs() < 0.01 * peak,
+                "{} vs {}",
+                x.lean,
+                y.lean
+            );
+        }
+    }
+
     #[test]
     fn bad_settings_are_refused_by_name() {
         let nl = benchmark();
