@@ -57,6 +57,7 @@ mod analytic;
 pub(crate) mod jet;
 pub(crate) mod kinematics;
 pub mod simulate;
+pub mod turns;
 
 use crate::whipple::WhippleBicycle;
 use jet::{add, angular, cross, dot, dot1, dot2, matvec, rotate_inertia, scale, sub, val, Jet};
@@ -252,6 +253,9 @@ pub struct Evaluation {
     pub energy: f64,
     /// Generalised mass matrix `M` in the speeds `(φ̇, δ̇, θ̇_R)`.
     pub mass_matrix: [[f64; 3]; 3],
+    /// The right-hand side `F + Q` of `M u̇ = F + Q` with the applied loads (in the held
+    /// mode without the drive torque that holds the rate), N·m.
+    pub generalized_forces: [f64; 3],
 }
 
 /// Second derivatives of the coordinates.
@@ -360,6 +364,11 @@ pub(crate) struct Motion {
     pub contact_acc: [f64; 3],
 }
 
+/// `x > bound`, false for NaN: `!above(x, b)` refuses NaN along with small values.
+pub(crate) fn above(x: f64, bound: f64) -> bool {
+    x > bound
+}
+
 /// A 3 × 3 LU factorisation with partial pivoting, for several right-hand sides; `None`
 /// when a pivot is below 1e-13 of the largest entry (singular to working precision).
 struct Lu3 {
@@ -382,7 +391,7 @@ impl Lu3 {
                 }
             }
             // (NaN fails the comparison, and is refused too.)
-            if a[p][c].abs().partial_cmp(&(1e-13 * scale)) != Some(std::cmp::Ordering::Greater) {
+            if !above(a[p][c].abs(), 1e-13 * scale) {
                 return None;
             }
             a.swap(p, c);
@@ -423,7 +432,7 @@ fn cholesky_solve(m: &[[f64; 3]; 3], f: [f64; 3], n: usize) -> Option<[f64; 3]> 
         for j in 0..=i {
             let s: f64 = m[i][j] - (0..j).map(|k| l[i][k] * l[j][k]).sum::<f64>();
             if i == j {
-                if s.partial_cmp(&(1e-13 * scale)) != Some(std::cmp::Ordering::Greater) {
+                if !above(s, 1e-13 * scale) {
                     return None;
                 }
                 l[i][i] = s.sqrt();
@@ -492,7 +501,7 @@ impl NonlinearWhipple {
                     steer_rad: steer,
                 });
             }
-            if dz.abs().partial_cmp(&1e-300) != Some(std::cmp::Ordering::Greater) {
+            if !above(dz.abs(), 1e-300) {
                 return Err(NonlinearError::NoContact {
                     lean_rad: lean,
                     steer_rad: steer,
@@ -764,6 +773,13 @@ impl NonlinearWhipple {
                 f[k] += loads.lateral_force * dot(dir, vp);
             }
         }
+        let forces = {
+            let mut f = f;
+            if mode == SpeedMode::FreeRolling {
+                f[2] += loads.drive_torque;
+            }
+            f
+        };
         let (udot, drive) = match mode {
             SpeedMode::FreeRolling => {
                 f[2] += loads.drive_torque;
@@ -820,6 +836,7 @@ impl NonlinearWhipple {
             drive_torque: drive,
             energy,
             mass_matrix: m,
+            generalized_forces: forces,
         })
     }
 

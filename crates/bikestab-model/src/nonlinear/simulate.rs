@@ -183,7 +183,7 @@ impl Linearised {
     fn new(b: &crate::whipple::WhippleBicycle, v: f64) -> Option<Linearised> {
         let m = crate::whipple::BenchmarkMatrices::from_bicycle(b);
         let det = m.m[0][0] * m.m[1][1] - m.m[0][1] * m.m[1][0];
-        if det.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
+        if !super::above(det, 0.0) {
             return None;
         }
         let minv = [
@@ -470,10 +470,7 @@ impl NonlinearWhipple {
             );
         }
         if let TorqueHistory::Table(rows) = &sim.steer_torque {
-            if rows
-                .windows(2)
-                .any(|w| w[1].0.partial_cmp(&w[0].0) != Some(std::cmp::Ordering::Greater))
-            {
+            if rows.windows(2).any(|w| !super::above(w[1].0, w[0].0)) {
                 return setting("steer_torque table", f64::NAN, "times strictly increasing");
             }
         }

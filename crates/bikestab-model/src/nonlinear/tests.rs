@@ -681,3 +681,160 @@ mod simulation {
         }
     }
 }
+
+mod turns {
+    use super::super::simulate::{Simulation, TorqueHistory};
+    use super::super::turns::*;
+    use super::*;
+
+    fn benchmark() -> NonlinearWhipple {
+        NonlinearWhipple::new(&WhippleBicycle::BENCHMARK)
+    }
+
+    /// Every way of asking for a turn gives the same turn, each converged to the issue's
+    /// residual (1e-10 rad/s²), and the rear wheel needs no drive torque (its equation holds
+    /// identically at a steady turn: the residual includes θ̈_R).
+    #[test]
+    fn one_turn_four_ways_each_converged() {
+        let nl = benchmark();
+        let v = 5.0;
+        let t = nl
+            .steady_turn(v, TurnTarget::Lean(15f64.to_radians()))
+            .unwrap();
+        assert!(t.residual <= 1e-10, "{t:?}");
+        for target in [
+            TurnTarget::Steer(t.steer),
+            TurnTarget::Radius(t.rear_radius),
+            TurnTarget::LateralAcceleration(t.lateral_acceleration),
+        ] {
+            let u = nl.steady_turn(v, target).unwrap();
+            assert!(u.residual <= 1e-10, "{target:?}: {u:?}");
+            // The same point of one smooth family: the targets fix it to ~1e-12.
+            assert!(
+                (u.lean - t.lean).abs() < 1e-9 && (u.steer - t.steer).abs() < 1e-9,
+                "{target:?}: {u:?} vs {t:?}"
+            );
+            assert!((u.steer_torque - t.steer_torque).abs() < 1e-8);
+        }
+        // Right lean turns right.
+        assert!(t.yaw_rate > 0.0 && t.lateral_acceleration > 0.0 && t.steer > 0.0);
+        assert!((t.lateral_acceleration - v * v / t.rear_radius).abs() < 1e-9);
+    }
+
+    /// At vanishing lean a turn is the linear model's steady state: from the lean row of
+    /// `(g K0 + v² K2) (φ, δ) = (0, T)`, δ/φ = −K₀₀/K₀₁ and T/φ = K₁₀ + K₁₁ δ/φ. The turn is
+    /// odd in φ, so the ratios differ from the linear ones by O(φ²): halving φ divides the
+    /// difference by 4 (3.5–4.5 leaves room for rounding, ~1e-12 here).
+    #[test]
+    fn small_lean_turns_are_the_linear_steady_state() {
+        let nl = benchmark();
+        let b = WhippleBicycle::BENCHMARK;
+        let lin = BenchmarkMatrices::from_bicycle(&b);
+        for v in [2.0, 5.0, 8.0] {
+            let k = |i: usize, j: usize| b.g * lin.k0[i][j] + v * v * lin.k2[i][j];
+            let steer_per_lean = -k(0, 0) / k(0, 1);
+            let torque_per_lean = k(1, 0) + k(1, 1) * steer_per_lean;
+            let gap = |phi: f64| {
+                let t = nl.steady_turn(v, TurnTarget::Lean(phi)).unwrap();
+                (
+                    (t.steer / phi - steer_per_lean) / steer_per_lean,
+                    (t.steer_torque / phi - torque_per_lean) / torque_per_lean,
+                )
+            };
+            let (a, b2) = (gap(0.004), gap(0.002));
+            for (x, y) in [(a.0, b2.0), (a.1, b2.1)] {
+                assert!(x.abs() < 1e-3, "v {v}: {x}");
+                let r = x / y;
+                assert!((3.5..4.5).contains(&r), "v {v}: ratio {r} ({x} / {y})");
+            }
+        }
+    }
+
+    /// Turns to the left are the mirror image of turns to the right (rounding only).
+    #[test]
+    fn left_turns_mirror_right_turns() {
+        let nl = benchmark();
+        for (v, phi) in [(3.0, 0.3), (5.0, 0.2), (7.0, 0.5)] {
+            let r = nl.steady_turn(v, TurnTarget::Lean(phi)).unwrap();
+            let l = nl.steady_turn(v, TurnTarget::Lean(-phi)).unwrap();
+            for (x, y) in [
+                (r.steer, -l.steer),
+                (r.steer_torque, -l.steer_torque),
+                (r.yaw_rate, -l.yaw_rate),
+                (r.pitch, l.pitch),
+                (r.rear_radius, l.rear_radius),
+            ] {
+                assert!((x - y).abs() <= 1e-10 * x.abs().max(1.0), "{x} vs {y}");
+            }
+        }
+    }
+
+    /// At zero lean the turn's eigenvalues are the upright linear model's (the roots of
+    /// the benchmark's quartic), and free rolling adds only the neutral zero. Tolerance
+    /// 1e-7: the Jacobian is a Richardson difference (~1e-10) whose error the roots
+    /// amplify by their conditioning.
+    #[test]
+    fn the_upright_turn_has_the_linear_eigenvalues() {
+        let nl = benchmark();
+        let lin = BenchmarkMatrices::from_bicycle(&WhippleBicycle::BENCHMARK);
+        for v in [1.0, 3.0, 5.0, 8.0] {
+            let t = nl.steady_turn(v, TurnTarget::Lean(0.0)).unwrap();
+            let want = crate::roots::solve(&lin.characteristic(9.81, v)).unwrap();
+            for mode in [SpeedMode::FreeRolling, SpeedMode::HeldRearWheelRate] {
+                let s = nl.turn_stability(&t, mode).unwrap();
+                assert_eq!(s.eigenvalues.len(), 4);
+                for z in &s.eigenvalues {
+                    let d = crate::tests::distance_to_nearest(want.as_slice(), *z);
+                    assert!(d < 1e-7 * z.norm().max(1.0), "v {v} {mode:?}: {z} ({d})");
+                }
+                if let Some(n) = s.neutral {
+                    assert!(n.abs() < 1e-7, "neutral {n}");
+                }
+            }
+        }
+    }
+
+    /// A simulation started on a stable turn (5 m/s, 10° of lean, inside the upright
+    /// stable window 4.3–6.0 m/s) stays on it; one started on an unstable turn (3 m/s,
+    /// weave unstable) leaves it. Both start 1e-6 rad/s off the turn; the stable one ends
+    /// closer, the unstable one 100 times farther.
+    #[test]
+    fn simulations_stay_on_stable_turns_and_leave_unstable_ones() {
+        let nl = benchmark();
+        for (v, stable) in [(5.0, true), (3.0, false)] {
+            let t = nl
+                .steady_turn(v, TurnTarget::Lean(10f64.to_radians()))
+                .unwrap();
+            let s = nl.turn_stability(&t, SpeedMode::FreeRolling).unwrap();
+            assert_eq!(s.is_stable(), stable, "v {v}: {:?}", s.eigenvalues);
+            let sim = Simulation {
+                duration: 20.0,
+                samples: 201,
+                steer_torque: TorqueHistory::Step {
+                    amplitude: t.steer_torque,
+                    start: 0.0,
+                },
+                rtol: 1e-12,
+                atol: 1e-14,
+                ..Simulation::new(State {
+                    lean: t.lean,
+                    steer: t.steer,
+                    lean_rate: 1e-6,
+                    rear_wheel_rate: t.rear_wheel_rate,
+                    ..State::default()
+                })
+            };
+            let run = nl.simulate(&sim).unwrap();
+            let end = run.states.last().unwrap();
+            let off = (end.lean - t.lean).abs()
+                + (end.steer - t.steer).abs()
+                + end.lean_rate.abs()
+                + end.steer_rate.abs();
+            if stable {
+                assert!(off < 1e-6, "v {v}: {off}");
+            } else {
+                assert!(run.event.is_some() || off > 1e-4, "v {v}: {off}");
+            }
+        }
+    }
+}

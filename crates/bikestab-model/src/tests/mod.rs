@@ -10,7 +10,10 @@ mod robustness;
 mod whipple;
 
 /// Distance from `z` to the nearest member of `set` (∞ for an empty set).
-fn distance_to_nearest(set: &[num_complex::Complex64], z: num_complex::Complex64) -> f64 {
+pub(crate) fn distance_to_nearest(
+    set: &[num_complex::Complex64],
+    z: num_complex::Complex64,
+) -> f64 {
     set.iter()
         .map(|w| (w - z).norm())
         .fold(f64::INFINITY, f64::min)
