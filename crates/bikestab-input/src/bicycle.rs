@@ -381,6 +381,9 @@ fn example_for(kind: Kind) -> &'static str {
         Kind::Time => "10 s",
         Kind::Frequency => "1 Hz",
         Kind::Torque => "1 N*m",
+        Kind::AngularRate => "1 rad/s",
+        Kind::Impulse => "1 N*s",
+        Kind::TorqueImpulse => "1 N*m*s",
         Kind::Ratio => "1",
     }
 }

@@ -264,6 +264,12 @@ pub enum Kind {
     Frequency,
     /// A torque (N·m).
     Torque,
+    /// An angular rate (rad/s), e.g. a lean rate or a wheel's rate.
+    AngularRate,
+    /// A linear impulse (N·s), e.g. a push.
+    Impulse,
+    /// An angular impulse (N·m·s), e.g. a steer-torque impulse.
+    TorqueImpulse,
     /// A pure number.
     Ratio,
 }
@@ -283,6 +289,9 @@ impl Kind {
         const HZ: [Dim; 1] = [Dim::new(0, 0, -1, 0)];
         const TQ: [Dim; 2] = [Dim::new(1, 2, -2, 0), Dim::new(1, 2, -2, -1)];
         const R: [Dim; 1] = [Dim::new(0, 0, 0, 0)];
+        const W: [Dim; 1] = [Dim::new(0, 0, -1, 1)];
+        const P: [Dim; 1] = [Dim::new(1, 1, -1, 0)];
+        const TI: [Dim; 2] = [Dim::new(1, 2, -1, 0), Dim::new(1, 2, -1, -1)];
         match self {
             Kind::Length => &L,
             Kind::Angle => &A,
@@ -296,6 +305,9 @@ impl Kind {
             Kind::Time => &T,
             Kind::Frequency => &HZ,
             Kind::Torque => &TQ,
+            Kind::AngularRate => &W,
+            Kind::Impulse => &P,
+            Kind::TorqueImpulse => &TI,
             Kind::Ratio => &R,
         }
     }
@@ -315,6 +327,9 @@ impl Kind {
             Kind::Time => "s",
             Kind::Frequency => "Hz",
             Kind::Torque => "N*m",
+            Kind::AngularRate => "rad/s",
+            Kind::Impulse => "N*s",
+            Kind::TorqueImpulse => "N*m*s",
             Kind::Ratio => "",
         }
     }
@@ -338,6 +353,9 @@ impl Kind {
             Kind::Time => "a time, e.g. \"10 s\" or \"500 ms\"",
             Kind::Frequency => "a frequency, e.g. \"0.01 Hz\" or \"100 Hz\"",
             Kind::Torque => "a torque, e.g. \"1 N*m\" or \"1 lbf*ft\"",
+            Kind::AngularRate => "an angular rate, e.g. \"-8.9 rad/s\" or \"30 deg/s\"",
+            Kind::Impulse => "an impulse (force times time), e.g. \"50 N*s\" or \"10 lbf*s\"",
+            Kind::TorqueImpulse => "a torque impulse (torque times time), e.g. \"1 N*m*s\" or \"1 lbf*ft*s\"",
             Kind::Ratio => "a number",
         }
     }
@@ -669,6 +687,20 @@ mod tests {
         assert!(close(q("1e1 ft/s", Kind::Speed), 3.048));
         assert!(close(q("0.5 N*m*s", Kind::Damping), 0.5));
         assert!(close(q("0.5 N*m*s/rad", Kind::Damping), 0.5));
+        // The nonlinear model's inputs: rates, a push, a torque impulse.
+        assert!(close(q("-8.9 rad/s", Kind::AngularRate), -8.9));
+        assert!(close(
+            q("180 deg/s", Kind::AngularRate),
+            std::f64::consts::PI
+        ));
+        assert!(close(q("50 N*s", Kind::Impulse), 50.0));
+        assert!(close(
+            q("2 lbf*s", Kind::Impulse),
+            2.0 * 4.448_221_615_260_5
+        ));
+        assert!(close(q("1 N*m*s", Kind::TorqueImpulse), 1.0));
+        assert!(parse_quantity("1 Hz", Kind::AngularRate).is_err());
+        assert!(parse_quantity("50 N", Kind::Impulse).is_err());
     }
 
     #[test]
