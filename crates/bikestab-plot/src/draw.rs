@@ -687,6 +687,7 @@ pub(crate) fn draw(fig: &Figure, notes: &Annotations, w: u32, h: u32) -> Result<
             Figure::Map(d) => map(&mut c, d)?,
             Figure::Bars(d) => crate::charts::bars(&mut c, d)?,
             Figure::Phasors(d) => crate::charts::phasors(&mut c, d)?,
+            Figure::Ride(d) => ride(&mut c, d, reserve)?,
         };
         match fit {
             None => {
@@ -1198,6 +1199,176 @@ fn response(c: &mut Canvas, d: &Response, notes: &Annotations, reserve: Option<R
         if let Some(r) = legend_place(c, &legend, &[(&a.area, &ink)], &a, &pc, reserve) {
             pending = Some(r);
         }
+    }
+    Ok(pending)
+}
+
+/// A y range of data with 8 % padding, zero included.
+fn data_range(ys: impl Iterator<Item = f64>) -> (f64, f64) {
+    let (lo, hi) = extent(ys.chain([0.0])).unwrap_or((-1.0, 1.0));
+    let pad = ((hi - lo) * 0.08).max(1e-9 * hi.abs().max(lo.abs()).max(1e-300));
+    padded((lo - pad, hi + pad))
+}
+
+fn ride(c: &mut Canvas, d: &Ride, reserve: Option<Reserve>) -> Pass {
+    if d.panels.is_empty()
+        || d.tracks
+            .iter()
+            .all(|t| t.points.iter().all(|p| p.is_none()))
+    {
+        return Err(PlotError::Empty("a ride needs panels and a track".into()));
+    }
+    let tr = padded(d.time_range);
+    check_range("time range (s)", tr)?;
+    let cell = frame(c, &d.title, &d.note);
+    let split = cell.x0 + cell.width() * 0.52;
+    let left = Rect::new(cell.x0, cell.y0, split, cell.y1);
+    let right = Rect::new(split, cell.y0, cell.x1, cell.y1);
+    let rows = d.panels.len();
+    let ch = left.height() / rows as f64;
+    let event_stroke = Stroke::dashed(Rgba::grey(40), 1.2, (5.0, 3.0));
+    let cells: Vec<Rect> = (0..rows)
+        .map(|k| {
+            Rect::new(
+                left.x0,
+                left.y0 + k as f64 * ch,
+                left.x1,
+                left.y0 + (k + 1) as f64 * ch,
+            )
+        })
+        .collect();
+    let ranges: Vec<(f64, f64)> = d
+        .panels
+        .iter()
+        .map(|p| data_range(p.curve.points.iter().flatten().map(|q| q.1)))
+        .collect();
+    for (p, yr) in d.panels.iter().zip(&ranges) {
+        check_range(&format!("y range of {}", p.label), *yr)?;
+    }
+    let x_of = |k: usize| AxisSpec {
+        labelled: k + 1 == rows,
+        ..AxisSpec::linear(tr, "time (s)")
+    };
+    let res = |k: usize| {
+        let r = reserve.unwrap_or_default();
+        if k == 0 {
+            r
+        } else {
+            below(r)
+        }
+    };
+    // The panels' plot areas start at one x, so their time axes line up.
+    let min_left = (0..rows)
+        .map(|k| {
+            let y = AxisSpec::linear(ranges[k], &d.panels[k].label);
+            layout_axes(cells[k], &x_of(k), &y, c.fs, res(k), 0.0)
+                .area
+                .x0
+        })
+        .fold(0.0, f64::max);
+    let mut pending = None;
+    for (k, p) in d.panels.iter().enumerate() {
+        let x = x_of(k);
+        let y = AxisSpec::linear(ranges[k], &p.label);
+        let a = layout_axes(cells[k], &x, &y, c.fs, res(k), min_left);
+        draw_axes(c, &a, &x, &y);
+        let mut ink = Occupancy::new(a.area);
+        if ranges[k].0 < 0.0 && ranges[k].1 > 0.0 {
+            let z = a.y.map(0.0);
+            axis_line(c, &mut ink, vec![(a.area.x0, z), (a.area.x1, z)]);
+        }
+        for run in a.runs(&p.curve.points) {
+            ink.line(&run);
+            c.scene.line(run, curve_stroke(&p.curve, 2.0));
+        }
+        let mut legend = Legend {
+            entries: Vec::new(),
+        };
+        if let Some(e) = d
+            .event
+            .as_ref()
+            .filter(|e| e.time >= tr.0 && e.time <= tr.1)
+        {
+            let xp = a.x.map(e.time);
+            let run = vec![(xp, a.area.y0), (xp, a.area.y1)];
+            ink.line(&run);
+            c.scene.line(run, event_stroke);
+            if k == 0 {
+                legend
+                    .entries
+                    .push((e.label.clone(), Swatch::Line(Rgba::grey(40), 1.2, true)));
+            }
+        }
+        if let Some(r) = legend_place(c, &legend, &[(&a.area, &ink)], &a, &cells[k], reserve) {
+            pending = Some(r);
+        }
+    }
+    // The top view: equal scales, so a circle is round.
+    let pts = || {
+        d.tracks
+            .iter()
+            .flat_map(|t| t.points.iter().flatten().copied())
+            .chain(d.event.iter().flat_map(|e| e.at.iter().copied()))
+    };
+    let span = |v: Option<(f64, f64)>| {
+        let (lo, hi) = v.unwrap_or((-1.0, 1.0));
+        let pad = ((hi - lo) * 0.05).max(0.05);
+        (lo - pad, hi + pad)
+    };
+    let mut xr = span(extent(pts().map(|p| p.0)));
+    let mut yr = span(extent(pts().map(|p| p.1)));
+    let mut a = None;
+    for _ in 0..4 {
+        check_range("top view, x", xr)?;
+        check_range("top view, y", yr)?;
+        let x = AxisSpec::linear(xr, &d.track_x_label);
+        let y = AxisSpec::linear(yr, &d.track_y_label);
+        let ax = layout_axes(right, &x, &y, c.fs, reserve.unwrap_or_default(), 0.0);
+        let sx = ax.area.width() / (xr.1 - xr.0);
+        let sy = ax.area.height() / (yr.1 - yr.0);
+        let done = (sx / sy - 1.0).abs() < 1e-3;
+        if sx > sy {
+            let (m, h) = (0.5 * (xr.0 + xr.1), 0.5 * ax.area.width() / sy);
+            xr = (m - h, m + h);
+        } else {
+            let (m, h) = (0.5 * (yr.0 + yr.1), 0.5 * ax.area.height() / sx);
+            yr = (m - h, m + h);
+        }
+        a = Some(ax);
+        if done {
+            break;
+        }
+    }
+    let x = AxisSpec::linear(xr, &d.track_x_label);
+    let y = AxisSpec::linear(yr, &d.track_y_label);
+    let a = match a {
+        Some(_) => layout_axes(right, &x, &y, c.fs, reserve.unwrap_or_default(), 0.0),
+        None => return Err(PlotError::Draw("no top view".into())),
+    };
+    draw_axes(c, &a, &x, &y);
+    let mut ink = Occupancy::new(a.area);
+    for t in &d.tracks {
+        for run in a.runs(&t.points) {
+            ink.line(&run);
+            c.scene.line(run, curve_stroke(t, 2.0));
+        }
+    }
+    let mut legend = Legend {
+        entries: Vec::new(),
+    };
+    curve_legend(&d.tracks, &mut legend);
+    if let Some(e) = &d.event {
+        for p in e.at.iter().filter(|p| a.inside(**p)) {
+            let q = a.px(*p);
+            cross(c, q, 6.0, Rgba::BLACK);
+            ink.rect(&Rect::new(q.0 - 7.0, q.1 - 7.0, q.0 + 7.0, q.1 + 7.0));
+        }
+        legend
+            .entries
+            .push((e.label.clone(), Swatch::Cross(Rgba::BLACK)));
+    }
+    if let Some(r) = legend_place(c, &legend, &[(&a.area, &ink)], &a, &right, reserve) {
+        pending = Some(r);
     }
     Ok(pending)
 }

@@ -263,6 +263,40 @@ pub struct Map {
     pub bicycles: Vec<Marker>,
 }
 
+/// A ride (a simulated run): quantities against time, stacked on the left, and a top view
+/// on the right drawn with equal scales on both axes (its curves' x and y in one unit).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Ride {
+    /// The title.
+    pub title: String,
+    /// The panels against time (no steady state is drawn).
+    pub panels: Vec<ResponsePanel>,
+    /// Time axis (s).
+    pub time_range: (f64, f64),
+    /// The top view's curves.
+    pub tracks: Vec<Curve>,
+    /// The top view's horizontal axis title.
+    pub track_x_label: String,
+    /// The top view's vertical axis title.
+    pub track_y_label: String,
+    /// An event marked in every panel (a dashed line at its time) and in the top view
+    /// (crosses at its points).
+    pub event: Option<EventMark>,
+    /// Wrapped at the bottom.
+    pub note: String,
+}
+
+/// An event of a [`Ride`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct EventMark {
+    /// The legend's text.
+    pub label: String,
+    /// When (s).
+    pub time: f64,
+    /// Where, in the top view.
+    pub at: Vec<(f64, f64)>,
+}
+
 /// Any figure.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Figure {
@@ -282,6 +316,8 @@ pub enum Figure {
     Bars(Bars),
     /// Phasor diagrams: one polar panel per mode.
     Phasors(Phasors),
+    /// A ride: quantities against time and a top view.
+    Ride(Ride),
 }
 
 /// One bar.

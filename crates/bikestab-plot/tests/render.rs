@@ -186,6 +186,55 @@ fn figures() -> Vec<(&'static str, Figure, Vec<&'static str>)> {
                 "no stable",
             ],
         ),
+        (
+            "ride",
+            Figure::Ride(Ride {
+                title: "Ride — test bike".into(),
+                panels: ["lean (deg)", "steer (deg)", "speed (m/s)"]
+                    .iter()
+                    .enumerate()
+                    .map(|(k, l)| ResponsePanel {
+                        label: l.to_string(),
+                        curve: curve(
+                            l,
+                            &(0..100)
+                                .map(|j| (j as f64 * 0.03, (j as f64 * 0.1 + k as f64).sin()))
+                                .collect::<Vec<_>>(),
+                            k + 3,
+                        ),
+                        steady_state: None,
+                    })
+                    .collect(),
+                time_range: (0.0, 3.0),
+                tracks: vec![
+                    curve(
+                        "rear wheel",
+                        &(0..60)
+                            .map(|j| ((j as f64 * 0.05).sin() * 3.0, (j as f64 * 0.05).cos() * 3.0))
+                            .collect::<Vec<_>>(),
+                        0,
+                    ),
+                    curve("front wheel", &[(0.0, 0.0), (1.0, 0.5)], 1),
+                ],
+                track_x_label: "x, forward (m)".into(),
+                track_y_label: "to the left (m)".into(),
+                event: Some(EventMark {
+                    label: "fell at 2.9 s".into(),
+                    time: 2.9,
+                    at: vec![(1.0, 0.5)],
+                }),
+                note: "Meijaard's axes".into(),
+            }),
+            vec![
+                "time (s)",
+                "lean (deg)",
+                "speed (m/s)",
+                "x, forward (m)",
+                "to the left (m)",
+                "rear wheel",
+                "fell at 2.9 s",
+            ],
+        ),
     ]
 }
 
