@@ -6,7 +6,8 @@
 //! * **requests** in SI, one struct per analysis (`RootsRequest`, `SweepRequest`, …);
 //! * **one function per analysis**, one module each: [`bicycles`] (presets, show),
 //!   [`roots`] (roots, sweep), [`indices`] (indices, compare), [`gains`], [`tf`],
-//!   [`convert`], [`simulate`], [`plots`] (every picture and the map), [`report`], each
+//!   [`convert`], [`simulate`], [`ride`] (the nonlinear Whipple bicycle: `state` and the
+//!   nonlinear `simulate`), [`plots`] (every picture and the map), [`report`], each
 //!   returning
 //! * **typed results** that derive [`serde::Serialize`] and [`schemars::JsonSchema`]: the
 //!   JSON a user sees is these types serialised, with a `schema_version`;
@@ -43,6 +44,7 @@ pub mod options;
 pub mod params;
 pub mod plots;
 pub mod report;
+pub mod ride;
 pub mod roots;
 pub mod schema;
 pub mod sensitivity;

@@ -1006,6 +1006,9 @@ pub enum PlotKind {
     Uncertainty,
     /// Phasor diagrams of the mode shapes at one speed.
     Modes,
+    /// A ride of the nonlinear Whipple bicycle: lean, steer and speed against time, and a
+    /// top view of both wheels' tracks.
+    Ride,
 }
 
 impl PlotKind {
@@ -1021,6 +1024,7 @@ impl PlotKind {
             PlotKind::Sensitivity => "sensitivity",
             PlotKind::Uncertainty => "uncertainty",
             PlotKind::Modes => "modes",
+            PlotKind::Ride => "ride",
         }
     }
 }
@@ -1070,6 +1074,8 @@ pub struct PlotRequest {
     pub mc_samples: usize,
     /// Uncertainty: the seed.
     pub seed: u64,
+    /// Ride: the simulation (required for [`PlotKind::Ride`]).
+    pub ride: Option<crate::ride::RideOptions>,
 }
 
 /// `plot`: the figure, and what the command says beside it.
@@ -1091,6 +1097,29 @@ pub const MAX_PLOT_SUBJECTS: usize = 32;
 pub fn plot(req: &PlotRequest, progress: Progress<'_>) -> Result<PlotResult> {
     if req.bikes.is_empty() {
         bail!("plot needs at least one bicycle");
+    }
+    if req.kind == PlotKind::Ride {
+        if req.bikes.len() > 1 {
+            bail!("`plot ride` draws one bicycle; give one");
+        }
+        let Some(options) = req.ride.clone() else {
+            bail!("`plot ride` needs the ride: its initial --speed (and any push or steer torque)");
+        };
+        let r = crate::ride::ride(&crate::ride::RideRequest {
+            bike: req.bikes[0].clone(),
+            speed_unit: req.speed_unit,
+            options,
+        })?;
+        let mut messages = Vec::new();
+        if let Some(e) = &r.event {
+            messages.push(format!("event: {}", e.message));
+        }
+        return Ok(PlotResult {
+            figure: crate::ride::figure(&r),
+            messages,
+            map_csv: None,
+            annotations: Default::default(),
+        });
     }
     let load = |m: Option<ModelId>| -> Result<Vec<(Subject, Built)>> {
         req.bikes
@@ -1261,6 +1290,7 @@ pub fn plot(req: &PlotRequest, progress: Progress<'_>) -> Result<PlotResult> {
             };
             histogram(&r, &index)?
         }
+        PlotKind::Ride => bail!("`plot ride` is drawn above"),
         PlotKind::Modes => {
             one("modes")?;
             let built = &subjects[0].1;

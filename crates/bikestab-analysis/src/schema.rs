@@ -35,6 +35,8 @@ pub fn all() -> Vec<(&'static str, Value)> {
         ("tf", schema_of::<crate::tf::TfResult>()),
         ("convert", schema_of::<crate::convert::ConvertResult>()),
         ("simulate", schema_of::<crate::simulate::SimulateResult>()),
+        ("simulate-nonlinear", schema_of::<crate::ride::RideResult>()),
+        ("state", schema_of::<crate::ride::StateResult>()),
         ("modes", schema_of::<crate::modes::ModesResult>()),
         ("check", schema_of::<crate::check::CheckResult>()),
         (

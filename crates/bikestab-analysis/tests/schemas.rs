@@ -288,6 +288,46 @@ fn real_output_of_every_command_matches_its_schema() {
         )
         .unwrap(),
     );
+    // The nonlinear Whipple bicycle: one state, and a ride that falls (its event object).
+    let state = ride::StateText {
+        lean: Some("10 deg".into()),
+        steer_rate: Some("0.3 rad/s".into()),
+        speed: Some("4 m/s".into()),
+        ..Default::default()
+    };
+    let (loads, mode) = state.loads("--").unwrap();
+    check(
+        "state",
+        &json(
+            &ride::state(&ride::StateRequest {
+                bike: "benchmark".into(),
+                speed_unit: None,
+                state: state.state("--").unwrap(),
+                loads,
+                mode,
+            })
+            .unwrap(),
+        )
+        .unwrap(),
+    );
+    let fall = ride::RideText {
+        state: ride::StateText {
+            speed: Some("2 m/s".into()),
+            ..Default::default()
+        },
+        push: Some("30 N*s".into()),
+        duration: Some("3 s".into()),
+        samples: Some(31),
+        ..Default::default()
+    };
+    let r = ride::ride(&ride::RideRequest {
+        bike: "benchmark".into(),
+        speed_unit: None,
+        options: fall.parse("--").unwrap(),
+    })
+    .unwrap();
+    assert!(r.event.is_some());
+    check("simulate-nonlinear", &json(&r).unwrap());
     let mut whipple = t("benchmark");
     whipple.model = Some(bikestab_model::model::ModelId::Whipple);
     check(
