@@ -94,11 +94,20 @@ pub enum Command {
         after_help = "Examples:\n  bikestab plot root-locus baseline short-trail -o locus.svg\n  bikestab plot map baseline --x trail --x-range \"0.5 in..5 in\" --y head_angle --y-range \"60 deg..80 deg\" -o map.png"
     )]
     Plot(Box<PlotArgs>),
-    /// The exact time response to a steer-torque or rider-lean input, as CSV (or JSON), SI.
+    /// The exact time response to a steer-torque or rider-lean input, as CSV (or JSON), SI;
+    /// with --model whipple-nonlinear, a ride of the nonlinear Whipple bicycle (a push, a
+    /// steer-torque history, free rolling or --hold-speed) until its end or a fall.
     #[command(
-        after_help = "Examples:\n  bikestab simulate baseline --speed \"14 mph\" --model calspan-full\n  bikestab simulate baseline --speed \"14 mph\" --input lean --format json"
+        after_help = "Examples:\n  bikestab simulate baseline --speed \"14 mph\" --model calspan-full\n  bikestab simulate baseline --speed \"14 mph\" --input lean --format json\n  bikestab simulate benchmark --model whipple-nonlinear --speed \"5 m/s\" --push \"50 N*s\" --duration \"5 s\" --format table\n  bikestab simulate benchmark --model whipple-nonlinear --speed \"18 km/h\" --lean \"5 deg\" --steer-torque \"0.5 N*m\" --excitation pulse --hold-speed\n  bikestab simulate benchmark --model whipple-nonlinear --speed \"3 m/s\" --torque-file torque.csv --format json\n\nThe nonlinear model works in Meijaard's axes (x forward, y right, z down; lean and steer positive to the right). A fall (|lean| reaching --fall-lean) ends the run and is reported in every format: JSON \"event\", the CSV's last row (its \"event\" column), the table's last line."
     )]
-    Simulate(SimulateArgs),
+    Simulate(Box<SimulateArgs>),
+    /// The nonlinear Whipple bicycle at one state: the pitch that keeps the front wheel on
+    /// the ground, the dependent rates, the second derivative of every coordinate and the
+    /// energy (benchmark bicycles).
+    #[command(
+        after_help = "Examples:\n  bikestab state benchmark --lean \"0.6206670416476966 rad\" --steer \"-0.2311385135743 rad\" --lean-rate \"-0.6068425835418 rad/s\" --steer-rate \"-0.4859824687093 rad/s\" --rear-wheel-rate \"-8.912989661489 rad/s\"\n  bikestab state benchmark --lean \"10 deg\" --speed \"18 km/h\" --steer-torque \"1 N*m\" --hold-speed --format json\n\nAxes: Meijaard et al. (2007), x forward, y right, z down; lean and steer positive to the right, pitch positive nose up; wheel rates relative to their frames, negative rolling forward (a --speed v gives the rear wheel rate -v/rR)."
+    )]
+    State(StateArgs),
     /// A commented geometry file to start a design from: a bicycle as built (head angle,
     /// fork offset, wheels, bodies, rider), with typical values and what each key means.
     #[command(
@@ -184,6 +193,10 @@ pub enum PlotKind {
     Uncertainty,
     /// Phasor diagrams of the mode shapes at one speed (--speed).
     Modes,
+    /// A ride of the nonlinear Whipple bicycle (--speed, and the options of `simulate
+    /// --model whipple-nonlinear`): lean, steer and speed against time, and a top view of
+    /// both wheels' tracks.
+    Ride,
 }
 
 #[derive(Debug, Clone, Copy, ValueEnum, PartialEq, Eq)]
@@ -315,6 +328,84 @@ pub struct PlotArgs {
     /// Overwrite existing output files.
     #[arg(long)]
     pub force: bool,
+    #[command(flatten)]
+    pub ride: RideArgs,
+}
+
+/// The nonlinear ride's own options (simulate --model whipple-nonlinear, plot ride).
+#[derive(Debug, Args, Clone, Default)]
+pub struct RideArgs {
+    /// Nonlinear: initial lean, positive to the right ("5 deg").
+    #[arg(long, allow_hyphen_values = true)]
+    pub lean: Option<String>,
+    /// Nonlinear: initial steer, positive to the right.
+    #[arg(long, allow_hyphen_values = true)]
+    pub steer: Option<String>,
+    /// Nonlinear: initial yaw (heading), positive turning right.
+    #[arg(long, allow_hyphen_values = true)]
+    pub yaw: Option<String>,
+    /// Nonlinear: initial lean rate ("0.5 rad/s", "30 deg/s").
+    #[arg(long, allow_hyphen_values = true)]
+    pub lean_rate: Option<String>,
+    /// Nonlinear: initial steer rate.
+    #[arg(long, allow_hyphen_values = true)]
+    pub steer_rate: Option<String>,
+    /// Nonlinear: a lateral push on the rear frame, an impulse ("50 N*s"), positive to the
+    /// right.
+    #[arg(long, allow_hyphen_values = true)]
+    pub push: Option<String>,
+    /// Nonlinear: height of the push above the ground (default 1 m).
+    #[arg(long, allow_hyphen_values = true)]
+    pub push_height: Option<String>,
+    /// Nonlinear: when the push is given (default 0 s).
+    #[arg(long, allow_hyphen_values = true)]
+    pub push_at: Option<String>,
+    /// Nonlinear: steer torque of the --excitation: a torque for a step or pulse ("1 N*m"),
+    /// a torque impulse for an impulse ("0.5 N*m*s"). Default: none.
+    #[arg(long, allow_hyphen_values = true)]
+    pub steer_torque: Option<String>,
+    /// Nonlinear: when the step, pulse or impulse of --steer-torque starts (default 0 s).
+    #[arg(long, allow_hyphen_values = true)]
+    pub torque_at: Option<String>,
+    /// Nonlinear: steer torque from a CSV file of time (s),torque (N*m) rows, linear between
+    /// them and zero outside (an optional header line; at most 1 MiB).
+    #[arg(long)]
+    pub torque_file: Option<std::path::PathBuf>,
+    /// Nonlinear: hold the rear wheel's rate (the speed) by whatever drive torque that takes;
+    /// default: free rolling.
+    #[arg(long)]
+    pub hold_speed: bool,
+    /// Nonlinear: relative (and absolute) error tolerance per integration step (default 1e-10).
+    #[arg(long, allow_hyphen_values = true)]
+    pub rtol: Option<String>,
+    /// Nonlinear: the bicycle has fallen when |lean| reaches this (default 45 deg).
+    #[arg(long, allow_hyphen_values = true)]
+    pub fall_lean: Option<String>,
+}
+
+impl RideArgs {
+    /// The first option given, by its flag (for a model that has none of them).
+    pub fn first_given(&self) -> Option<&'static str> {
+        [
+            ("--lean", self.lean.is_some()),
+            ("--steer", self.steer.is_some()),
+            ("--yaw", self.yaw.is_some()),
+            ("--lean-rate", self.lean_rate.is_some()),
+            ("--steer-rate", self.steer_rate.is_some()),
+            ("--push", self.push.is_some()),
+            ("--push-height", self.push_height.is_some()),
+            ("--push-at", self.push_at.is_some()),
+            ("--steer-torque", self.steer_torque.is_some()),
+            ("--torque-at", self.torque_at.is_some()),
+            ("--torque-file", self.torque_file.is_some()),
+            ("--hold-speed", self.hold_speed),
+            ("--rtol", self.rtol.is_some()),
+            ("--fall-lean", self.fall_lean.is_some()),
+        ]
+        .into_iter()
+        .find(|(_, g)| *g)
+        .map(|(f, _)| f)
+    }
 }
 
 fn index_names() -> clap::builder::PossibleValuesParser {
@@ -366,12 +457,75 @@ pub struct SimulateArgs {
     pub speed: String,
     #[command(flatten)]
     pub response: ResponseOptions,
-    /// Model (default: the bicycle's own; calspan-reduced gives only the steer angle).
+    /// Model (default: the bicycle's own; calspan-reduced gives only the steer angle;
+    /// whipple-nonlinear rides the nonlinear Whipple bicycle, benchmark bicycles only).
     #[arg(long, value_enum)]
-    pub model: Option<ModelArg>,
-    /// Output format: csv (default) or json; both SI (rad, rad/s).
+    pub model: Option<SimulateModelArg>,
+    /// Output format: csv (default) or json; both SI (rad, rad/s). The nonlinear model also
+    /// has table (a readable subsample, degrees).
     #[arg(long, value_enum, default_value_t = Format::Csv)]
     pub format: Format,
+    /// Nonlinear: speed unit of the table (default: the bicycle's own).
+    #[arg(long, value_enum)]
+    pub speed_unit: Option<SpeedUnitArg>,
+    #[command(flatten)]
+    pub ride: RideArgs,
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum, PartialEq, Eq)]
+pub enum SimulateModelArg {
+    /// The report's reduced 6th-order characteristic expression (steer angle only).
+    CalspanReduced,
+    /// The exact determinant of the 4-DOF equations of motion (section 2.1).
+    CalspanFull,
+    /// The linear Carvallo-Whipple benchmark of Meijaard et al. 2007.
+    Whipple,
+    /// The nonlinear Carvallo-Whipple bicycle, integrated in time (benchmark bicycles only).
+    WhippleNonlinear,
+}
+
+#[derive(Debug, Args)]
+pub struct StateArgs {
+    /// Bicycle file or preset in the benchmark parameterisation (benchmark, BicycleParameters,
+    /// JBike6 or geometry files).
+    pub bike: String,
+    /// Lean, positive to the right ("30 deg", "0.62 rad"); default 0.
+    #[arg(long, allow_hyphen_values = true)]
+    pub lean: Option<String>,
+    /// Steer, positive to the right; default 0.
+    #[arg(long, allow_hyphen_values = true)]
+    pub steer: Option<String>,
+    /// Yaw (heading), positive turning right; default 0.
+    #[arg(long, allow_hyphen_values = true)]
+    pub yaw: Option<String>,
+    /// Lean rate ("-0.6 rad/s", "30 deg/s"); default 0.
+    #[arg(long, allow_hyphen_values = true)]
+    pub lean_rate: Option<String>,
+    /// Steer rate; default 0.
+    #[arg(long, allow_hyphen_values = true)]
+    pub steer_rate: Option<String>,
+    /// Rear wheel rate relative to the rear frame, negative rolling forward ("-8.9 rad/s");
+    /// or give --speed.
+    #[arg(long, allow_hyphen_values = true)]
+    pub rear_wheel_rate: Option<String>,
+    /// Forward speed ("18 km/h"): the rear wheel rate is -v/rR; or give --rear-wheel-rate.
+    #[arg(long, allow_hyphen_values = true)]
+    pub speed: Option<String>,
+    /// Steer torque, positive to the right ("1 N*m"); default 0.
+    #[arg(long, allow_hyphen_values = true)]
+    pub steer_torque: Option<String>,
+    /// Drive torque on the rear wheel from the rear frame, negative drives forward; default 0.
+    #[arg(long, allow_hyphen_values = true)]
+    pub drive_torque: Option<String>,
+    /// Hold the rear wheel's rate: the drive torque that holds it is reported.
+    #[arg(long)]
+    pub hold_speed: bool,
+    /// Output format: table or json (SI, Meijaard's axes).
+    #[arg(long, value_enum, default_value_t = Format::Table)]
+    pub format: Format,
+    /// Speed unit of the table.
+    #[arg(long, value_enum)]
+    pub speed_unit: Option<SpeedUnitArg>,
 }
 
 #[derive(Debug, Args)]

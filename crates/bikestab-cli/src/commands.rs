@@ -156,23 +156,126 @@ pub fn run(cli: &Cli, out: &mut dyn Write) -> Result<i32> {
         Compare(a) => compare(a, out),
         Convert(a) => convert(a, out),
         Plot(a) => plot(a, out),
-        Simulate(a) => emit(
-            &an::simulate::simulate(&an::simulate::SimulateRequest {
-                target: Target {
-                    bike: a.bike.clone(),
-                    model: a.model.map(model_id),
-                    speed_unit: None,
-                },
-                speed: options::speed("--speed", &a.speed)?,
-                response: response_options(&a.response)?,
-            })?,
-            a.format,
-            out,
-        ),
+        Simulate(a) => simulate(a, out),
+        State(a) => state(a, out),
         Report(a) => report(a, out),
         New(a) => new(a, out),
         Serve(a) => serve(a, out),
     }
+}
+
+fn simulate(a: &SimulateArgs, out: &mut dyn Write) -> Result<i32> {
+    let linear = match a.model {
+        Some(SimulateModelArg::WhippleNonlinear) => None,
+        Some(SimulateModelArg::CalspanReduced) => Some(Some(ModelId::CalspanReduced)),
+        Some(SimulateModelArg::CalspanFull) => Some(Some(ModelId::CalspanFull)),
+        Some(SimulateModelArg::Whipple) => Some(Some(ModelId::Whipple)),
+        None => Some(None),
+    };
+    let Some(model) = linear else {
+        let options = ride_options(&a.ride, &a.speed, &a.response)?;
+        return emit(
+            &an::ride::ride(&an::ride::RideRequest {
+                bike: a.bike.clone(),
+                speed_unit: a.speed_unit.map(speed_unit),
+                options,
+            })?,
+            a.format,
+            out,
+        );
+    };
+    // The linear models: the options of the nonlinear one are refused, by name.
+    let nonlinear_only = a
+        .ride
+        .first_given()
+        .or(a.speed_unit.map(|_| "--speed-unit"));
+    if let Some(flag) = nonlinear_only {
+        anyhow::bail!(
+            "{flag} is an option of the nonlinear model: add --model whipple-nonlinear (the linear models' input is --input with --amplitude)"
+        );
+    }
+    emit(
+        &an::simulate::simulate(&an::simulate::SimulateRequest {
+            target: Target {
+                bike: a.bike.clone(),
+                model,
+                speed_unit: None,
+            },
+            speed: options::speed("--speed", &a.speed)?,
+            response: response_options(&a.response)?,
+        })?,
+        a.format,
+        out,
+    )
+}
+
+/// The nonlinear ride's options: the ride's own flags and the response options it shares
+/// with the linear simulate (--excitation, --pulse-length, --duration, --samples).
+fn ride_options(r: &RideArgs, speed: &str, o: &ResponseOptions) -> Result<an::ride::RideOptions> {
+    if o.input == InputArg::Lean {
+        anyhow::bail!("--input lean: the Whipple bicycle has no rider lean; its input is --steer-torque (and --push)");
+    }
+    if o.amplitude.is_some() {
+        anyhow::bail!("--amplitude is an option of the linear models: the nonlinear model's steer torque is --steer-torque (with --excitation)");
+    }
+    let text = an::ride::RideText {
+        state: an::ride::StateText {
+            lean: r.lean.clone(),
+            steer: r.steer.clone(),
+            yaw: r.yaw.clone(),
+            lean_rate: r.lean_rate.clone(),
+            steer_rate: r.steer_rate.clone(),
+            rear_wheel_rate: None,
+            speed: Some(speed.to_string()),
+            steer_torque: r.steer_torque.clone(),
+            drive_torque: None,
+            hold_speed: r.hold_speed,
+        },
+        push: r.push.clone(),
+        push_height: r.push_height.clone(),
+        push_at: r.push_at.clone(),
+        shape: match o.excitation {
+            ExcitationArg::Step => an::ride::TorqueShape::Step,
+            ExcitationArg::Pulse => an::ride::TorqueShape::Pulse,
+            ExcitationArg::Impulse => an::ride::TorqueShape::Impulse,
+        },
+        pulse_length: Some(o.pulse_length.clone()),
+        torque_at: r.torque_at.clone(),
+        torque_file: r.torque_file.clone(),
+        torque_csv: None,
+        duration: Some(o.duration.clone()),
+        samples: Some(o.samples),
+        rtol: r.rtol.clone(),
+        fall_lean: r.fall_lean.clone(),
+    };
+    Ok(text.parse("--")?)
+}
+
+fn state(a: &StateArgs, out: &mut dyn Write) -> Result<i32> {
+    let text = an::ride::StateText {
+        lean: a.lean.clone(),
+        steer: a.steer.clone(),
+        yaw: a.yaw.clone(),
+        lean_rate: a.lean_rate.clone(),
+        steer_rate: a.steer_rate.clone(),
+        rear_wheel_rate: a.rear_wheel_rate.clone(),
+        speed: a.speed.clone(),
+        steer_torque: a.steer_torque.clone(),
+        drive_torque: a.drive_torque.clone(),
+        hold_speed: a.hold_speed,
+    };
+    let (loads, mode) = text.loads("--")?;
+    emit(
+        &an::ride::state(&an::ride::StateRequest {
+            bike: a.bike.clone(),
+            speed_unit: a.speed_unit.map(speed_unit),
+            state: text.state("--")?,
+            loads,
+            mode,
+        })?,
+        a.format,
+        out,
+    )
 }
 
 fn serve(a: &ServeArgs, out: &mut dyn Write) -> Result<i32> {
@@ -499,6 +602,17 @@ fn plot(a: &PlotArgs, out: &mut dyn Write) -> Result<i32> {
         Some(s) => Some(options::speeds("--speed", s)?),
         None => None,
     };
+    let ride = if a.kind == PlotKind::Ride {
+        let Some(speed) = a.speed.as_ref().and_then(|s| s.first()) else {
+            anyhow::bail!("`plot ride` needs the initial --speed (e.g. --speed \"5 m/s\")");
+        };
+        Some(ride_options(&a.ride, speed, &a.response)?)
+    } else {
+        if let Some(flag) = a.ride.first_given() {
+            anyhow::bail!("{flag} is an option of `plot ride`");
+        }
+        None
+    };
     let marks = match &a.marks {
         Some(s) => Some(options::speeds("--marks", s)?),
         None => None,
@@ -514,6 +628,7 @@ fn plot(a: &PlotArgs, out: &mut dyn Write) -> Result<i32> {
             PlotKind::Sensitivity => K::Sensitivity,
             PlotKind::Uncertainty => K::Uncertainty,
             PlotKind::Modes => K::Modes,
+            PlotKind::Ride => K::Ride,
         },
         bikes: a.bikes.clone(),
         models: a.model.iter().map(|m| model_id(*m)).collect(),
@@ -559,6 +674,7 @@ fn plot(a: &PlotArgs, out: &mut dyn Write) -> Result<i32> {
         sigmas: key_values("--sigma", &a.sigmas, "KEY=SD", "trail=2 mm")?,
         mc_samples: a.mc_samples,
         seed: a.seed,
+        ride,
     };
     let bar = if std::io::IsTerminal::is_terminal(&std::io::stderr()) && a.kind == PlotKind::Map {
         indicatif::ProgressBar::new(0)

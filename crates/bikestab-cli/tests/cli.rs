@@ -1506,3 +1506,382 @@ fn long_arguments_are_not_echoed_whole() {
         err.len()
     );
 }
+
+// ------------------------------------------------------ the nonlinear Whipple bicycle
+
+/// The shared data folder (`$BIKESTAB_SHARED`, else beside the repository, else
+/// /work/shared) holding `rel`, as the JBike6 test finds its example.
+fn shared_file(rel: &str) -> Option<PathBuf> {
+    let beside = format!("{}/../../../shared", env!("CARGO_MANIFEST_DIR"));
+    std::env::var("BIKESTAB_SHARED")
+        .into_iter()
+        .chain([beside, "/work/shared".to_string()])
+        .map(|r| PathBuf::from(r).join(rel))
+        .find(|p| p.is_file())
+}
+
+/// Basu-Mandal, Chatterjee & Papadopoulos (2007) Table 1 in Meijaard's axes, as typed.
+const BASU_MANDAL_ARGS: [&str; 11] = [
+    "benchmark",
+    "--lean",
+    "0.6206670416476966 rad",
+    "--steer",
+    "-0.2311385135743 rad",
+    "--lean-rate",
+    "-0.6068425835418 rad/s",
+    "--steer-rate",
+    "-0.4859824687093 rad/s",
+    "--rear-wheel-rate",
+    "-8.912989661489 rad/s",
+];
+
+#[test]
+fn state_reproduces_basu_mandal_table_1_through_the_json() {
+    let Some(path) = shared_file("data/nonlinear/basu_mandal_2007_table1.json") else {
+        eprintln!("shared/data/nonlinear/basu_mandal_2007_table1.json not found: skipped (set BIKESTAB_SHARED)");
+        return;
+    };
+    let published: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    // The state as the file gives it, each number written in full (shortest round trip).
+    let st = &published["state"];
+    let arg = |key: &str, unit: &str| format!("{} {unit}", st[key].as_f64().unwrap());
+    let (lean, steer, yaw) = (
+        arg("lean_rad", "rad"),
+        arg("steer_rad", "rad"),
+        arg("yaw_rad", "rad"),
+    );
+    let (lr, sr, rr) = (
+        arg("lean_rate_rad_per_s", "rad/s"),
+        arg("steer_rate_rad_per_s", "rad/s"),
+        arg("rear_wheel_rate_rad_per_s", "rad/s"),
+    );
+    let v = json(&[
+        "state",
+        "benchmark",
+        "--lean",
+        &lean,
+        "--steer",
+        &steer,
+        "--yaw",
+        &yaw,
+        "--lean-rate",
+        &lr,
+        "--steer-rate",
+        &sr,
+        "--rear-wheel-rate",
+        &rr,
+        "--format",
+        "json",
+    ]);
+    assert_eq!(v["model"], "whipple-nonlinear");
+    assert_eq!(v["speed_mode"], "free-rolling");
+    assert_eq!(v["forward_given"], "rear-wheel-rate");
+    // Every published value, by the same key in the same section. The paper prints 13
+    // significant figures of numbers of order 1-10 (rounding below 5e-13); the model agrees
+    // to 5e-13 in its own tests, and 1e-10 is the agreement: a wrong term or a
+    // lost digit between the command line and the model moves these by far more.
+    let mut compared = 0;
+    for section in ["state", "dependent", "accelerations"] {
+        for (key, want) in published[section].as_object().unwrap() {
+            let got = v[section][key]
+                .as_f64()
+                .unwrap_or_else(|| panic!("{section}.{key} missing from the CLI's JSON"));
+            let want = want.as_f64().unwrap();
+            assert!(
+                (got - want).abs() <= 1e-10,
+                "{section}.{key}: {got} vs published {want}"
+            );
+            compared += 1;
+        }
+    }
+    assert_eq!(compared, 20);
+}
+
+#[test]
+fn state_and_nonlinear_simulate_snapshots() {
+    let mut args = vec!["state"];
+    args.extend(BASU_MANDAL_ARGS);
+    snapshot("state_basu_mandal_table", &ok(&args));
+    snapshot(
+        "simulate_nonlinear_push_5ms",
+        &ok(&[
+            "simulate",
+            "benchmark",
+            "--model",
+            "whipple-nonlinear",
+            "--speed",
+            "5 m/s",
+            "--push",
+            "50 N*s",
+            "--duration",
+            "2 s",
+            "--samples",
+            "201",
+            "--format",
+            "table",
+        ]),
+    );
+}
+
+fn ride_args<'a>(speed: &'a str, extra: &[&'a str]) -> Vec<&'a str> {
+    let mut a = vec![
+        "simulate",
+        "benchmark",
+        "--model",
+        "whipple-nonlinear",
+        "--speed",
+        speed,
+        "--push",
+        "50 N*s",
+    ];
+    a.extend(extra);
+    a
+}
+
+fn series(v: &serde_json::Value, key: &str) -> Vec<f64> {
+    v["series"][key]
+        .as_array()
+        .unwrap_or_else(|| panic!("series.{key}"))
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect()
+}
+
+#[test]
+fn a_push_dies_out_at_5_m_per_s_and_the_bicycle_falls_at_3() {
+    // 5 m/s lies in the benchmark's self-stable range (4.29 to 6.02 m/s): the weave decays
+    // within seconds, the slow capsize mode by ~20 s. The peak lean of a 50 N*s push is
+    // about 14 deg; a tenth of it in the last two seconds leaves a wide margin over what
+    // the linear eigenvalues predict (about 0.02 of the peak) and still proves decay.
+    let v = json(&ride_args(
+        "5 m/s",
+        &["--duration", "20 s", "--samples", "401", "--format", "json"],
+    ));
+    assert!(v["event"].is_null(), "{}", v["event"]);
+    let t = series(&v, "time_s");
+    assert_eq!(t.len(), 401);
+    assert_eq!(*t.last().unwrap(), 20.0);
+    let lean = series(&v, "lean_rad");
+    let peak = lean.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let tail = lean[t.iter().position(|&x| x >= 18.0).unwrap()..]
+        .iter()
+        .fold(0.0f64, |m, x| m.max(x.abs()));
+    assert!(peak > 5f64.to_radians(), "peak {peak}");
+    assert!(tail < 0.1 * peak, "tail {tail} of peak {peak}");
+    // Free rolling conserves energy: the integrator's tolerance (1e-10 per step) bounds its
+    // drift far below 1e-6 of the energy over 20 s.
+    let e = series(&v, "energy_j");
+    assert!(e.iter().all(|x| (x - e[0]).abs() <= 1e-6 * e[0]));
+
+    // 3 m/s is below the weave speed: the same push grows into a fall. With the fall at
+    // 20 deg of lean it is a fall, reported in JSON and as the CSV's last row.
+    let extra = ["--fall-lean", "20 deg", "--samples", "101"];
+    let mut j = extra.to_vec();
+    j.extend(["--format", "json"]);
+    let v = json(&ride_args("3 m/s", &j));
+    let ev = &v["event"];
+    assert_eq!(ev["kind"], "fell", "{ev}");
+    let at = ev["time_s"].as_f64().unwrap();
+    assert!(at > 0.0 && at < 10.0, "{at}");
+    // The fall is located to 1e-10 s; the lean rate is about 1 rad/s, so the lean at the
+    // event is the fall angle to about 1e-10 rad.
+    assert!((ev["lean_rad"].as_f64().unwrap().abs() - 20f64.to_radians()).abs() < 1e-8);
+    assert!(*series(&v, "time_s").last().unwrap() < at);
+    let csv = ok(&ride_args("3 m/s", &extra));
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    assert_eq!(header[0], "time_s");
+    assert_eq!(*header.last().unwrap(), "event");
+    let last: Vec<&str> = csv.lines().last().unwrap().split(',').collect();
+    assert_eq!(last.len(), header.len());
+    assert_eq!(*last.last().unwrap(), "fell");
+    assert_eq!(last[0].parse::<f64>().unwrap(), at);
+    // Every other row has an empty event cell.
+    let rows: Vec<&str> = csv.lines().collect();
+    assert!(rows[1..rows.len() - 1].iter().all(|l| l.ends_with(',')));
+    // With the default 45 deg the front wheel turns across the frame first: still an event.
+    let v = json(&ride_args(
+        "3 m/s",
+        &["--samples", "101", "--format", "json"],
+    ));
+    assert!(matches!(
+        v["event"]["kind"].as_str(),
+        Some("steer-limit" | "fell")
+    ));
+    let table = ok(&ride_args(
+        "3 m/s",
+        &["--samples", "101", "--format", "table"],
+    ));
+    assert!(table.contains("Event: "), "{table}");
+    assert!(table.contains("Integrator: "), "{table}");
+}
+
+#[test]
+fn nonlinear_errors_name_the_field() {
+    // A Calspan-only bicycle: what the model needs and which inputs give it.
+    let e = fails(&["state", "baseline", "--speed", "5 m/s"]);
+    assert!(
+        e.contains("needs the benchmark parameters")
+            && e.contains("`benchmark` preset")
+            && e.contains("BicycleParameters"),
+        "{e}"
+    );
+    let e = fails(&[
+        "simulate",
+        "baseline",
+        "--model",
+        "whipple-nonlinear",
+        "--speed",
+        "5 m/s",
+    ]);
+    assert!(e.contains("needs the benchmark parameters"), "{e}");
+    // A bad unit: the flag, the value, and the kind expected.
+    let e = fails(&[
+        "state",
+        "benchmark",
+        "--speed",
+        "5 m/s",
+        "--lean-rate",
+        "3 deg",
+    ]);
+    assert!(
+        e.contains("--lean-rate \"3 deg\"") && e.contains("angular rate"),
+        "{e}"
+    );
+    let e = fails(&[
+        "simulate",
+        "benchmark",
+        "--model",
+        "whipple-nonlinear",
+        "--speed",
+        "5 m/s",
+        "--push",
+        "50 N",
+    ]);
+    assert!(
+        e.contains("--push \"50 N\"") && e.contains("impulse"),
+        "{e}"
+    );
+    // The forward motion: one of the two, never both.
+    let e = fails(&["state", "benchmark"]);
+    assert!(
+        e.contains("--rear-wheel-rate") && e.contains("--speed"),
+        "{e}"
+    );
+    let e = fails(&[
+        "state",
+        "benchmark",
+        "--speed",
+        "5 m/s",
+        "--rear-wheel-rate",
+        "-1 rad/s",
+    ]);
+    assert!(e.contains("not both"), "{e}");
+    // A torque table with a bad line: the file and the line.
+    let dir = tempdir();
+    let p = dir.join("torque.csv");
+    std::fs::write(&p, "time_s,torque_n_m\n0,0\n0.5,abc\n1,0\n").unwrap();
+    let e = fails(&ride_args("5 m/s", &["--torque-file", p.to_str().unwrap()]));
+    assert!(e.contains("torque.csv: line 3: \"0.5,abc\""), "{e}");
+    std::fs::write(&p, "0,0\n0.5,1\n0.4,0\n").unwrap();
+    let e = fails(&ride_args("5 m/s", &["--torque-file", p.to_str().unwrap()]));
+    assert!(
+        e.contains("line 3") && e.contains("times must increase"),
+        "{e}"
+    );
+    // Samples and duration out of range.
+    let e = fails(&ride_args("5 m/s", &["--samples", "1"]));
+    assert!(e.contains("--samples 1: must be from 2 to 1000000"), "{e}");
+    let e = fails(&ride_args("5 m/s", &["--duration", "4000 s"]));
+    assert!(
+        e.contains("--duration \"4000 s\"") && e.contains("3600 s"),
+        "{e}"
+    );
+    let e = fails(&ride_args("5 m/s", &["--rtol", "1"]));
+    assert!(e.contains("--rtol \"1\""), "{e}");
+    // The linear models refuse the nonlinear options by name, and the other way round.
+    let e = fails(&[
+        "simulate",
+        "benchmark",
+        "--speed",
+        "5 m/s",
+        "--push",
+        "50 N*s",
+    ]);
+    assert!(
+        e.contains("--push is an option of the nonlinear model"),
+        "{e}"
+    );
+    let e = fails(&ride_args("5 m/s", &["--amplitude", "1 N*m"]));
+    assert!(
+        e.contains("--amplitude") && e.contains("--steer-torque"),
+        "{e}"
+    );
+    // A table file that works gives the torque it holds at the sample times.
+    std::fs::write(&p, "0,0\n1,2\n2,0\n").unwrap();
+    let v = json(&ride_args(
+        "5 m/s",
+        &[
+            "--torque-file",
+            p.to_str().unwrap(),
+            "--duration",
+            "2 s",
+            "--samples",
+            "5",
+            "--format",
+            "json",
+        ],
+    ));
+    assert_eq!(
+        series(&v, "steer_torque_n_m"),
+        vec![0.0, 1.0, 2.0, 1.0, 0.0]
+    );
+}
+
+#[test]
+fn plot_ride_draws_the_run_and_its_fall() {
+    let dir = tempdir();
+    for ext in ["svg", "png"] {
+        let out = dir.join(format!("ride.{ext}"));
+        let text = ok(&[
+            "plot",
+            "ride",
+            "benchmark",
+            "--speed",
+            "3 m/s",
+            "--push",
+            "50 N*s",
+            "--fall-lean",
+            "20 deg",
+            "--samples",
+            "201",
+            "-o",
+            out.to_str().unwrap(),
+        ]);
+        assert!(text.contains("event: fell"), "{text}");
+        assert!(out.is_file());
+        if ext == "svg" {
+            let svg = std::fs::read_to_string(&out).unwrap();
+            for label in [
+                "lean φ (deg)",
+                "steer δ (deg)",
+                "forward speed (m/s)",
+                "rear wheel",
+                "front wheel",
+                "fell at",
+            ] {
+                assert!(svg.contains(label), "{label}");
+            }
+        } else {
+            assert_eq!(png_size(&out), (1000, 700));
+        }
+    }
+    let e = fails(&[
+        "plot",
+        "ride",
+        "benchmark",
+        "-o",
+        dir.join("x.svg").to_str().unwrap(),
+    ]);
+    assert!(e.contains("--speed"), "{e}");
+}
