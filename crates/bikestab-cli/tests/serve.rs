@@ -592,3 +592,132 @@ fn serve_binds_loopback_and_stops_on_ctrl_c() {
     assert!(status.success(), "{status:?}");
     assert_eq!(lines.next().unwrap().unwrap(), "stopped");
 }
+
+#[test]
+fn the_nonlinear_bicycle_answers_what_the_cli_prints_within_bounds() {
+    use serde_json::json;
+    let d = here();
+    // POST /api/state: the CLI's JSON (and its table), byte for byte.
+    let state = json!({
+        "bicycle": "benchmark",
+        "lean": "0.6206670416476966 rad",
+        "steer": "-0.2311385135743 rad",
+        "lean-rate": "-0.6068425835418 rad/s",
+        "steer_rate": "-0.4859824687093 rad/s",
+        "rear-wheel-rate": "-8.912989661489 rad/s",
+    });
+    let args = [
+        "state",
+        "benchmark",
+        "--lean",
+        "0.6206670416476966 rad",
+        "--steer",
+        "-0.2311385135743 rad",
+        "--lean-rate",
+        "-0.6068425835418 rad/s",
+        "--steer-rate",
+        "-0.4859824687093 rad/s",
+        "--rear-wheel-rate",
+        "-8.912989661489 rad/s",
+    ];
+    let mut j = args.to_vec();
+    j.extend(["--format", "json"]);
+    same(&d, Api::State, state.clone(), &j);
+    let mut t = state.clone();
+    t["format"] = json!("table");
+    same(&d, Api::State, t, &args);
+    same(
+        &d,
+        Api::State,
+        json!({"bicycle": "benchmark", "lean": "10 deg", "speed": "18 km/h", "steer-torque": "1 N*m", "hold-speed": true}),
+        &[
+            "state",
+            "benchmark",
+            "--lean",
+            "10 deg",
+            "--speed",
+            "18 km/h",
+            "--steer-torque",
+            "1 N*m",
+            "--hold-speed",
+            "--format",
+            "json",
+        ],
+    );
+    // POST /api/simulate with "model": "whipple-nonlinear": a ride, and a fall in CSV.
+    same(
+        &d,
+        Api::Simulate,
+        json!({"bicycle": "benchmark", "model": "whipple-nonlinear", "speed": "5 m/s", "push": "50 N*s", "duration": "2 s", "samples": 51}),
+        &[
+            "simulate",
+            "benchmark",
+            "--model",
+            "whipple-nonlinear",
+            "--speed",
+            "5 m/s",
+            "--push",
+            "50 N*s",
+            "--duration",
+            "2 s",
+            "--samples",
+            "51",
+            "--format",
+            "json",
+        ],
+    );
+    same(
+        &d,
+        Api::Simulate,
+        json!({"bicycle": "benchmark", "model": "whipple-nonlinear", "speed": "3 m/s", "push": "50 N*s", "fall-lean": "20 deg", "samples": 101, "format": "csv"}),
+        &[
+            "simulate",
+            "benchmark",
+            "--model",
+            "whipple-nonlinear",
+            "--speed",
+            "3 m/s",
+            "--push",
+            "50 N*s",
+            "--fall-lean",
+            "20 deg",
+            "--samples",
+            "101",
+        ],
+    );
+    // Bounded on the server: samples, duration; a file is never read.
+    for (body, needle) in [
+        (
+            json!({"bicycle": "benchmark", "model": "whipple-nonlinear", "speed": "5 m/s", "samples": 200000}),
+            "--samples 200000: at most",
+        ),
+        (
+            json!({"bicycle": "benchmark", "model": "whipple-nonlinear", "speed": "5 m/s", "duration": "120 s"}),
+            "--duration 120 s: at most 60 s",
+        ),
+        (
+            json!({"bicycle": "benchmark", "model": "whipple-nonlinear", "speed": "5 m/s", "torque-file": "/etc/passwd"}),
+            "unknown option `torque-file`",
+        ),
+        (
+            json!({"bicycle": "baseline", "model": "whipple-nonlinear", "speed": "5 m/s"}),
+            "needs the benchmark parameters",
+        ),
+        (
+            json!({"bicycle": "benchmark", "speed": "5 m/s", "push": "50 N*s"}),
+            "`push` is not used by `simulate`",
+        ),
+    ] {
+        let r = api(Api::Simulate, body.clone());
+        assert_eq!(r.status, 400, "{body}");
+        let text = String::from_utf8_lossy(&r.body);
+        assert!(text.contains(needle), "{body}: {text}");
+    }
+    // A torque table travels as text.
+    let r = api(
+        Api::Simulate,
+        json!({"bicycle": "benchmark", "model": "whipple-nonlinear", "speed": "5 m/s", "torque-csv": "0,0\n0.5,x\n", "duration": "1 s"}),
+    );
+    assert_eq!(r.status, 400);
+    assert!(String::from_utf8_lossy(&r.body).contains("torque_csv: line 2"));
+}

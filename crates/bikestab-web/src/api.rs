@@ -36,6 +36,10 @@ pub const MAX_SWEEP_POINTS: u64 = 10_000;
 pub const MAX_PLOT_POINTS: u64 = 5_000;
 /// Most samples of a time response.
 pub const MAX_SAMPLES: usize = 100_000;
+/// Longest nonlinear ride through the server (s; the command line allows an hour).
+pub const MAX_RIDE_DURATION: f64 = 60.0;
+/// Most integrator steps of one nonlinear ride through the server (accepted and rejected).
+pub const MAX_RIDE_STEPS: u32 = 200_000;
 /// Most cells of a design map (x steps × y steps).
 pub const MAX_MAP_CELLS: usize = 10_000;
 /// Most Monte Carlo samples of an uncertainty plot.
@@ -203,11 +207,13 @@ pub enum Command {
     /// `bikestab improve` (`"vary"`, `"within"` as KEY=lo..hi, criteria as text; the
     /// answer's `"file"` is the new bicycle file, nothing is written).
     Improve,
+    /// `bikestab state` (the nonlinear Whipple bicycle at one state).
+    State,
 }
 
 impl Command {
     /// Every command.
-    pub const ALL: [Command; 18] = [
+    pub const ALL: [Command; 19] = [
         Command::Presets,
         Command::Show,
         Command::Roots,
@@ -226,6 +232,7 @@ impl Command {
         Command::Uncertainty,
         Command::Check,
         Command::Improve,
+        Command::State,
     ];
     /// The name in the route (`/api/indices`).
     pub fn name(self) -> &'static str {
@@ -248,6 +255,7 @@ impl Command {
             Command::Uncertainty => "uncertainty",
             Command::Check => "check",
             Command::Improve => "improve",
+            Command::State => "state",
         }
     }
     /// The command of a name.
@@ -295,6 +303,36 @@ impl Command {
                 "pulse-length",
                 "duration",
                 "samples",
+                // whipple-nonlinear only:
+                "lean",
+                "steer",
+                "yaw",
+                "lean-rate",
+                "steer-rate",
+                "push",
+                "push-height",
+                "push-at",
+                "steer-torque",
+                "torque-at",
+                "torque-csv",
+                "hold-speed",
+                "rtol",
+                "fall-lean",
+                "speed-unit",
+            ],
+            Command::State => &[
+                "lean",
+                "steer",
+                "yaw",
+                "lean-rate",
+                "steer-rate",
+                "rear-wheel-rate",
+                "speed",
+                "steer-torque",
+                "drive-torque",
+                "hold-speed",
+                "format",
+                "speed-unit",
             ],
             Command::Plot => &[
                 "kind",
@@ -335,6 +373,21 @@ impl Command {
                 "sigma",
                 "mc-samples",
                 "seed",
+                // ride only:
+                "lean",
+                "steer",
+                "yaw",
+                "lean-rate",
+                "steer-rate",
+                "push",
+                "push-height",
+                "push-at",
+                "steer-torque",
+                "torque-at",
+                "torque-csv",
+                "hold-speed",
+                "rtol",
+                "fall-lean",
             ],
             Command::Report => &["model", "speed-unit"],
             Command::New => &["template"],
@@ -798,6 +851,97 @@ impl Request {
             .unwrap_or(Motion::Steer))
     }
 
+    /// A switch (`"hold-speed": true`).
+    fn switch(&mut self, name: &str) -> R<bool> {
+        match self.take(name) {
+            None | Some(Value::Null) => Ok(false),
+            Some(Value::Bool(b)) => Ok(b),
+            Some(v) => Err(bad(format!(
+                "--{name}: expected true or false, got {}",
+                options::echo(&v.to_string())
+            ))),
+        }
+    }
+
+    /// The state options of `state` and of a nonlinear ride.
+    fn state_text(&mut self) -> R<an::ride::StateText> {
+        Ok(an::ride::StateText {
+            lean: self.text("lean")?,
+            steer: self.text("steer")?,
+            yaw: self.text("yaw")?,
+            lean_rate: self.text("lean-rate")?,
+            steer_rate: self.text("steer-rate")?,
+            rear_wheel_rate: self.text("rear-wheel-rate")?,
+            speed: self.text("speed")?,
+            steer_torque: self.text("steer-torque")?,
+            drive_torque: self.text("drive-torque")?,
+            hold_speed: self.switch("hold-speed")?,
+        })
+    }
+
+    /// A nonlinear ride's options with the CLI's defaults (`speed`: its text), and the
+    /// server's bounds: duration, samples and integrator steps.
+    fn ride(&mut self, speed: Option<String>) -> R<an::ride::RideOptions> {
+        use an::ride::TorqueShape as X;
+        let mut state = self.state_text()?;
+        state.speed = speed;
+        if state.speed.is_none() {
+            return Err(bad(format!(
+                "the option --speed is required for a nonlinear ride (`{}`)",
+                self.command.name()
+            )));
+        }
+        if self.choice("input", &[("torque", true), ("lean", false)])? == Some(false) {
+            return Err(bad("--input lean: the Whipple bicycle has no rider lean; its input is --steer-torque (and --push)"));
+        }
+        if self.take("amplitude").is_some() {
+            return Err(bad("--amplitude is an option of the linear models: the nonlinear model's steer torque is --steer-torque (with --excitation)"));
+        }
+        let shape = self
+            .choice(
+                "excitation",
+                &[
+                    ("step", X::Step),
+                    ("pulse", X::Pulse),
+                    ("impulse", X::Impulse),
+                ],
+            )?
+            .unwrap_or(X::Step);
+        let samples = self.uint("samples", 1001)?;
+        if samples > MAX_SAMPLES as u64 {
+            return Err(bad(format!(
+                "--samples {samples}: at most {MAX_SAMPLES} through the server (the command line allows more)"
+            )));
+        }
+        let text = an::ride::RideText {
+            state,
+            push: self.text("push")?,
+            push_height: self.text("push-height")?,
+            push_at: self.text("push-at")?,
+            shape,
+            pulse_length: Some(self.text_or("pulse-length", "0.5 s")?),
+            torque_at: self.text("torque-at")?,
+            torque_file: None,
+            torque_csv: self
+                .text("torque-csv")?
+                .map(|t| (t, "torque_csv".to_string())),
+            duration: Some(self.text_or("duration", "10 s")?),
+            samples: Some(samples as usize),
+            rtol: self.text("rtol")?,
+            fall_lean: self.text("fall-lean")?,
+        };
+        let mut o = text.parse("--")?;
+        if o.duration > MAX_RIDE_DURATION {
+            return Err(bad(format!(
+                "--duration {} s: at most {MAX_RIDE_DURATION} s of a nonlinear ride through the server (the command line allows {} s)",
+                an::fmt::num(o.duration),
+                an::ride::MAX_DURATION
+            )));
+        }
+        o.max_steps = Some(MAX_RIDE_STEPS);
+        Ok(o)
+    }
+
     /// The response options, with the CLI's defaults.
     fn response(&mut self) -> R<an::simulate::ResponseOptions> {
         use an::simulate::ExcitationKind as X;
@@ -1080,6 +1224,32 @@ fn run(mut q: Request) -> R<Reply> {
             };
             emit(&an::improve::improve(&req)?, f)?
         }
+        C::State => {
+            let f = q.format(Format::Json)?;
+            let text = q.state_text()?;
+            let (loads, mode) = text.loads("--")?;
+            let req = an::ride::StateRequest {
+                bike: q.bike(),
+                speed_unit: q.speed_unit()?,
+                state: text.state("--")?,
+                loads,
+                mode,
+            };
+            emit(&an::ride::state(&req)?, f)?
+        }
+        C::Simulate
+            if q.options.get("model").and_then(|m| m.as_str()) == Some(an::ride::MODEL_NAME) =>
+        {
+            let f = q.format(Format::Json)?;
+            q.take("model");
+            let speed = q.text("speed")?;
+            let req = an::ride::RideRequest {
+                bike: q.bike(),
+                speed_unit: q.speed_unit()?,
+                options: q.ride(speed)?,
+            };
+            emit(&an::ride::ride(&req)?, f)?
+        }
         C::Simulate => {
             let f = q.format(Format::Json)?;
             let req = an::simulate::SimulateRequest {
@@ -1206,9 +1376,10 @@ pub fn plot_request(q: &mut Request) -> R<PlotCall> {
                 ("sensitivity", K::Sensitivity),
                 ("uncertainty", K::Uncertainty),
                 ("modes", K::Modes),
+                ("ride", K::Ride),
             ],
         )?
-        .ok_or_else(|| bad("the option --kind is required for `plot` (root-locus, eigenvalues, bode, response, design-chart, map, sensitivity, uncertainty, modes)"))?;
+        .ok_or_else(|| bad("the option --kind is required for `plot` (root-locus, eigenvalues, bode, response, design-chart, map, sensitivity, uncertainty, modes, ride)"))?;
     let image = q
         .choice(
             "format",
@@ -1241,9 +1412,15 @@ pub fn plot_request(q: &mut Request) -> R<PlotCall> {
             "--points {points}: at most {MAX_PLOT_POINTS} speeds in a plot through the server"
         )));
     }
-    let speeds = match q.list("speed")? {
-        Some(s) => Some(options::speeds("--speed", &s)?),
+    let speed_texts = q.list("speed")?;
+    let speeds = match &speed_texts {
+        Some(s) => Some(options::speeds("--speed", s)?),
         None => None,
+    };
+    let ride = if kind == K::Ride {
+        Some(q.ride(speed_texts.and_then(|s| s.into_iter().next()))?)
+    } else {
+        None
     };
     let marks = match q.list("marks")? {
         Some(s) => Some(options::speeds("--marks", &s)?),
@@ -1327,6 +1504,7 @@ pub fn plot_request(q: &mut Request) -> R<PlotCall> {
         sigmas,
         mc_samples: mc_samples as usize,
         seed: q.uint("seed", 1)?,
+        ride,
     };
     Ok(PlotCall {
         request,
