@@ -838,3 +838,124 @@ mod turns {
         }
     }
 }
+
+mod region {
+    use super::super::turns::*;
+    use super::*;
+    use crate::indices::{stability_indices, IndexSettings};
+    use crate::model::Model;
+
+    fn region() -> TurnRegion {
+        NonlinearWhipple::new(&WhippleBicycle::BENCHMARK)
+            .turn_region(&RegionSettings::default())
+            .unwrap()
+    }
+
+    /// The boundaries meet the speed axis where the linear model's are (the exact weave
+    /// and capsize speeds of the upright bicycle, 4.2924 and 6.0243 m/s): the turn at zero
+    /// lean is upright running, and its criteria are the linear quartic's up to the
+    /// Richardson Jacobian's error (~1e-10), which moves a simple root by ~1e-9.
+    #[test]
+    fn boundaries_leave_the_axis_at_the_linear_speeds() {
+        let r = region();
+        let model = Model::whipple(WhippleBicycle::BENCHMARK).unwrap();
+        let ix = stability_indices(&model, &IndexSettings::default()).unwrap();
+        let range = ix.stable_range.unwrap();
+        let start = |k: BoundaryKind| {
+            r.boundaries
+                .iter()
+                .find(|b| b.kind == k)
+                .map(|b| b.points[0])
+                .unwrap()
+        };
+        let (w, c) = (start(BoundaryKind::Weave), start(BoundaryKind::Capsize));
+        assert!(
+            (w.speed - range.lo.speed()).abs() < 1e-7,
+            "{} vs {}",
+            w.speed,
+            range.lo.speed()
+        );
+        assert!(
+            (c.speed - range.hi.speed()).abs() < 1e-7,
+            "{} vs {}",
+            c.speed,
+            range.hi.speed()
+        );
+        assert_eq!((w.lean, c.lean), (0.0, 0.0));
+    }
+
+    /// Across each traced boundary its criterion changes sign (a₀ for capsize, the Hurwitz
+    /// Δ₃ for weave, recomputed here from the turn's quartic): two turns 0.002 (m/s, rad)
+    /// to either side of a point along the curve's normal have opposite signs. Away from
+    /// the tip (farther than 0.3) the turns' stability changes there too; nearer, the
+    /// region narrows to a sliver whose width the offset exceeds. Near the axis the stable
+    /// side is the upright stable window's (weave: faster; capsize: slower). Both
+    /// boundaries end at the tip.
+    #[test]
+    fn stability_changes_across_the_boundaries_and_they_meet_at_the_tip() {
+        let r = region();
+        let nl = NonlinearWhipple::new(&WhippleBicycle::BENCHMARK);
+        let of = |v: f64, lean: f64| {
+            let t = nl.steady_turn(v, TurnTarget::Lean(lean)).unwrap();
+            nl.turn_stability(&t, SpeedMode::FreeRolling).unwrap()
+        };
+        let stable = |v: f64, lean: f64| of(v, lean).is_stable();
+        let criterion = |k: BoundaryKind, v: f64, lean: f64| {
+            let a = of(v, lean).characteristic;
+            match k {
+                BoundaryKind::Capsize => a[0],
+                BoundaryKind::Weave => a[1] * a[2] * a[3] - a[1] * a[1] - a[0] * a[3] * a[3],
+            }
+        };
+        let tip = r.tip.expect("the benchmark's region has a tip");
+        for b in &r.boundaries {
+            assert_eq!(b.end, BoundaryEnd::MeetsOther, "{:?}", b.kind);
+            let n = b.points.len();
+            for i in (2..n - 1).step_by(4) {
+                let (a, p, z) = (b.points[i - 1], b.points[i], b.points[i + 1]);
+                let t = [z.speed - a.speed, z.lean - a.lean];
+                let len = t[0].hypot(t[1]);
+                let nrm = [-t[1] / len * 0.002, t[0] / len * 0.002];
+                let (p1, p2) = (
+                    (p.speed + nrm[0], p.lean + nrm[1]),
+                    (p.speed - nrm[0], p.lean - nrm[1]),
+                );
+                let (c1, c2) = (criterion(b.kind, p1.0, p1.1), criterion(b.kind, p2.0, p2.1));
+                assert!(c1 * c2 < 0.0, "{:?} at {p:?}: {c1} {c2}", b.kind);
+                if (p.speed - tip.speed).hypot(p.lean - tip.lean) > 0.3 {
+                    assert_ne!(
+                        stable(p1.0, p1.1),
+                        stable(p2.0, p2.1),
+                        "{:?} at {p:?}",
+                        b.kind
+                    );
+                }
+            }
+            let p = b.points[1];
+            let (slow, fast) = (
+                stable(p.speed - 0.002, p.lean),
+                stable(p.speed + 0.002, p.lean),
+            );
+            match b.kind {
+                BoundaryKind::Weave => assert!(!slow && fast, "weave at {p:?}"),
+                BoundaryKind::Capsize => assert!(slow && !fast, "capsize at {p:?}"),
+            }
+        }
+        assert!(
+            tip.lean > 0.1 && tip.speed > 1.0 && tip.speed < 4.3,
+            "{tip:?}"
+        );
+        for b in &r.boundaries {
+            let last = b.points.last().unwrap();
+            assert!((last.speed - tip.speed).abs() < 1e-8 && (last.lean - tip.lean).abs() < 1e-8);
+        }
+        let m = r.max_lean.unwrap();
+        assert!(
+            m.lean >= tip.lean
+                && r.boundaries
+                    .iter()
+                    .flat_map(|b| &b.points)
+                    .all(|p| p.lean <= m.lean + 1e-12)
+        );
+    }
+}

@@ -496,3 +496,526 @@ fn characteristic(a: &[[f64; 5]; 5], n: usize) -> [f64; 6] {
     }
     c
 }
+
+// ---------------------------------------------------------------------------------------
+// The region of stable turns.
+
+/// Which boundary of the region of stable turns.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum BoundaryKind {
+    /// A complex pair crosses the imaginary axis: the Hurwitz determinant
+    /// `Δ₃ = a₁a₂a₃ − a₁²a₄ − a₀a₃²` of the turn's quartic is zero (a Hopf point).
+    Weave,
+    /// A real root crosses zero: `a₀ = 0`, where the family of turns at constant torque
+    /// folds.
+    Capsize,
+}
+
+/// A point of the region's boundary, with the turn there.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BoundaryPoint {
+    /// Speed (m/s).
+    pub speed: f64,
+    /// Lean (rad).
+    pub lean: f64,
+    /// The turn at this point.
+    pub turn: SteadyTurn,
+}
+
+/// Why a traced boundary ends.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum BoundaryEnd {
+    /// It meets the other boundary (the region's tip).
+    MeetsOther,
+    /// It returns to upright (zero lean).
+    Upright,
+    /// It leaves the traced lean range.
+    LeanLimit,
+    /// It leaves the traced speed range.
+    SpeedLimit,
+    /// The turns stop existing (no turn on the branch from upright).
+    NoTurn,
+    /// The point bound was reached.
+    PointLimit,
+}
+
+/// One traced boundary curve.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Boundary {
+    /// Which boundary.
+    pub kind: BoundaryKind,
+    /// Its points from the speed axis (zero lean) on.
+    pub points: Vec<BoundaryPoint>,
+    /// Why the trace ended.
+    pub end: BoundaryEnd,
+}
+
+/// What to trace.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RegionSettings {
+    /// The speed assumption of the turns' stability.
+    pub mode: SpeedMode,
+    /// Speeds traced (m/s).
+    pub speeds: (f64, f64),
+    /// Largest lean traced (rad).
+    pub max_lean: f64,
+    /// Largest arclength step in (speed / (1 m/s), lean / rad).
+    pub max_step: f64,
+    /// Boundary points solved to this (m/s and rad).
+    pub tolerance: f64,
+    /// Most points per boundary.
+    pub max_points: usize,
+}
+
+impl Default for RegionSettings {
+    fn default() -> Self {
+        RegionSettings {
+            mode: SpeedMode::FreeRolling,
+            speeds: (0.5, 15.0),
+            max_lean: 70f64.to_radians(),
+            max_step: 0.05,
+            tolerance: 1e-8,
+            max_points: 4000,
+        }
+    }
+}
+
+/// The region of stable turns under constant steer torque.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TurnRegion {
+    /// The settings used.
+    pub settings: RegionSettings,
+    /// The boundaries that start on the speed axis (the upright weave and capsize speeds).
+    pub boundaries: Vec<Boundary>,
+    /// Where the weave and capsize boundaries meet, if they do.
+    pub tip: Option<BoundaryPoint>,
+    /// The boundary point of largest lean.
+    pub max_lean: Option<BoundaryPoint>,
+    /// The boundary point of largest lateral acceleration.
+    pub max_lateral_acceleration: Option<BoundaryPoint>,
+    /// Stability evaluations (each a turn and its eigenvalues).
+    pub evaluations: usize,
+}
+
+/// Hurwitz quantities of a monic quartic `a₀ + a₁s + a₂s² + a₃s³ + s⁴`.
+fn criterion(kind: BoundaryKind, a: &[f64; 5]) -> f64 {
+    match kind {
+        BoundaryKind::Capsize => a[0],
+        BoundaryKind::Weave => a[1] * a[2] * a[3] - a[1] * a[1] * a[4] - a[0] * a[3] * a[3],
+    }
+}
+
+/// A corrected boundary point and the criterion's gradient there.
+type Corrected = ([f64; 2], [f64; 2]);
+
+struct Tracer<'a> {
+    nl: &'a NonlinearWhipple,
+    settings: RegionSettings,
+    evaluations: usize,
+    /// The last turn solved, a warm start for the next nearby one.
+    last: Option<SteadyTurn>,
+}
+
+impl Tracer<'_> {
+    /// The turn at (v, φ): Newton from the last nearby turn, or the continuation from
+    /// upright when that fails or strays.
+    fn turn(&mut self, v: f64, lean: f64) -> Result<SteadyTurn, TurnError> {
+        if let Some(prev) = self.last {
+            if (prev.speed - v).abs() < 0.5 && (prev.lean - lean).abs() < 0.1 {
+                if let Ok(Some(p)) = self.nl.turn_newton(v, Goal::Lean, lean, [lean, prev.steer]) {
+                    if (p.x[1] - prev.steer).abs() < 0.2 {
+                        let t = self.nl.turn_of(v, &p, 0)?;
+                        self.last = Some(t);
+                        return Ok(t);
+                    }
+                }
+            }
+        }
+        let t = self.nl.steady_turn(v, TurnTarget::Lean(lean))?;
+        self.last = Some(t);
+        Ok(t)
+    }
+
+    /// Both criteria at (v, φ).
+    fn criteria(&mut self, v: f64, lean: f64) -> Result<([f64; 2], SteadyTurn), TurnError> {
+        self.evaluations += 1;
+        let t = self.turn(v, lean)?;
+        let s = self.nl.turn_stability(&t, self.settings.mode)?;
+        Ok((
+            [
+                criterion(BoundaryKind::Weave, &s.characteristic),
+                criterion(BoundaryKind::Capsize, &s.characteristic),
+            ],
+            t,
+        ))
+    }
+
+    fn g(&mut self, kind: BoundaryKind, p: [f64; 2]) -> Result<f64, TurnError> {
+        let (c, _) = self.criteria(p[0], p[1])?;
+        Ok(c[kind as usize])
+    }
+
+    /// ∇G by central differences (steps 1e-6: G is smooth, its evaluation good to ~1e-10
+    /// relative, so the gradient to ~1e-4 relative — it steers Newton, it is not the answer).
+    fn gradient(&mut self, kind: BoundaryKind, p: [f64; 2]) -> Result<[f64; 2], TurnError> {
+        let h = 1e-6;
+        let gv = (self.g(kind, [p[0] + h, p[1]])? - self.g(kind, [p[0] - h, p[1]])?) / (2.0 * h);
+        let gl = (self.g(kind, [p[0], p[1] + h])? - self.g(kind, [p[0], p[1] - h])?) / (2.0 * h);
+        Ok([gv, gl])
+    }
+
+    /// Newton on `G(q) = 0`, `(q − pred) · t = 0` (pseudo-arclength corrector).
+    fn correct(
+        &mut self,
+        kind: BoundaryKind,
+        pred: [f64; 2],
+        t: [f64; 2],
+    ) -> Result<Option<Corrected>, TurnError> {
+        let mut q = pred;
+        for _ in 0..12 {
+            let g = self.g(kind, q)?;
+            let grad = self.gradient(kind, q)?;
+            let r = [-g, -((q[0] - pred[0]) * t[0] + (q[1] - pred[1]) * t[1])];
+            let Some(dq) = solve2(&[[grad[0], grad[1]], [t[0], t[1]]], r) else {
+                return Ok(None);
+            };
+            q = [q[0] + dq[0], q[1] + dq[1]];
+            if dq[0].hypot(dq[1]) <= 0.01 * self.settings.tolerance {
+                return Ok(Some((q, grad)));
+            }
+        }
+        Ok(None)
+    }
+
+    /// The speed on the axis (zero lean) where G changes sign in (a, b), by bisection on
+    /// the sign and a final secant polish (the axis values are the linear model's).
+    fn on_axis(&mut self, kind: BoundaryKind, a: f64, b: f64) -> Result<Option<f64>, TurnError> {
+        let (mut lo, mut hi) = (a, b);
+        let (mut glo, ghi) = (self.g(kind, [lo, 0.0])?, self.g(kind, [hi, 0.0])?);
+        if glo == 0.0 {
+            return Ok(Some(lo));
+        }
+        if glo.signum() == ghi.signum() {
+            return Ok(None);
+        }
+        for _ in 0..80 {
+            let mid = 0.5 * (lo + hi);
+            let gm = self.g(kind, [mid, 0.0])?;
+            if gm.signum() == glo.signum() {
+                lo = mid;
+                glo = gm;
+            } else {
+                hi = mid;
+            }
+            if hi - lo <= 0.01 * self.settings.tolerance {
+                break;
+            }
+        }
+        Ok(Some(0.5 * (lo + hi)))
+    }
+
+    fn trace(&mut self, kind: BoundaryKind, v0: f64) -> Result<Boundary, TurnError> {
+        let s = self.settings;
+        let mut points = Vec::new();
+        let (_, t0) = self.criteria(v0, 0.0)?;
+        points.push(BoundaryPoint {
+            speed: v0,
+            lean: 0.0,
+            turn: t0,
+        });
+        // The boundary is symmetric in lean; leave the axis along +φ.
+        let grad = self.gradient(kind, [v0, 0.0])?;
+        let mut t = normalise([-grad[1], grad[0]]);
+        if t[1] < 0.0 {
+            t = [-t[0], -t[1]];
+        }
+        let mut p = [v0, 0.0];
+        let mut h = 0.25 * s.max_step;
+        let end = loop {
+            if points.len() >= s.max_points {
+                break BoundaryEnd::PointLimit;
+            }
+            let pred = [p[0] + h * t[0], p[1] + h * t[1]];
+            let step = match self.correct(kind, pred, t) {
+                Ok(Some((q, grad))) => {
+                    let stray = (q[0] - pred[0]).hypot(q[1] - pred[1]);
+                    (stray <= 0.3 * h).then_some((q, grad))
+                }
+                Ok(None) => None,
+                Err(TurnError::NoTurn { .. } | TurnError::Nonlinear(_)) => None,
+                Err(e) => return Err(e),
+            };
+            let Some((q, grad)) = step else {
+                h *= 0.5;
+                if h < 1e-6 {
+                    break BoundaryEnd::NoTurn;
+                }
+                continue;
+            };
+            let mut tn = normalise([-grad[1], grad[0]]);
+            if tn[0] * t[0] + tn[1] * t[1] < 0.0 {
+                tn = [-tn[0], -tn[1]];
+            }
+            if q[1] <= 0.0 {
+                break BoundaryEnd::Upright;
+            }
+            if q[1] > s.max_lean {
+                break BoundaryEnd::LeanLimit;
+            }
+            if q[0] < s.speeds.0 || q[0] > s.speeds.1 {
+                break BoundaryEnd::SpeedLimit;
+            }
+            let (_, turn) = self.criteria(q[0], q[1])?;
+            points.push(BoundaryPoint {
+                speed: q[0],
+                lean: q[1],
+                turn,
+            });
+            p = q;
+            t = tn;
+            h = (h * 1.4).min(s.max_step);
+        };
+        Ok(Boundary { kind, points, end })
+    }
+}
+
+fn normalise(v: [f64; 2]) -> [f64; 2] {
+    let n = v[0].hypot(v[1]);
+    if n > 0.0 {
+        [v[0] / n, v[1] / n]
+    } else {
+        [0.0, 1.0]
+    }
+}
+
+impl NonlinearWhipple {
+    /// The region of stable turns under constant steer torque over speed × lean: its weave
+    /// and capsize boundaries traced by pseudo-arclength continuation from where they
+    /// leave the speed axis (the upright weave and capsize speeds, found as sign changes
+    /// of the criteria along the axis), their meeting point, and the boundary points of
+    /// largest lean and lateral acceleration.
+    pub fn turn_region(&self, settings: &RegionSettings) -> Result<TurnRegion, TurnError> {
+        let s = *settings;
+        if !(s.speeds.0 > 0.0 && s.speeds.1 > s.speeds.0 && s.speeds.1.is_finite()) {
+            return Err(TurnError::Target {
+                what: "speed range",
+                value: s.speeds.0,
+                allowed: "0 < from < to",
+            });
+        }
+        let mut tr = Tracer {
+            nl: self,
+            settings: s,
+            evaluations: 0,
+            last: None,
+        };
+        // Sign changes of each criterion on the axis, on a coarse scan refined by bisection.
+        let n = 60;
+        let speeds: Vec<f64> = (0..=n)
+            .map(|k| s.speeds.0 + (s.speeds.1 - s.speeds.0) * k as f64 / n as f64)
+            .collect();
+        let mut starts = Vec::new();
+        for kind in [BoundaryKind::Weave, BoundaryKind::Capsize] {
+            let mut prev: Option<(f64, f64)> = None;
+            for &v in &speeds {
+                let g = tr.g(kind, [v, 0.0])?;
+                if let Some((pv, pg)) = prev {
+                    if pg.signum() != g.signum() {
+                        if let Some(v0) = tr.on_axis(kind, pv, v)? {
+                            starts.push((kind, v0));
+                        }
+                    }
+                }
+                prev = Some((v, g));
+            }
+        }
+        let mut boundaries = Vec::new();
+        for (kind, v0) in starts {
+            tr.last = None;
+            boundaries.push(tr.trace(kind, v0)?);
+        }
+        // The tip: where the weave and capsize boundaries meet. Each boundary is followed
+        // until the other criterion changes sign along it; the crossing is refined by
+        // bisection on that segment, and the boundary is cut there (beyond it the curve no
+        // longer bounds the stable region: it separates two unstable ones).
+        let mut tip = None;
+        for b in &mut boundaries {
+            let other = match b.kind {
+                BoundaryKind::Weave => BoundaryKind::Capsize,
+                BoundaryKind::Capsize => BoundaryKind::Weave,
+            } as usize;
+            let mut prev: Option<f64> = None;
+            let mut cut = None;
+            for i in 0..b.points.len() {
+                let p = b.points[i];
+                if p.lean == 0.0 {
+                    continue;
+                }
+                let (c, _) = tr.criteria(p.speed, p.lean)?;
+                if let Some(pc) = prev {
+                    if pc.signum() != c[other].signum() {
+                        let (a, z) = (b.points[i - 1], p);
+                        let (mut lo, mut hi) = (0.0, 1.0);
+                        let mut best = z;
+                        let len = (z.speed - a.speed).hypot(z.lean - a.lean);
+                        for _ in 0..60 {
+                            let m = 0.5 * (lo + hi);
+                            let q = [
+                                a.speed + m * (z.speed - a.speed),
+                                a.lean + m * (z.lean - a.lean),
+                            ];
+                            let (cm, turn) = tr.criteria(q[0], q[1])?;
+                            best = BoundaryPoint {
+                                speed: q[0],
+                                lean: q[1],
+                                turn,
+                            };
+                            if cm[other].signum() == pc.signum() {
+                                lo = m;
+                            } else {
+                                hi = m;
+                            }
+                            if (hi - lo) * len <= s.tolerance {
+                                break;
+                            }
+                        }
+                        cut = Some((i, best));
+                        break;
+                    }
+                }
+                prev = Some(c[other]);
+            }
+            if let Some((i, best)) = cut {
+                b.points.truncate(i);
+                b.points.push(best);
+                b.end = BoundaryEnd::MeetsOther;
+                if b.kind == BoundaryKind::Weave || tip.is_none() {
+                    tip = Some(best);
+                }
+            }
+        }
+        // Refine the tip on both criteria at once (Newton in (v, φ) from the chord's
+        // estimate), and end both boundaries there.
+        if let Some(t0) = tip {
+            let mut q = [t0.speed, t0.lean];
+            let mut done = false;
+            for _ in 0..20 {
+                let gw = tr.g(BoundaryKind::Weave, q)?;
+                let gc = tr.g(BoundaryKind::Capsize, q)?;
+                let dw = tr.gradient(BoundaryKind::Weave, q)?;
+                let dc = tr.gradient(BoundaryKind::Capsize, q)?;
+                let Some(dq) = solve2(&[dw, dc], [-gw, -gc]) else {
+                    break;
+                };
+                q = [q[0] + dq[0], q[1] + dq[1]];
+                if dq[0].hypot(dq[1]) <= 0.01 * s.tolerance {
+                    done = true;
+                    break;
+                }
+            }
+            if done {
+                let (_, turn) = tr.criteria(q[0], q[1])?;
+                let refined = BoundaryPoint {
+                    speed: q[0],
+                    lean: q[1],
+                    turn,
+                };
+                for b in &mut boundaries {
+                    if b.end == BoundaryEnd::MeetsOther {
+                        if let Some(last) = b.points.last_mut() {
+                            *last = refined;
+                        }
+                    }
+                }
+                tip = Some(refined);
+            }
+        }
+        let all = || boundaries.iter().flat_map(|b| b.points.iter());
+        let max_by = |f: &dyn Fn(&BoundaryPoint) -> f64| {
+            all()
+                .copied()
+                .fold(None, |m: Option<BoundaryPoint>, p| match m {
+                    Some(q) if f(&q) >= f(&p) => Some(q),
+                    _ => Some(p),
+                })
+        };
+        // Each extreme is refined on its boundary: the lean on the curve as a function of
+        // speed, φ(v) from G(v, φ) = 0, maximised by golden-section search between the
+        // neighbours of the best point.
+        let mut refine = |best: Option<BoundaryPoint>,
+                          f: &dyn Fn(&BoundaryPoint) -> f64|
+         -> Result<Option<BoundaryPoint>, TurnError> {
+            let Some(best) = best else { return Ok(None) };
+            let Some((b, i)) = boundaries
+                .iter()
+                .find_map(|b| b.points.iter().position(|p| p == &best).map(|i| (b, i)))
+            else {
+                return Ok(Some(best));
+            };
+            if i == 0 || i + 1 >= b.points.len() {
+                return Ok(Some(best));
+            }
+            let (lo, hi) = (b.points[i - 1], b.points[i + 1]);
+            let kind = b.kind;
+            let mut at = |v: f64, guess: f64| -> Result<Option<BoundaryPoint>, TurnError> {
+                let mut lean = guess;
+                for _ in 0..20 {
+                    let g = tr.g(kind, [v, lean])?;
+                    let h = 1e-6;
+                    let d = (tr.g(kind, [v, lean + h])? - tr.g(kind, [v, lean - h])?) / (2.0 * h);
+                    if d == 0.0 || !d.is_finite() {
+                        return Ok(None);
+                    }
+                    let step = g / d;
+                    lean -= step;
+                    if step.abs() <= 0.01 * s.tolerance {
+                        let (_, turn) = tr.criteria(v, lean)?;
+                        return Ok(Some(BoundaryPoint {
+                            speed: v,
+                            lean,
+                            turn,
+                        }));
+                    }
+                }
+                Ok(None)
+            };
+            let r = 0.5 * (5f64.sqrt() - 1.0);
+            let (mut a, mut z) = (lo.speed.min(hi.speed), lo.speed.max(hi.speed));
+            let mut out = best;
+            for _ in 0..80 {
+                if z - a <= s.tolerance {
+                    break;
+                }
+                let (m1, m2) = (z - r * (z - a), a + r * (z - a));
+                let (Some(p1), Some(p2)) = (at(m1, out.lean)?, at(m2, out.lean)?) else {
+                    return Ok(Some(best));
+                };
+                if f(&p1) >= f(&p2) {
+                    z = m2;
+                    if f(&p1) > f(&out) {
+                        out = p1;
+                    }
+                } else {
+                    a = m1;
+                    if f(&p2) > f(&out) {
+                        out = p2;
+                    }
+                }
+            }
+            Ok(Some(out))
+        };
+        let max_lean = refine(max_by(&|p| p.lean), &|p| p.lean)?;
+        let max_lateral_acceleration =
+            refine(max_by(&|p| p.turn.lateral_acceleration.abs()), &|p| {
+                p.turn.lateral_acceleration.abs()
+            })?;
+        Ok(TurnRegion {
+            settings: s,
+            boundaries,
+            tip,
+            max_lean,
+            max_lateral_acceleration,
+            evaluations: tr.evaluations,
+        })
+    }
+}
