@@ -46,7 +46,8 @@ __all__ = [
     "MAX_SPEEDS",
 ]
 
-#: The model names, as ``model=`` takes them.
+#: The model names, as ``model=`` takes them (``simulate`` also takes
+#: ``"whipple-nonlinear"``).
 MODELS = ("calspan-reduced", "calspan-full", "whipple")
 #: The most speeds one ``eigenvalues`` or ``sweep`` call takes.
 MAX_SPEEDS: int = _bikestab.MAX_SPEEDS
@@ -338,12 +339,87 @@ class Bicycle:
         pulse_length: Quantity = "0.5 s",
         duration: Quantity = "10 s",
         samples: int = 1001,
+        *,
+        lean: Optional[Quantity] = None,
+        steer: Optional[Quantity] = None,
+        yaw: Optional[Quantity] = None,
+        lean_rate: Optional[Quantity] = None,
+        steer_rate: Optional[Quantity] = None,
+        push: Optional[Quantity] = None,
+        push_height: Optional[Quantity] = None,
+        push_at: Optional[Quantity] = None,
+        steer_torque: Optional[Quantity] = None,
+        torque_at: Optional[Quantity] = None,
+        torque_file: Optional[Union[str, "os.PathLike[str]"]] = None,
+        hold_speed: bool = False,
+        rtol: Optional[float] = None,
+        fall_lean: Optional[Quantity] = None,
     ) -> Result:
         """``bikestab simulate --format json``: the exact time response (SI: rad, rad/s).
 
         ``amplitude`` is a torque (N*m, default 1 N*m) for ``input="torque"`` or an angle
         (rad, default 1 deg) for ``input="lean"``.
+
+        With ``model="whipple-nonlinear"`` it is a ride of the nonlinear Whipple bicycle
+        (``bikestab simulate --model whipple-nonlinear --format json``): ``speed`` is the
+        initial forward speed; ``lean``, ``steer``, ``yaw`` (rad) and ``lean_rate``,
+        ``steer_rate`` (rad/s) the initial state; ``push`` a lateral impulse (N*s) at
+        ``push_height`` (m, default 1 m) and time ``push_at`` (s); ``steer_torque`` the size
+        of the ``excitation`` (N*m for a step or pulse, N*m*s for an impulse) from
+        ``torque_at`` (s), or ``torque_file`` a CSV of time (s),torque (N*m) rows;
+        ``hold_speed`` holds the rear wheel's rate. The result is the command line's JSON
+        with every array of ``"series"`` as a numpy array; ``"event"`` is the fall (or
+        ``None``):
+
+        >>> bike = load("benchmark")
+        >>> r = bike.simulate(5.0, model="whipple-nonlinear", push=50.0, duration=3.0, samples=31)
+        >>> r["series"]["lean_rad"].shape, r["event"] is None
+        ((31,), True)
+        >>> r = bike.simulate(3.0, model="whipple-nonlinear", push=50.0, fall_lean="20 deg")
+        >>> r["event"]["kind"], round(r["event"]["lean_rad"], 6) == round(_math.radians(20), 6)
+        ('fell', True)
         """
+        if model == "whipple-nonlinear":
+            if input != "torque" or amplitude is not None:
+                raise BikestabError(
+                    "the nonlinear model's steer torque is steer_torque= (with excitation=); it has no rider lean or amplitude"
+                )
+            impulse = excitation == "impulse"
+            r = _result(
+                self._b.ride_json(
+                    _text(speed, "m/s", "speed"),
+                    _opt(lean, "rad", "lean"),
+                    _opt(steer, "rad", "steer"),
+                    _opt(yaw, "rad", "yaw"),
+                    _opt(lean_rate, "rad/s", "lean_rate"),
+                    _opt(steer_rate, "rad/s", "steer_rate"),
+                    _opt(push, "N*s", "push"),
+                    _opt(push_height, "m", "push_height"),
+                    _opt(push_at, "s", "push_at"),
+                    excitation,
+                    _opt(steer_torque, "N*m*s" if impulse else "N*m", "steer_torque"),
+                    _opt(torque_at, "s", "torque_at"),
+                    _text(pulse_length, "s", "pulse_length"),
+                    None if torque_file is None else os.fspath(torque_file),
+                    _text(duration, "s", "duration"),
+                    int(samples),
+                    None if rtol is None else repr(float(rtol)),
+                    _opt(fall_lean, "rad", "fall_lean"),
+                    bool(hold_speed),
+                )
+            )
+            r["series"] = {k: _np.asarray(v, dtype=float) for k, v in r["series"].items()}
+            return r
+        nonlinear = dict(
+            lean=lean, steer=steer, yaw=yaw, lean_rate=lean_rate, steer_rate=steer_rate,
+            push=push, push_height=push_height, push_at=push_at, steer_torque=steer_torque,
+            torque_at=torque_at, torque_file=torque_file, rtol=rtol, fall_lean=fall_lean,
+        )
+        given = [k for k, v in nonlinear.items() if v is not None] + (["hold_speed"] if hold_speed else [])
+        if given:
+            raise BikestabError(
+                f"{given[0]} is an option of the nonlinear model: add model=\"whipple-nonlinear\""
+            )
         amp_unit = "N*m" if input == "torque" else "rad"
         return _result(
             self._b.simulate_json(
@@ -355,6 +431,50 @@ class Bicycle:
                 _text(pulse_length, "s", "pulse_length"),
                 _text(duration, "s", "duration"),
                 int(samples),
+            )
+        )
+
+    def state(
+        self,
+        lean: Quantity = 0.0,
+        steer: Quantity = 0.0,
+        lean_rate: Quantity = 0.0,
+        steer_rate: Quantity = 0.0,
+        rear_wheel_rate: Optional[Quantity] = None,
+        speed: Optional[Quantity] = None,
+        yaw: Quantity = 0.0,
+        steer_torque: Quantity = 0.0,
+        drive_torque: Optional[Quantity] = None,
+        hold_speed: bool = False,
+    ) -> Result:
+        """``bikestab state --format json``: the nonlinear Whipple bicycle at one state.
+
+        Angles in rad, rates in rad/s, torques in N*m (or text with units); give the
+        forward motion as ``rear_wheel_rate`` (negative rolling forward) or ``speed`` (m/s;
+        the rear wheel rate is then -v/rR). Meijaard's axes: x forward, y right, z down.
+        The dict holds ``"state"``, ``"dependent"`` (pitch and dependent rates),
+        ``"accelerations"`` (every coordinate's second derivative) and ``"energy_j"``:
+
+        >>> s = load("benchmark").state(lean="30 deg", speed="18 km/h")
+        >>> s["forward_given"], s["speed_mode"]
+        ('speed', 'free-rolling')
+        >>> round(s["state"]["rear_wheel_rate_rad_per_s"], 6)
+        -16.666667
+        >>> s["accelerations"]["lean_rad_per_s2"] > 0    # it falls further right
+        True
+        """
+        return _result(
+            self._b.state_json(
+                _text(lean, "rad", "lean"),
+                _text(steer, "rad", "steer"),
+                _text(yaw, "rad", "yaw"),
+                _text(lean_rate, "rad/s", "lean_rate"),
+                _text(steer_rate, "rad/s", "steer_rate"),
+                _opt(rear_wheel_rate, "rad/s", "rear_wheel_rate"),
+                _opt(speed, "m/s", "speed"),
+                _text(steer_torque, "N*m", "steer_torque"),
+                _opt(drive_torque, "N*m", "drive_torque"),
+                bool(hold_speed),
             )
         )
 

@@ -741,6 +741,124 @@ impl PyBicycle {
         json(&[&self.inner], r)
     }
 
+    /// `bikestab state --format json`: the nonlinear Whipple bicycle at one state.
+    #[pyo3(signature = (lean=None, steer=None, yaw=None, lean_rate=None, steer_rate=None,
+        rear_wheel_rate=None, speed=None, steer_torque=None, drive_torque=None, hold_speed=false))]
+    #[allow(clippy::too_many_arguments)]
+    fn state_json(
+        &self,
+        lean: Option<String>,
+        steer: Option<String>,
+        yaw: Option<String>,
+        lean_rate: Option<String>,
+        steer_rate: Option<String>,
+        rear_wheel_rate: Option<String>,
+        speed: Option<String>,
+        steer_torque: Option<String>,
+        drive_torque: Option<String>,
+        hold_speed: bool,
+    ) -> PyResult<(String, Option<String>)> {
+        let text = an::ride::StateText {
+            lean,
+            steer,
+            yaw,
+            lean_rate,
+            steer_rate,
+            rear_wheel_rate,
+            speed,
+            steer_torque,
+            drive_torque,
+            hold_speed,
+        };
+        let r = text.loads("").and_then(|(loads, mode)| {
+            an::ride::state(&an::ride::StateRequest {
+                bike: self.inner.spec.clone(),
+                speed_unit: None,
+                state: text.state("")?,
+                loads,
+                mode,
+            })
+        });
+        json(&[&self.inner], r)
+    }
+
+    /// `bikestab simulate --model whipple-nonlinear --format json`: a ride.
+    #[pyo3(signature = (speed, lean=None, steer=None, yaw=None, lean_rate=None, steer_rate=None,
+        push=None, push_height=None, push_at=None, excitation="step", steer_torque=None,
+        torque_at=None, pulse_length="0.5 s", torque_file=None, duration="10 s", samples=1001,
+        rtol=None, fall_lean=None, hold_speed=false))]
+    #[allow(clippy::too_many_arguments)]
+    fn ride_json(
+        &self,
+        py: Python<'_>,
+        speed: &str,
+        lean: Option<String>,
+        steer: Option<String>,
+        yaw: Option<String>,
+        lean_rate: Option<String>,
+        steer_rate: Option<String>,
+        push: Option<String>,
+        push_height: Option<String>,
+        push_at: Option<String>,
+        excitation: &str,
+        steer_torque: Option<String>,
+        torque_at: Option<String>,
+        pulse_length: &str,
+        torque_file: Option<PathBuf>,
+        duration: &str,
+        samples: usize,
+        rtol: Option<String>,
+        fall_lean: Option<String>,
+        hold_speed: bool,
+    ) -> PyResult<(String, Option<String>)> {
+        use an::ride::TorqueShape as X;
+        let shape = choice(
+            "excitation",
+            excitation,
+            &[
+                ("step", X::Step),
+                ("pulse", X::Pulse),
+                ("impulse", X::Impulse),
+            ],
+        )?;
+        let text = an::ride::RideText {
+            state: an::ride::StateText {
+                lean,
+                steer,
+                yaw,
+                lean_rate,
+                steer_rate,
+                speed: Some(speed.to_string()),
+                hold_speed,
+                steer_torque,
+                ..Default::default()
+            },
+            push,
+            push_height,
+            push_at,
+            shape,
+            pulse_length: Some(pulse_length.to_string()),
+            torque_at,
+            torque_file,
+            torque_csv: None,
+            duration: Some(duration.to_string()),
+            samples: Some(samples),
+            rtol,
+            fall_lean,
+        };
+        let bike = self.inner.spec.clone();
+        let r = py.detach(|| {
+            text.parse("").and_then(|options| {
+                an::ride::ride(&an::ride::RideRequest {
+                    bike,
+                    speed_unit: None,
+                    options,
+                })
+            })
+        });
+        json(&[&self.inner], r)
+    }
+
     /// `bikestab modes --format json`: the mode shapes at one speed.
     #[pyo3(signature = (speed, model=None))]
     fn modes_json(&self, speed: &str, model: Option<&str>) -> PyResult<(String, Option<String>)> {
@@ -1060,6 +1178,7 @@ impl PyBicycle {
                 sigmas,
                 mc_samples,
                 seed,
+                ride: None,
             })
         };
         let refs: Vec<&Inner> = all.iter().map(|a| a.as_ref()).collect();

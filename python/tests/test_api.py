@@ -280,3 +280,56 @@ def test_improve_is_the_clis_and_its_file_passes(cli, tmp_path):
     assert got["pass"] is True and got["already_passed"] is False
     assert bikestab.from_toml(got["file"]).check()["pass"] is True
     assert out.read_text() == got["file"]
+
+
+# ------------------------------------------------------- the nonlinear Whipple bicycle
+
+
+def test_state_is_the_clis_json(cli):
+    # Basu-Mandal et al. (2007) Table 1 in Meijaard's axes: the dict is the CLI's JSON,
+    # compared exactly (the same analysis on the same doubles: no tolerance is needed).
+    args = dict(
+        lean="0.6206670416476966 rad",
+        steer="-0.2311385135743 rad",
+        lean_rate="-0.6068425835418 rad/s",
+        steer_rate="-0.4859824687093 rad/s",
+        rear_wheel_rate="-8.912989661489 rad/s",
+    )
+    flags = [x for k, v in args.items() for x in ("--" + k.replace("_", "-"), v)]
+    want = json.loads(cli("state", "benchmark", *flags, "--format", "json"))
+    got = bikestab.load("benchmark").state(**args)
+    assert got == want
+    assert got.table is not None and "pitch" in got.table
+    # SI floats become "x unit" text that reads back to the same doubles.
+    si = bikestab.load("benchmark").state(
+        lean=0.6206670416476966, steer=-0.2311385135743, lean_rate=-0.6068425835418,
+        steer_rate=-0.4859824687093, rear_wheel_rate=-8.912989661489,
+    )
+    assert si == want
+    # A Calspan bicycle is refused with what the model needs.
+    with pytest.raises(bikestab.BikestabError, match="benchmark parameters"):
+        bikestab.load("baseline").state(speed=5.0)
+
+
+def test_nonlinear_simulate_arrays_are_the_clis(cli):
+    # The arrays are the CLI's JSON arrays exactly (one analysis, shortest round-trip
+    # decimals both ways), and the fall event is the same.
+    for speed, extra, kw in [
+        ("5 m/s", ["--push", "50 N*s", "--duration", "3 s", "--samples", "61"],
+         dict(push="50 N*s", duration="3 s", samples=61)),
+        ("3 m/s", ["--push", "50 N*s", "--fall-lean", "20 deg", "--samples", "101"],
+         dict(push=50.0, fall_lean="20 deg", samples=101)),
+        ("4 m/s", ["--steer-torque", "0.5 N*m", "--excitation", "pulse", "--hold-speed", "--duration", "2 s", "--samples", "21"],
+         dict(steer_torque=0.5, excitation="pulse", hold_speed=True, duration=2.0, samples=21)),
+    ]:
+        want = json.loads(cli("simulate", "benchmark", "--model", "whipple-nonlinear", "--speed", speed, *extra, "--format", "json"))
+        got = bikestab.load("benchmark").simulate(speed, model="whipple-nonlinear", **kw)
+        assert set(got["series"]) == set(want["series"])
+        for k, arr in got["series"].items():
+            assert isinstance(arr, np.ndarray) and arr.dtype == np.float64
+            assert arr.tolist() == want["series"][k], k
+        rest = {k: v for k, v in got.items() if k != "series"}
+        assert rest == {k: v for k, v in want.items() if k != "series"}
+    assert got["speed_mode"] == "rear-wheel-rate-held"
+    with pytest.raises(bikestab.BikestabError, match="whipple-nonlinear"):
+        bikestab.load("benchmark").simulate(5.0, push=50.0)
