@@ -959,3 +959,67 @@ mod region {
         );
     }
 }
+
+mod hands_free {
+    use super::super::turns::*;
+    use super::*;
+
+    /// The hands-free families of the benchmark bicycle: every point needs no steer torque
+    /// (residual accelerations below 1e-10 rad/s² with no load, relative to max(1, ψ̇²),
+    /// the scale of the accelerations the turn holds — a family with the wheel reversed
+    /// spins at 200 rad/s at 20 m/s; the corrector stops at steps of 1e-12), one family branches from upright at the capsize speed (6.0243 m/s,
+    /// where g K0 + v² K2 is singular; it starts at 1e-3 rad of lean, so within 1e-3 m/s),
+    /// and one has the front wheel turned beyond 90°. Along the upright family near its
+    /// start (above 4 m/s, below 0.3 rad), the steady turn asked by lean at the same speed
+    /// is the same turn with zero torque (at lower speeds the family is no longer the
+    /// branch that a turn at fixed speed reaches from upright).
+    #[test]
+    fn hands_free_families_need_no_torque() {
+        let nl = NonlinearWhipple::new(&WhippleBicycle::BENCHMARK);
+        let fams = nl.hands_free_turns(&HandsFreeSettings::default()).unwrap();
+        let up = fams
+            .iter()
+            .find(|f| f.from_upright)
+            .expect("the branch from upright");
+        let first = up
+            .points
+            .iter()
+            .min_by(|a, b| a.lean.total_cmp(&b.lean))
+            .unwrap();
+        assert!((first.speed - 6.0243).abs() < 1e-3, "{first:?}");
+        assert!(fams.iter().any(|f| f
+            .points
+            .iter()
+            .any(|p| p.steer.abs() > std::f64::consts::FRAC_PI_2)));
+        for f in &fams {
+            assert!(f.points.iter().all(|p| p.lean > 0.0), "{:?}", f.ends);
+            for p in f.points.iter().step_by(7) {
+                let s = State {
+                    lean: p.lean,
+                    steer: p.steer,
+                    rear_wheel_rate: -p.speed / WhippleBicycle::BENCHMARK.r_r,
+                    ..State::default()
+                };
+                let a = nl
+                    .evaluate(&s, &Loads::default(), SpeedMode::FreeRolling)
+                    .unwrap()
+                    .accelerations;
+                let scale = (p.yaw_rate * p.yaw_rate).max(1.0);
+                assert!(
+                    a.lean.abs().max(a.steer.abs()) < 1e-10 * scale,
+                    "{p:?}: {a:?}"
+                );
+            }
+        }
+        for p in up
+            .points
+            .iter()
+            .filter(|p| p.lean < 0.3 && p.speed > 4.0)
+            .step_by(3)
+        {
+            let t = nl.steady_turn(p.speed, TurnTarget::Lean(p.lean)).unwrap();
+            assert!(t.steer_torque.abs() < 1e-8, "{p:?}: {}", t.steer_torque);
+            assert!((t.steer - p.steer).abs() < 1e-8);
+        }
+    }
+}

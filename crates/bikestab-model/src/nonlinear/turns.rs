@@ -1019,3 +1019,349 @@ impl NonlinearWhipple {
         })
     }
 }
+
+// ---------------------------------------------------------------------------------------
+// Hands-free turns.
+
+/// A steady turn that needs no steer torque.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct HandsFreePoint {
+    /// Speed (m/s).
+    pub speed: f64,
+    /// Lean (rad).
+    pub lean: f64,
+    /// Steer (rad); beyond ±90° the front wheel is turned back.
+    pub steer: f64,
+    /// Yaw rate (rad/s).
+    pub yaw_rate: f64,
+    /// Radius of the rear contact's path (m).
+    pub rear_radius: f64,
+    /// Pitch (rad).
+    pub pitch: f64,
+}
+
+/// Why a traced family ends.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FamilyEnd {
+    /// It leaves the traced speed range.
+    SpeedLimit,
+    /// It leaves the traced lean range.
+    LeanLimit,
+    /// It returns to upright running (zero lean).
+    Upright,
+    /// The equations become singular (a wheel flat, the front wheel across the frame).
+    Singular,
+    /// The point bound was reached.
+    PointLimit,
+    /// It closes on itself.
+    Closed,
+}
+
+/// One family of hands-free turns, a curve through (speed, lean, steer), right turns
+/// (the left turns are its mirror image).
+#[derive(Clone, Debug, PartialEq)]
+pub struct HandsFreeFamily {
+    /// Its points in order along the curve.
+    pub points: Vec<HandsFreePoint>,
+    /// Why each end of the trace ended (start side, end side).
+    pub ends: (FamilyEnd, FamilyEnd),
+    /// `true` for the family that branches from upright at the capsize speed.
+    pub from_upright: bool,
+}
+
+/// What to search and trace.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct HandsFreeSettings {
+    /// Speeds (m/s).
+    pub speeds: (f64, f64),
+    /// Largest lean (rad).
+    pub max_lean: f64,
+    /// Speeds at which the (lean, steer) plane is scanned for families not connected to
+    /// upright.
+    pub scan_speeds: [f64; 4],
+    /// Scan spacing (rad).
+    pub scan_step: f64,
+    /// Arclength step in (speed / (1 m/s), lean / rad, steer / rad).
+    pub step: f64,
+    /// Most points per family.
+    pub max_points: usize,
+}
+
+impl Default for HandsFreeSettings {
+    fn default() -> Self {
+        HandsFreeSettings {
+            speeds: (0.2, 20.0),
+            max_lean: 85f64.to_radians(),
+            scan_speeds: [1.0, 3.0, 6.0, 12.0],
+            scan_step: 5f64.to_radians(),
+            step: 0.05,
+            max_points: 3000,
+        }
+    }
+}
+
+impl NonlinearWhipple {
+    /// `(F_φ, F_δ) / scale` at (v, φ, δ) with no applied load.
+    fn hands_free_residual(&self, x: [f64; 3]) -> Result<([f64; 2], Evaluation), NonlinearError> {
+        let e = self.evaluate(
+            &self.turn_state(x[0], [x[1], x[2]]),
+            &Loads::default(),
+            SpeedMode::FreeRolling,
+        )?;
+        let k = self.moment_scale();
+        Ok((
+            [e.generalized_forces[0] / k, e.generalized_forces[1] / k],
+            e,
+        ))
+    }
+
+    /// The 2 × 3 Jacobian by forward differences.
+    fn hands_free_jacobian(
+        &self,
+        x: [f64; 3],
+        r: [f64; 2],
+    ) -> Result<[[f64; 3]; 2], NonlinearError> {
+        let mut j = [[0.0; 3]; 2];
+        for k in 0..3 {
+            let h = 1e-7 * if k == 0 { x[0].abs().max(1.0) } else { 1.0 };
+            let mut y = x;
+            y[k] += h;
+            let (ry, _) = self.hands_free_residual(y)?;
+            j[0][k] = (ry[0] - r[0]) / h;
+            j[1][k] = (ry[1] - r[1]) / h;
+        }
+        Ok(j)
+    }
+
+    /// Newton on the two equations with one linear side condition `c · (x − x0) = 0`.
+    fn hands_free_correct(&self, x0: [f64; 3], c: [f64; 3]) -> Option<([f64; 3], [[f64; 3]; 2])> {
+        let mut x = x0;
+        for _ in 0..NEWTON_ITERATIONS {
+            let (r, _) = self.hands_free_residual(x).ok()?;
+            let j = self.hands_free_jacobian(x, r).ok()?;
+            let side = c[0] * (x[0] - x0[0]) + c[1] * (x[1] - x0[1]) + c[2] * (x[2] - x0[2]);
+            let a = [j[0], j[1], c];
+            let dx = crate::linalg::solve(a, [-r[0], -r[1], -side])?;
+            if dx.iter().any(|d| d.abs() > 0.3) {
+                return None;
+            }
+            x = [x[0] + dx[0], x[1] + dx[1], x[2] + dx[2]];
+            if dx.iter().fold(0.0f64, |m, d| m.max(d.abs())) <= 1e-12 {
+                return Some((x, j));
+            }
+        }
+        None
+    }
+
+    fn hands_free_point(&self, x: [f64; 3]) -> Option<HandsFreePoint> {
+        let (_, e) = self.hands_free_residual(x).ok()?;
+        let kappa = e.yaw_rate / x[0];
+        Some(HandsFreePoint {
+            speed: x[0],
+            lean: x[1],
+            steer: x[2],
+            yaw_rate: e.yaw_rate,
+            rear_radius: if kappa != 0.0 {
+                1.0 / kappa.abs()
+            } else {
+                f64::INFINITY
+            },
+            pitch: e.pitch,
+        })
+    }
+
+    /// Traces one direction of a family from `x` along `t` (pseudo-arclength).
+    fn hands_free_trace(
+        &self,
+        s: &HandsFreeSettings,
+        start: [f64; 3],
+        mut t: [f64; 3],
+        points: &mut Vec<[f64; 3]>,
+    ) -> FamilyEnd {
+        let mut x = start;
+        let mut h = s.step;
+        loop {
+            if points.len() >= s.max_points {
+                return FamilyEnd::PointLimit;
+            }
+            let pred = [x[0] + h * t[0], x[1] + h * t[1], x[2] + h * t[2]];
+            match self.hands_free_correct(pred, t) {
+                Some((y, j)) if dist3(y, pred) <= 0.3 * h => {
+                    let mut tn = null_vector(&j);
+                    if dot3(tn, t) < 0.0 {
+                        tn = [-tn[0], -tn[1], -tn[2]];
+                    }
+                    // Upright running (φ = 0, δ = 0 or ±180°) solves the equations at every
+                    // speed: a family that reaches it ends there.
+                    if y[1] <= 1e-6 {
+                        return FamilyEnd::Upright;
+                    }
+                    if y[1] > s.max_lean {
+                        return FamilyEnd::LeanLimit;
+                    }
+                    if y[0] < s.speeds.0 || y[0] > s.speeds.1 {
+                        return FamilyEnd::SpeedLimit;
+                    }
+                    if points.len() > 10 && dist3(y, points[0]) < 0.5 * h {
+                        return FamilyEnd::Closed;
+                    }
+                    points.push(y);
+                    x = y;
+                    t = tn;
+                    h = (h * 1.3).min(s.step);
+                }
+                _ => {
+                    h *= 0.5;
+                    if h < 1e-6 {
+                        return FamilyEnd::Singular;
+                    }
+                }
+            }
+        }
+    }
+
+    /// The families of hands-free steady turns (right turns; left ones mirror them): the
+    /// one that branches from upright running at the capsize speed (where the static
+    /// stiffness `g K0 + v² K2` is singular), and any others found by scanning the
+    /// (lean, steer) plane at a few speeds for both equations changing sign (steer over
+    /// ±180°, so reversed front wheels are included), each traced both ways by
+    /// pseudo-arclength continuation.
+    pub fn hands_free_turns(
+        &self,
+        s: &HandsFreeSettings,
+    ) -> Result<Vec<HandsFreeFamily>, TurnError> {
+        let mut families: Vec<HandsFreeFamily> = Vec::new();
+        let mut seeds: Vec<([f64; 3], bool)> = Vec::new();
+        // The branch from upright: near the capsize speed at a small lean.
+        let mats = crate::whipple::BenchmarkMatrices::from_bicycle(self.bicycle());
+        if let Some(vc) = mats.capsize_speed(self.bicycle().g) {
+            let k = |i: usize, j: usize| self.bicycle().g * mats.k0[i][j] + vc * vc * mats.k2[i][j];
+            let eps = 1e-3;
+            let guess = [vc, eps, -k(0, 0) / k(0, 1) * eps];
+            if let Some((x, _)) = self.hands_free_correct(guess, [0.0, 1.0, 0.0]) {
+                seeds.push((x, true));
+            }
+        }
+        // Scan for other families.
+        let n_lean = (s.max_lean / s.scan_step).floor() as usize;
+        let n_steer = (std::f64::consts::PI / s.scan_step).floor() as usize;
+        for &v in &s.scan_speeds {
+            if v < s.speeds.0 || v > s.speeds.1 {
+                continue;
+            }
+            let grid: Vec<Vec<Option<[f64; 2]>>> = (1..=n_lean)
+                .map(|i| {
+                    (0..=2 * n_steer)
+                        .map(|j| {
+                            let x = [
+                                v,
+                                i as f64 * s.scan_step,
+                                (j as f64 - n_steer as f64) * s.scan_step,
+                            ];
+                            self.hands_free_residual(x).ok().map(|(r, _)| r)
+                        })
+                        .collect()
+                })
+                .collect();
+            for i in 0..grid.len().saturating_sub(1) {
+                for j in 0..grid[i].len() - 1 {
+                    let cell = [
+                        grid[i][j],
+                        grid[i + 1][j],
+                        grid[i][j + 1],
+                        grid[i + 1][j + 1],
+                    ];
+                    let Some(c) = cell.iter().copied().collect::<Option<Vec<_>>>() else {
+                        continue;
+                    };
+                    let changes =
+                        |k: usize| c.iter().any(|r| r[k] > 0.0) && c.iter().any(|r| r[k] < 0.0);
+                    if changes(0) && changes(1) {
+                        let x0 = [
+                            v,
+                            (i as f64 + 1.5) * s.scan_step,
+                            (j as f64 + 0.5 - n_steer as f64) * s.scan_step,
+                        ];
+                        if let Some((x, _)) = self.hands_free_correct(x0, [1.0, 0.0, 0.0]) {
+                            if x[1] > 1e-6 && x[1] < s.max_lean {
+                                seeds.push((x, false));
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        for (seed, from_upright) in seeds {
+            // A seed on a family already traced adds nothing.
+            let known = families.iter().any(|f| {
+                f.points.windows(2).any(|w| {
+                    let a = [w[0].speed, w[0].lean, w[0].steer];
+                    let b = [w[1].speed, w[1].lean, w[1].steer];
+                    dist_to_segment(seed, a, b) < 0.5 * s.step
+                })
+            });
+            if known {
+                continue;
+            }
+            let Ok((r, _)) = self.hands_free_residual(seed) else {
+                continue;
+            };
+            let Ok(j) = self.hands_free_jacobian(seed, r) else {
+                continue;
+            };
+            let t = null_vector(&j);
+            let mut back = Vec::new();
+            let end0 = self.hands_free_trace(s, seed, [-t[0], -t[1], -t[2]], &mut back);
+            let mut fwd = vec![seed];
+            let end1 = self.hands_free_trace(s, seed, t, &mut fwd);
+            back.reverse();
+            back.extend(fwd);
+            let points: Vec<HandsFreePoint> = back
+                .iter()
+                .filter_map(|&x| self.hands_free_point(x))
+                .collect();
+            families.push(HandsFreeFamily {
+                points,
+                ends: (end0, end1),
+                from_upright,
+            });
+        }
+        Ok(families)
+    }
+}
+
+fn dot3(a: [f64; 3], b: [f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+fn dist3(a: [f64; 3], b: [f64; 3]) -> f64 {
+    ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
+}
+
+fn dist_to_segment(p: [f64; 3], a: [f64; 3], b: [f64; 3]) -> f64 {
+    let ab = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
+    let ap = [p[0] - a[0], p[1] - a[1], p[2] - a[2]];
+    let l2 = dot3(ab, ab);
+    let t = if l2 > 0.0 {
+        (dot3(ap, ab) / l2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    dist3(p, [a[0] + t * ab[0], a[1] + t * ab[1], a[2] + t * ab[2]])
+}
+
+/// The unit null vector of a 2 × 3 matrix (the cross product of its rows).
+fn null_vector(j: &[[f64; 3]; 2]) -> [f64; 3] {
+    let (a, b) = (j[0], j[1]);
+    let c = [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ];
+    let n = dot3(c, c).sqrt();
+    if n > 0.0 {
+        [c[0] / n, c[1] / n, c[2] / n]
+    } else {
+        [1.0, 0.0, 0.0]
+    }
+}
