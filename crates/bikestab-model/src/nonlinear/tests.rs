@@ -1023,3 +1023,38 @@ mod hands_free {
         }
     }
 }
+
+mod turn_modes {
+    use super::super::turns::*;
+    use super::*;
+    use crate::modes::Mode;
+
+    /// Names follow continuity from upright: at 5 m/s (upright: a stable weave pair, a
+    /// capsize root just below zero, a fast castering root) a 10° turn keeps one weave
+    /// pair, one capsize and one castering root, and the named roots are the turn's own.
+    #[test]
+    fn turn_roots_keep_their_upright_names() {
+        let nl = NonlinearWhipple::new(&WhippleBicycle::BENCHMARK);
+        let (_, s, named) = nl
+            .turn_modes(5.0, 10f64.to_radians(), SpeedMode::FreeRolling)
+            .unwrap();
+        let count = |m: Mode| named.iter().filter(|r| r.mode == m).count();
+        assert_eq!(
+            (
+                count(Mode::Oscillatory),
+                count(Mode::Capsize),
+                count(Mode::FastReal)
+            ),
+            (2, 1, 1),
+            "{named:?}"
+        );
+        for r in &named {
+            assert!(s.eigenvalues.contains(&r.value));
+        }
+        let cast = named.iter().find(|r| r.mode == Mode::FastReal).unwrap();
+        assert!(
+            named.iter().all(|r| r.value.re >= cast.value.re),
+            "castering is the fastest"
+        );
+    }
+}

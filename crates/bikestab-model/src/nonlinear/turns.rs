@@ -1365,3 +1365,112 @@ fn null_vector(j: &[[f64; 3]; 2]) -> [f64; 3] {
         [1.0, 0.0, 0.0]
     }
 }
+
+// ---------------------------------------------------------------------------------------
+// Mode names of a turn's eigenvalues.
+
+/// An eigenvalue of a turn with the upright mode it continues.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TurnMode {
+    /// The eigenvalue (1/s).
+    pub value: Complex64,
+    /// The mode, named as upright (Whipple vocabulary: weave, capsize, castering), by
+    /// continuity in lean from the upright turn at the same speed.
+    pub mode: crate::modes::Mode,
+}
+
+/// Families of roots followed from upright.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Lineage {
+    Weave,
+    Capsize,
+    Castor,
+}
+
+impl NonlinearWhipple {
+    /// The eigenvalues of the turn at (v, φ) named by continuity from upright: the upright
+    /// roots at v are named as the linear model names them ([`crate::modes`]), and followed
+    /// through turns at leans 0, Δ, 2Δ, … φ (Δ ≤ 0.01 rad, at most 400 steps), each step's
+    /// roots matched to the last step's by the assignment of least total distance.
+    pub fn turn_modes(
+        &self,
+        v: f64,
+        lean: f64,
+        mode: SpeedMode,
+    ) -> Result<(SteadyTurn, TurnStability, Vec<TurnMode>), TurnError> {
+        use crate::modes::Mode;
+        let model = crate::model::Model::whipple(*self.bicycle())
+            .map_err(|_| TurnError::Nonlinear(NonlinearError::SingularMass))?;
+        let upright = crate::modes::modal_roots(&model, v)
+            .map_err(|_| TurnError::Nonlinear(NonlinearError::SingularMass))?;
+        let steps = ((lean.abs() / 0.01).ceil() as usize).clamp(1, 400);
+        let mut prev: Vec<(Complex64, Lineage)> = Vec::new();
+        let mut last = None;
+        for k in 0..=steps {
+            let phi = lean * k as f64 / steps as f64;
+            let t = self.steady_turn(v, TurnTarget::Lean(phi))?;
+            let s = self.turn_stability(&t, mode)?;
+            let zs = s.eigenvalues.clone();
+            let reference: Vec<(Complex64, Lineage)> = if k == 0 {
+                upright
+                    .roots
+                    .iter()
+                    .map(|r| {
+                        let l = match r.mode {
+                            Mode::Oscillatory | Mode::OscillatoryReal => Lineage::Weave,
+                            Mode::Capsize => Lineage::Capsize,
+                            _ => Lineage::Castor,
+                        };
+                        (r.value, l)
+                    })
+                    .collect()
+            } else {
+                prev.clone()
+            };
+            prev = assign(&zs, &reference);
+            last = Some((t, s));
+        }
+        let (t, s) = last.expect("at least one step");
+        let named = prev
+            .iter()
+            .map(|&(z, l)| TurnMode {
+                value: z,
+                mode: match (l, z.im != 0.0) {
+                    (Lineage::Weave, true) => Mode::Oscillatory,
+                    (Lineage::Weave, false) => Mode::OscillatoryReal,
+                    (Lineage::Capsize, _) => Mode::Capsize,
+                    (Lineage::Castor, _) => Mode::FastReal,
+                },
+            })
+            .collect();
+        Ok((t, s, named))
+    }
+}
+
+/// Each of `zs` takes the lineage of a member of `reference`, one each, minimising the
+/// total distance (all permutations: four roots at most).
+fn assign(zs: &[Complex64], reference: &[(Complex64, Lineage)]) -> Vec<(Complex64, Lineage)> {
+    let n = zs.len().min(reference.len());
+    let mut best: Option<(f64, Vec<usize>)> = None;
+    let mut perm: Vec<usize> = (0..reference.len()).collect();
+    permute(&mut perm, 0, &mut |p| {
+        let cost: f64 = (0..n).map(|i| (zs[i] - reference[p[i]].0).norm()).sum();
+        if best.as_ref().is_none_or(|(c, _)| cost < *c) {
+            best = Some((cost, p[..n].to_vec()));
+        }
+    });
+    let p = best.map(|(_, p)| p).unwrap_or_default();
+    (0..n).map(|i| (zs[i], reference[p[i]].1)).collect()
+}
+
+fn permute(a: &mut Vec<usize>, k: usize, f: &mut dyn FnMut(&[usize])) {
+    if k == a.len() {
+        f(a);
+        return;
+    }
+    for i in k..a.len() {
+        a.swap(k, i);
+        permute(a, k + 1, f);
+        a.swap(k, i);
+    }
+}
