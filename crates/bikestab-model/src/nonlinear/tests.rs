@@ -1025,7 +1025,6 @@ mod hands_free {
 }
 
 mod turn_modes {
-    use super::super::turns::*;
     use super::*;
     use crate::modes::Mode;
 
