@@ -75,7 +75,7 @@ pub enum ApiError {
     #[error("{0}")]
     BadRequest(String),
     /// 403: a request from a page that is not this machine's (its `Host` is not a
-    /// loopback name).
+    /// loopback name) or from another site (its `Origin` is not this server's).
     #[error("{0}")]
     Forbidden(String),
     /// 404: no such command or job.
@@ -87,6 +87,9 @@ pub enum ApiError {
     /// 413: the body is over [`MAX_BODY_BYTES`].
     #[error("{0}")]
     TooLarge(String),
+    /// 415: a POST whose body is not declared `application/json`.
+    #[error("{0}")]
+    UnsupportedMediaType(String),
     /// 422: the bicycle does not load or does not validate.
     #[error("{0}")]
     Invalid(String),
@@ -107,6 +110,7 @@ impl ApiError {
             ApiError::NotFound(_) => 404,
             ApiError::MethodNotAllowed(_) => 405,
             ApiError::TooLarge(_) => 413,
+            ApiError::UnsupportedMediaType(_) => 415,
             ApiError::Invalid(_) => 422,
             ApiError::Busy(_) => 429,
             ApiError::Internal(_) => 500,

@@ -9,7 +9,8 @@
 //! Every request's work runs off the async threads (`spawn_blocking`; a design map on
 //! the rayon pool as a job that reports progress and can be cancelled: [`jobs`]), is
 //! capped (points, grid cells, bicycles, body size), and reads no file named by the
-//! request. The server stops cleanly on Ctrl-C.
+//! request. A request from another site's page (a foreign `Origin`) is refused, and every
+//! POST must be `application/json`. The server stops cleanly on Ctrl-C.
 #![warn(missing_docs)]
 
 pub mod api;
@@ -124,6 +125,7 @@ pub fn router(state: Arc<AppState>) -> Router {
             )
         })
         .layer(DefaultBodyLimit::max(api::MAX_BODY_BYTES))
+        .layer(axum::middleware::from_fn(same_origin_json))
         .layer(axum::middleware::from_fn_with_state(
             state.clone(),
             loopback_host,
@@ -155,6 +157,56 @@ async fn loopback_host(
                     .reply(),
                 );
             }
+        }
+    }
+    next.run(req).await
+}
+
+/// Refuses what another site's page could send: a request whose `Origin` is not this
+/// server's own (`http://` and the `Host` it was sent to; `null` is foreign too), with
+/// 403 before any route runs; and a POST not declared `application/json`, with 415, so
+/// that a browser must preflight a cross-site POST (the preflight carries the foreign
+/// `Origin` and is refused, and no CORS header is ever granted). A request without
+/// `Origin` (curl, scripts: not a browser's cross-site request) passes the first check.
+async fn same_origin_json(req: axum::extract::Request, next: axum::middleware::Next) -> Response {
+    let headers = req.headers();
+    if let Some(origin) = headers.get(header::ORIGIN) {
+        let origin = origin.to_str().unwrap_or("");
+        let host = headers
+            .get(header::HOST)
+            .and_then(|h| h.to_str().ok())
+            .unwrap_or("");
+        let own = origin
+            .strip_prefix("http://")
+            .is_some_and(|o| !host.is_empty() && o.eq_ignore_ascii_case(host));
+        if !own {
+            return reply(
+                api::ApiError::Forbidden(format!(
+                    "Origin {}: this server answers only its own page (Origin http://{}) and clients that send no Origin",
+                    bikestab_analysis::options::echo(origin),
+                    bikestab_analysis::options::echo(host)
+                ))
+                .reply(),
+            );
+        }
+    }
+    if req.method() == axum::http::Method::POST {
+        let ct = headers
+            .get(header::CONTENT_TYPE)
+            .map(|c| c.to_str().unwrap_or("?"));
+        let json = ct.is_some_and(|c| {
+            c.split(';')
+                .next()
+                .is_some_and(|m| m.trim().eq_ignore_ascii_case("application/json"))
+        });
+        if !json {
+            return reply(
+                api::ApiError::UnsupportedMediaType(format!(
+                    "Content-Type {}: a POST to this server must be application/json",
+                    ct.map_or("(none)".to_string(), bikestab_analysis::options::echo)
+                ))
+                .reply(),
+            );
         }
     }
     next.run(req).await
