@@ -11,10 +11,11 @@
 //! a panic across the boundary.
 //!
 //! A bicycle made from text (`from_toml`, `with_`, BicycleParameters objects) or read from a
-//! file is kept as a private copy in a temporary directory of its own, named as the user's
-//! file (so labels and file formats are the CLI's), and passed to the analysis layer by that
-//! path; messages show the user's name for it, never the temporary path. The copy lives as
-//! long as the Python object.
+//! file is held in memory, as its text: nothing is written to disk, and a file is read once,
+//! when it is loaded. Every analysis runs under `subject::without_files` with the texts of
+//! the bicycles it is given, each under a private name ending in the user's file name (so
+//! labels and file formats are the CLI's); messages show the user's name for it, never the
+//! private one.
 
 use bikestab_analysis as an;
 use bikestab_analysis::options::{self, Speed};
@@ -43,36 +44,30 @@ pyo3::create_exception!(
 
 // ------------------------------------------------------------------ the bicycle
 
-/// A private copy of a bicycle file, removed with the bicycle.
-#[derive(Debug)]
-struct TempCopy {
-    dir: PathBuf,
-    path: String,
-}
-
-impl Drop for TempCopy {
-    fn drop(&mut self) {
-        // Best effort: a temporary directory that cannot be removed is the OS's to clean.
-        let _ = std::fs::remove_dir_all(&self.dir);
-    }
-}
-
 static COUNTER: AtomicU64 = AtomicU64::new(0);
 
-/// Writes `bytes` to a new temporary directory as `file_name`.
-fn temp_copy(file_name: &str, bytes: &[u8]) -> Result<TempCopy, String> {
+/// A name no other bicycle of this process has, ending in `/file_name` (the analysis
+/// layer takes the label from its stem and the format from its extension). Only a key
+/// into the texts of an analysis's scope: never a path that is opened.
+fn private_name(file_name: &str) -> String {
     let n = COUNTER.fetch_add(1, Ordering::Relaxed);
-    let dir = std::env::temp_dir().join(format!("bikestab-python-{}-{n}", std::process::id()));
-    std::fs::create_dir_all(&dir)
-        .map_err(|e| format!("cannot create a temporary directory {}: {e}", dir.display()))?;
-    let path = dir.join(file_name);
-    let copy = TempCopy {
-        dir,
-        path: path.to_string_lossy().into_owned(),
-    };
-    std::fs::write(&path, bytes)
-        .map_err(|e| format!("cannot write a temporary copy {}: {e}", path.display()))?;
-    Ok(copy)
+    format!("<bikestab-python-{n}>/{file_name}")
+}
+
+/// Runs `f` (an analysis) with `bikes` given by their texts, and no file read for a
+/// bicycle (a preset still loads by name).
+fn in_memory<R>(bikes: &[&Inner], f: impl FnOnce() -> R) -> R {
+    let texts = bikes
+        .iter()
+        .filter_map(|b| b.text.as_ref().map(|t| (b.spec.clone(), t.clone())))
+        .collect();
+    an::subject::without_files(
+        an::subject::TextBicycles {
+            texts,
+            not_found_why: " (a bicycle of this Python process: give a bikestab.Bicycle, a preset name or a path)".into(),
+        },
+        f,
+    )
 }
 
 /// A label safe as a file stem: letters, digits, `-`, `_`, `.`; at most 60 characters.
@@ -99,33 +94,34 @@ fn file_stem(label: &str) -> String {
 #[derive(Debug)]
 struct Inner {
     subject: Subject,
-    /// What the analysis layer is given: a preset name or the private copy's path.
+    /// What the analysis layer is given: a preset name or the text's private name.
     spec: String,
     /// The user's name for it (a path as given, a preset, `label.toml`).
     shown: String,
-    copy: Option<TempCopy>,
+    /// The bicycle's text (`None` for a preset), held for the object's life.
+    text: Option<String>,
 }
 
 impl Inner {
-    /// `text` with the private copy's path replaced by the user's name for it.
+    /// `text` with the private name replaced by the user's name for it.
     fn clean(&self, text: &str) -> String {
-        match &self.copy {
-            Some(c) => text.replace(&c.path, &self.shown),
+        match &self.text {
+            Some(_) => text.replace(&self.spec, &self.shown),
             None => text.to_string(),
         }
     }
 
-    /// A bicycle from bytes in a file named `file_name` (the extension decides the
+    /// A bicycle from the text of a file named `file_name` (the extension decides the
     /// format); `shown` names it in messages.
-    fn from_bytes(bytes: &[u8], file_name: &str, shown: &str) -> PyResult<Inner> {
-        let copy = temp_copy(file_name, bytes).map_err(BikestabError::new_err)?;
-        let subject = Subject::load(&copy.path)
-            .map_err(|e| BikestabError::new_err(e.to_string().replace(&copy.path, shown)))?;
+    fn from_text(text: String, file_name: &str, shown: &str) -> PyResult<Inner> {
+        let spec = private_name(file_name);
+        let subject = Subject::from_text(&text, &spec)
+            .map_err(|e| BikestabError::new_err(e.to_string().replace(&spec, shown)))?;
         Ok(Inner {
             subject,
-            spec: copy.path.clone(),
+            spec,
             shown: shown.to_string(),
-            copy: Some(copy),
+            text: Some(text),
         })
     }
 }
@@ -233,8 +229,11 @@ fn criteria_from(
     }
 }
 
-fn json<T: an::Output>(bikes: &[&Inner], r: an::Result<T>) -> PyResult<(String, Option<String>)> {
-    let r = r.map_err(|e| fail(bikes, e))?;
+fn json<T: an::Output>(
+    bikes: &[&Inner],
+    analysis: impl FnOnce() -> an::Result<T>,
+) -> PyResult<(String, Option<String>)> {
+    let r = in_memory(bikes, analysis).map_err(|e| fail(bikes, e))?;
     let mut text = an::export::json(&r).map_err(|e| fail(bikes, e))?;
     let mut table = if T::FORMATS.contains(&an::Format::Table) {
         an::export::render(&r, an::Format::Table).ok()
@@ -534,7 +533,7 @@ impl PyBicycle {
         let stem = file_stem(label.unwrap_or(&format!("{}-variant", self.label())));
         let file = format!("{stem}.toml");
         Ok(PyBicycle {
-            inner: Arc::new(Inner::from_bytes(text.as_bytes(), &file, &file)?),
+            inner: Arc::new(Inner::from_text(text, &file, &file)?),
         })
     }
 
@@ -640,7 +639,7 @@ impl PyBicycle {
             bike: self.inner.spec.clone(),
             units: units(units_)?,
         };
-        json(&[&self.inner], an::bicycles::show(&req))
+        json(&[&self.inner], || an::bicycles::show(&req))
     }
 
     /// `bikestab roots --format json`.
@@ -652,8 +651,10 @@ impl PyBicycle {
         speed_unit_: Option<&str>,
     ) -> PyResult<(String, Option<String>)> {
         let target = self.target(model, speed_unit_)?;
-        let r = options::speed("speed", speed)
-            .and_then(|speed| an::roots::roots(&an::roots::RootsRequest { target, speed }));
+        let r = || {
+            options::speed("speed", speed)
+                .and_then(|speed| an::roots::roots(&an::roots::RootsRequest { target, speed }))
+        };
         json(&[&self.inner], r)
     }
 
@@ -667,9 +668,11 @@ impl PyBicycle {
         max_speed: Option<&str>,
     ) -> PyResult<(String, Option<String>)> {
         let target = self.target(model, None)?;
-        let r = index_options(eval_speed, capsize_speed, max_speed).and_then(|options| {
-            an::indices::indices(&an::indices::IndicesRequest { target, options })
-        });
+        let r = || {
+            index_options(eval_speed, capsize_speed, max_speed).and_then(|options| {
+                an::indices::indices(&an::indices::IndicesRequest { target, options })
+            })
+        };
         json(&[&self.inner], r)
     }
 
@@ -677,8 +680,10 @@ impl PyBicycle {
     #[pyo3(signature = (speed, model=None))]
     fn gains_json(&self, speed: &str, model: Option<&str>) -> PyResult<(String, Option<String>)> {
         let target = self.target(model, None)?;
-        let r = options::speed("speed", speed)
-            .and_then(|speed| an::gains::gains(&an::gains::GainsRequest { target, speed }));
+        let r = || {
+            options::speed("speed", speed)
+                .and_then(|speed| an::gains::gains(&an::gains::GainsRequest { target, speed }))
+        };
         json(&[&self.inner], r)
     }
 
@@ -694,14 +699,16 @@ impl PyBicycle {
         let target = self.target(model, None)?;
         let input = input_kind(input)?;
         let output = motion("output", output)?;
-        let r = options::speed("speed", speed).and_then(|speed| {
-            an::tf::tf(&an::tf::TfRequest {
-                target,
-                speed,
-                input,
-                output,
+        let r = || {
+            options::speed("speed", speed).and_then(|speed| {
+                an::tf::tf(&an::tf::TfRequest {
+                    target,
+                    speed,
+                    input,
+                    output,
+                })
             })
-        });
+        };
         json(&[&self.inner], r)
     }
 
@@ -729,15 +736,17 @@ impl PyBicycle {
             duration: duration.to_string(),
             samples,
         })?;
-        let r = response.and_then(|response| {
-            options::speed("speed", speed).and_then(|speed| {
-                an::simulate::simulate(&an::simulate::SimulateRequest {
-                    target,
-                    speed,
-                    response,
+        let r = || {
+            response.and_then(|response| {
+                options::speed("speed", speed).and_then(|speed| {
+                    an::simulate::simulate(&an::simulate::SimulateRequest {
+                        target,
+                        speed,
+                        response,
+                    })
                 })
             })
-        });
+        };
         json(&[&self.inner], r)
     }
 
@@ -745,8 +754,10 @@ impl PyBicycle {
     #[pyo3(signature = (speed, model=None))]
     fn modes_json(&self, speed: &str, model: Option<&str>) -> PyResult<(String, Option<String>)> {
         let target = self.target(model, None)?;
-        let r = options::speed("speed", speed)
-            .and_then(|speed| an::modes::modes(&an::modes::ModesRequest { target, speed }));
+        let r = || {
+            options::speed("speed", speed)
+                .and_then(|speed| an::modes::modes(&an::modes::ModesRequest { target, speed }))
+        };
         json(&[&self.inner], r)
     }
 
@@ -761,9 +772,11 @@ impl PyBicycle {
     ) -> PyResult<(String, Option<String>)> {
         let target = self.target(model, None)?;
         let criteria = criteria_from(criteria_path, criteria_text);
-        let r = criteria
-            .transpose()
-            .and_then(|criteria| an::check::check(&an::check::CheckRequest { target, criteria }));
+        let r = || {
+            criteria.transpose().and_then(|criteria| {
+                an::check::check(&an::check::CheckRequest { target, criteria })
+            })
+        };
         json(&[&self.inner], r)
     }
 
@@ -782,16 +795,18 @@ impl PyBicycle {
     ) -> PyResult<(String, Option<String>)> {
         let target = self.target(model, None)?;
         let criteria = criteria_from(criteria_path, criteria_text);
-        let r = criteria.transpose().and_then(|criteria| {
-            py.detach(|| {
-                an::improve::improve(&an::improve::ImproveRequest {
-                    target,
-                    vary,
-                    within,
-                    criteria,
+        let r = || {
+            criteria.transpose().and_then(|criteria| {
+                py.detach(|| {
+                    an::improve::improve(&an::improve::ImproveRequest {
+                        target,
+                        vary,
+                        within,
+                        criteria,
+                    })
                 })
             })
-        });
+        };
         json(&[&self.inner], r)
     }
 
@@ -806,13 +821,15 @@ impl PyBicycle {
         max_speed: Option<&str>,
     ) -> PyResult<(String, Option<String>)> {
         let target = self.target(model, None)?;
-        let r = index_options(eval_speed, capsize_speed, max_speed).and_then(|options| {
-            an::sensitivity::sensitivity(&an::sensitivity::SensitivityRequest {
-                target,
-                options,
-                index,
+        let r = || {
+            index_options(eval_speed, capsize_speed, max_speed).and_then(|options| {
+                an::sensitivity::sensitivity(&an::sensitivity::SensitivityRequest {
+                    target,
+                    options,
+                    index,
+                })
             })
-        });
+        };
         json(&[&self.inner], r)
     }
 
@@ -832,17 +849,19 @@ impl PyBicycle {
         max_speed: Option<&str>,
     ) -> PyResult<(String, Option<String>)> {
         let target = self.target(model, None)?;
-        let r = index_options(eval_speed, capsize_speed, max_speed).and_then(|options| {
-            py.detach(|| {
-                an::uncertainty::uncertainty(&an::uncertainty::UncertaintyRequest {
-                    target,
-                    options,
-                    sigmas,
-                    samples,
-                    seed,
+        let r = || {
+            index_options(eval_speed, capsize_speed, max_speed).and_then(|options| {
+                py.detach(|| {
+                    an::uncertainty::uncertainty(&an::uncertainty::UncertaintyRequest {
+                        target,
+                        options,
+                        sigmas,
+                        samples,
+                        seed,
+                    })
                 })
             })
-        });
+        };
         json(&[&self.inner], r)
     }
 
@@ -865,15 +884,17 @@ impl PyBicycle {
             .collect::<PyResult<Vec<_>>>()?;
         let unit = speed_unit(speed_unit_)?;
         let refs: Vec<&Inner> = all.iter().map(|a| a.as_ref()).collect();
-        let r = index_options(eval_speed, capsize_speed, max_speed).and_then(|options| {
-            an::indices::compare(&an::indices::CompareRequest {
-                bikes: all.iter().map(|a| a.spec.clone()).collect(),
-                models,
-                options,
-                speed_unit: unit,
-                layout: an::indices::CompareLayout::Columns,
+        let r = || {
+            index_options(eval_speed, capsize_speed, max_speed).and_then(|options| {
+                an::indices::compare(&an::indices::CompareRequest {
+                    bikes: all.iter().map(|a| a.spec.clone()).collect(),
+                    models,
+                    options,
+                    speed_unit: unit,
+                    layout: an::indices::CompareLayout::Columns,
+                })
             })
-        });
+        };
         json(&refs, r)
     }
 
@@ -902,9 +923,10 @@ impl PyBicycle {
             t.map(|t| options::cornering_stiffness(option, t))
                 .transpose()
         };
-        let r = cs("front_cornering_stiffness", front_cornering_stiffness).and_then(|f| {
-            let r = cs("rear_cornering_stiffness", rear_cornering_stiffness)?;
-            let cornering_stiffness = match (f, r) {
+        let r = || {
+            cs("front_cornering_stiffness", front_cornering_stiffness).and_then(|f| {
+                let r = cs("rear_cornering_stiffness", rear_cornering_stiffness)?;
+                let cornering_stiffness = match (f, r) {
                 (Some(f), Some(r)) => Some((f, r)),
                 (None, None) => None,
                 _ => return Err(an::Error::Unsupported(
@@ -912,13 +934,14 @@ impl PyBicycle {
                         .to_string(),
                 )),
             };
-            an::convert::convert(&an::convert::ConvertRequest {
-                bike: self.inner.spec.clone(),
-                to,
-                cornering_stiffness,
-                units,
+                an::convert::convert(&an::convert::ConvertRequest {
+                    bike: self.inner.spec.clone(),
+                    to,
+                    cornering_stiffness,
+                    units,
+                })
             })
-        });
+        };
         json(&[&self.inner], r)
     }
 
@@ -1064,13 +1087,14 @@ impl PyBicycle {
         };
         let refs: Vec<&Inner> = all.iter().map(|a| a.as_ref()).collect();
         let req = build().map_err(|e| fail(&refs, e))?;
-        let r = py
-            .detach(|| -> an::Result<(String, Vec<String>)> {
+        let r = in_memory(&refs, || {
+            py.detach(|| -> an::Result<(String, Vec<String>)> {
                 let r = an::plots::plot(&req, None)?;
                 let svg = bikestab_plot::render_svg(&r.figure, width, height)?;
                 Ok((svg, r.messages))
             })
-            .map_err(|e| fail(&refs, e))?;
+        })
+        .map_err(|e| fail(&refs, e))?;
         let mut svg = r.0;
         let mut messages = r.1;
         for b in &refs {
@@ -1124,7 +1148,7 @@ fn presets() -> PyResult<Vec<String>> {
 /// `bikestab presets --format json`.
 #[pyfunction]
 fn presets_json() -> PyResult<(String, Option<String>)> {
-    json(&[], an::bicycles::presets())
+    json(&[], an::bicycles::presets)
 }
 
 /// A bicycle file of any format the CLI reads, or a preset name.
@@ -1132,21 +1156,34 @@ fn presets_json() -> PyResult<(String, Option<String>)> {
 fn load(spec: &str) -> PyResult<PyBicycle> {
     let path = std::path::Path::new(spec);
     let inner = if path.is_file() {
-        // A snapshot: the bicycle does not change when the file is edited later.
+        // A snapshot, read once: the bicycle does not change when the file is edited later.
         let bytes = std::fs::read(path)
             .map_err(|e| BikestabError::new_err(format!("{spec}: cannot read the file: {e}")))?;
+        // As the CLI reads it: JBike6 files (`.m`) may be Latin-1, each byte its code point.
+        let text = match String::from_utf8(bytes) {
+            Ok(t) => t,
+            Err(e) if spec.to_ascii_lowercase().ends_with(".m") => {
+                e.into_bytes().into_iter().map(char::from).collect()
+            }
+            Err(e) => {
+                return Err(BikestabError::new_err(format!(
+                    "cannot read bicycle file {spec}: {}",
+                    bikestab_input::read::ReadError::NotUtf8(e.utf8_error().valid_up_to())
+                )))
+            }
+        };
         let name = path
             .file_name()
             .map(|n| n.to_string_lossy().into_owned())
             .unwrap_or_else(|| "bicycle.toml".to_string());
-        Inner::from_bytes(&bytes, &name, spec)?
+        Inner::from_text(text, &name, spec)?
     } else {
         let subject = Subject::load(spec).map_err(|e| BikestabError::new_err(e.to_string()))?;
         Inner {
             subject,
             spec: spec.to_string(),
             shown: spec.to_string(),
-            copy: None,
+            text: None,
         }
     };
     Ok(PyBicycle {
@@ -1172,7 +1209,7 @@ fn from_text(text: &str, file_name: &str) -> PyResult<PyBicycle> {
         None => format!("{}.toml", file_stem(file_name)),
     };
     Ok(PyBicycle {
-        inner: Arc::new(Inner::from_bytes(text.as_bytes(), &name, &name)?),
+        inner: Arc::new(Inner::from_text(text.to_string(), &name, &name)?),
     })
 }
 
