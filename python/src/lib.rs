@@ -1157,21 +1157,18 @@ fn load(spec: &str) -> PyResult<PyBicycle> {
     let path = std::path::Path::new(spec);
     let inner = if path.is_file() {
         // A snapshot, read once: the bicycle does not change when the file is edited later.
-        let bytes = std::fs::read(path)
-            .map_err(|e| BikestabError::new_err(format!("{spec}: cannot read the file: {e}")))?;
-        // As the CLI reads it: JBike6 files (`.m`) may be Latin-1, each byte its code point.
-        let text = match String::from_utf8(bytes) {
-            Ok(t) => t,
-            Err(e) if spec.to_ascii_lowercase().ends_with(".m") => {
-                e.into_bytes().into_iter().map(char::from).collect()
-            }
-            Err(e) => {
-                return Err(BikestabError::new_err(format!(
-                    "cannot read bicycle file {spec}: {}",
-                    bikestab_input::read::ReadError::NotUtf8(e.utf8_error().valid_up_to())
-                )))
-            }
-        };
+        // Read as the CLI reads it: a regular file of at most 1 MiB, its size checked before
+        // it is opened; JBike6 files (`.m`) may be Latin-1, each byte its code point.
+        let latin1 = spec.to_ascii_lowercase().ends_with(".m");
+        let text = bikestab_input::read::read_text(path, latin1).map_err(|e| {
+            BikestabError::new_err(
+                bikestab_input::InputError::Read {
+                    path: spec.to_string(),
+                    source: e.into_io(),
+                }
+                .to_string(),
+            )
+        })?;
         let name = path
             .file_name()
             .map(|n| n.to_string_lossy().into_owned())
