@@ -28,6 +28,9 @@ pub type Progress<'a> = Option<&'a (dyn Fn(usize, usize) + Sync)>;
 pub const MAX_MAP_CELLS: usize = 250_000;
 /// Most speeds of one plotted sweep.
 pub const MAX_PLOT_POINTS: u64 = 100_000;
+/// Most speeds a Bode plot overlays (one magnitude and one phase curve each, as many curves
+/// as a plot has bicycles at most): a longer list is refused before any is computed.
+pub const MAX_BODE_SPEEDS: usize = 32;
 
 /// Evenly spaced speeds in the display unit, `points` of them from `from` to `to`.
 pub fn speeds(from: Speed, to: Speed, points: u64, unit: SpeedUnit) -> Result<Vec<f64>> {
@@ -349,6 +352,13 @@ pub fn bode(
     f: (f64, f64),
     unit: SpeedUnit,
 ) -> Result<Figure> {
+    if speeds.len() > MAX_BODE_SPEEDS {
+        return Err(Error::option_number(
+            "--speed",
+            format!("{} speeds", speeds.len()),
+            format!("a Bode plot overlays at most {MAX_BODE_SPEEDS} speeds"),
+        ));
+    }
     if !(f.0 > 0.0 && f.1 > f.0) {
         bail!(
             "--fmin and --fmax must be positive and increasing (got {} Hz and {} Hz)",

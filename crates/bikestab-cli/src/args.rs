@@ -276,7 +276,7 @@ pub struct PlotArgs {
     /// Root locus: imaginary-axis view "lo,hi" (1/s).
     #[arg(long, allow_hyphen_values = true)]
     pub ylim: Option<String>,
-    /// Bode and response: speed(s), comma-separated (Bode overlays several; default 8, 12,
+    /// Bode and response: speed(s), comma-separated (Bode overlays up to 32; default 8, 12,
     /// 16 mph or the round equivalents; a response defaults to the middle of the stable range).
     #[arg(long, value_delimiter = ',')]
     pub speed: Option<Vec<String>>,

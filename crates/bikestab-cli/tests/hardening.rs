@@ -1170,3 +1170,62 @@ fn option_values_give_a_result_or_a_short_typed_error() {
     assert!(n > 0);
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
+
+// ---------------------------------------------------------------- issue 25
+
+/// Issue 25, item 3: a Bode plot overlays at most 32 speeds (`MAX_BODE_SPEEDS`); more are refused
+/// before any is computed (15,000 speeds wrote a 141 MB SVG), naming the flag, the count and
+/// the cap, and nothing is written.
+#[test]
+fn a_bode_plot_with_too_many_speeds_is_refused() {
+    let d = scratch("bode-cap");
+    let o = d.join("bode.svg");
+    let cap = 32;
+    let list = |n: usize| {
+        (1..=n)
+            .map(|k| format!("{} mph", 5.0 + k as f64 * 0.01))
+            .collect::<Vec<_>>()
+            .join(",")
+    };
+    let many = list(5_000);
+    let t = Instant::now();
+    let e = fails(&[
+        "plot",
+        "bode",
+        "baseline",
+        "--speed",
+        &many,
+        "-o",
+        o.to_str().unwrap(),
+    ]);
+    assert!(
+        e.contains("--speed") && e.contains("5000 speeds") && e.contains(&format!("at most {cap}")),
+        "{e}"
+    );
+    assert!(t.elapsed() < Duration::from_secs(20), "{:?}", t.elapsed());
+    assert!(!o.exists());
+    let over = list(cap + 1);
+    let e = fails(&[
+        "plot",
+        "bode",
+        "baseline",
+        "--speed",
+        &over,
+        "-o",
+        o.to_str().unwrap(),
+    ]);
+    assert!(e.contains(&format!("{} speeds", cap + 1)), "{e}");
+    assert!(!o.exists());
+    // At the cap the plot is drawn.
+    let at = list(cap);
+    ok(&[
+        "plot",
+        "bode",
+        "baseline",
+        "--speed",
+        &at,
+        "-o",
+        o.to_str().unwrap(),
+    ]);
+    assert!(o.is_file());
+}
