@@ -71,20 +71,39 @@ impl WritePlan {
                 });
             }
             seen.push(id);
-            if out.exists() && !self.force {
-                return Err(Error::File {
-                    path: out.display().to_string(),
-                    message: "exists; use --force to overwrite it".into(),
-                });
-            }
-            if out.is_dir() {
-                return Err(Error::File {
-                    path: out.display().to_string(),
-                    message: "is a folder; give a file name".into(),
-                });
+            // Through symlinks: what the write would replace.
+            if let Ok(meta) = std::fs::metadata(out) {
+                if meta.is_dir() {
+                    return Err(Error::File {
+                        path: out.display().to_string(),
+                        message: "is a folder; give a file name".into(),
+                    });
+                }
+                special(out, &meta)?;
+                if !self.force {
+                    return Err(Error::File {
+                        path: out.display().to_string(),
+                        message: "exists; use --force to overwrite it".into(),
+                    });
+                }
             }
         }
         Ok(())
+    }
+}
+
+/// Refuses to write over anything but a regular file: a device, a named pipe or a socket
+/// stays what it is, `--force` or not (`-o /dev/null --force` must not replace the
+/// system's `/dev/null`).
+fn special(out: &Path, meta: &std::fs::Metadata) -> Result<()> {
+    match bikestab_input::read::not_regular(meta) {
+        None => Ok(()),
+        Some(what) => Err(Error::File {
+            path: out.display().to_string(),
+            message: format!(
+                "is {what}, not a regular file; bikestab writes only regular files and never replaces anything else, with --force or not"
+            ),
+        }),
     }
 }
 
@@ -121,6 +140,10 @@ pub fn write_whole(path: &Path, bytes: &[u8]) -> Result<()> {
             message: format!("cannot write it: {e}"),
         }
     };
+    // Checked again just before the write: the plan was checked before the work.
+    if let Ok(meta) = std::fs::metadata(&target) {
+        special(path, &meta)?;
+    }
     std::fs::write(&tmp, bytes).map_err(fail)?;
     std::fs::rename(&tmp, &target).map_err(fail)
 }

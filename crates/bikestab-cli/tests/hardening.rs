@@ -1229,3 +1229,64 @@ fn a_bode_plot_with_too_many_speeds_is_refused() {
     ]);
     assert!(o.is_file());
 }
+
+/// Issue 25, item 6: an output that exists and is not a regular file (a device node, a
+/// FIFO, a socket; also through a symlink) is refused, `--force` or not, and left as it
+/// was: `convert … -o nulldev --force` turned a character device into a regular file.
+#[cfg(unix)]
+#[test]
+fn force_never_replaces_a_device_or_a_fifo() {
+    use std::os::unix::fs::FileTypeExt;
+    let d = scratch("special-outputs");
+    let mut special = Vec::new();
+    // A character device (the numbers of /dev/null): needs root, as in the issue.
+    let dev = d.join("nulldev");
+    if Command::new("mknod")
+        .arg(&dev)
+        .args(["c", "1", "3"])
+        .stderr(Stdio::null())
+        .status()
+        .is_ok_and(|s| s.success())
+    {
+        special.push((dev, "a device"));
+    }
+    let fifo = d.join("fifo.svg");
+    assert!(Command::new("mkfifo")
+        .arg(&fifo)
+        .status()
+        .unwrap()
+        .success());
+    special.push((fifo.clone(), "a named pipe"));
+    let link = d.join("link.svg");
+    std::os::unix::fs::symlink(&fifo, &link).unwrap();
+    special.push((link, "a named pipe"));
+    let kind = |p: &Path| {
+        let t = std::fs::metadata(p).unwrap().file_type();
+        (t.is_char_device(), t.is_fifo(), t.is_file())
+    };
+    for (path, what) in &special {
+        let before = kind(path);
+        let o = path.to_str().unwrap();
+        for force in [true, false] {
+            let mut convert = vec!["convert", "benchmark", "--to", "calspan", "-o", o];
+            let mut plot = vec!["plot", "root-locus", "baseline", "--points", "20", "-o", o];
+            if force {
+                convert.push("--force");
+                plot.push("--force");
+            }
+            let svg = o.ends_with(".svg");
+            for args in [Some(convert), svg.then_some(plot)].into_iter().flatten() {
+                let e = fails(&args);
+                assert!(
+                    e.contains(what) && e.contains("not a regular file"),
+                    "{args:?}: {e}"
+                );
+                assert_eq!(kind(path), before, "{args:?} replaced {}", path.display());
+            }
+        }
+    }
+    assert!(std::fs::read_dir(&d)
+        .unwrap()
+        .flatten()
+        .all(|e| !e.file_name().to_string_lossy().ends_with(".tmp")));
+}

@@ -18,8 +18,9 @@ pub fn strip_bom(text: &str) -> &str {
     text.strip_prefix(BOM).unwrap_or(text)
 }
 
-/// What a path names when it is not a regular file, in words.
-fn not_regular(meta: &std::fs::Metadata) -> Option<&'static str> {
+/// What a path names when it is not a regular file, in words (`None` for a regular file):
+/// "a folder", "a named pipe (FIFO)", "a device", "a socket".
+pub fn not_regular(meta: &std::fs::Metadata) -> Option<&'static str> {
     let t = meta.file_type();
     if t.is_file() {
         return None;

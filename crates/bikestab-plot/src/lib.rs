@@ -562,6 +562,12 @@ fn write_with(
     if target.is_dir() {
         return Err(err(std::io::Error::other("it is a folder")));
     }
+    // Never over a device, a named pipe or a socket, whatever the caller checked.
+    if std::fs::metadata(&target).is_ok_and(|m| !m.is_file()) {
+        return Err(err(std::io::Error::other(
+            "it exists and is not a regular file (a device, a named pipe or a socket); only a regular file is replaced",
+        )));
+    }
     let name = target
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
