@@ -1,8 +1,10 @@
 //! Writing output files, the same way for every command: never over an existing file
-//! without `force`, never over one of the command's own inputs, never one file for two
-//! outputs, and whole or not at all (a temporary file in the same folder, renamed into
-//! place, removed when the write fails). A path through a symlink writes the link's target
-//! and keeps the link.
+//! without `force`, never over anything but a regular file, never over one of the
+//! command's own inputs, never one file for two outputs, and whole or not at all (a
+//! temporary file in the same folder, created exclusively under a fresh name, renamed into
+//! place, removed when the write fails); the outputs of one command are written together,
+//! all or none ([`write_all`]). A path through a symlink writes the link's target and keeps
+//! the link.
 
 use crate::error::{Error, Result};
 use std::path::{Path, PathBuf};
@@ -127,25 +129,119 @@ fn link_target(path: &Path) -> PathBuf {
 /// Writes `bytes` to `path` whole: a temporary file beside the target (beside the link's
 /// target, for a symlink), renamed into place; the temporary file is removed on failure.
 pub fn write_whole(path: &Path, bytes: &[u8]) -> Result<()> {
-    let target = link_target(path);
+    write_all(&[(path, bytes)])
+}
+
+/// The most fresh temporary names tried in one folder.
+const MAX_TEMP_TRIES: u64 = 100;
+
+/// A new temporary file beside `target`, created exclusively (`create_new`: an existing
+/// file, or a symlink planted under that name, is never opened).
+fn temp_beside(target: &Path) -> std::io::Result<(PathBuf, std::fs::File)> {
+    static COUNTER: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
     let name = target
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_default();
-    let tmp = target.with_file_name(format!(".{name}.{}.tmp", std::process::id()));
-    let fail = |e: std::io::Error| {
-        let _ = std::fs::remove_file(&tmp);
-        Error::File {
-            path: path.display().to_string(),
-            message: format!("cannot write it: {e}"),
+    for _ in 0..MAX_TEMP_TRIES {
+        let k = COUNTER.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        let tmp = target.with_file_name(format!(".{name}.{}.{k}.tmp", std::process::id()));
+        match std::fs::OpenOptions::new()
+            .write(true)
+            .create_new(true)
+            .open(&tmp)
+        {
+            Ok(f) => return Ok((tmp, f)),
+            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => continue,
+            Err(e) => return Err(e),
+        }
+    }
+    Err(std::io::Error::other(
+        "no free temporary file name in its folder",
+    ))
+}
+
+/// Writes every `(path, bytes)` whole and together: each to a temporary file first, and
+/// only when all are written are they renamed into place, so a failure leaves none of
+/// them (an output that did not exist before is removed again if a later rename fails).
+/// Each target is checked again here (a regular file or absent), since the plan was
+/// checked before the work.
+pub fn write_all(files: &[(&Path, &[u8])]) -> Result<()> {
+    use std::io::Write;
+    struct Staged<'a> {
+        path: &'a Path,
+        target: PathBuf,
+        tmp: PathBuf,
+        existed: bool,
+    }
+    let file_error = |path: &Path, e: std::io::Error| Error::File {
+        path: path.display().to_string(),
+        message: format!("cannot write it: {e}"),
+    };
+    let mut staged: Vec<Staged> = Vec::with_capacity(files.len());
+    let discard = |staged: &[Staged]| {
+        for s in staged {
+            let _ = std::fs::remove_file(&s.tmp);
         }
     };
-    // Checked again just before the write: the plan was checked before the work.
-    if let Ok(meta) = std::fs::metadata(&target) {
-        special(path, &meta)?;
+    for (path, bytes) in files {
+        let target = link_target(path);
+        let meta = std::fs::metadata(&target).ok();
+        if let Some(m) = &meta {
+            let refused = if m.is_dir() {
+                Err(Error::File {
+                    path: path.display().to_string(),
+                    message: "is a folder; give a file name".into(),
+                })
+            } else {
+                special(path, m)
+            };
+            if let Err(e) = refused {
+                discard(&staged);
+                return Err(e);
+            }
+        }
+        let written = temp_beside(&target).and_then(|(tmp, mut f)| {
+            let r = f
+                .write_all(bytes)
+                .and_then(|()| f.sync_all())
+                .and_then(|()| match &meta {
+                    Some(m) => std::fs::set_permissions(&tmp, m.permissions()),
+                    None => Ok(()),
+                });
+            match r {
+                Ok(()) => Ok(tmp),
+                Err(e) => {
+                    let _ = std::fs::remove_file(&tmp);
+                    Err(e)
+                }
+            }
+        });
+        match written {
+            Ok(tmp) => staged.push(Staged {
+                path,
+                target,
+                tmp,
+                existed: meta.is_some(),
+            }),
+            Err(e) => {
+                discard(&staged);
+                return Err(file_error(path, e));
+            }
+        }
     }
-    std::fs::write(&tmp, bytes).map_err(fail)?;
-    std::fs::rename(&tmp, &target).map_err(fail)
+    for (i, s) in staged.iter().enumerate() {
+        if let Err(e) = std::fs::rename(&s.tmp, &s.target) {
+            discard(&staged[i..]);
+            for done in &staged[..i] {
+                if !done.existed {
+                    let _ = std::fs::remove_file(&done.target);
+                }
+            }
+            return Err(file_error(s.path, e));
+        }
+    }
+    Ok(())
 }
 
 #[cfg(test)]
@@ -170,14 +266,45 @@ mod tests {
 
     #[test]
     fn a_failed_write_leaves_no_temporary_file_and_says_why_in_a_sentence() {
-        // The rename fails: the target is a folder that is not empty.
+        // The target is a folder that is not empty: refused before any write.
         let d = dir("fail");
         let target = d.join("out.svg");
         std::fs::create_dir_all(target.join("inside")).unwrap();
         let e = write_whole(&target, b"<svg/>").unwrap_err().to_string();
-        assert!(e.contains("cannot write it"), "{e}");
-        assert!(!e.contains("Error("), "a debug chain, not a sentence: {e}");
+        assert!(e.contains("is a folder"), "{e}");
         assert!(leftovers(&d).is_empty(), "{:?}", leftovers(&d));
+        // The second of two outputs cannot be written (its folder is gone): neither is.
+        let first = d.join("m.csv");
+        let second = d.join("gone").join("m.png");
+        let e = write_all(&[(&first, b"a,b"), (&second, b"png")])
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("cannot write it") && e.contains("m.png"), "{e}");
+        assert!(!e.contains("Error("), "a debug chain, not a sentence: {e}");
+        assert!(!first.exists(), "one output of two was written");
+        assert!(leftovers(&d).is_empty(), "{:?}", leftovers(&d));
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn a_symlink_planted_under_a_temporary_name_is_not_followed() {
+        // The names an earlier version used (`.<name>.<pid>.tmp`) and this one's first
+        // tries, each a symlink to another file: none is opened, the victim is unchanged.
+        let d = dir("planted");
+        let victim = d.join("victim.txt");
+        std::fs::write(&victim, "someone else's").unwrap();
+        let pid = std::process::id();
+        std::os::unix::fs::symlink(&victim, d.join(format!(".out.toml.{pid}.tmp"))).unwrap();
+        for k in 0..20 {
+            std::os::unix::fs::symlink(&victim, d.join(format!(".out.toml.{pid}.{k}.tmp")))
+                .unwrap();
+        }
+        write_whole(&d.join("out.toml"), b"name = \"x\"").unwrap();
+        assert_eq!(std::fs::read_to_string(&victim).unwrap(), "someone else's");
+        assert_eq!(
+            std::fs::read_to_string(d.join("out.toml")).unwrap(),
+            "name = \"x\""
+        );
     }
 
     #[cfg(unix)]

@@ -1344,6 +1344,24 @@ pub fn write_figure(
     )?)
 }
 
+/// The bytes of the image file `path` names (SVG or PNG by its extension), drawn in memory,
+/// so that a command writes all its outputs together ([`crate::files::write_all`]).
+pub fn figure_bytes(
+    figure: &Figure,
+    annotations: &bikestab_plot::Annotations,
+    width: u32,
+    height: u32,
+    path: &std::path::Path,
+) -> Result<Vec<u8>> {
+    Ok(bikestab_plot::render_bytes_with(
+        figure,
+        annotations,
+        width,
+        height,
+        path,
+    )?)
+}
+
 /// The annotations of a time response at speed `v`: its doubling time when it diverges
 /// (ln 2 / Re λ of the rightmost root).
 pub fn response_annotations(built: &Built, v: f64) -> Result<bikestab_plot::Annotations> {

@@ -5,7 +5,7 @@ use crate::args::*;
 use anyhow::Result;
 use bikestab_analysis as an;
 use bikestab_analysis::export::{self, Format as F};
-use bikestab_analysis::files::{write_whole, WritePlan};
+use bikestab_analysis::files::{write_all, write_whole, WritePlan};
 use bikestab_analysis::options::{self, Speed};
 use bikestab_analysis::roots::Target;
 use bikestab_analysis::SpeedUnit;
@@ -581,12 +581,17 @@ fn plot(a: &PlotArgs, out: &mut dyn Write) -> Result<i32> {
     for m in &r.messages {
         writeln!(out, "{m}")?;
     }
+    // Everything drawn first, then all the outputs written together, or none.
+    let image = an::plots::figure_bytes(&r.figure, &r.annotations, a.width, a.height, &a.output)?;
+    let mut files = Vec::new();
     if let (Some(csv), Some(text)) = (&a.map.csv, &r.map_csv) {
-        write_whole(csv, text.as_bytes())?;
-        writeln!(out, "wrote {}", csv.display())?;
+        files.push((csv.as_path(), text.as_bytes()));
     }
-    an::plots::write_figure(&r.figure, &r.annotations, a.width, a.height, &a.output)?;
-    writeln!(out, "wrote {}", a.output.display())?;
+    files.push((a.output.as_path(), image.as_slice()));
+    write_all(&files)?;
+    for (path, _) in &files {
+        writeln!(out, "wrote {}", path.display())?;
+    }
     Ok(0)
 }
 

@@ -1290,3 +1290,58 @@ fn force_never_replaces_a_device_or_a_fifo() {
         .flatten()
         .all(|e| !e.file_name().to_string_lossy().ends_with(".tmp")));
 }
+
+/// Issue 25, item 7: the outputs of one command are written together at the end, or none:
+/// a map whose picture cannot be drawn at 200 × 200 px wrote its `--csv` first, and the
+/// corrected rerun was then refused (`m.csv: exists`).
+#[test]
+fn a_failed_plot_writes_none_of_its_outputs() {
+    let d = scratch("all-or-none");
+    let csv = d.join("m.csv");
+    let png = d.join("m.png");
+    let map = |w: &str, h: &str| {
+        bikestab(&[
+            "plot",
+            "map",
+            "baseline",
+            "--x-steps",
+            "4",
+            "--y-steps",
+            "3",
+            "--csv",
+            csv.to_str().unwrap(),
+            "-o",
+            png.to_str().unwrap(),
+            "--width",
+            w,
+            "--height",
+            h,
+        ])
+    };
+    let out = map("200", "200");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(ERROR_EXIT), "{err}");
+    assert!(
+        !csv.exists(),
+        "the CSV was written by a command that failed: {err}"
+    );
+    assert!(!png.exists());
+    let left: Vec<_> = std::fs::read_dir(&d)
+        .unwrap()
+        .flatten()
+        .map(|e| e.file_name())
+        .collect();
+    assert!(left.is_empty(), "{left:?}");
+    // The corrected rerun is not refused, and writes both.
+    let out = map("900", "700");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(csv.is_file() && png.is_file());
+    assert_eq!(
+        std::fs::read_to_string(&csv).unwrap().lines().count(),
+        1 + 12
+    );
+}

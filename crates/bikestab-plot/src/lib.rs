@@ -486,16 +486,30 @@ pub fn render_file_with(
     height: u32,
     path: &Path,
 ) -> Result<(), PlotError> {
-    let format = ImageFormat::of_path(path)?;
+    ImageFormat::of_path(path)?;
     check_size(width, height)?;
     // Fail on a missing folder before drawing.
     let target = resolve_links(path).map_err(|source| io_error(path, source))?;
     folder_of(&target).map_err(|source| io_error(path, source))?;
-    let bytes = match format {
+    let bytes = render_bytes_with(fig, notes, width, height, path)?;
+    write_atomically(path, &bytes)
+}
+
+/// The bytes of the image file `path` names (SVG or PNG by its extension), drawn in
+/// memory and written nowhere: for a command that writes several files together.
+pub fn render_bytes_with(
+    fig: &Figure,
+    notes: &Annotations,
+    width: u32,
+    height: u32,
+    path: &Path,
+) -> Result<Vec<u8>, PlotError> {
+    let format = ImageFormat::of_path(path)?;
+    check_size(width, height)?;
+    Ok(match format {
         ImageFormat::Svg => render_svg_with(fig, notes, width, height)?.into_bytes(),
         ImageFormat::Png => render_png(fig, notes, width, height)?,
-    };
-    write_atomically(path, &bytes)
+    })
 }
 
 fn io_error(path: &Path, source: std::io::Error) -> PlotError {
