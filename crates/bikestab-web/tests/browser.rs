@@ -78,7 +78,11 @@ fn driver() -> Driver {
 }
 
 async fn browser(driver: &Driver, downloads: &Path) -> Client {
-    let profile = std::env::temp_dir().join(format!("bikestab-chromium-{}", std::process::id()));
+    // One profile per browser: the tests of this file may run at once.
+    static N: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let n = N.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let profile =
+        std::env::temp_dir().join(format!("bikestab-chromium-{}-{n}", std::process::id()));
     let caps = json!({
         "browserName": "chrome",
         "goog:chromeOptions": {
@@ -679,4 +683,110 @@ async fn workbench_in_headless_chromium() {
     c.close().await.unwrap();
     let _ = stop.send(());
     server.await.unwrap().unwrap();
+}
+
+/// Issue 25, item 1, in a real browser: a page served from another origin (another port of
+/// 127.0.0.1) tries to start map jobs on the workbench — a simple `text/plain` POST in
+/// `no-cors` mode (sent without a preflight), a JSON POST (preflighted), and a form post.
+/// None starts a job: both map slots are still free for the user afterwards.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+#[ignore = "needs chromium and chromium-driver: .ci/run installs them and runs this"]
+async fn a_page_from_another_origin_cannot_start_jobs() {
+    let listener = tokio::net::TcpListener::bind("127.0.0.1:0").await.unwrap();
+    let addr = listener.local_addr().unwrap();
+    let (stop, stopped) = tokio::sync::oneshot::channel::<()>();
+    // 1 ms per cell: a map started by the page would still run when the user's start.
+    let server = tokio::spawn(bikestab_web::serve_on(
+        listener,
+        bikestab_web::AppState::with_map_pause(vec![], Duration::from_millis(1)),
+        async {
+            let _ = stopped.await;
+        },
+    ));
+    let body =
+        r#"{"bicycle":"baseline","kind":"map","x-steps":100,"y-steps":100,"index":"onset-speed"}"#;
+    let target = format!("http://{addr}/api/jobs/map");
+    let page = format!(
+        r#"<!doctype html><html><body>
+<form id="f" method="post" enctype="text/plain" action="{target}" target="sink">
+<input name='{{"bicycle":"baseline","kind":"map","x-steps":100,"y-steps":100,"index":"onset-speed","pad":"' value='"}}'></form>
+<iframe name="sink"></iframe>
+<script>
+window.results = [];
+const body = {body:?};
+async function go() {{
+  for (const opts of [
+    {{ method: 'POST', mode: 'no-cors', headers: {{ 'Content-Type': 'text/plain' }}, body }},
+    {{ method: 'POST', mode: 'no-cors', body }},
+    {{ method: 'POST', headers: {{ 'Content-Type': 'application/json' }}, body }},
+  ]) {{
+    try {{ const r = await fetch({target:?}, opts); results.push(r.type + ' ' + r.status); }}
+    catch (e) {{ results.push('refused: ' + e.message); }}
+  }}
+  document.getElementById('f').submit();
+  setTimeout(() => {{ window.done = true; }}, 1500);
+}}
+go();
+</script></body></html>"#
+    );
+    // The other origin: a second server on another port, serving only that page.
+    let evil = tokio::net::TcpListener::bind("127.0.0.1:0").await.unwrap();
+    let evil_addr = evil.local_addr().unwrap();
+    let evil_app = axum::Router::new().route(
+        "/",
+        axum::routing::get(move || {
+            let page = page.clone();
+            async move { axum::response::Html(page) }
+        }),
+    );
+    let evil_server = tokio::spawn(async move { axum::serve(evil, evil_app).await });
+
+    let downloads =
+        std::env::temp_dir().join(format!("bikestab-downloads-x-{}", std::process::id()));
+    std::fs::create_dir_all(&downloads).unwrap();
+    let d = driver();
+    let c = browser(&d, &downloads).await;
+    c.goto(&format!("http://{evil_addr}/")).await.unwrap();
+    let results = wait_for(
+        &c,
+        "return window.done ? window.results : null",
+        |v| !v.is_null(),
+        "the page's requests",
+    )
+    .await;
+    shot(&c, "x-cross-origin.png").await;
+    // What the page saw: opaque answers to the simple requests, a failed fetch for JSON
+    // (its preflight is refused).
+    let r: Vec<String> = serde_json::from_value(results).unwrap();
+    assert!(r[2].starts_with("refused"), "{r:?}");
+    c.close().await.unwrap();
+
+    // The user's own two maps start: no slot is held by the other page's requests.
+    let (a, b) = tokio::task::spawn_blocking(move || {
+        let start = || {
+            use std::io::{Read, Write};
+            let mut s = std::net::TcpStream::connect(addr).unwrap();
+            write!(
+                s,
+                "POST /api/jobs/map HTTP/1.1\r\nHost: {addr}\r\nOrigin: http://{addr}\r\nContent-Type: application/json\r\nContent-Length: {}\r\nConnection: close\r\n\r\n{body}",
+                body.len()
+            )
+            .unwrap();
+            let mut text = String::new();
+            s.read_to_string(&mut text).unwrap();
+            text
+        };
+        (start(), start())
+    })
+    .await
+    .unwrap();
+    assert!(a.starts_with("HTTP/1.1 202"), "{a}");
+    assert!(
+        b.starts_with("HTTP/1.1 202"),
+        "the other page holds a map slot: {b}"
+    );
+    let _ = stop.send(());
+    server.await.unwrap().unwrap();
+    evil_server.abort();
+    let _ = std::fs::remove_dir_all(&downloads);
 }
