@@ -926,20 +926,36 @@ fn content_type(f: Format) -> &'static str {
 /// Answers `command` for `body` (blocking: call it off the async threads). Every answer,
 /// error or not, is a [`Reply`].
 pub fn handle(command: Command, body: &[u8]) -> Reply {
+    handle_with(command, body, &|| {})
+}
+
+/// [`handle`], with a checkpoint that long work (a map: after every cell) calls; a
+/// checkpoint that unwinds with [`crate::work::Stopped`] stops the analysis (its client
+/// has gone), and the answer, which nobody reads, is a 503.
+pub fn handle_with(command: Command, body: &[u8], checkpoint: &(dyn Fn() + Sync)) -> Reply {
     match Request::parse(command, body) {
         Err(e) => e.reply(),
         Ok(req) => {
             let scope = req.texts.clone();
-            match without_files(scope, || run(req)) {
-                Ok(r) => r,
-                Err(e) => e.reply(),
+            let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                without_files(scope, || run(req, checkpoint))
+            }));
+            match r {
+                Ok(Ok(r)) => r,
+                Ok(Err(e)) => e.reply(),
+                Err(payload) if payload.is::<crate::work::Stopped>() => Reply {
+                    status: 503,
+                    content_type: JSON,
+                    body: br#"{"error": "stopped: the client went away"}"#.to_vec(),
+                },
+                Err(payload) => std::panic::resume_unwind(payload),
             }
         }
     }
 }
 
 /// A request's analysis: the CLI's mapping of options to the analysis request.
-fn run(mut q: Request) -> R<Reply> {
+fn run(mut q: Request, checkpoint: &(dyn Fn() + Sync)) -> R<Reply> {
     use Command as C;
     let reply = match q.command {
         C::Presets => {
@@ -1100,7 +1116,8 @@ fn run(mut q: Request) -> R<Reply> {
         C::Plot => {
             let p = plot_request(&mut q)?;
             q.finish()?;
-            let r = an::plots::plot(&p.request, None)?;
+            let progress = |_: usize, _: usize| checkpoint();
+            let r = an::plots::plot(&p.request, Some(&progress))?;
             plot_reply(&p, r)?
         }
         C::Report => {

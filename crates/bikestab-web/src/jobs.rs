@@ -67,6 +67,11 @@ impl Jobs {
         }
     }
 
+    /// The pause after each map cell (zero but in tests).
+    pub fn cell_pause(&self) -> Duration {
+        self.cell_pause
+    }
+
     fn lock(&self) -> std::sync::MutexGuard<'_, HashMap<usize, Arc<Job>>> {
         self.jobs.lock().unwrap_or_else(|p| p.into_inner())
     }

@@ -15,6 +15,7 @@
 
 pub mod api;
 pub mod jobs;
+pub mod work;
 
 use axum::body::Bytes;
 use axum::extract::rejection::BytesRejection;
@@ -51,6 +52,8 @@ pub struct AppState {
     pub loopback_only: bool,
     /// Running and finished map jobs.
     pub jobs: jobs::Jobs,
+    /// The bounded queue of heavy requests.
+    pub work: work::Work,
 }
 
 impl AppState {
@@ -75,6 +78,7 @@ impl AppState {
             initial,
             loopback_only: true,
             jobs: jobs::Jobs::with_cell_pause(pause),
+            work: work::Work::default(),
         })
     }
 }
@@ -240,7 +244,7 @@ async fn initial(State(s): State<Arc<AppState>>) -> Response {
 /// An [`api::Reply`] as a response.
 pub fn reply(r: api::Reply) -> Response {
     let status = StatusCode::from_u16(r.status).unwrap_or(StatusCode::INTERNAL_SERVER_ERROR);
-    (
+    let mut resp = (
         status,
         [(
             header::CONTENT_TYPE,
@@ -248,7 +252,12 @@ pub fn reply(r: api::Reply) -> Response {
         )],
         r.body,
     )
-        .into_response()
+        .into_response();
+    if status == StatusCode::TOO_MANY_REQUESTS {
+        resp.headers_mut()
+            .insert(header::RETRY_AFTER, HeaderValue::from(work::RETRY_AFTER_S));
+    }
+    resp
 }
 
 /// The body, or the 413/400 answer for one that is too large or unreadable.
@@ -266,7 +275,11 @@ pub fn body_or_error(body: Result<Bytes, BytesRejection>) -> Result<Bytes, Respo
     })
 }
 
-async fn api_route(Path(command): Path<String>, body: Result<Bytes, BytesRejection>) -> Response {
+async fn api_route(
+    State(s): State<Arc<AppState>>,
+    Path(command): Path<String>,
+    body: Result<Bytes, BytesRejection>,
+) -> Response {
     let Some(cmd) = api::Command::from_name(&command) else {
         return reply(
             api::ApiError::NotFound(format!(
@@ -281,21 +294,29 @@ async fn api_route(Path(command): Path<String>, body: Result<Bytes, BytesRejecti
         Ok(b) => b,
         Err(r) => return r,
     };
-    match tokio::task::spawn_blocking(move || api::handle(cmd, &body)).await {
-        Ok(r) => reply(r),
-        Err(e) => reply(api::ApiError::Internal(format!("the analysis failed: {e}")).reply()),
-    }
+    let pause = s.jobs.cell_pause();
+    let r = s
+        .work
+        .run(work::cost(cmd), move |cancel| {
+            api::handle_with(cmd, &body, &|| cancel.checkpoint(pause))
+        })
+        .await;
+    reply(r)
 }
 
-async fn table_route(body: Result<Bytes, BytesRejection>) -> Response {
+async fn table_route(
+    State(s): State<Arc<AppState>>,
+    body: Result<Bytes, BytesRejection>,
+) -> Response {
     let body = match body_or_error(body) {
         Ok(b) => b,
         Err(r) => return r,
     };
-    match tokio::task::spawn_blocking(move || api::workbench_table(&body)).await {
-        Ok(r) => reply(r),
-        Err(e) => reply(api::ApiError::Internal(format!("the analysis failed: {e}")).reply()),
-    }
+    reply(
+        s.work
+            .run(work::Cost::Light, move |_| api::workbench_table(&body))
+            .await,
+    )
 }
 
 /// Options of [`run`].
@@ -322,14 +343,19 @@ pub async fn serve_on(
     r
 }
 
-/// Runs the server until Ctrl-C: binds `opts.addr`, calls `ready` with the page's URL,
-/// serves, and on Ctrl-C stops taking requests, cancels running maps and returns.
-pub fn run(opts: ServeOptions, ready: impl FnOnce(&str)) -> Result<(), ServeError> {
-    let rt = tokio::runtime::Builder::new_multi_thread()
+/// The server's runtime: two async workers and at most 8 blocking threads (analyses).
+pub fn runtime() -> std::io::Result<tokio::runtime::Runtime> {
+    tokio::runtime::Builder::new_multi_thread()
         .worker_threads(2)
         .max_blocking_threads(8)
         .enable_all()
-        .build()?;
+        .build()
+}
+
+/// Runs the server until Ctrl-C: binds `opts.addr`, calls `ready` with the page's URL,
+/// serves, and on Ctrl-C stops taking requests, cancels running maps and returns.
+pub fn run(opts: ServeOptions, ready: impl FnOnce(&str)) -> Result<(), ServeError> {
+    let rt = runtime()?;
     let r = rt.block_on(async {
         let listener = tokio::net::TcpListener::bind(opts.addr)
             .await
