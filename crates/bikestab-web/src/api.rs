@@ -84,6 +84,9 @@ pub enum ApiError {
     /// 405: the route exists with another method (the API is POST).
     #[error("{0}")]
     MethodNotAllowed(String),
+    /// 408: the request's body did not arrive in time.
+    #[error("{0}")]
+    Timeout(String),
     /// 413: the body is over [`MAX_BODY_BYTES`].
     #[error("{0}")]
     TooLarge(String),
@@ -109,6 +112,7 @@ impl ApiError {
             ApiError::Forbidden(_) => 403,
             ApiError::NotFound(_) => 404,
             ApiError::MethodNotAllowed(_) => 405,
+            ApiError::Timeout(_) => 408,
             ApiError::TooLarge(_) => 413,
             ApiError::UnsupportedMediaType(_) => 415,
             ApiError::Invalid(_) => 422,

@@ -14,6 +14,7 @@
 #![warn(missing_docs)]
 
 pub mod api;
+pub mod conn;
 pub mod jobs;
 pub mod work;
 
@@ -129,6 +130,7 @@ pub fn router(state: Arc<AppState>) -> Router {
             )
         })
         .layer(DefaultBodyLimit::max(api::MAX_BODY_BYTES))
+        .layer(axum::middleware::from_fn(conn::body_in_time))
         .layer(axum::middleware::from_fn(same_origin_json))
         .layer(axum::middleware::from_fn_with_state(
             state.clone(),
@@ -328,17 +330,15 @@ pub struct ServeOptions {
     pub initial: Vec<Initial>,
 }
 
-/// Serves on an already bound listener until `shutdown` completes; running jobs are
-/// cancelled then.
+/// Serves on an already bound listener until `shutdown` completes, with the connection
+/// bounds of [`conn`]; running jobs are cancelled then.
 pub async fn serve_on(
     listener: tokio::net::TcpListener,
     state: Arc<AppState>,
     shutdown: impl std::future::Future<Output = ()> + Send + 'static,
 ) -> std::io::Result<()> {
     let app = router(state.clone());
-    let r = axum::serve(listener, app)
-        .with_graceful_shutdown(shutdown)
-        .await;
+    let r = conn::serve(listener, app, shutdown).await;
     state.jobs.cancel_all();
     r
 }
