@@ -123,8 +123,33 @@ pub const MAX_RESIDUAL: f64 = 1e-6;
 
 type C = Complex64;
 
+/// The largest |Re| or |Im| of the entries: dividing by it keeps every square finite.
+fn scale_of(x: &[C]) -> f64 {
+    x.iter()
+        .map(|z| z.re.abs().max(z.im.abs()))
+        .fold(0.0, f64::max)
+}
+
+/// The 2-norm, computed on the entries divided by their scale: entries near 1e300 (an
+/// inertia of 1e300 kg*m^2 with the plausibility checks off) would square to infinity.
 fn norm(x: &[C]) -> f64 {
-    x.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt()
+    let m = scale_of(x);
+    if m == 0.0 || !m.is_finite() {
+        return m;
+    }
+    m * x.iter().map(|z| (z / m).norm_sqr()).sum::<f64>().sqrt()
+}
+
+/// `x` divided by its scale (largest |Re| or |Im| 1): the same direction, no overflow in
+/// products with the matrix.
+fn unit_scaled<const N: usize>(mut x: [C; N]) -> [C; N] {
+    let m = scale_of(&x);
+    if m > 0.0 && m.is_finite() {
+        for z in &mut x {
+            *z /= m;
+        }
+    }
+    x
 }
 
 fn null_vector_4(m: &bikestab_model::poly::PolyMatrix4, s: C) -> ([C; 4], f64) {
@@ -139,29 +164,29 @@ fn null_vector_4(m: &bikestab_model::poly::PolyMatrix4, s: C) -> ([C; 4], f64) {
             best = (x, n);
         }
     }
-    let x = best.0;
+    let x = unit_scaled(best.0);
     let mut r = [C::new(0.0, 0.0); 4];
-    let mut mnorm = 0.0f64;
+    let mut entries = Vec::with_capacity(16);
     for (ri, row) in r.iter_mut().zip(&m.m) {
         for (e, xj) in row.iter().zip(&x) {
             let e = e.eval_complex(s);
-            mnorm += e.norm_sqr();
+            entries.push(e);
             *ri += e * xj;
         }
     }
-    let res = norm(&r) / (mnorm.sqrt() * norm(&x)).max(f64::MIN_POSITIVE);
+    let res = norm(&r) / (norm(&entries) * norm(&x)).max(f64::MIN_POSITIVE);
     (x, res)
 }
 
 fn null_vector_2(a: [[C; 2]; 2]) -> ([C; 2], f64) {
     let c1 = [-a[0][1], a[0][0]];
     let c2 = [a[1][1], -a[1][0]];
-    let x = if norm(&c1) >= norm(&c2) { c1 } else { c2 };
+    let x = unit_scaled(if norm(&c1) >= norm(&c2) { c1 } else { c2 });
     let r = [
         a[0][0] * x[0] + a[0][1] * x[1],
         a[1][0] * x[0] + a[1][1] * x[1],
     ];
-    let an = a.iter().flatten().map(|z| z.norm_sqr()).sum::<f64>().sqrt();
+    let an = norm(&[a[0][0], a[0][1], a[1][0], a[1][1]]);
     (x, norm(&r) / (an * norm(&x)).max(f64::MIN_POSITIVE))
 }
 
@@ -185,17 +210,39 @@ fn shape(root: &ModalRoot, id: ModelId, states: &[(State, C)], residual: f64) ->
                 .unwrap_or(C::new(1.0, 0.0)),
         )
     };
-    if base.norm() <= 0.0 || base.norm().is_nan() || !residual.is_finite() {
+    let overflow = || {
+        Error::Unsupported(format!(
+            "the {} mode's eigenvector at λ = {} could not be computed: the bicycle's values overflow floating point in its equations of motion (with the plausibility checks off)",
+            root.mode.key_for(id),
+            root.value
+        ))
+    };
+    if states
+        .iter()
+        .any(|(_, z)| !(z.re.is_finite() && z.im.is_finite()))
+        || !residual.is_finite()
+    {
+        return Err(overflow());
+    }
+    if base.norm() <= 0.0 {
         return Err(Error::Unsupported(format!(
             "the {} mode's eigenvector at λ = {} could not be computed (a zero null vector)",
             root.mode.key_for(id),
             root.value
         )));
     }
-    let components = states
+    // Divide by the base through its scale, so that its squared modulus (in the complex
+    // division) neither overflows nor underflows.
+    let bs = base.re.abs().max(base.im.abs());
+    let base_n = base / bs;
+    let components: Vec<Component> = states
         .iter()
         .map(|(s, z)| {
-            let q = z / base;
+            let q = if *s == to {
+                C::new(1.0, 0.0)
+            } else {
+                (z / bs) / base_n
+            };
             Component {
                 state: *s,
                 amplitude: q.norm(),
@@ -209,6 +256,12 @@ fn shape(root: &ModalRoot, id: ModelId, states: &[(State, C)], residual: f64) ->
             }
         })
         .collect();
+    if components
+        .iter()
+        .any(|c| !(c.amplitude.is_finite() && c.phase_deg.is_finite()))
+    {
+        return Err(overflow());
+    }
     Ok(ModeShape {
         mode: root.mode.key_for(id).to_string(),
         eigenvalue: ComplexValue {

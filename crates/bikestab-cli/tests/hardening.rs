@@ -1345,3 +1345,50 @@ fn a_failed_plot_writes_none_of_its_outputs() {
         1 + 12
     );
 }
+
+// ---------------------------------------------------------------- extreme values: right or an error
+
+#[test]
+fn mode_shapes_of_an_extreme_bicycle_are_finite_or_refused() {
+    // Issue 25, item 9: a rider inertia of 1e300 kg*m^2 (plausibility off) printed NaN
+    // phases, and JSON said "normalised_to": "steer" with the steer amplitude null. The
+    // eigenvector's entries are near 1e302: their squares overflowed in the norms and the
+    // complex division. Every shape printed must be numbers (the normalising state
+    // exactly 1 at phase 0) with a residual below the acceptance bound, or the command
+    // must fail saying why.
+    for file in ["irider-1e300-off.m", "ibxx-1e300-off.toml"] {
+        let bike = corpus(file);
+        let out = bikestab(&["modes", &bike, "--speed", "5 m/s", "--format", "json"]);
+        if !out.status.success() {
+            let e = String::from_utf8_lossy(&out.stderr);
+            assert!(
+                e.contains("eigenvector") && !e.contains("NaN"),
+                "{file}: {e}"
+            );
+            continue;
+        }
+        let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+        for m in v["modes"].as_array().unwrap() {
+            let to = m["normalised_to"].as_str().unwrap();
+            assert!(
+                m["residual"].as_f64().is_some_and(|r| r < 1e-6),
+                "{file}: {m}"
+            );
+            for c in m["components"].as_array().unwrap() {
+                let (a, p) = (c["amplitude"].as_f64(), c["phase_deg"].as_f64());
+                assert!(
+                    a.is_some_and(f64::is_finite) && p.is_some_and(f64::is_finite),
+                    "{file}: {m}"
+                );
+                if c["state"] == to {
+                    assert_eq!((a, p), (Some(1.0), Some(0.0)), "{file}: {m}");
+                }
+            }
+        }
+        let table = ok(&["modes", &bike, "--speed", "5 m/s"]);
+        assert!(
+            !table.contains("NaN") && !table.contains(" — rad"),
+            "{file}:\n{table}"
+        );
+    }
+}
