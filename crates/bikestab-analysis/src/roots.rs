@@ -323,8 +323,10 @@ pub struct Sweep {
     from: (f64, f64),
     to: (f64, f64),
     points: u64,
-    /// The exact stable windows over the sweep's range: the stable flag of every point.
-    windows: Vec<bikestab_model::boundaries::StableWindow>,
+    /// The exact stable windows over the sweep's range: the stable flag of every point
+    /// (`None` where they cannot be certified: then each speed's roots decide, and a note
+    /// says so).
+    windows: Option<Vec<bikestab_model::boundaries::StableWindow>>,
     /// The header.
     pub header: SweepHeader,
 }
@@ -359,20 +361,34 @@ pub fn prepare_sweep(req: &SweepRequest) -> Result<Sweep> {
     }
     built.model.check_speed(from.si)?;
     let id = built.model.id();
+    let mut notes = built.notes.clone();
+    // The stable flags come from the exact boundaries, the same as `indices`, maps and the
+    // report (a point exactly on a boundary is not stable). Listing roots needs no
+    // certified boundary: where one cannot be certified (near standstill a criterion's
+    // roots may be closer than rounding separates), each speed's roots decide.
+    let lo = from.si.max(1e-6);
+    let windows = if to.si > lo {
+        match bikestab_model::boundaries::stable_windows(&built.model, lo, to.si) {
+            Ok(w) => Some(w),
+            Err(bikestab_model::model::AnalysisError::Boundary(e)) => {
+                notes.push(format!(
+                    "stable flags from each speed's roots (stable when every Re λ < 0): the exact stability boundaries between {} and {} could not be certified ({e})",
+                    unit.fmt(lo),
+                    unit.fmt(to.si)
+                ));
+                None
+            }
+            Err(e) => return Err(e.into()),
+        }
+    } else {
+        Some(Vec::new())
+    };
     let header = SweepHeader {
         bicycle: subject.name().to_string(),
         model: id.name().to_string(),
         speed_unit: unit,
         point_count: req.points,
-        notes: built.notes.clone(),
-    };
-    // The stable flags come from the exact boundaries, the same as `indices`, maps and the
-    // report (a point exactly on a boundary is not stable).
-    let lo = from.si.max(1e-6);
-    let windows = if to.si > lo {
-        bikestab_model::boundaries::stable_windows(&built.model, lo, to.si)?
-    } else {
-        Vec::new()
+        notes,
     };
     Ok(Sweep {
         windows,
@@ -425,8 +441,11 @@ impl Sweep {
         if self.points <= 1 || self.to.0 <= self.from.0 {
             return r.is_stable();
         }
+        let Some(windows) = &self.windows else {
+            return r.is_stable();
+        };
         let v = r.speed;
-        self.windows.iter().any(|w| {
+        windows.iter().any(|w| {
             let lo = w.lo.speed();
             let above = match w.lo {
                 bikestab_model::indices::Limit::Crossing(_) => v > lo,
@@ -651,7 +670,7 @@ fn sweep_table(sweep: &Sweep, rows: &[(f64, ModalRoots)]) -> String {
             id,
             &format!("{} to {}", unit.fmt(from), unit.fmt(to))
         ),
-        crate::fmt::notes_text(&sweep.built.notes)
+        crate::fmt::notes_text(&sweep.header.notes)
     )
 }
 

@@ -1392,3 +1392,60 @@ fn mode_shapes_of_an_extreme_bicycle_are_finite_or_refused() {
         );
     }
 }
+
+#[test]
+fn a_sweep_lists_roots_where_the_boundaries_cannot_be_certified() {
+    // Issue 25, item 10: a sweep from 1e-6 m/s with the full model failed ("Hurwitz
+    // determinant … cannot be separated with certainty") where `roots` at the same
+    // speed succeeds: the stable flags come from the exact windows, which cannot be
+    // certified that close to standstill, but listing roots needs no certification. The
+    // sweep lists them, flags stability by each speed's roots, and says so.
+    let args = [
+        "sweep",
+        "baseline",
+        "--model",
+        "calspan-full",
+        "--from",
+        "0.000001 m/s",
+        "--to",
+        "1 m/s",
+        "--points",
+        "3",
+        "--format",
+        "json",
+    ];
+    let v: Value = serde_json::from_str(&ok(&args)).unwrap();
+    let notes = v["notes"].to_string();
+    assert!(
+        notes.contains("each speed's roots") && notes.contains("certified"),
+        "{notes}"
+    );
+    let points = v["points"].as_array().unwrap();
+    assert_eq!(points.len(), 3);
+    let first = &points[0];
+    let roots = ok(&[
+        "roots",
+        "baseline",
+        "--model",
+        "calspan-full",
+        "--speed",
+        "0.000001 m/s",
+        "--format",
+        "json",
+    ]);
+    let roots: Value = serde_json::from_str(&roots).unwrap();
+    assert_eq!(
+        first["roots"].as_array().unwrap().len(),
+        roots["roots"].as_array().unwrap().len(),
+        "{first}\n{roots}"
+    );
+    // The flag agrees with the roots: stable exactly when every real part is negative.
+    for p in points {
+        let all_negative = p["roots"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .all(|r| r["re"].as_f64().unwrap() < 0.0);
+        assert_eq!(p["stable"].as_bool(), Some(all_negative), "{p}");
+    }
+}
