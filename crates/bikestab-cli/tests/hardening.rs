@@ -1449,3 +1449,29 @@ fn a_sweep_lists_roots_where_the_boundaries_cannot_be_certified() {
         assert_eq!(p["stable"].as_bool(), Some(all_negative), "{p}");
     }
 }
+
+#[test]
+fn a_preset_typo_and_a_pound_of_mass_get_a_hint() {
+    // Issue 25, item 11: `basline` got the list of presets but no suggestion, and
+    // "75 lbs" for a mass was called a force with no word of `lbm`.
+    let e = fails(&["indices", "basline"]);
+    assert!(e.contains("did you mean `baseline`?"), "{e}");
+    let e = fails(&["indices", "benchmark-geometyr"]);
+    assert!(e.contains("did you mean `benchmark-geometry`?"), "{e}");
+    // Nothing near: no suggestion.
+    let e = fails(&["indices", "zzzz"]);
+    assert!(!e.contains("did you mean"), "{e}");
+    let dir = scratch("lbs");
+    let bench = std::fs::read_to_string(
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../bikestab-input/presets/benchmark.toml"),
+    )
+    .unwrap();
+    let f = dir.join("bike.toml");
+    std::fs::write(&f, bench.replace("mR = \"2 kg\"", "mR = \"75 lbs\"")).unwrap();
+    let e = fails(&["indices", f.to_str().unwrap()]);
+    assert!(e.contains("\"75 lbs\" is a force"), "{e}");
+    assert!(
+        e.contains("`lbs` is pound-force here; for a mass write `lbm` or `kg`"),
+        "{e}"
+    );
+}

@@ -268,6 +268,23 @@ fn edit_distance(a: &str, b: &str, limit: usize) -> Option<usize> {
     Some(d[a.len()][b.len()])
 }
 
+/// The candidate nearest to `word` by edit distance (at most 1 edit for words under 8
+/// characters, 2 from 8 on), if exactly one is nearest: a typo's suggestion.
+pub fn nearest<'a>(word: &str, candidates: &[&'a str]) -> Option<&'a str> {
+    let limit = if word.chars().count() >= 8 { 2 } else { 1 };
+    let mut found: Vec<(usize, &str)> = candidates
+        .iter()
+        .filter_map(|c| edit_distance(word, c, limit).map(|d| (d, *c)))
+        .filter(|(d, _)| *d <= limit && *d > 0)
+        .collect();
+    found.sort();
+    match found.as_slice() {
+        [(_, c)] => Some(c),
+        [(d0, c), (d1, _), ..] if d0 < d1 => Some(c),
+        _ => None,
+    }
+}
+
 /// The hint for an unknown `key` in a file of parameterisation `here` whose keys are `known`
 /// (" (…)" text, or empty).
 pub fn suggest(key: &str, here: Parameterisation, known: &[&str]) -> String {

@@ -111,10 +111,14 @@ pub fn load_bicycle(spec: &str) -> Result<LoadedBicycle, InputError> {
         return load(p);
     }
     let looks_like_path = spec.contains('/') || spec.contains('.');
+    let all = format!("{}, benchmark, benchmark-geometry", names());
+    let all: Vec<&str> = all.split(", ").collect();
     Err(InputError::NotFound {
         name: spec.to_string(),
         why: if looks_like_path {
             " (the file does not exist)".into()
+        } else if let Some(n) = crate::hints::nearest(spec, &all) {
+            format!(" (did you mean `{n}`?)")
         } else {
             String::new()
         },

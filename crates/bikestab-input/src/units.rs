@@ -387,7 +387,7 @@ pub enum QuantityError {
         text: String,
         /// The dimension found, in SI base units.
         got: String,
-        /// What was expected.
+        /// What was expected (with a hint for a likely mix-up: a pound for a mass).
         expected: &'static str,
     },
     /// The number is not finite.
@@ -576,6 +576,13 @@ pub fn parse_quantity(text: &str, kind: Kind) -> Result<f64, QuantityError> {
     }
     let (factor, dim) = parse_unit(unit, t)?;
     if !kind.dims().contains(&dim) {
+        // A pound is a force here (the Calspan report's lb): say how to write a mass.
+        let expected = match (kind, unit.trim()) {
+            (Kind::Mass, "lb") => "a mass, e.g. \"91 kg\" or \"6.24 slug\" (`lb` is pound-force here; for a mass write `lbm` or `kg`)",
+            (Kind::Mass, "lbs") => "a mass, e.g. \"91 kg\" or \"6.24 slug\" (`lbs` is pound-force here; for a mass write `lbm` or `kg`)",
+            (Kind::Mass, "lbf") => "a mass, e.g. \"91 kg\" or \"6.24 slug\" (`lbf` is pound-force; for a mass write `lbm` or `kg`)",
+            _ => expected,
+        };
         return Err(QuantityError::WrongDimension {
             text: t.to_string(),
             got: dim.describe(),
