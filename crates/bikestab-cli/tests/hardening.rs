@@ -1475,3 +1475,16 @@ fn a_preset_typo_and_a_pound_of_mass_get_a_hint() {
         "{e}"
     );
 }
+
+#[test]
+fn a_port_in_use_names_the_port_flag() {
+    // Issue 25, item 11: a port in use gave the system's message and no `--port` hint.
+    // The port is held by a listener of this test on 127.0.0.1, so serve fails at once.
+    let held = std::net::TcpListener::bind("127.0.0.1:0").unwrap();
+    let port = held.local_addr().unwrap().port().to_string();
+    let e = fails(&["serve", "--port", &port]);
+    assert!(
+        e.contains(&format!("port {port} is in use")) && e.contains("--port"),
+        "{e}"
+    );
+}

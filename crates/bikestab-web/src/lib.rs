@@ -88,7 +88,7 @@ impl AppState {
 #[derive(Debug, thiserror::Error)]
 pub enum ServeError {
     /// The address could not be bound.
-    #[error("cannot listen on {addr}: {source}")]
+    #[error("cannot listen on {addr}: {source}{}", hint_of(.addr, .source))]
     Bind {
         /// The address.
         addr: SocketAddr,
@@ -98,6 +98,18 @@ pub enum ServeError {
     /// The runtime or the server failed.
     #[error("the server failed: {0}")]
     Io(#[from] std::io::Error),
+}
+
+/// What to do about a bind error: another port when this one is taken.
+fn hint_of(addr: &SocketAddr, e: &std::io::Error) -> String {
+    match e.kind() {
+        std::io::ErrorKind::AddrInUse => format!(
+            " (port {} is in use by another program: choose another with --port, e.g. --port {})",
+            addr.port(),
+            addr.port().checked_add(1).unwrap_or(8701)
+        ),
+        _ => String::new(),
+    }
 }
 
 /// The whole application: the page, its assets and the API.
