@@ -1170,3 +1170,321 @@ fn option_values_give_a_result_or_a_short_typed_error() {
     assert!(n > 0);
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
+
+// ---------------------------------------------------------------- issue 25
+
+/// Issue 25, item 3: a Bode plot overlays at most 32 speeds (`MAX_BODE_SPEEDS`); more are refused
+/// before any is computed (15,000 speeds wrote a 141 MB SVG), naming the flag, the count and
+/// the cap, and nothing is written.
+#[test]
+fn a_bode_plot_with_too_many_speeds_is_refused() {
+    let d = scratch("bode-cap");
+    let o = d.join("bode.svg");
+    let cap = 32;
+    let list = |n: usize| {
+        (1..=n)
+            .map(|k| format!("{} mph", 5.0 + k as f64 * 0.01))
+            .collect::<Vec<_>>()
+            .join(",")
+    };
+    let many = list(5_000);
+    let t = Instant::now();
+    let e = fails(&[
+        "plot",
+        "bode",
+        "baseline",
+        "--speed",
+        &many,
+        "-o",
+        o.to_str().unwrap(),
+    ]);
+    assert!(
+        e.contains("--speed") && e.contains("5000 speeds") && e.contains(&format!("at most {cap}")),
+        "{e}"
+    );
+    assert!(t.elapsed() < Duration::from_secs(20), "{:?}", t.elapsed());
+    assert!(!o.exists());
+    let over = list(cap + 1);
+    let e = fails(&[
+        "plot",
+        "bode",
+        "baseline",
+        "--speed",
+        &over,
+        "-o",
+        o.to_str().unwrap(),
+    ]);
+    assert!(e.contains(&format!("{} speeds", cap + 1)), "{e}");
+    assert!(!o.exists());
+    // At the cap the plot is drawn.
+    let at = list(cap);
+    ok(&[
+        "plot",
+        "bode",
+        "baseline",
+        "--speed",
+        &at,
+        "-o",
+        o.to_str().unwrap(),
+    ]);
+    assert!(o.is_file());
+}
+
+/// Issue 25, item 6: an output that exists and is not a regular file (a device node, a
+/// FIFO, a socket; also through a symlink) is refused, `--force` or not, and left as it
+/// was: `convert … -o nulldev --force` turned a character device into a regular file.
+#[cfg(unix)]
+#[test]
+fn force_never_replaces_a_device_or_a_fifo() {
+    use std::os::unix::fs::FileTypeExt;
+    let d = scratch("special-outputs");
+    let mut special = Vec::new();
+    // A character device (the numbers of /dev/null): needs root, as in the issue.
+    let dev = d.join("nulldev");
+    if Command::new("mknod")
+        .arg(&dev)
+        .args(["c", "1", "3"])
+        .stderr(Stdio::null())
+        .status()
+        .is_ok_and(|s| s.success())
+    {
+        special.push((dev, "a device"));
+    }
+    let fifo = d.join("fifo.svg");
+    assert!(Command::new("mkfifo")
+        .arg(&fifo)
+        .status()
+        .unwrap()
+        .success());
+    special.push((fifo.clone(), "a named pipe"));
+    let link = d.join("link.svg");
+    std::os::unix::fs::symlink(&fifo, &link).unwrap();
+    special.push((link, "a named pipe"));
+    let kind = |p: &Path| {
+        let t = std::fs::metadata(p).unwrap().file_type();
+        (t.is_char_device(), t.is_fifo(), t.is_file())
+    };
+    for (path, what) in &special {
+        let before = kind(path);
+        let o = path.to_str().unwrap();
+        for force in [true, false] {
+            let mut convert = vec!["convert", "benchmark", "--to", "calspan", "-o", o];
+            let mut plot = vec!["plot", "root-locus", "baseline", "--points", "20", "-o", o];
+            if force {
+                convert.push("--force");
+                plot.push("--force");
+            }
+            let svg = o.ends_with(".svg");
+            for args in [Some(convert), svg.then_some(plot)].into_iter().flatten() {
+                let e = fails(&args);
+                assert!(
+                    e.contains(what) && e.contains("not a regular file"),
+                    "{args:?}: {e}"
+                );
+                assert_eq!(kind(path), before, "{args:?} replaced {}", path.display());
+            }
+        }
+    }
+    assert!(std::fs::read_dir(&d)
+        .unwrap()
+        .flatten()
+        .all(|e| !e.file_name().to_string_lossy().ends_with(".tmp")));
+}
+
+/// Issue 25, item 7: the outputs of one command are written together at the end, or none:
+/// a map whose picture cannot be drawn at 200 × 200 px wrote its `--csv` first, and the
+/// corrected rerun was then refused (`m.csv: exists`).
+#[test]
+fn a_failed_plot_writes_none_of_its_outputs() {
+    let d = scratch("all-or-none");
+    let csv = d.join("m.csv");
+    let png = d.join("m.png");
+    let map = |w: &str, h: &str| {
+        bikestab(&[
+            "plot",
+            "map",
+            "baseline",
+            "--x-steps",
+            "4",
+            "--y-steps",
+            "3",
+            "--csv",
+            csv.to_str().unwrap(),
+            "-o",
+            png.to_str().unwrap(),
+            "--width",
+            w,
+            "--height",
+            h,
+        ])
+    };
+    let out = map("200", "200");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(ERROR_EXIT), "{err}");
+    assert!(
+        !csv.exists(),
+        "the CSV was written by a command that failed: {err}"
+    );
+    assert!(!png.exists());
+    let left: Vec<_> = std::fs::read_dir(&d)
+        .unwrap()
+        .flatten()
+        .map(|e| e.file_name())
+        .collect();
+    assert!(left.is_empty(), "{left:?}");
+    // The corrected rerun is not refused, and writes both.
+    let out = map("900", "700");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(csv.is_file() && png.is_file());
+    assert_eq!(
+        std::fs::read_to_string(&csv).unwrap().lines().count(),
+        1 + 12
+    );
+}
+
+// ---------------------------------------------------------------- extreme values: right or an error
+
+#[test]
+fn mode_shapes_of_an_extreme_bicycle_are_finite_or_refused() {
+    // Issue 25, item 9: a rider inertia of 1e300 kg*m^2 (plausibility off) printed NaN
+    // phases, and JSON said "normalised_to": "steer" with the steer amplitude null. The
+    // eigenvector's entries are near 1e302: their squares overflowed in the norms and the
+    // complex division. Every shape printed must be numbers (the normalising state
+    // exactly 1 at phase 0) with a residual below the acceptance bound, or the command
+    // must fail saying why.
+    for file in ["irider-1e300-off.m", "ibxx-1e300-off.toml"] {
+        let bike = corpus(file);
+        let out = bikestab(&["modes", &bike, "--speed", "5 m/s", "--format", "json"]);
+        if !out.status.success() {
+            let e = String::from_utf8_lossy(&out.stderr);
+            assert!(
+                e.contains("eigenvector") && !e.contains("NaN"),
+                "{file}: {e}"
+            );
+            continue;
+        }
+        let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+        for m in v["modes"].as_array().unwrap() {
+            let to = m["normalised_to"].as_str().unwrap();
+            assert!(
+                m["residual"].as_f64().is_some_and(|r| r < 1e-6),
+                "{file}: {m}"
+            );
+            for c in m["components"].as_array().unwrap() {
+                let (a, p) = (c["amplitude"].as_f64(), c["phase_deg"].as_f64());
+                assert!(
+                    a.is_some_and(f64::is_finite) && p.is_some_and(f64::is_finite),
+                    "{file}: {m}"
+                );
+                if c["state"] == to {
+                    assert_eq!((a, p), (Some(1.0), Some(0.0)), "{file}: {m}");
+                }
+            }
+        }
+        let table = ok(&["modes", &bike, "--speed", "5 m/s"]);
+        assert!(
+            !table.contains("NaN") && !table.contains(" — rad"),
+            "{file}:\n{table}"
+        );
+    }
+}
+
+#[test]
+fn a_sweep_lists_roots_where_the_boundaries_cannot_be_certified() {
+    // Issue 25, item 10: a sweep from 1e-6 m/s with the full model failed ("Hurwitz
+    // determinant … cannot be separated with certainty") where `roots` at the same
+    // speed succeeds: the stable flags come from the exact windows, which cannot be
+    // certified that close to standstill, but listing roots needs no certification. The
+    // sweep lists them, flags stability by each speed's roots, and says so.
+    let args = [
+        "sweep",
+        "baseline",
+        "--model",
+        "calspan-full",
+        "--from",
+        "0.000001 m/s",
+        "--to",
+        "1 m/s",
+        "--points",
+        "3",
+        "--format",
+        "json",
+    ];
+    let v: Value = serde_json::from_str(&ok(&args)).unwrap();
+    let notes = v["notes"].to_string();
+    assert!(
+        notes.contains("each speed's roots") && notes.contains("certified"),
+        "{notes}"
+    );
+    let points = v["points"].as_array().unwrap();
+    assert_eq!(points.len(), 3);
+    let first = &points[0];
+    let roots = ok(&[
+        "roots",
+        "baseline",
+        "--model",
+        "calspan-full",
+        "--speed",
+        "0.000001 m/s",
+        "--format",
+        "json",
+    ]);
+    let roots: Value = serde_json::from_str(&roots).unwrap();
+    assert_eq!(
+        first["roots"].as_array().unwrap().len(),
+        roots["roots"].as_array().unwrap().len(),
+        "{first}\n{roots}"
+    );
+    // The flag agrees with the roots: stable exactly when every real part is negative.
+    for p in points {
+        let all_negative = p["roots"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .all(|r| r["re"].as_f64().unwrap() < 0.0);
+        assert_eq!(p["stable"].as_bool(), Some(all_negative), "{p}");
+    }
+}
+
+#[test]
+fn a_preset_typo_and_a_pound_of_mass_get_a_hint() {
+    // Issue 25, item 11: `basline` got the list of presets but no suggestion, and
+    // "75 lbs" for a mass was called a force with no word of `lbm`.
+    let e = fails(&["indices", "basline"]);
+    assert!(e.contains("did you mean `baseline`?"), "{e}");
+    let e = fails(&["indices", "benchmark-geometyr"]);
+    assert!(e.contains("did you mean `benchmark-geometry`?"), "{e}");
+    // Nothing near: no suggestion.
+    let e = fails(&["indices", "zzzz"]);
+    assert!(!e.contains("did you mean"), "{e}");
+    let dir = scratch("lbs");
+    let bench = std::fs::read_to_string(
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../bikestab-input/presets/benchmark.toml"),
+    )
+    .unwrap();
+    let f = dir.join("bike.toml");
+    std::fs::write(&f, bench.replace("mR = \"2 kg\"", "mR = \"75 lbs\"")).unwrap();
+    let e = fails(&["indices", f.to_str().unwrap()]);
+    assert!(e.contains("\"75 lbs\" is a force"), "{e}");
+    assert!(
+        e.contains("`lbs` is pound-force here; for a mass write `lbm` or `kg`"),
+        "{e}"
+    );
+}
+
+#[test]
+fn a_port_in_use_names_the_port_flag() {
+    // Issue 25, item 11: a port in use gave the system's message and no `--port` hint.
+    // The port is held by a listener of this test on 127.0.0.1, so serve fails at once.
+    let held = std::net::TcpListener::bind("127.0.0.1:0").unwrap();
+    let port = held.local_addr().unwrap().port().to_string();
+    let e = fails(&["serve", "--port", &port]);
+    assert!(
+        e.contains(&format!("port {port} is in use")) && e.contains("--port"),
+        "{e}"
+    );
+}

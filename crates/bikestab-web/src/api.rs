@@ -79,7 +79,7 @@ pub enum ApiError {
     #[error("{0}")]
     BadRequest(String),
     /// 403: a request from a page that is not this machine's (its `Host` is not a
-    /// loopback name).
+    /// loopback name) or from another site (its `Origin` is not this server's).
     #[error("{0}")]
     Forbidden(String),
     /// 404: no such command or job.
@@ -88,9 +88,15 @@ pub enum ApiError {
     /// 405: the route exists with another method (the API is POST).
     #[error("{0}")]
     MethodNotAllowed(String),
+    /// 408: the request's body did not arrive in time.
+    #[error("{0}")]
+    Timeout(String),
     /// 413: the body is over [`MAX_BODY_BYTES`].
     #[error("{0}")]
     TooLarge(String),
+    /// 415: a POST whose body is not declared `application/json`.
+    #[error("{0}")]
+    UnsupportedMediaType(String),
     /// 422: the bicycle does not load or does not validate.
     #[error("{0}")]
     Invalid(String),
@@ -110,7 +116,9 @@ impl ApiError {
             ApiError::Forbidden(_) => 403,
             ApiError::NotFound(_) => 404,
             ApiError::MethodNotAllowed(_) => 405,
+            ApiError::Timeout(_) => 408,
             ApiError::TooLarge(_) => 413,
+            ApiError::UnsupportedMediaType(_) => 415,
             ApiError::Invalid(_) => 422,
             ApiError::Busy(_) => 429,
             ApiError::Internal(_) => 500,
@@ -1066,20 +1074,36 @@ fn content_type(f: Format) -> &'static str {
 /// Answers `command` for `body` (blocking: call it off the async threads). Every answer,
 /// error or not, is a [`Reply`].
 pub fn handle(command: Command, body: &[u8]) -> Reply {
+    handle_with(command, body, &|| {})
+}
+
+/// [`handle`], with a checkpoint that long work (a map: after every cell) calls; a
+/// checkpoint that unwinds with [`crate::work::Stopped`] stops the analysis (its client
+/// has gone), and the answer, which nobody reads, is a 503.
+pub fn handle_with(command: Command, body: &[u8], checkpoint: &(dyn Fn() + Sync)) -> Reply {
     match Request::parse(command, body) {
         Err(e) => e.reply(),
         Ok(req) => {
             let scope = req.texts.clone();
-            match without_files(scope, || run(req)) {
-                Ok(r) => r,
-                Err(e) => e.reply(),
+            let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                without_files(scope, || run(req, checkpoint))
+            }));
+            match r {
+                Ok(Ok(r)) => r,
+                Ok(Err(e)) => e.reply(),
+                Err(payload) if payload.is::<crate::work::Stopped>() => Reply {
+                    status: 503,
+                    content_type: JSON,
+                    body: br#"{"error": "stopped: the client went away"}"#.to_vec(),
+                },
+                Err(payload) => std::panic::resume_unwind(payload),
             }
         }
     }
 }
 
 /// A request's analysis: the CLI's mapping of options to the analysis request.
-fn run(mut q: Request) -> R<Reply> {
+fn run(mut q: Request, checkpoint: &(dyn Fn() + Sync)) -> R<Reply> {
     use Command as C;
     let reply = match q.command {
         C::Presets => {
@@ -1266,7 +1290,8 @@ fn run(mut q: Request) -> R<Reply> {
         C::Plot => {
             let p = plot_request(&mut q)?;
             q.finish()?;
-            let r = an::plots::plot(&p.request, None)?;
+            let progress = |_: usize, _: usize| checkpoint();
+            let r = an::plots::plot(&p.request, Some(&progress))?;
             plot_reply(&p, r)?
         }
         C::Report => {

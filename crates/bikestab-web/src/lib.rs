@@ -9,11 +9,14 @@
 //! Every request's work runs off the async threads (`spawn_blocking`; a design map on
 //! the rayon pool as a job that reports progress and can be cancelled: [`jobs`]), is
 //! capped (points, grid cells, bicycles, body size), and reads no file named by the
-//! request. The server stops cleanly on Ctrl-C.
+//! request. A request from another site's page (a foreign `Origin`) is refused, and every
+//! POST must be `application/json`. The server stops cleanly on Ctrl-C.
 #![warn(missing_docs)]
 
 pub mod api;
+pub mod conn;
 pub mod jobs;
+pub mod work;
 
 use axum::body::Bytes;
 use axum::extract::rejection::BytesRejection;
@@ -50,6 +53,8 @@ pub struct AppState {
     pub loopback_only: bool,
     /// Running and finished map jobs.
     pub jobs: jobs::Jobs,
+    /// The bounded queue of heavy requests.
+    pub work: work::Work,
 }
 
 impl AppState {
@@ -74,6 +79,7 @@ impl AppState {
             initial,
             loopback_only: true,
             jobs: jobs::Jobs::with_cell_pause(pause),
+            work: work::Work::default(),
         })
     }
 }
@@ -82,7 +88,7 @@ impl AppState {
 #[derive(Debug, thiserror::Error)]
 pub enum ServeError {
     /// The address could not be bound.
-    #[error("cannot listen on {addr}: {source}")]
+    #[error("cannot listen on {addr}: {source}{}", hint_of(.addr, .source))]
     Bind {
         /// The address.
         addr: SocketAddr,
@@ -92,6 +98,18 @@ pub enum ServeError {
     /// The runtime or the server failed.
     #[error("the server failed: {0}")]
     Io(#[from] std::io::Error),
+}
+
+/// What to do about a bind error: another port when this one is taken.
+fn hint_of(addr: &SocketAddr, e: &std::io::Error) -> String {
+    match e.kind() {
+        std::io::ErrorKind::AddrInUse => format!(
+            " (port {} is in use by another program: choose another with --port, e.g. --port {})",
+            addr.port(),
+            addr.port().checked_add(1).unwrap_or(8701)
+        ),
+        _ => String::new(),
+    }
 }
 
 /// The whole application: the page, its assets and the API.
@@ -124,6 +142,8 @@ pub fn router(state: Arc<AppState>) -> Router {
             )
         })
         .layer(DefaultBodyLimit::max(api::MAX_BODY_BYTES))
+        .layer(axum::middleware::from_fn(conn::body_in_time))
+        .layer(axum::middleware::from_fn(same_origin_json))
         .layer(axum::middleware::from_fn_with_state(
             state.clone(),
             loopback_host,
@@ -160,6 +180,56 @@ async fn loopback_host(
     next.run(req).await
 }
 
+/// Refuses what another site's page could send: a request whose `Origin` is not this
+/// server's own (`http://` and the `Host` it was sent to; `null` is foreign too), with
+/// 403 before any route runs; and a POST not declared `application/json`, with 415, so
+/// that a browser must preflight a cross-site POST (the preflight carries the foreign
+/// `Origin` and is refused, and no CORS header is ever granted). A request without
+/// `Origin` (curl, scripts: not a browser's cross-site request) passes the first check.
+async fn same_origin_json(req: axum::extract::Request, next: axum::middleware::Next) -> Response {
+    let headers = req.headers();
+    if let Some(origin) = headers.get(header::ORIGIN) {
+        let origin = origin.to_str().unwrap_or("");
+        let host = headers
+            .get(header::HOST)
+            .and_then(|h| h.to_str().ok())
+            .unwrap_or("");
+        let own = origin
+            .strip_prefix("http://")
+            .is_some_and(|o| !host.is_empty() && o.eq_ignore_ascii_case(host));
+        if !own {
+            return reply(
+                api::ApiError::Forbidden(format!(
+                    "Origin {}: this server answers only its own page (Origin http://{}) and clients that send no Origin",
+                    bikestab_analysis::options::echo(origin),
+                    bikestab_analysis::options::echo(host)
+                ))
+                .reply(),
+            );
+        }
+    }
+    if req.method() == axum::http::Method::POST {
+        let ct = headers
+            .get(header::CONTENT_TYPE)
+            .map(|c| c.to_str().unwrap_or("?"));
+        let json = ct.is_some_and(|c| {
+            c.split(';')
+                .next()
+                .is_some_and(|m| m.trim().eq_ignore_ascii_case("application/json"))
+        });
+        if !json {
+            return reply(
+                api::ApiError::UnsupportedMediaType(format!(
+                    "Content-Type {}: a POST to this server must be application/json",
+                    ct.map_or("(none)".to_string(), bikestab_analysis::options::echo)
+                ))
+                .reply(),
+            );
+        }
+    }
+    next.run(req).await
+}
+
 fn page(body: &'static str, content_type: &'static str) -> Response {
     (
         [
@@ -188,7 +258,7 @@ async fn initial(State(s): State<Arc<AppState>>) -> Response {
 /// An [`api::Reply`] as a response.
 pub fn reply(r: api::Reply) -> Response {
     let status = StatusCode::from_u16(r.status).unwrap_or(StatusCode::INTERNAL_SERVER_ERROR);
-    (
+    let mut resp = (
         status,
         [(
             header::CONTENT_TYPE,
@@ -196,7 +266,12 @@ pub fn reply(r: api::Reply) -> Response {
         )],
         r.body,
     )
-        .into_response()
+        .into_response();
+    if status == StatusCode::TOO_MANY_REQUESTS {
+        resp.headers_mut()
+            .insert(header::RETRY_AFTER, HeaderValue::from(work::RETRY_AFTER_S));
+    }
+    resp
 }
 
 /// The body, or the 413/400 answer for one that is too large or unreadable.
@@ -214,7 +289,11 @@ pub fn body_or_error(body: Result<Bytes, BytesRejection>) -> Result<Bytes, Respo
     })
 }
 
-async fn api_route(Path(command): Path<String>, body: Result<Bytes, BytesRejection>) -> Response {
+async fn api_route(
+    State(s): State<Arc<AppState>>,
+    Path(command): Path<String>,
+    body: Result<Bytes, BytesRejection>,
+) -> Response {
     let Some(cmd) = api::Command::from_name(&command) else {
         return reply(
             api::ApiError::NotFound(format!(
@@ -229,21 +308,29 @@ async fn api_route(Path(command): Path<String>, body: Result<Bytes, BytesRejecti
         Ok(b) => b,
         Err(r) => return r,
     };
-    match tokio::task::spawn_blocking(move || api::handle(cmd, &body)).await {
-        Ok(r) => reply(r),
-        Err(e) => reply(api::ApiError::Internal(format!("the analysis failed: {e}")).reply()),
-    }
+    let pause = s.jobs.cell_pause();
+    let r = s
+        .work
+        .run(work::cost(cmd), move |cancel| {
+            api::handle_with(cmd, &body, &|| cancel.checkpoint(pause))
+        })
+        .await;
+    reply(r)
 }
 
-async fn table_route(body: Result<Bytes, BytesRejection>) -> Response {
+async fn table_route(
+    State(s): State<Arc<AppState>>,
+    body: Result<Bytes, BytesRejection>,
+) -> Response {
     let body = match body_or_error(body) {
         Ok(b) => b,
         Err(r) => return r,
     };
-    match tokio::task::spawn_blocking(move || api::workbench_table(&body)).await {
-        Ok(r) => reply(r),
-        Err(e) => reply(api::ApiError::Internal(format!("the analysis failed: {e}")).reply()),
-    }
+    reply(
+        s.work
+            .run(work::Cost::Light, move |_| api::workbench_table(&body))
+            .await,
+    )
 }
 
 /// Options of [`run`].
@@ -255,29 +342,32 @@ pub struct ServeOptions {
     pub initial: Vec<Initial>,
 }
 
-/// Serves on an already bound listener until `shutdown` completes; running jobs are
-/// cancelled then.
+/// Serves on an already bound listener until `shutdown` completes, with the connection
+/// bounds of [`conn`]; running jobs are cancelled then.
 pub async fn serve_on(
     listener: tokio::net::TcpListener,
     state: Arc<AppState>,
     shutdown: impl std::future::Future<Output = ()> + Send + 'static,
 ) -> std::io::Result<()> {
     let app = router(state.clone());
-    let r = axum::serve(listener, app)
-        .with_graceful_shutdown(shutdown)
-        .await;
+    let r = conn::serve(listener, app, shutdown).await;
     state.jobs.cancel_all();
     r
+}
+
+/// The server's runtime: two async workers and at most 8 blocking threads (analyses).
+pub fn runtime() -> std::io::Result<tokio::runtime::Runtime> {
+    tokio::runtime::Builder::new_multi_thread()
+        .worker_threads(2)
+        .max_blocking_threads(8)
+        .enable_all()
+        .build()
 }
 
 /// Runs the server until Ctrl-C: binds `opts.addr`, calls `ready` with the page's URL,
 /// serves, and on Ctrl-C stops taking requests, cancels running maps and returns.
 pub fn run(opts: ServeOptions, ready: impl FnOnce(&str)) -> Result<(), ServeError> {
-    let rt = tokio::runtime::Builder::new_multi_thread()
-        .worker_threads(2)
-        .max_blocking_threads(8)
-        .enable_all()
-        .build()?;
+    let rt = runtime()?;
     let r = rt.block_on(async {
         let listener = tokio::net::TcpListener::bind(opts.addr)
             .await
