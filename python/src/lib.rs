@@ -779,15 +779,17 @@ impl PyBicycle {
             drive_torque,
             hold_speed,
         };
-        let r = text.loads("").and_then(|(loads, mode)| {
-            an::ride::state(&an::ride::StateRequest {
-                bike: self.inner.spec.clone(),
-                speed_unit: None,
-                state: text.state("")?,
-                loads,
-                mode,
+        let r = || {
+            text.loads("").and_then(|(loads, mode)| {
+                an::ride::state(&an::ride::StateRequest {
+                    bike: self.inner.spec.clone(),
+                    speed_unit: None,
+                    state: text.state("")?,
+                    loads,
+                    mode,
+                })
             })
-        });
+        };
         json(&[&self.inner], r)
     }
 
@@ -856,15 +858,17 @@ impl PyBicycle {
             fall_lean,
         };
         let bike = self.inner.spec.clone();
-        let r = py.detach(|| {
-            text.parse("").and_then(|options| {
-                an::ride::ride(&an::ride::RideRequest {
-                    bike,
-                    speed_unit: None,
-                    options,
+        let r = || {
+            py.detach(|| {
+                text.parse("").and_then(|options| {
+                    an::ride::ride(&an::ride::RideRequest {
+                        bike,
+                        speed_unit: None,
+                        options,
+                    })
                 })
             })
-        });
+        };
         json(&[&self.inner], r)
     }
 

@@ -49,7 +49,8 @@ pub fn cost(c: Command) -> Cost {
         | C::Gains
         | C::Tf
         | C::Modes
-        | C::Indices => Cost::Light,
+        | C::Indices
+        | C::State => Cost::Light,
         C::Sweep
         | C::Plot
         | C::Report
