@@ -345,6 +345,9 @@ struct Rhs<'a> {
     /// evaluated from either side takes the segment's own value.
     segment: (f64, f64),
     failure: Cell<Option<(f64, NonlinearError)>>,
+    /// The integration stopped on a step size at rounding with a failure recorded: the
+    /// trajectory itself reached a state without a solution.
+    stalled: bool,
     fall_lean: f64,
     fall_steer: f64,
     /// Stop at the fall angle (off while the fall is being located).
@@ -402,10 +405,14 @@ impl Rhs<'_> {
                 }
             }
             Err(e) => {
+                // A trial state of a step may have no solution (a stage far off the
+                // trajectory): NaN rejects the step (its error estimate is NaN) and the
+                // integrator retries it shorter. Only when that cannot help — the step
+                // size reaches rounding — is the failure the trajectory's (see `run`).
                 let first = self.failure.take();
                 self.failure.set(first.or(Some((t, e))));
                 for i in 0..10 {
-                    dy[i] = 0.0;
+                    dy[i] = f64::NAN;
                 }
             }
         }
@@ -415,8 +422,7 @@ impl Rhs<'_> {
         // `y` is the latest output (in dense mode the latest sample, not the step's end):
         // enough to stop; the event is located from the outputs afterwards.
         let _ = t;
-        self.failure.get_mut().is_some()
-            || (self.watch && fallen(y, self.fall_lean, self.fall_steer) >= 0.0)
+        self.watch && fallen(y, self.fall_lean, self.fall_steer) >= 0.0
     }
 }
 
@@ -526,6 +532,7 @@ impl NonlinearWhipple {
                 linear,
                 segment: (a, b),
                 failure: Cell::new(None),
+                stalled: false,
                 fall_lean: sim.fall_lean,
                 fall_steer: sim.fall_steer,
                 watch: true,
@@ -682,30 +689,36 @@ impl NonlinearWhipple {
                 OutputType::Sparse
             },
         );
-        let stats = match solver.integrate() {
-            Ok(s) => s,
+        let outcome = solver.integrate();
+        let (ts, ys) = {
+            let (t, y) = solver.results().get();
+            (t.clone(), y.clone())
+        };
+        drop(solver);
+        let stats = match outcome {
+            Ok(s) => (s.accepted_steps as u64, s.rejected_steps as u64),
             Err(IntegrationError::MaxNumStepReached { x, .. }) => {
                 return Err(SimulationError::TooManySteps {
                     steps: sim.max_steps,
                     time: x,
                 })
             }
-            Err(IntegrationError::StepSizeUnderflow { x }) => {
-                return Err(SimulationError::StepSizeUnderflow { time: x })
-            }
-            Err(IntegrationError::StiffnessDetected { x }) => {
-                return Err(SimulationError::StepSizeUnderflow { time: x })
+            Err(
+                IntegrationError::StepSizeUnderflow { x }
+                | IntegrationError::StiffnessDetected { x },
+            ) => {
+                if rhs.failure.get_mut().is_none() {
+                    return Err(SimulationError::StepSizeUnderflow { time: x });
+                }
+                // The trajectory reached a state without a solution: the outputs so far
+                // stand, and the event is made from them (the crate reports no step
+                // counts for a failed run; the outputs stand for the accepted steps).
+                rhs.stalled = true;
+                (ts.len() as u64, 0)
             }
         };
-        let used = stats.accepted_steps + stats.rejected_steps;
-        *steps_left = steps_left.saturating_sub(used);
-        let (ts, ys) = solver.results().get();
-        let (ts, ys) = (ts.clone(), ys.clone());
-        Ok((
-            ys,
-            ts,
-            (stats.accepted_steps as u64, stats.rejected_steps as u64),
-        ))
+        *steps_left = steps_left.saturating_sub((stats.0 + stats.1) as u32);
+        Ok((ys, ts, stats))
     }
 
     /// After an integration: the event among its outputs, located.
@@ -717,7 +730,9 @@ impl NonlinearWhipple {
         ys: &[Vector],
         stats: &mut Statistics,
     ) -> Result<Option<Event>, SimulationError> {
-        let failure = rhs.failure.take();
+        // Failures at trial states of rejected steps are not the trajectory's.
+        let failure = rhs.failure.take().filter(|_| rhs.stalled);
+        rhs.stalled = false;
         let g = |y: &Vector| fallen(y, sim.fall_lean, sim.fall_steer);
         let kind = |y: &Vector| {
             if y[3].abs() / sim.fall_lean >= y[4].abs() / sim.fall_steer {
@@ -759,7 +774,7 @@ impl NonlinearWhipple {
             let (ys, _, s) = self.run(rhs, ta, t, ya, false, t - ta, sim, &mut left)?;
             stats.accepted_steps += s.0;
             stats.rejected_steps += s.1;
-            if let Some((_, e)) = rhs.failure.take() {
+            if let Some((_, e)) = rhs.failure.take().filter(|_| rhs.stalled) {
                 return Ok(Err(e));
             }
             Ok(Ok(*ys

@@ -640,6 +640,26 @@ mod simulation {
         }
     }
 
+    /// A trial state of a rejected step without a solution is not the trajectory's: at
+    /// 3 m/s after a 20 N·s push, sampled every 0.1 s, a long trial step once reached a
+    /// state with no positive-definite mass matrix and the run ended there ("no solution
+    /// at 1.9 s", lean −37°) — the integrator now retries the step shorter and the run
+    /// ends where the bicycle falls or steers across.
+    #[test]
+    fn a_failed_trial_step_does_not_end_the_run() {
+        let nl = benchmark();
+        let sim = Simulation {
+            samples: 101,
+            ..pushed(3.0, 20.0, 10.0)
+        };
+        let run = nl.simulate(&sim).unwrap();
+        let ev = run.event.expect("the bicycle falls at 3 m/s");
+        assert!(
+            matches!(ev.kind, EventKind::Fell | EventKind::SteerLimit),
+            "{ev:?}"
+        );
+    }
+
     #[test]
     fn bad_settings_are_refused_by_name() {
         let nl = benchmark();
