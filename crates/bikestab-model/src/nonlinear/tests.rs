@@ -928,8 +928,19 @@ mod region {
             }
         };
         let tip = r.tip.expect("the benchmark's region has a tip");
+        // The boundaries from the axis meet at the tip; the island's (stable turns at large
+        // lean and speed, not connected to upright) end where they leave the traced range.
+        let from_axis = r
+            .boundaries
+            .iter()
+            .filter(|b| b.points[0].lean == 0.0)
+            .count();
+        assert_eq!(from_axis, 2);
+        assert!(r.boundaries.len() > 2, "the island at large lean is found");
         for b in &r.boundaries {
-            assert_eq!(b.end, BoundaryEnd::MeetsOther, "{:?}", b.kind);
+            if b.points[0].lean == 0.0 {
+                assert_eq!(b.end, BoundaryEnd::MeetsOther, "{:?}", b.kind);
+            }
             let n = b.points.len();
             for i in (2..n - 1).step_by(4) {
                 let (a, p, z) = (b.points[i - 1], b.points[i], b.points[i + 1]);
@@ -942,7 +953,9 @@ mod region {
                 );
                 let (c1, c2) = (criterion(b.kind, p1.0, p1.1), criterion(b.kind, p2.0, p2.1));
                 assert!(c1 * c2 < 0.0, "{:?} at {p:?}: {c1} {c2}", b.kind);
-                if (p.speed - tip.speed).hypot(p.lean - tip.lean) > 0.3 {
+                // (The island's band of stable turns is a sliver narrower than the offset
+                // over much of its length: its criteria are checked, not its sides.)
+                if b.points[0].lean == 0.0 && (p.speed - tip.speed).hypot(p.lean - tip.lean) > 0.3 {
                     assert_ne!(
                         stable(p1.0, p1.1),
                         stable(p2.0, p2.1),
@@ -965,7 +978,7 @@ mod region {
             tip.lean > 0.1 && tip.speed > 1.0 && tip.speed < 4.3,
             "{tip:?}"
         );
-        for b in &r.boundaries {
+        for b in r.boundaries.iter().filter(|b| b.points[0].lean == 0.0) {
             let last = b.points.last().unwrap();
             assert!((last.speed - tip.speed).abs() < 1e-8 && (last.lean - tip.lean).abs() < 1e-8);
         }

@@ -31,8 +31,8 @@
 //!
 //! The equations linearised about the turn, with the steer torque held at its turn value:
 //! the state `(φ, δ, φ̇, δ̇, θ̇_R)` (free rolling) or `(φ, δ, φ̇, δ̇)` (rate held), yaw and
-//! position being cyclic. The Jacobian is taken by central differences extrapolated once
-//! (Richardson, error O(h⁴)), its characteristic polynomial by the Faddeev–LeVerrier
+//! position being cyclic. The Jacobian is taken by central differences (h = 1e-5, error
+//! ≈ 1e-10 relative), its characteristic polynomial by the Faddeev–LeVerrier
 //! recursion, and its roots by [`crate::roots::solve`]. Free rolling, the turns form a
 //! one-parameter family at constant torque (the speed along it), and energy less `T_δ δ`
 //! is conserved: one eigenvalue is structurally zero. It is divided out of the polynomial
@@ -437,19 +437,19 @@ impl NonlinearWhipple {
                 e.accelerations.rear_wheel,
             ])
         };
+        // Central differences, h = 1e-5 (scaled for the wheel rate): truncation h² ≈ 1e-10
+        // and rounding 1e-16 / h ≈ 1e-11, relative.
         let mut jac = [[0.0; 5]; 5];
         for j in 0..n {
-            let h = 1e-3 * if j == 4 { x0[4].abs().max(1.0) } else { 1.0 };
+            let h = 1e-5 * if j == 4 { x0[4].abs().max(1.0) } else { 1.0 };
             let at = |d: f64| -> Result<[f64; 5], NonlinearError> {
                 let mut x = x0;
                 x[j] += d;
                 f(&x)
             };
-            let (p1, m1, p2, m2) = (at(h)?, at(-h)?, at(0.5 * h)?, at(-0.5 * h)?);
+            let (p1, m1) = (at(h)?, at(-h)?);
             for i in 0..n {
-                let d1 = (p1[i] - m1[i]) / (2.0 * h);
-                let d2 = (p2[i] - m2[i]) / h;
-                jac[i][j] = (4.0 * d2 - d1) / 3.0;
+                jac[i][j] = (p1[i] - m1[i]) / (2.0 * h);
             }
         }
         let c = characteristic(&jac, n);
@@ -529,6 +529,11 @@ pub enum BoundaryEnd {
     MeetsOther,
     /// It returns to upright (zero lean).
     Upright,
+    /// It closes on itself.
+    Closed,
+    /// It stops bounding stable turns without meeting the other boundary (another Hurwitz
+    /// condition fails there).
+    StopsBounding,
     /// It leaves the traced lean range.
     LeanLimit,
     /// It leaves the traced speed range.
@@ -585,10 +590,19 @@ impl Default for RegionSettings {
 pub struct TurnRegion {
     /// The settings used.
     pub settings: RegionSettings,
-    /// The boundaries that start on the speed axis (the upright weave and capsize speeds).
+    /// The boundaries of the stable turns: first those that start on the speed axis (the
+    /// upright weave and capsize speeds), then those of other parts of the region, found by
+    /// scanning lines of constant lean for the criteria changing sign. Each is a curve
+    /// along which the turns on one side are stable (parts of a criterion's zero set that
+    /// separate two unstable sides are left out).
     pub boundaries: Vec<Boundary>,
-    /// Where the weave and capsize boundaries meet, if they do.
+    /// Where the weave and capsize boundaries that leave the speed axis meet, if they do:
+    /// the tip of the region of stable turns that contains upright running.
     pub tip: Option<BoundaryPoint>,
+    /// Every point where a weave and a capsize boundary meet, in every part of the region
+    /// (the benchmark bicycle also has stable turns at large lean and high speed, an island
+    /// not connected to upright running).
+    pub tips: Vec<BoundaryPoint>,
     /// The boundary point of largest lean.
     pub max_lean: Option<BoundaryPoint>,
     /// The boundary point of largest lateral acceleration.
@@ -621,9 +635,11 @@ impl Tracer<'_> {
     /// upright when that fails or strays.
     fn turn(&mut self, v: f64, lean: f64) -> Result<SteadyTurn, TurnError> {
         if let Some(prev) = self.last {
-            if (prev.speed - v).abs() < 0.5 && (prev.lean - lean).abs() < 0.1 {
+            // Near enough that Newton cannot reach another branch of turns (several turns
+            // can share a speed and lean at large lean); otherwise from upright.
+            if (prev.speed - v).abs() < 0.1 && (prev.lean - lean).abs() < 0.03 {
                 if let Ok(Some(p)) = self.nl.turn_newton(v, Goal::Lean, lean, [lean, prev.steer]) {
-                    if (p.x[1] - prev.steer).abs() < 0.2 {
+                    if (p.x[1] - prev.steer).abs() < 0.05 {
                         let t = self.nl.turn_of(v, &p, 0)?;
                         self.last = Some(t);
                         return Ok(t);
@@ -650,17 +666,40 @@ impl Tracer<'_> {
         ))
     }
 
+    /// The turn's quartic `a₀ … a₄` at (v, φ).
+    fn coefficients(&mut self, v: f64, lean: f64) -> Result<[f64; 5], TurnError> {
+        self.evaluations += 1;
+        let t = self.turn(v, lean)?;
+        Ok(self
+            .nl
+            .turn_stability(&t, self.settings.mode)?
+            .characteristic)
+    }
+
+    /// Whether a zero of `kind`'s criterion at (v, φ) bounds stable turns: the other
+    /// Hurwitz conditions of the quartic hold there (weave: a₀, a₁, a₃ > 0; capsize:
+    /// Δ₃, a₁, a₃ > 0), so the turns on one side are stable.
+    fn bounds(&mut self, kind: BoundaryKind, v: f64, lean: f64) -> Result<bool, TurnError> {
+        let a = self.coefficients(v, lean)?;
+        let other = match kind {
+            BoundaryKind::Weave => a[0],
+            BoundaryKind::Capsize => criterion(BoundaryKind::Weave, &a),
+        };
+        Ok(other > 0.0 && a[1] > 0.0 && a[3] > 0.0)
+    }
+
     fn g(&mut self, kind: BoundaryKind, p: [f64; 2]) -> Result<f64, TurnError> {
         let (c, _) = self.criteria(p[0], p[1])?;
         Ok(c[kind as usize])
     }
 
-    /// ∇G by central differences (steps 1e-6: G is smooth, its evaluation good to ~1e-10
-    /// relative, so the gradient to ~1e-4 relative — it steers Newton, it is not the answer).
+    /// ∇G by forward differences (steps 1e-6: G is smooth and good to ~1e-10 relative,
+    /// so the gradient is good to ~1e-4 relative — it steers Newton, it is not the answer).
     fn gradient(&mut self, kind: BoundaryKind, p: [f64; 2]) -> Result<[f64; 2], TurnError> {
         let h = 1e-6;
-        let gv = (self.g(kind, [p[0] + h, p[1]])? - self.g(kind, [p[0] - h, p[1]])?) / (2.0 * h);
-        let gl = (self.g(kind, [p[0], p[1] + h])? - self.g(kind, [p[0], p[1] - h])?) / (2.0 * h);
+        let g0 = self.g(kind, p)?;
+        let gv = (self.g(kind, [p[0] + h, p[1]])? - g0) / h;
+        let gl = (self.g(kind, [p[0], p[1] + h])? - g0) / h;
         Ok([gv, gl])
     }
 
@@ -671,10 +710,12 @@ impl Tracer<'_> {
         pred: [f64; 2],
         t: [f64; 2],
     ) -> Result<Option<Corrected>, TurnError> {
+        // A chord method: the gradient from the predictor serves every iteration (the
+        // corrector starts within a fraction of a step of the curve).
         let mut q = pred;
-        for _ in 0..12 {
+        let grad = self.gradient(kind, q)?;
+        for _ in 0..16 {
             let g = self.g(kind, q)?;
-            let grad = self.gradient(kind, q)?;
             let r = [-g, -((q[0] - pred[0]) * t[0] + (q[1] - pred[1]) * t[1])];
             let Some(dq) = solve2(&[[grad[0], grad[1]], [t[0], t[1]]], r) else {
                 return Ok(None);
@@ -690,8 +731,19 @@ impl Tracer<'_> {
     /// The speed on the axis (zero lean) where G changes sign in (a, b), by bisection on
     /// the sign and a final secant polish (the axis values are the linear model's).
     fn on_axis(&mut self, kind: BoundaryKind, a: f64, b: f64) -> Result<Option<f64>, TurnError> {
+        self.on_line(kind, a, b, 0.0)
+    }
+
+    /// The speed in (a, b) at lean φ where G changes sign, by bisection on the sign.
+    fn on_line(
+        &mut self,
+        kind: BoundaryKind,
+        a: f64,
+        b: f64,
+        lean: f64,
+    ) -> Result<Option<f64>, TurnError> {
         let (mut lo, mut hi) = (a, b);
-        let (mut glo, ghi) = (self.g(kind, [lo, 0.0])?, self.g(kind, [hi, 0.0])?);
+        let (mut glo, ghi) = (self.g(kind, [lo, lean])?, self.g(kind, [hi, lean])?);
         if glo == 0.0 {
             return Ok(Some(lo));
         }
@@ -700,7 +752,7 @@ impl Tracer<'_> {
         }
         for _ in 0..80 {
             let mid = 0.5 * (lo + hi);
-            let gm = self.g(kind, [mid, 0.0])?;
+            let gm = self.g(kind, [mid, lean])?;
             if gm.signum() == glo.signum() {
                 lo = mid;
                 glo = gm;
@@ -715,22 +767,185 @@ impl Tracer<'_> {
     }
 
     fn trace(&mut self, kind: BoundaryKind, v0: f64) -> Result<Boundary, TurnError> {
-        let s = self.settings;
-        let mut points = Vec::new();
         let (_, t0) = self.criteria(v0, 0.0)?;
-        points.push(BoundaryPoint {
+        let mut points = vec![BoundaryPoint {
             speed: v0,
             lean: 0.0,
             turn: t0,
-        });
+        }];
         // The boundary is symmetric in lean; leave the axis along +φ.
         let grad = self.gradient(kind, [v0, 0.0])?;
         let mut t = normalise([-grad[1], grad[0]]);
         if t[1] < 0.0 {
             t = [-t[0], -t[1]];
         }
-        let mut p = [v0, 0.0];
+        let end = self.trace_from(kind, [v0, 0.0], t, &mut points)?;
+        Ok(Boundary { kind, points, end })
+    }
+
+    /// The whole curve of `kind`'s zero set through `q`, traced both ways: its points in
+    /// order and the ends of both directions.
+    fn full_curve(
+        &mut self,
+        kind: BoundaryKind,
+        q: [f64; 2],
+    ) -> Result<(Vec<BoundaryPoint>, BoundaryEnd, BoundaryEnd), TurnError> {
+        let grad = self.gradient(kind, q)?;
+        let t = normalise([-grad[1], grad[0]]);
+        let (_, turn) = self.criteria(q[0], q[1])?;
+        let mut back = Vec::new();
+        let end0 = self.trace_from(kind, q, [-t[0], -t[1]], &mut back)?;
+        back.reverse();
+        back.push(BoundaryPoint {
+            speed: q[0],
+            lean: q[1],
+            turn,
+        });
+        let end1 = self.trace_from(kind, q, t, &mut back)?;
+        Ok((back, end0, end1))
+    }
+
+    /// Where along the chord from `a` (not bounding) to `z` (bounding) the curve starts
+    /// bounding stable turns: bisection on the flag, then Newton on both criteria from
+    /// there. A converged Newton point is a tip (both criteria zero).
+    fn transition(
+        &mut self,
+        kind: BoundaryKind,
+        a: BoundaryPoint,
+        z: BoundaryPoint,
+    ) -> Result<(BoundaryPoint, bool), TurnError> {
+        let (mut lo, mut hi) = (0.0, 1.0);
+        let len = (z.speed - a.speed).hypot(z.lean - a.lean);
+        let at = |m: f64| {
+            [
+                a.speed + m * (z.speed - a.speed),
+                a.lean + m * (z.lean - a.lean),
+            ]
+        };
+        for _ in 0..60 {
+            if (hi - lo) * len <= self.settings.tolerance {
+                break;
+            }
+            let m = 0.5 * (lo + hi);
+            let q = at(m);
+            if self.bounds(kind, q[0], q[1]).unwrap_or(false) {
+                hi = m;
+            } else {
+                lo = m;
+            }
+        }
+        let mut q = at(hi);
+        let start = q;
+        for _ in 0..20 {
+            let (Ok(gw), Ok(gc), Ok(dw), Ok(dc)) = (
+                self.g(BoundaryKind::Weave, q),
+                self.g(BoundaryKind::Capsize, q),
+                self.gradient(BoundaryKind::Weave, q),
+                self.gradient(BoundaryKind::Capsize, q),
+            ) else {
+                break;
+            };
+            let Some(dq) = solve2(&[dw, dc], [-gw, -gc]) else {
+                break;
+            };
+            q = [q[0] + dq[0], q[1] + dq[1]];
+            if (q[0] - start[0]).hypot(q[1] - start[1]) > 0.1 {
+                break;
+            }
+            if dq[0].hypot(dq[1]) <= 0.01 * self.settings.tolerance {
+                let (_, turn) = self.criteria(q[0], q[1])?;
+                return Ok((
+                    BoundaryPoint {
+                        speed: q[0],
+                        lean: q[1],
+                        turn,
+                    },
+                    true,
+                ));
+            }
+        }
+        let q = at(hi);
+        let (_, turn) = self.criteria(q[0], q[1])?;
+        Ok((
+            BoundaryPoint {
+                speed: q[0],
+                lean: q[1],
+                turn,
+            },
+            false,
+        ))
+    }
+
+    /// The parts of a curve that bound stable turns, each ended at its transitions.
+    fn bounding_parts(
+        &mut self,
+        kind: BoundaryKind,
+        curve: (Vec<BoundaryPoint>, BoundaryEnd, BoundaryEnd),
+        tips: &mut Vec<BoundaryPoint>,
+    ) -> Result<Vec<Boundary>, TurnError> {
+        let (points, _, end1) = curve;
+        let mut flags = Vec::with_capacity(points.len());
+        for p in &points {
+            flags.push(self.bounds(kind, p.speed, p.lean).unwrap_or(false));
+        }
+        let mut parts = Vec::new();
+        let mut i = 0;
+        while i < points.len() {
+            if !flags[i] {
+                i += 1;
+                continue;
+            }
+            let mut j = i;
+            while j + 1 < points.len() && flags[j + 1] {
+                j += 1;
+            }
+            let mut part: Vec<BoundaryPoint> = Vec::new();
+            if i > 0 {
+                let (p, tip) = self.transition(kind, points[i - 1], points[i])?;
+                if tip {
+                    tips.push(p);
+                }
+                part.push(p);
+            }
+            part.extend_from_slice(&points[i..=j]);
+            let end = if j + 1 < points.len() {
+                let (p, tip) = self.transition(kind, points[j + 1], points[j])?;
+                if tip {
+                    tips.push(p);
+                }
+                part.push(p);
+                if tip {
+                    BoundaryEnd::MeetsOther
+                } else {
+                    BoundaryEnd::StopsBounding
+                }
+            } else {
+                end1
+            };
+            if part.len() >= 2 {
+                parts.push(Boundary {
+                    kind,
+                    points: part,
+                    end,
+                });
+            }
+            i = j + 1;
+        }
+        Ok(parts)
+    }
+
+    /// Follows `kind`'s zero set from `start` along `t`, appending the points.
+    fn trace_from(
+        &mut self,
+        kind: BoundaryKind,
+        start: [f64; 2],
+        mut t: [f64; 2],
+        points: &mut Vec<BoundaryPoint>,
+    ) -> Result<BoundaryEnd, TurnError> {
+        let s = self.settings;
+        let mut p = start;
         let mut h = 0.25 * s.max_step;
+        let first = points.len();
         let end = loop {
             if points.len() >= s.max_points {
                 break BoundaryEnd::PointLimit;
@@ -741,9 +956,8 @@ impl Tracer<'_> {
                     let stray = (q[0] - pred[0]).hypot(q[1] - pred[1]);
                     (stray <= 0.3 * h).then_some((q, grad))
                 }
-                Ok(None) => None,
-                Err(TurnError::NoTurn { .. } | TurnError::Nonlinear(_)) => None,
-                Err(e) => return Err(e),
+                // A trial point without a turn (or off the speeds) is a failed step.
+                Ok(None) | Err(_) => None,
             };
             let Some((q, grad)) = step else {
                 h *= 0.5;
@@ -765,6 +979,12 @@ impl Tracer<'_> {
             if q[0] < s.speeds.0 || q[0] > s.speeds.1 {
                 break BoundaryEnd::SpeedLimit;
             }
+            if points.len() > first + 10 {
+                let p0 = points[first];
+                if (q[0] - p0.speed).hypot(q[1] - p0.lean) < 0.5 * h {
+                    break BoundaryEnd::Closed;
+                }
+            }
             let (_, turn) = self.criteria(q[0], q[1])?;
             points.push(BoundaryPoint {
                 speed: q[0],
@@ -775,7 +995,7 @@ impl Tracer<'_> {
             t = tn;
             h = (h * 1.4).min(s.max_step);
         };
-        Ok(Boundary { kind, points, end })
+        Ok(end)
     }
 }
 
@@ -834,6 +1054,12 @@ impl NonlinearWhipple {
             tr.last = None;
             boundaries.push(tr.trace(kind, v0)?);
         }
+        // Every point of the curves traced from the axis, before they are cut at the tip:
+        // a later seed on any of them adds nothing.
+        let mut traced: Vec<(BoundaryKind, [f64; 2])> = boundaries
+            .iter()
+            .flat_map(|b| b.points.iter().map(|p| (b.kind, [p.speed, p.lean])))
+            .collect();
         // The tip: where the weave and capsize boundaries meet. Each boundary is followed
         // until the other criterion changes sign along it; the crossing is refined by
         // bisection on that segment, and the boundary is cut there (beyond it the curve no
@@ -930,6 +1156,43 @@ impl NonlinearWhipple {
                 tip = Some(refined);
             }
         }
+        // Other parts of the region: lines of constant lean scanned for either criterion
+        // changing sign away from the curves already traced; each such curve is traced
+        // both ways and its parts that bound stable turns are kept.
+        let mut tips: Vec<BoundaryPoint> = tip.into_iter().collect();
+        let scan_step = 10f64.to_radians();
+        let mut lean = scan_step;
+        while lean < s.max_lean {
+            let mut prev: Option<(f64, Option<[f64; 2]>)> = None;
+            for &v in &speeds {
+                tr.last = tr.last.filter(|t| (t.lean - lean).abs() < 1e-12);
+                let c = tr.criteria(v, lean).ok().map(|(c, _)| c);
+                if let (Some((pv, Some(pc))), Some(c)) = (prev, c) {
+                    for kind in [BoundaryKind::Weave, BoundaryKind::Capsize] {
+                        let k = kind as usize;
+                        if pc[k].signum() == c[k].signum() {
+                            continue;
+                        }
+                        let Ok(Some(v0)) = tr.on_line(kind, pv, v, lean) else {
+                            continue;
+                        };
+                        let q = [v0, lean];
+                        let near = traced.iter().any(|(tk, p)| {
+                            *tk == kind && (p[0] - q[0]).hypot(p[1] - q[1]) < 2.0 * s.max_step
+                        });
+                        if !near {
+                            tr.last = None;
+                            let curve = tr.full_curve(kind, q)?;
+                            traced.extend(curve.0.iter().map(|p| (kind, [p.speed, p.lean])));
+                            let parts = tr.bounding_parts(kind, curve, &mut tips)?;
+                            boundaries.extend(parts);
+                        }
+                    }
+                }
+                prev = Some((v, c));
+            }
+            lean += scan_step;
+        }
         let all = || boundaries.iter().flat_map(|b| b.points.iter());
         let max_by = |f: &dyn Fn(&BoundaryPoint) -> f64| {
             all()
@@ -1013,6 +1276,7 @@ impl NonlinearWhipple {
             settings: s,
             boundaries,
             tip,
+            tips,
             max_lean,
             max_lateral_acceleration,
             evaluations: tr.evaluations,
