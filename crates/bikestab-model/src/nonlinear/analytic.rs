@@ -1,5 +1,5 @@
 //! The kinematics in closed form: the same quantities as the jet derivation, from the
-//! rotation axes of each coordinate (the fast path of [`super::NonlinearWhipple::evaluate`]).
+//! rotation axes of each coordinate (the fast path of `NonlinearWhipple::evaluate`).
 //!
 //! Each coordinate rotates a set of bodies about a fixed line: yaw ψ everything about the
 //! vertical `ẑ` through the rear contact P; lean φ everything about the ground line

@@ -1,6 +1,6 @@
 //! Truncated Taylor series in time ("jets"): a quantity with its first and second time
 //! derivatives, propagated through arithmetic by the product and chain rules. The kinematics
-//! of [`super::kinematics`] are written once, for positions and rotations; evaluated on jets
+//! of `super::kinematics` are written once, for positions and rotations; evaluated on jets
 //! of the coordinates they give velocities and accelerations exactly (no differencing).
 
 use std::ops::{Add, AddAssign, Mul, Neg, Sub};

@@ -7,7 +7,7 @@
 //! Meijaard's axes: x forward, y right, z down. Coordinates `q = (x, y, ψ, φ, θ, δ, θ_R,
 //! θ_F)`: the rear contact point, yaw, lean (positive right), pitch (positive nose up),
 //! steer (positive right), and the wheels' rotations relative to the frame that carries each
-//! (negative when rolling forward). The frames and points are in [`kinematics`].
+//! (negative when rolling forward). The frames and points are in `kinematics`.
 //!
 //! * Holonomic constraint: the front wheel touches the ground, `z(P_F)(φ, θ, δ) = 0`, which
 //!   fixes the pitch θ; it is solved by Newton's method to machine precision
@@ -37,7 +37,7 @@
 //! with the applied generalised forces `Q = (0, T_δ, T_R) + F_y ŷ_ψ · V_p` (steer torque
 //! between the frames, drive torque between the rear frame and wheel, a lateral force at a
 //! point p of the rear frame). Velocities and accelerations are not written out by hand:
-//! positions and orientations are evaluated on second-order [`jet::Jet`]s of the
+//! positions and orientations are evaluated on second-order jets (`jet::Jet`) of the
 //! coordinates, so `v = ∂r/∂q · q̇` and `a = ∂r/∂q · q̈ + ∂²r/∂q² (q̇, q̇)` come out exactly
 //! (forward-mode differentiation; `ω̃ = Ṙ Rᵀ`, `α̃ = R̈ Rᵀ + Ṙ Ṙᵀ`). The partial velocities
 //! are the first-order parts along each coordinate direction, combined with `B`.
@@ -316,9 +316,9 @@ pub(crate) struct Column {
 /// How velocities and accelerations are derived.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum Derivation {
-    /// Forward-mode differentiation of the positions ([`jet`]).
+    /// Forward-mode differentiation of the positions (`jet`).
     Jets,
-    /// The closed forms of [`analytic`].
+    /// The closed forms of `analytic`.
     Analytic,
 }
 
@@ -627,7 +627,7 @@ impl NonlinearWhipple {
     }
 
     /// Evaluates the equations of motion at a state under loads (the analytic kinematics
-    /// of [`analytic`]).
+    /// of `analytic`).
     pub fn evaluate(
         &self,
         state: &State,
@@ -638,7 +638,7 @@ impl NonlinearWhipple {
     }
 
     /// The same equations with every velocity and acceleration taken by forward-mode
-    /// differentiation of the positions ([`jet`]): the straightforward derivation, kept as
+    /// differentiation of the positions (`jet`): the straightforward derivation, kept as
     /// the cross-check of [`NonlinearWhipple::evaluate`] and as the benchmark's baseline.
     pub fn evaluate_reference(
         &self,

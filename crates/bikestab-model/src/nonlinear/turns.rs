@@ -4,7 +4,7 @@
 //!
 //! A steady turn holds lean φ, steer δ and pitch θ constant (`φ̇ = δ̇ = 0`) while the bicycle
 //! yaws at a constant rate and both wheels spin at constant rates. With `u̇ = 0`, Kane's
-//! equations `M u̇ = F + Q` of [`super`] reduce to `F + Q = 0`:
+//! equations `M u̇ = F + Q` of the crate root reduce to `F + Q = 0`:
 //!
 //! ```text
 //! F_φ(φ, δ, v) = 0                 (lean: no applied load enters it)
@@ -33,7 +33,7 @@
 //! the state `(φ, δ, φ̇, δ̇, θ̇_R)` (free rolling) or `(φ, δ, φ̇, δ̇)` (rate held), yaw and
 //! position being cyclic. The Jacobian is taken by central differences (h = 1e-5, error
 //! ≈ 1e-10 relative), its characteristic polynomial by the Faddeev–LeVerrier
-//! recursion, and its roots by [`crate::roots::solve`]. Free rolling, the turns form a
+//! recursion, and its roots by `bikestab_model::roots::solve`. Free rolling, the turns form a
 //! one-parameter family at constant torque (the speed along it), and energy less `T_δ δ`
 //! is conserved: one eigenvalue is structurally zero. It is divided out of the polynomial
 //! and reported apart.
@@ -1653,7 +1653,7 @@ enum Lineage {
 
 impl NonlinearWhipple {
     /// The eigenvalues of the turn at (v, φ) named by continuity from upright: the upright
-    /// roots at v are named as the linear model names them ([`crate::modes`]), and followed
+    /// roots at v are named as the linear model names them (`bikestab_model::modes`), and followed
     /// through turns at leans 0, Δ, 2Δ, … φ (Δ ≤ 0.01 rad, at most 400 steps), each step's
     /// roots matched to the last step's by the assignment of least total distance.
     pub fn turn_modes(
