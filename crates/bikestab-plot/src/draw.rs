@@ -688,6 +688,7 @@ pub(crate) fn draw(fig: &Figure, notes: &Annotations, w: u32, h: u32) -> Result<
             Figure::Bars(d) => crate::charts::bars(&mut c, d)?,
             Figure::Phasors(d) => crate::charts::phasors(&mut c, d)?,
             Figure::Ride(d) => ride(&mut c, d, reserve)?,
+            Figure::Chart(d) => chart(&mut c, d, reserve)?,
         };
         match fit {
             None => {
@@ -1369,6 +1370,89 @@ fn ride(c: &mut Canvas, d: &Ride, reserve: Option<Reserve>) -> Pass {
     }
     if let Some(r) = legend_place(c, &legend, &[(&a.area, &ink)], &a, &right, reserve) {
         pending = Some(r);
+    }
+    Ok(pending)
+}
+
+fn chart(c: &mut Canvas, d: &Chart, reserve: Option<Reserve>) -> Pass {
+    if d.panels.is_empty()
+        || d.panels.iter().all(|p| {
+            p.curves
+                .iter()
+                .all(|t| t.points.iter().all(|q| q.is_none()))
+        })
+    {
+        return Err(PlotError::Empty("a chart needs panels with data".into()));
+    }
+    let cell = frame(c, &d.title, &d.note);
+    let cols = d.panels.len().min(2);
+    let rows = d.panels.len().div_ceil(cols);
+    let (cw, ch) = (cell.width() / cols as f64, cell.height() / rows as f64);
+    let mut pending = None;
+    for (k, p) in d.panels.iter().enumerate() {
+        let (i, j) = (k % cols, k / cols);
+        let pc = Rect::new(
+            cell.x0 + i as f64 * cw,
+            cell.y0 + j as f64 * ch,
+            cell.x0 + (i + 1) as f64 * cw,
+            cell.y0 + (j + 1) as f64 * ch,
+        );
+        let pts = || points_of(&p.curves).chain(p.markers.iter().map(|m| m.at));
+        let xr = match extent(pts().map(|q| q.0)) {
+            Some((lo, hi)) => {
+                let pad = ((hi - lo) * 0.04).max(1e-9 * hi.abs().max(lo.abs()).max(1e-300));
+                padded((lo - pad, hi + pad))
+            }
+            None => (0.0, 1.0),
+        };
+        let yr = data_range(pts().map(|q| q.1));
+        check_range(&format!("x range of {}", p.x_label), xr)?;
+        check_range(&format!("y range of {}", p.y_label), yr)?;
+        let x = AxisSpec::linear(xr, &p.x_label);
+        let y = AxisSpec::linear(yr, &p.y_label);
+        let a = layout_axes(pc, &x, &y, c.fs, reserve.unwrap_or_default(), 0.0);
+        draw_axes(c, &a, &x, &y);
+        let mut ink = Occupancy::new(a.area);
+        if yr.0 < 0.0 && yr.1 > 0.0 {
+            let z = a.y.map(0.0);
+            axis_line(c, &mut ink, vec![(a.area.x0, z), (a.area.x1, z)]);
+        }
+        for cv in &p.curves {
+            for run in a.runs(&cv.points) {
+                ink.line(&run);
+                c.scene.line(run, curve_stroke(cv, 2.0));
+            }
+        }
+        let mut placed = Vec::new();
+        for m in p.markers.iter().filter(|m| a.inside(m.at)) {
+            let q = a.px(m.at);
+            c.scene
+                .circle(q, 5.0, None, Some(Stroke::solid(colour(m.colour), 2.0)));
+            ink.rect(&Rect::new(q.0 - 6.0, q.1 - 6.0, q.0 + 6.0, q.1 + 6.0));
+            placed.push((q, m));
+        }
+        let mut legend = Legend {
+            entries: Vec::new(),
+        };
+        curve_legend(&p.curves, &mut legend);
+        if let Some(r) = legend_place(c, &legend, &[(&a.area, &ink)], &a, &pc, reserve) {
+            pending = Some(r);
+            continue;
+        }
+        for (q, m) in placed {
+            label_marker(
+                c,
+                &MarkerLabel {
+                    text: &m.label,
+                    at: q,
+                    radius: 5.0,
+                    halo: false,
+                    colour: darker(colour(m.colour)),
+                },
+                &a.area,
+                &ink,
+            );
+        }
     }
     Ok(pending)
 }

@@ -297,6 +297,31 @@ pub struct EventMark {
     pub at: Vec<(f64, f64)>,
 }
 
+/// One panel of a [`Chart`]: curves and labelled markers over linear x and y axes.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ChartPanel {
+    /// x-axis title with its unit.
+    pub x_label: String,
+    /// y-axis title with its unit.
+    pub y_label: String,
+    /// The curves (labelled ones enter the legend).
+    pub curves: Vec<Curve>,
+    /// Points marked with a ring and their label.
+    pub markers: Vec<Marker>,
+}
+
+/// Curves over x and y in panels side by side (a region's boundaries, a family of curves
+/// against one quantity); each axis spans its panel's data with zero included on y.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Chart {
+    /// Title.
+    pub title: String,
+    /// Panels, in a row (two per row past two).
+    pub panels: Vec<ChartPanel>,
+    /// Wrapped at the bottom.
+    pub note: String,
+}
+
 /// Any figure.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Figure {
@@ -318,6 +343,8 @@ pub enum Figure {
     Phasors(Phasors),
     /// A ride: quantities against time and a top view.
     Ride(Ride),
+    /// Curves and markers over x and y, in panels.
+    Chart(Chart),
 }
 
 /// One bar.
