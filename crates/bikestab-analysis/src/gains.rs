@@ -184,6 +184,9 @@ pub struct GainsResult {
     pub torque_per_lean_equivalent_n_m_per_rad: Option<f64>,
     /// The report's yaw-rate criterion.
     pub yaw_rate_per_torque_criterion: YawRateCriterion,
+    /// Whipple bicycles: the steady turn per unit lean or steer (Meijaard's axes), the
+    /// s → 0 limit of the benchmark's equations; null for the Calspan models.
+    pub turn_gains: Option<crate::turns::TurnGains>,
     /// What building the model converted or assumed.
     pub notes: Vec<String>,
     #[serde(skip)]
@@ -310,6 +313,19 @@ pub fn gains_of(
             }
         }
     }
+    let turn_gains = built
+        .model
+        .whipple_bicycle()
+        .and_then(|(b, _)| crate::turns::turn_gains(b, v));
+    if let Some(t) = &turn_gains {
+        for (key, _, x, _) in crate::turns::turn_gain_rows(t) {
+            if x.is_some_and(|x| !x.is_finite()) {
+                return Err(Error::Unsupported(format!(
+                    "the gain {key} at {v} m/s is not a finite number"
+                )));
+            }
+        }
+    }
     let per_ft_lb = RAD2DEG * factor::POUND_FORCE * factor::FOOT;
     let yaw = gains.iter().find(|g| g.gain == GainId::YawRatePerTorque);
     let crit_exact = yaw.and_then(|g| g.exact).map(|x| x * per_ft_lb);
@@ -338,6 +354,7 @@ pub fn gains_of(
             exact_meets: meets(crit_exact),
             reduced_meets: meets(crit_reduced),
         },
+        turn_gains,
         notes: built.notes,
         heading: heading(subject, id, &format!("steady state at {}", unit.fmt(v))),
         system: Some(subject.system()),
@@ -415,8 +432,26 @@ impl Output for GainsResult {
         if self.assumed_rider {
             notes += "The rider-lean parameters of this bicycle are assumed (see its notes); the lean gains depend on them.\n";
         }
+        let turn = match &self.turn_gains {
+            None => String::new(),
+            Some(tg) => {
+                let mut t = table(vec![
+                    "steady turn (Whipple, s → 0)".into(),
+                    "value".into(),
+                    "unit".into(),
+                ]);
+                for (_, label, x, unit) in crate::turns::turn_gain_rows(tg) {
+                    t.add_row(vec![
+                        label.to_string(),
+                        opt(x, |x| sig(x, 5)),
+                        unit.to_string(),
+                    ]);
+                }
+                format!("\n{t}\nSteady turn: {}.\n", tg.source)
+            }
+        };
         format!(
-            "{}\n{t}\n{crit}\nSigns: SAE axes; a positive steer torque below the inversion speed gives a negative steady steer angle.\n{notes}",
+            "{}\n{t}\n{crit}\nSigns: SAE axes; a positive steer torque below the inversion speed gives a negative steady steer angle.\n{turn}{notes}",
             self.heading
         )
     }
@@ -430,6 +465,11 @@ impl Output for GainsResult {
                 opt_num(g.reduced),
                 csv_field(&g.unit)
             );
+        }
+        if let Some(tg) = &self.turn_gains {
+            for (key, _, x, unit) in crate::turns::turn_gain_rows(tg) {
+                out += &format!("{key},{},,{}\n", opt_num(x), csv_field(unit));
+            }
         }
         out
     }

@@ -7,7 +7,7 @@
 //! * **one function per analysis**, one module each: [`bicycles`] (presets, show),
 //!   [`roots`] (roots, sweep), [`indices`] (indices, compare), [`gains`], [`tf`],
 //!   [`convert`], [`simulate`], [`ride`] (the nonlinear Whipple bicycle: `state` and the
-//!   nonlinear `simulate`), [`plots`] (every picture and the map), [`report`], each
+//!   nonlinear `simulate`), [`turns`] (its steady turns: `turn`, `turns`), [`plots`] (every picture and the map), [`report`], each
 //!   returning
 //! * **typed results** that derive [`serde::Serialize`] and [`schemars::JsonSchema`]: the
 //!   JSON a user sees is these types serialised, with a `schema_version`;
@@ -51,6 +51,7 @@ pub mod sensitivity;
 pub mod simulate;
 pub mod subject;
 pub mod tf;
+pub mod turns;
 pub mod uncertainty;
 pub mod units;
 

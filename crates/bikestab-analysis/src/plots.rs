@@ -1019,6 +1019,12 @@ pub enum PlotKind {
     /// A ride of the nonlinear Whipple bicycle: lean, steer and speed against time, and a
     /// top view of both wheels' tracks.
     Ride,
+    /// The region of stable steady turns of the nonlinear Whipple bicycle over speed × lean
+    /// and speed × lateral acceleration (`from`, `to`).
+    TurnRegion,
+    /// Steer torque of steady turns against lateral acceleration at several speeds
+    /// (`speeds`).
+    TurnTorque,
 }
 
 impl PlotKind {
@@ -1035,6 +1041,8 @@ impl PlotKind {
             PlotKind::Uncertainty => "uncertainty",
             PlotKind::Modes => "modes",
             PlotKind::Ride => "ride",
+            PlotKind::TurnRegion => "turn-region",
+            PlotKind::TurnTorque => "turn-torque",
         }
     }
 }
@@ -1100,6 +1108,67 @@ pub struct PlotResult {
     pub annotations: bikestab_plot::Annotations,
 }
 
+/// `plot turn-region` and `plot turn-torque`: the speeds traced are `from`..`to` (default
+/// 0.5 to 15 m/s), the torque sweep's speeds `speeds` (default the unit's round speeds).
+fn turn_plot(req: &PlotRequest) -> Result<PlotResult> {
+    let name = req.kind.name();
+    if req.bikes.len() > 1 {
+        bail!("`plot {name}` draws one bicycle; give one");
+    }
+    if let Some(m) = req.models.first() {
+        bail!(
+            "`plot {name}` draws the nonlinear Whipple model; --model {} does not apply",
+            m.name()
+        );
+    }
+    let region = req.kind == PlotKind::TurnRegion;
+    let d = bikestab_model::nonlinear::turns::RegionSettings::default();
+    let options = crate::turns::TurnsOptions {
+        speeds: (
+            req.from.map(|s| s.si).unwrap_or(d.speeds.0),
+            req.to.map(|s| s.si).unwrap_or(d.speeds.1),
+        ),
+        max_lean: d.max_lean,
+        mode: bikestab_model::nonlinear::SpeedMode::FreeRolling,
+        hands_free: false,
+        torque_speeds: req.speeds.clone(),
+        max_lateral_acceleration: None,
+        region,
+    };
+    if region {
+        if options.speeds.1 <= options.speeds.0 || options.speeds.0 <= 0.0 {
+            bail!("--from and --to: the speeds traced must be 0 < from < to");
+        }
+    } else {
+        if let Some(s) = &req.speeds {
+            if s.is_empty()
+                || s.len() > crate::turns::MAX_TORQUE_SPEEDS
+                || s.iter().any(|s| s.si.is_nan() || s.si <= 0.0)
+            {
+                bail!(
+                    "--speed: give 1 to {} speeds above 0, comma-separated (e.g. --speed \"4 m/s,8 m/s\")",
+                    crate::turns::MAX_TORQUE_SPEEDS
+                );
+            }
+        }
+    }
+    let r = crate::turns::turns(&crate::turns::TurnsRequest {
+        bike: req.bikes[0].clone(),
+        speed_unit: req.speed_unit,
+        options,
+    })?;
+    Ok(PlotResult {
+        figure: if region {
+            crate::turns::region_figure(&r)
+        } else {
+            crate::turns::torque_figure(&r)
+        },
+        messages: Vec::new(),
+        map_csv: None,
+        annotations: Default::default(),
+    })
+}
+
 /// Most bicycles × models in one plot.
 pub const MAX_PLOT_SUBJECTS: usize = 32;
 
@@ -1130,6 +1199,9 @@ pub fn plot(req: &PlotRequest, progress: Progress<'_>) -> Result<PlotResult> {
             map_csv: None,
             annotations: Default::default(),
         });
+    }
+    if matches!(req.kind, PlotKind::TurnRegion | PlotKind::TurnTorque) {
+        return turn_plot(req);
     }
     let load = |m: Option<ModelId>| -> Result<Vec<(Subject, Built)>> {
         req.bikes
@@ -1301,6 +1373,7 @@ pub fn plot(req: &PlotRequest, progress: Progress<'_>) -> Result<PlotResult> {
             histogram(&r, &index)?
         }
         PlotKind::Ride => bail!("`plot ride` is drawn above"),
+        PlotKind::TurnRegion | PlotKind::TurnTorque => bail!("turn plots are drawn above"),
         PlotKind::Modes => {
             one("modes")?;
             let built = &subjects[0].1;

@@ -37,6 +37,8 @@ pub fn all() -> Vec<(&'static str, Value)> {
         ("simulate", schema_of::<crate::simulate::SimulateResult>()),
         ("simulate-nonlinear", schema_of::<crate::ride::RideResult>()),
         ("state", schema_of::<crate::ride::StateResult>()),
+        ("turn", schema_of::<crate::turns::TurnResult>()),
+        ("turns", schema_of::<crate::turns::TurnsResult>()),
         ("modes", schema_of::<crate::modes::ModesResult>()),
         ("check", schema_of::<crate::check::CheckResult>()),
         (
