@@ -108,6 +108,22 @@ pub enum Command {
         after_help = "Examples:\n  bikestab state benchmark --lean \"0.6206670416476966 rad\" --steer \"-0.2311385135743 rad\" --lean-rate \"-0.6068425835418 rad/s\" --steer-rate \"-0.4859824687093 rad/s\" --rear-wheel-rate \"-8.912989661489 rad/s\"\n  bikestab state benchmark --lean \"10 deg\" --speed \"18 km/h\" --steer-torque \"1 N*m\" --hold-speed --format json\n\nAxes: Meijaard et al. (2007), x forward, y right, z down; lean and steer positive to the right, pitch positive nose up; wheel rates relative to their frames, negative rolling forward (a --speed v gives the rear wheel rate -v/rR)."
     )]
     State(StateArgs),
+    /// A steady turn of the nonlinear Whipple bicycle at one speed, picked by exactly one of
+    /// --lean, --radius, --lateral-acceleration or --steer: the turn, the steer torque that
+    /// holds it (into the turn, or out of it: counter-steer torque), and its stability free
+    /// rolling and with the speed held, each eigenvalue named (benchmark bicycles).
+    #[command(
+        after_help = "Examples:\n  bikestab turn benchmark --speed \"5 m/s\" --lean \"10 deg\"\n  bikestab turn benchmark --speed \"18 km/h\" --radius \"20 m\" --format json\n  bikestab turn benchmark --speed \"6 m/s\" --lateral-acceleration \"2 m/s^2\"\n  bikestab turn benchmark --speed \"5 m/s\" --lean \"10 deg\" --hands-free\n\nAxes: Meijaard et al. (2007), x forward, y right, z down; lean, steer, radius, lateral acceleration and steer torque positive to the right (negative: a left turn). A steady turn needs no drive torque, so it is the same turn free rolling or with the speed held; only its stability differs."
+    )]
+    Turn(TurnArgs),
+    /// The region of stable steady turns of the nonlinear Whipple bicycle over speed × lean:
+    /// its weave and capsize boundaries, their tip, the largest stable lean and lateral
+    /// acceleration, and the steer torque against lateral acceleration at a few speeds
+    /// (benchmark bicycles).
+    #[command(
+        after_help = "Examples:\n  bikestab turns benchmark\n  bikestab turns benchmark --from \"1 m/s\" --to \"10 m/s\" --max-lean \"45 deg\" --format csv > region.csv\n  bikestab turns benchmark --hands-free --format json\n  bikestab plot turn-region benchmark -o region.png\n\nThe boundaries are right turns (left turns mirror them). Table: every boundary subsampled; CSV and JSON have every point."
+    )]
+    Turns(TurnsArgs),
     /// A commented geometry file to start a design from: a bicycle as built (head angle,
     /// fork offset, wheels, bodies, rider), with typical values and what each key means.
     #[command(
@@ -197,6 +213,12 @@ pub enum PlotKind {
     /// --model whipple-nonlinear`): lean, steer and speed against time, and a top view of
     /// both wheels' tracks.
     Ride,
+    /// The region of stable steady turns of the nonlinear Whipple bicycle over speed × lean
+    /// and speed × lateral acceleration (--from, --to; --max-lean, --hold-speed).
+    TurnRegion,
+    /// Steer torque of steady turns against lateral acceleration at several speeds
+    /// (--speed, default 4, 8, 12 m/s or the unit's round speeds).
+    TurnTorque,
 }
 
 #[derive(Debug, Clone, Copy, ValueEnum, PartialEq, Eq)]
@@ -521,6 +543,77 @@ pub struct StateArgs {
     #[arg(long)]
     pub hold_speed: bool,
     /// Output format: table or json (SI, Meijaard's axes).
+    #[arg(long, value_enum, default_value_t = Format::Table)]
+    pub format: Format,
+    /// Speed unit of the table.
+    #[arg(long, value_enum)]
+    pub speed_unit: Option<SpeedUnitArg>,
+}
+
+#[derive(Debug, Args)]
+pub struct TurnArgs {
+    /// Bicycle file or preset in the benchmark parameterisation (benchmark, BicycleParameters,
+    /// JBike6 or geometry files).
+    pub bike: String,
+    /// Forward speed of the rear contact ("5 m/s", "18 km/h").
+    #[arg(long, allow_hyphen_values = true)]
+    pub speed: String,
+    /// Lean, positive to the right ("10 deg", "0.2 rad"; below 90 deg).
+    #[arg(long, allow_hyphen_values = true)]
+    pub lean: Option<String>,
+    /// Radius of the rear contact's path, positive turning right ("20 m", "-65 ft").
+    #[arg(long, allow_hyphen_values = true)]
+    pub radius: Option<String>,
+    /// Lateral acceleration of the rear contact v^2/R, positive to the right ("2 m/s^2").
+    #[arg(long, allow_hyphen_values = true)]
+    pub lateral_acceleration: Option<String>,
+    /// Steer, positive to the right ("2 deg").
+    #[arg(long, allow_hyphen_values = true)]
+    pub steer: Option<String>,
+    /// Also the hands-free turns (no steer torque) at this speed, one per family crossing it.
+    #[arg(long)]
+    pub hands_free: bool,
+    /// Output format: table or json (SI, Meijaard's axes).
+    #[arg(long, value_enum, default_value_t = Format::Table)]
+    pub format: Format,
+    /// Speed unit of the table.
+    #[arg(long, value_enum)]
+    pub speed_unit: Option<SpeedUnitArg>,
+}
+
+#[derive(Debug, Args, Clone, Default)]
+pub struct TurnsOptionsArgs {
+    /// Lowest speed traced (default 0.5 m/s).
+    #[arg(long, allow_hyphen_values = true)]
+    pub from: Option<String>,
+    /// Highest speed traced (default 15 m/s).
+    #[arg(long, allow_hyphen_values = true)]
+    pub to: Option<String>,
+    /// Largest lean traced (default 70 deg).
+    #[arg(long, allow_hyphen_values = true)]
+    pub max_lean: Option<String>,
+    /// The turns' stability with the rear wheel's rate held (default: free rolling).
+    #[arg(long)]
+    pub hold_speed: bool,
+    /// Speeds of the steer-torque sweep, comma-separated (default 4, 8, 12 m/s; 10, 20,
+    /// 30 mph; 15, 30, 45 km/h: the bicycle's unit).
+    #[arg(long, value_delimiter = ',')]
+    pub torque_speeds: Option<Vec<String>>,
+    /// Largest lateral acceleration of the steer-torque sweep (default 0.5 g, e.g. "4 m/s^2").
+    #[arg(long, allow_hyphen_values = true)]
+    pub max_lateral_acceleration: Option<String>,
+}
+
+#[derive(Debug, Args)]
+pub struct TurnsArgs {
+    /// Bicycle file or preset in the benchmark parameterisation.
+    pub bike: String,
+    #[command(flatten)]
+    pub turns: TurnsOptionsArgs,
+    /// Also the families of hands-free turns (no steer torque), reversed front wheels included.
+    #[arg(long)]
+    pub hands_free: bool,
+    /// Output format: table, json or csv (SI, Meijaard's axes).
     #[arg(long, value_enum, default_value_t = Format::Table)]
     pub format: Format,
     /// Speed unit of the table.

@@ -158,6 +158,32 @@ pub fn run(cli: &Cli, out: &mut dyn Write) -> Result<i32> {
         Plot(a) => plot(a, out),
         Simulate(a) => simulate(a, out),
         State(a) => state(a, out),
+        Turn(a) => emit(
+            &an::turns::turn(&an::turns::TurnRequest {
+                bike: a.bike.clone(),
+                speed_unit: a.speed_unit.map(speed_unit),
+                options: an::turns::TurnText {
+                    speed: Some(a.speed.clone()),
+                    lean: a.lean.clone(),
+                    radius: a.radius.clone(),
+                    lateral_acceleration: a.lateral_acceleration.clone(),
+                    steer: a.steer.clone(),
+                    hands_free: a.hands_free,
+                }
+                .parse("--")?,
+            })?,
+            a.format,
+            out,
+        ),
+        Turns(a) => emit(
+            &an::turns::turns(&an::turns::TurnsRequest {
+                bike: a.bike.clone(),
+                speed_unit: a.speed_unit.map(speed_unit),
+                options: turns_text(&a.turns, a.hands_free).parse("--")?,
+            })?,
+            a.format,
+            out,
+        ),
         Report(a) => report(a, out),
         New(a) => new(a, out),
         Serve(a) => serve(a, out),
@@ -249,6 +275,18 @@ fn ride_options(r: &RideArgs, speed: &str, o: &ResponseOptions) -> Result<an::ri
         fall_lean: r.fall_lean.clone(),
     };
     Ok(text.parse("--")?)
+}
+
+fn turns_text(t: &TurnsOptionsArgs, hands_free: bool) -> an::turns::TurnsText {
+    an::turns::TurnsText {
+        from: t.from.clone(),
+        to: t.to.clone(),
+        max_lean: t.max_lean.clone(),
+        hold_speed: t.hold_speed,
+        hands_free,
+        torque_speeds: t.torque_speeds.clone(),
+        max_lateral_acceleration: t.max_lateral_acceleration.clone(),
+    }
 }
 
 fn state(a: &StateArgs, out: &mut dyn Write) -> Result<i32> {
@@ -629,6 +667,8 @@ fn plot(a: &PlotArgs, out: &mut dyn Write) -> Result<i32> {
             PlotKind::Uncertainty => K::Uncertainty,
             PlotKind::Modes => K::Modes,
             PlotKind::Ride => K::Ride,
+            PlotKind::TurnRegion => K::TurnRegion,
+            PlotKind::TurnTorque => K::TurnTorque,
         },
         bikes: a.bikes.clone(),
         models: a.model.iter().map(|m| model_id(*m)).collect(),

@@ -217,11 +217,15 @@ pub enum Command {
     Improve,
     /// `bikestab state` (the nonlinear Whipple bicycle at one state).
     State,
+    /// `bikestab turn` (a steady turn of the nonlinear Whipple bicycle).
+    Turn,
+    /// `bikestab turns` (the region of stable steady turns).
+    Turns,
 }
 
 impl Command {
     /// Every command.
-    pub const ALL: [Command; 19] = [
+    pub const ALL: [Command; 21] = [
         Command::Presets,
         Command::Show,
         Command::Roots,
@@ -241,6 +245,8 @@ impl Command {
         Command::Check,
         Command::Improve,
         Command::State,
+        Command::Turn,
+        Command::Turns,
     ];
     /// The name in the route (`/api/indices`).
     pub fn name(self) -> &'static str {
@@ -264,6 +270,8 @@ impl Command {
             Command::Check => "check",
             Command::Improve => "improve",
             Command::State => "state",
+            Command::Turn => "turn",
+            Command::Turns => "turns",
         }
     }
     /// The command of a name.
@@ -326,6 +334,27 @@ impl Command {
                 "hold-speed",
                 "rtol",
                 "fall-lean",
+                "speed-unit",
+            ],
+            Command::Turn => &[
+                "speed",
+                "lean",
+                "radius",
+                "lateral-acceleration",
+                "steer",
+                "hands-free",
+                "format",
+                "speed-unit",
+            ],
+            Command::Turns => &[
+                "from",
+                "to",
+                "max-lean",
+                "hold-speed",
+                "hands-free",
+                "torque-speeds",
+                "max-lateral-acceleration",
+                "format",
                 "speed-unit",
             ],
             Command::State => &[
@@ -1248,6 +1277,43 @@ fn run(mut q: Request, checkpoint: &(dyn Fn() + Sync)) -> R<Reply> {
             };
             emit(&an::improve::improve(&req)?, f)?
         }
+        C::Turn => {
+            let f = q.format(Format::Json)?;
+            let options = an::turns::TurnText {
+                speed: q.text("speed")?,
+                lean: q.text("lean")?,
+                radius: q.text("radius")?,
+                lateral_acceleration: q.text("lateral-acceleration")?,
+                steer: q.text("steer")?,
+                hands_free: q.switch("hands-free")?,
+            }
+            .parse("--")?;
+            let req = an::turns::TurnRequest {
+                bike: q.bike(),
+                speed_unit: q.speed_unit()?,
+                options,
+            };
+            emit(&an::turns::turn(&req)?, f)?
+        }
+        C::Turns => {
+            let f = q.format(Format::Json)?;
+            let options = an::turns::TurnsText {
+                from: q.text("from")?,
+                to: q.text("to")?,
+                max_lean: q.text("max-lean")?,
+                hold_speed: q.switch("hold-speed")?,
+                hands_free: q.switch("hands-free")?,
+                torque_speeds: q.list("torque-speeds")?,
+                max_lateral_acceleration: q.text("max-lateral-acceleration")?,
+            }
+            .parse("--")?;
+            let req = an::turns::TurnsRequest {
+                bike: q.bike(),
+                speed_unit: q.speed_unit()?,
+                options,
+            };
+            emit(&an::turns::turns(&req)?, f)?
+        }
         C::State => {
             let f = q.format(Format::Json)?;
             let text = q.state_text()?;
@@ -1402,6 +1468,8 @@ pub fn plot_request(q: &mut Request) -> R<PlotCall> {
                 ("uncertainty", K::Uncertainty),
                 ("modes", K::Modes),
                 ("ride", K::Ride),
+                ("turn-region", K::TurnRegion),
+                ("turn-torque", K::TurnTorque),
             ],
         )?
         .ok_or_else(|| bad("the option --kind is required for `plot` (root-locus, eigenvalues, bode, response, design-chart, map, sensitivity, uncertainty, modes, ride)"))?;

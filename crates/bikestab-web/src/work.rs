@@ -59,7 +59,9 @@ pub fn cost(c: Command) -> Cost {
         | C::Sensitivity
         | C::Uncertainty
         | C::Check
-        | C::Improve => Cost::Heavy,
+        | C::Improve
+        | C::Turn
+        | C::Turns => Cost::Heavy,
     }
 }
 
