@@ -478,6 +478,90 @@ class Bicycle:
             )
         )
 
+    def turn(
+        self,
+        speed: Quantity,
+        lean: Optional[Quantity] = None,
+        radius: Optional[Quantity] = None,
+        lateral_acceleration: Optional[Quantity] = None,
+        steer: Optional[Quantity] = None,
+        hands_free: bool = False,
+    ) -> Result:
+        """``bikestab turn --format json``: a steady turn of the nonlinear Whipple bicycle.
+
+        ``speed`` in m/s and exactly one of ``lean`` (rad), ``radius`` (m),
+        ``lateral_acceleration`` (m/s^2) or ``steer`` (rad), or text with units; positive to
+        the right (Meijaard's axes). The dict holds ``"turn"`` (SI), ``"steer_torque"``
+        (its sign explained: into the turn, or out of it, counter-steer torque) and
+        ``"stability"`` free rolling and with the speed held, each eigenvalue named:
+
+        >>> t = load("benchmark").turn(speed=5.0, lean="10 deg")
+        >>> round(t["turn"]["steer_rad"], 6), t["steer_torque"]["direction"]
+        (0.0737, 'out-of-the-turn')
+        >>> [s["stable"] for s in t["stability"]]
+        [True, True]
+        >>> sorted({e["mode"] for e in t["stability"][0]["eigenvalues"]})
+        ['capsize', 'castering', 'weave']
+        """
+        return _result(
+            self._b.turn_json(
+                _text(speed, "m/s", "speed"),
+                _opt(lean, "rad", "lean"),
+                _opt(radius, "m", "radius"),
+                _opt(lateral_acceleration, "m/s^2", "lateral_acceleration"),
+                _opt(steer, "rad", "steer"),
+                bool(hands_free),
+            )
+        )
+
+    def turn_region(
+        self,
+        from_: Optional[Quantity] = None,
+        to: Optional[Quantity] = None,
+        max_lean: Optional[Quantity] = None,
+        hold_speed: bool = False,
+        hands_free: bool = False,
+        torque_speeds: Optional[Sequence[Quantity]] = None,
+        max_lateral_acceleration: Optional[Quantity] = None,
+    ) -> Result:
+        """``bikestab turns --format json``: the region of stable steady turns.
+
+        Speeds in m/s, angles in rad (or text with units). Each boundary's ``"points"``
+        (and each hands-free family's) is a dict of numpy arrays, one per key of the CLI's
+        point objects (``speed_m_per_s``, ``lean_rad``, ``lateral_acceleration_m_per_s2``,
+        ``steer_rad``, ``steer_torque_n_m``); the rest is the CLI's JSON:
+
+        >>> r = load("benchmark").turn_region(to=10.0)
+        >>> w = [b for b in r["boundaries"] if b["kind"] == "weave"][0]
+        >>> round(float(w["points"]["speed_m_per_s"][0]), 4)
+        4.2924
+        >>> round(r["upright_capsize_speed_m_per_s"], 4)
+        6.0243
+        >>> r["tip"]["lean_rad"] > 0.1
+        True
+        """
+        r = _result(
+            self._b.turns_json(
+                _opt(from_, "m/s", "from_"),
+                _opt(to, "m/s", "to"),
+                _opt(max_lean, "rad", "max_lean"),
+                bool(hold_speed),
+                bool(hands_free),
+                None
+                if torque_speeds is None
+                else [_text(v, "m/s", "torque_speeds") for v in torque_speeds],
+                _opt(max_lateral_acceleration, "m/s^2", "max_lateral_acceleration"),
+            )
+        )
+        for group in (r["boundaries"], r.get("hands_free") or []):
+            for b in group:
+                pts = b["points"]
+                keys = list(pts[0].keys()) if pts else []
+                b["points"] = {
+                    k: _np.asarray([p[k] for p in pts], dtype=float) for k in keys
+                }
+        return r
+
     def compare(
         self,
         others: Iterable[Union["Bicycle", str]] = (),

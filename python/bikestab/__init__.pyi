@@ -119,6 +119,25 @@ class Bicycle:
         drive_torque: Optional[Quantity] = None,
         hold_speed: bool = False,
     ) -> Result: ...
+    def turn(
+        self,
+        speed: Quantity,
+        lean: Optional[Quantity] = None,
+        radius: Optional[Quantity] = None,
+        lateral_acceleration: Optional[Quantity] = None,
+        steer: Optional[Quantity] = None,
+        hands_free: bool = False,
+    ) -> Result: ...
+    def turn_region(
+        self,
+        from_: Optional[Quantity] = None,
+        to: Optional[Quantity] = None,
+        max_lean: Optional[Quantity] = None,
+        hold_speed: bool = False,
+        hands_free: bool = False,
+        torque_speeds: Optional[Sequence[Quantity]] = None,
+        max_lateral_acceleration: Optional[Quantity] = None,
+    ) -> Result: ...
     def compare(
         self,
         others: Iterable[Union[Bicycle, str]] = (),

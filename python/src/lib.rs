@@ -872,6 +872,82 @@ impl PyBicycle {
         json(&[&self.inner], r)
     }
 
+    /// `bikestab turn --format json`: a steady turn of the nonlinear Whipple bicycle.
+    #[pyo3(signature = (speed, lean=None, radius=None, lateral_acceleration=None, steer=None,
+        hands_free=false))]
+    #[allow(clippy::too_many_arguments)]
+    fn turn_json(
+        &self,
+        py: Python<'_>,
+        speed: &str,
+        lean: Option<String>,
+        radius: Option<String>,
+        lateral_acceleration: Option<String>,
+        steer: Option<String>,
+        hands_free: bool,
+    ) -> PyResult<(String, Option<String>)> {
+        let text = an::turns::TurnText {
+            speed: Some(speed.to_string()),
+            lean,
+            radius,
+            lateral_acceleration,
+            steer,
+            hands_free,
+        };
+        let bike = self.inner.spec.clone();
+        let r = || {
+            py.detach(|| {
+                text.parse("").and_then(|options| {
+                    an::turns::turn(&an::turns::TurnRequest {
+                        bike,
+                        speed_unit: None,
+                        options,
+                    })
+                })
+            })
+        };
+        json(&[&self.inner], r)
+    }
+
+    /// `bikestab turns --format json`: the region of stable steady turns.
+    #[pyo3(signature = (from_=None, to=None, max_lean=None, hold_speed=false,
+        hands_free=false, torque_speeds=None, max_lateral_acceleration=None))]
+    #[allow(clippy::too_many_arguments)]
+    fn turns_json(
+        &self,
+        py: Python<'_>,
+        from_: Option<String>,
+        to: Option<String>,
+        max_lean: Option<String>,
+        hold_speed: bool,
+        hands_free: bool,
+        torque_speeds: Option<Vec<String>>,
+        max_lateral_acceleration: Option<String>,
+    ) -> PyResult<(String, Option<String>)> {
+        let text = an::turns::TurnsText {
+            from: from_,
+            to,
+            max_lean,
+            hold_speed,
+            hands_free,
+            torque_speeds,
+            max_lateral_acceleration,
+        };
+        let bike = self.inner.spec.clone();
+        let r = || {
+            py.detach(|| {
+                text.parse("").and_then(|options| {
+                    an::turns::turns(&an::turns::TurnsRequest {
+                        bike,
+                        speed_unit: None,
+                        options,
+                    })
+                })
+            })
+        };
+        json(&[&self.inner], r)
+    }
+
     /// `bikestab modes --format json`: the mode shapes at one speed.
     #[pyo3(signature = (speed, model=None))]
     fn modes_json(&self, speed: &str, model: Option<&str>) -> PyResult<(String, Option<String>)> {
