@@ -16,6 +16,7 @@ use crate::units::SpeedUnit;
 use bikestab_input::units::Kind;
 use bikestab_input::AnyBicycle;
 use bikestab_model::model::Model;
+pub use bikestab_model::nonlinear::simulate::Dynamics;
 use bikestab_model::nonlinear::simulate::{
     EventKind, Push, Simulation, SimulationError, TorqueHistory, Trajectory,
 };
@@ -816,6 +817,9 @@ pub struct RideOptions {
     pub fall_lean: f64,
     /// Most integrator steps (the model's default when `None`; a server sets fewer).
     pub max_steps: Option<u32>,
+    /// The nonlinear equations (the default), or the benchmark's linear equations at the
+    /// initial speed with the same inputs and integrator (`--linearised`).
+    pub dynamics: Dynamics,
 }
 
 fn time_opt(prefix: &str, name: &str, text: &Option<String>, default: f64) -> Result<f64> {
@@ -1057,6 +1061,7 @@ impl RideText {
             rtol,
             fall_lean,
             max_steps: None,
+            dynamics: Dynamics::Nonlinear,
         })
     }
 }
@@ -1082,6 +1087,29 @@ pub enum EventName {
     SteerLimit,
     /// The equations have no solution beyond this state.
     NoSolution,
+}
+
+/// Which equations a ride integrated, as serialised.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, schemars::JsonSchema)]
+#[serde(rename_all = "kebab-case")]
+pub enum DynamicsName {
+    /// The nonlinear Whipple bicycle (the default; the JSON then has no `dynamics` key).
+    #[default]
+    Nonlinear,
+    /// The benchmark's linear equations at the initial speed (`--linearised`).
+    Linearised,
+}
+
+impl DynamicsName {
+    fn of(d: Dynamics) -> DynamicsName {
+        match d {
+            Dynamics::Nonlinear => DynamicsName::Nonlinear,
+            Dynamics::Linear => DynamicsName::Linearised,
+        }
+    }
+    fn is_nonlinear(&self) -> bool {
+        *self == DynamicsName::Nonlinear
+    }
 }
 
 /// The event that ended a ride.
@@ -1262,6 +1290,10 @@ pub struct RideResult {
     pub speed_mode: SpeedModeName,
     /// The same, in words.
     pub speed_assumption: String,
+    /// `linearised` when the benchmark's linear equations at the initial speed were
+    /// integrated (`--linearised`); absent for the nonlinear equations.
+    #[serde(default, skip_serializing_if = "DynamicsName::is_nonlinear")]
+    pub dynamics: DynamicsName,
     /// The initial forward speed (m/s).
     pub initial_speed_m_per_s: f64,
     /// The push, if any.
@@ -1348,7 +1380,20 @@ pub fn ride(req: &RideRequest) -> Result<RideResult> {
     if let Some(m) = o.max_steps {
         sim.max_steps = m;
     }
+    sim.dynamics = o.dynamics;
     let traj: Trajectory = nl.simulate(&sim).map_err(simulation_error)?;
+    // The linear ride: the coordinates are the linear equations'; the pitch, the front
+    // contact and the energy are the nonlinear kinematics' at each sample (so the bicycle
+    // can be drawn where the linear answer puts it), the heading rate and the speed the
+    // linear theory's.
+    let linear_v = -initial.rear_wheel_rate * bike.r_r;
+    let linear_rates = |row: &mut Row| {
+        if o.dynamics == Dynamics::Linear {
+            row[9] = (linear_v * row[6] + bike.c * row[8]) * bike.lambda.cos() / bike.w;
+            row[12] = -linear_v / bike.r_f;
+            row[13] = linear_v;
+        }
+    };
     let torque_at = |t: f64| sim.steer_torque.at(t);
     let loads = |t: f64| Loads {
         steer_torque: torque_at(t),
@@ -1362,7 +1407,9 @@ pub fn ride(req: &RideRequest) -> Result<RideResult> {
                 num(*t)
             ))
         })?;
-        series.push(&row_of(*t, &e, torque_at(*t)));
+        let mut row = row_of(*t, &e, torque_at(*t));
+        linear_rates(&mut row);
+        series.push(&row);
     }
     let event = traj.event.as_ref().map(|ev| {
         let (kind, why) = match &ev.kind {
@@ -1400,12 +1447,22 @@ pub fn ride(req: &RideRequest) -> Result<RideResult> {
     let event_row = traj.event.as_ref().and_then(|ev| {
         nl.evaluate(&ev.state, &loads(ev.time), o.mode)
             .ok()
-            .map(|e| row_of(ev.time, &e, torque_at(ev.time)))
+            .map(|e| {
+                let mut row = row_of(ev.time, &e, torque_at(ev.time));
+                linear_rates(&mut row);
+                row
+            })
     });
     notes.push(format!(
         "Integrated by Dormand–Prince 8(5,3) with dense output (tolerance {} per step); the pitch solves the front wheel's contact at every sample.",
         num(o.rtol)
     ));
+    if o.dynamics == Dynamics::Linear {
+        notes.push(format!(
+            "Linearised: the benchmark's linear equations at {} m/s (Meijaard et al. 2007, eq. 1), the speed constant, with the rear contact moving at that speed along the linear heading; pitch, the front contact and the energy are the nonlinear kinematics' at each sample's lean, steer and yaw, so the energy is not conserved exactly.",
+            num(linear_v)
+        ));
+    }
     if matches!(o.steer_torque, TorqueInput::Impulse { .. }) {
         notes.push("A torque impulse changes the speeds at once: it shows in the rates, not as a steer-torque sample.".into());
     }
@@ -1416,6 +1473,7 @@ pub fn ride(req: &RideRequest) -> Result<RideResult> {
         axes: AXES.to_string(),
         speed_mode: mode,
         speed_assumption: mode.sentence().to_string(),
+        dynamics: DynamicsName::of(o.dynamics),
         initial_speed_m_per_s: -initial.rear_wheel_rate * bike.r_r,
         push: o.push.map(|p| PushValues {
             impulse_n_s: p.impulse,
@@ -1449,9 +1507,13 @@ impl RideResult {
     pub fn heading(&self) -> String {
         let unit = self.speed_unit();
         format!(
-            "{} — model {} — from {} — {}",
+            "{} — model {}{} — from {} — {}",
             self.bicycle,
             self.model,
+            match self.dynamics {
+                DynamicsName::Nonlinear => "",
+                DynamicsName::Linearised => ", linearised",
+            },
             unit.fmt(self.initial_speed_m_per_s),
             match self.speed_mode {
                 SpeedModeName::FreeRolling => "free rolling",
@@ -1743,5 +1805,56 @@ mod tests {
         bad.push = Some("50 N".into());
         let e = bad.parse("").unwrap_err().to_string();
         assert!(e.starts_with("push \"50 N\""), "{e}");
+    }
+
+    /// The linear ride: chosen by `dynamics`, said in the JSON (`"dynamics": "linearised"`,
+    /// absent by default) and the heading; its heading rate and speed are the linear
+    /// theory's, its pitch and front contact the nonlinear kinematics' at its coordinates
+    /// (so the front wheel touches the ground at every sample), and for a small push it
+    /// stays close to the nonlinear ride.
+    #[test]
+    fn the_linearised_ride_says_so_and_is_drawable() {
+        let text = RideText {
+            state: StateText {
+                speed: Some("5 m/s".into()),
+                ..StateText::default()
+            },
+            push: Some("5 N*s".into()),
+            duration: Some("2 s".into()),
+            samples: Some(41),
+            ..RideText::default()
+        };
+        let run = |d: Dynamics| {
+            let mut options = text.parse("--").unwrap();
+            options.dynamics = d;
+            ride(&RideRequest {
+                bike: "benchmark".into(),
+                speed_unit: None,
+                options,
+            })
+            .unwrap()
+        };
+        let (nl, lin) = (run(Dynamics::Nonlinear), run(Dynamics::Linear));
+        let j = |r: &RideResult| crate::export::json(r).unwrap();
+        assert!(!j(&nl).contains("\"dynamics\""));
+        assert!(
+            j(&lin).contains("\"dynamics\": \"linearised\""),
+            "{}",
+            j(&lin)
+        );
+        assert!(lin.heading().contains("whipple-nonlinear, linearised"));
+        assert!(lin.notes.iter().any(|n| n.starts_with("Linearised:")));
+        let b = WhippleBicycle::BENCHMARK;
+        let s = &lin.series;
+        for k in 0..s.time_s.len() {
+            assert_eq!(s.forward_speed_m_per_s[k], 5.0);
+            let psi_dot =
+                (5.0 * s.steer_rad[k] + b.c * s.steer_rate_rad_per_s[k]) * b.lambda.cos() / b.w;
+            assert!((s.yaw_rate_rad_per_s[k] - psi_dot).abs() < 1e-12);
+            // The linear answer stays near the nonlinear one for a small push.
+            assert!((s.lean_rad[k] - nl.series.lean_rad[k]).abs() < 2e-3);
+            assert!((s.front_contact_x_m[k] - nl.series.front_contact_x_m[k]).abs() < 5e-3);
+        }
+        assert!((s.x_m[40] - 10.0).abs() < 1e-2, "{}", s.x_m[40]);
     }
 }

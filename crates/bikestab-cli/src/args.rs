@@ -403,6 +403,11 @@ pub struct RideArgs {
     /// Nonlinear: the bicycle has fallen when |lean| reaches this (default 45 deg).
     #[arg(long, allow_hyphen_values = true)]
     pub fall_lean: Option<String>,
+    /// Nonlinear: integrate the benchmark's linearised equations at the initial speed
+    /// instead, with the same push, steer torque and integrator (the ride beside the
+    /// nonlinear one).
+    #[arg(long)]
+    pub linearised: bool,
 }
 
 impl RideArgs {
@@ -423,6 +428,7 @@ impl RideArgs {
             ("--hold-speed", self.hold_speed),
             ("--rtol", self.rtol.is_some()),
             ("--fall-lean", self.fall_lean.is_some()),
+            ("--linearised", self.linearised),
         ]
         .into_iter()
         .find(|(_, g)| *g)

@@ -274,7 +274,11 @@ fn ride_options(r: &RideArgs, speed: &str, o: &ResponseOptions) -> Result<an::ri
         rtol: r.rtol.clone(),
         fall_lean: r.fall_lean.clone(),
     };
-    Ok(text.parse("--")?)
+    let mut options = text.parse("--")?;
+    if r.linearised {
+        options.dynamics = an::ride::Dynamics::Linear;
+    }
+    Ok(options)
 }
 
 fn turns_text(t: &TurnsOptionsArgs, hands_free: bool) -> an::turns::TurnsText {

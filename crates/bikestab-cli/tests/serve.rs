@@ -685,6 +685,29 @@ fn the_nonlinear_bicycle_answers_what_the_cli_prints_within_bounds() {
             "101",
         ],
     );
+    // The linearised ride beside it: "linearised": true is --linearised.
+    same(
+        &d,
+        Api::Simulate,
+        json!({"bicycle": "benchmark", "model": "whipple-nonlinear", "speed": "3 m/s", "push": "10 N*s", "duration": "3 s", "samples": 61, "linearised": true}),
+        &[
+            "simulate",
+            "benchmark",
+            "--model",
+            "whipple-nonlinear",
+            "--speed",
+            "3 m/s",
+            "--push",
+            "10 N*s",
+            "--duration",
+            "3 s",
+            "--samples",
+            "61",
+            "--linearised",
+            "--format",
+            "json",
+        ],
+    );
     // Bounded on the server: samples, duration; a file is never read.
     for (body, needle) in [
         (

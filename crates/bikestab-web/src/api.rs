@@ -334,6 +334,7 @@ impl Command {
                 "hold-speed",
                 "rtol",
                 "fall-lean",
+                "linearised",
                 "speed-unit",
             ],
             Command::Turn => &[
@@ -425,6 +426,7 @@ impl Command {
                 "hold-speed",
                 "rtol",
                 "fall-lean",
+                "linearised",
             ],
             Command::Report => &["model", "speed-unit"],
             Command::New => &["template"],
@@ -968,6 +970,9 @@ impl Request {
             fall_lean: self.text("fall-lean")?,
         };
         let mut o = text.parse("--")?;
+        if self.switch("linearised")? {
+            o.dynamics = an::ride::Dynamics::Linear;
+        }
         if o.duration > MAX_RIDE_DURATION {
             return Err(bad(format!(
                 "--duration {} s: at most {MAX_RIDE_DURATION} s of a nonlinear ride through the server (the command line allows {} s)",
