@@ -194,6 +194,7 @@ function buildEditor() {
   if (calspan) $('units').value = /"[^"]*\b(in|lbf)\b/.test(state.text) ? 'imperial' : 'metric';
   const name = state.text.match(/^\s*name\s*=\s*"([^"]*)"/m);
   $('bike-name').textContent = name ? name[1] : state.base;
+  rideGate();
 }
 
 // ------------------------------------------------------------------ opening bicycles
@@ -265,6 +266,7 @@ async function update() {
     drawEigen();
     drawLocus();
     fillModes();
+    rideUnit();
     if (state.pins.length) updateCompare();
     status(overlay && overlay.error ? 'overlay: ' + overlay.error : '', !!(overlay && overlay.error));
     document.body.dataset.updated = String(Date.now());
@@ -830,6 +832,452 @@ function loadHash() {
   } catch (e) { status('the link does not hold a design: ' + e.message, true); return false; }
 }
 
+// ------------------------------------------------------------------ the ride
+//
+// The nonlinear Whipple bicycle (`simulate --model whipple-nonlinear`) and its
+// linearisation (`"linearised": true`), pushed alike, animated side by side. Each body is
+// posed per sample by the model's kinematics (Meijaard's axes: x forward, y right, z
+// down): the rear frame R_B = Rz(yaw) Rx(lean) Ry(pitch), the front frame R_H = R_B S(steer)
+// with S the rotation about the steer axis s = (sin λ, 0, cos λ); the rear wheel centre
+// C_R = P_R − r_R ẑ_L; a rear-frame point p at C_R + R_B (p − (0, 0, −r_R)), a front-frame
+// point at A + R_H (p − (w + c, 0, 0)), A the steer axis's ground point carried by the rear
+// frame. The geometry is the bicycle's own (`/api/show`'s benchmark values).
+
+const ride = { runs: null, geom: null, t: 0, tMax: 0, playing: false, rate: 1, last: 0, views: {}, unit: 'm/s' };
+state.ride = ride;
+const RIDES = [['nonlinear', 'Nonlinear'], ['linearised', 'Linearised']];
+
+function rideAvailable() { return /^\s*parameterization\s*=/m.test(state.text); }
+
+function rideGate() {
+  const ok = rideAvailable();
+  $('ride-go').disabled = !ok;
+  $('ride-message').textContent = ok ? 'A push to the right at t = 0 (and a steer-torque pulse from t = 0, if given); the views follow each bicycle with a chase camera.'
+    : 'The ride needs a bicycle in benchmark form: the nonlinear Whipple model takes the benchmark parameters (wheelbase, trail, steer axis tilt, wheel radii, each body\'s mass, mass centre and inertia), which a Calspan bicycle does not hold. Choose the benchmark preset, open a benchmark, geometry or BicycleParameters file, or start one with "New as built".';
+}
+
+// The page's speed unit (the sweep's); the speed box keeps its speed when it changes.
+function rideUnit() {
+  const u = (state.sweep && unitOf(state.sweep)) || 'm/s';
+  if (u !== ride.unit) {
+    const box = $('ride-speed');
+    const v = parseFloat(box.value);
+    if (Number.isFinite(v)) box.value = String(+(v / (SPEED_PER_MS[ride.unit] || 1) * (SPEED_PER_MS[u] || 1)).toFixed(2));
+    ride.unit = u;
+    $('ride-speed-unit').textContent = u;
+  }
+  return u;
+}
+
+// 3-vectors and 3×3 matrices (rows).
+const V = {
+  add: (a, b) => [a[0] + b[0], a[1] + b[1], a[2] + b[2]],
+  sub: (a, b) => [a[0] - b[0], a[1] - b[1], a[2] - b[2]],
+  scale: (a, k) => [a[0] * k, a[1] * k, a[2] * k],
+  dot: (a, b) => a[0] * b[0] + a[1] * b[1] + a[2] * b[2],
+  cross: (a, b) => [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]],
+  norm: (a) => Math.hypot(a[0], a[1], a[2]),
+  unit: (a) => V.scale(a, 1 / V.norm(a)),
+};
+const M = {
+  mul: (a, b) => a.map((r) => [0, 1, 2].map((j) => r[0] * b[0][j] + r[1] * b[1][j] + r[2] * b[2][j])),
+  mv: (m, v) => m.map((r) => r[0] * v[0] + r[1] * v[1] + r[2] * v[2]),
+  col: (m, j) => [m[0][j], m[1][j], m[2][j]],
+  rz: (a) => { const c = Math.cos(a), s = Math.sin(a); return [[c, -s, 0], [s, c, 0], [0, 0, 1]]; },
+  rx: (a) => { const c = Math.cos(a), s = Math.sin(a); return [[1, 0, 0], [0, c, -s], [0, s, c]]; },
+  ry: (a) => { const c = Math.cos(a), s = Math.sin(a); return [[c, 0, s], [0, 1, 0], [-s, 0, c]]; },
+  // Rodrigues: cos δ I + sin δ [s]× + (1 − cos δ) s sᵀ.
+  axis: (s, d) => {
+    const c = Math.cos(d), n = Math.sin(d), k = [[0, -s[2], s[1]], [s[2], 0, -s[0]], [-s[1], s[0], 0]];
+    return [0, 1, 2].map((i) => [0, 1, 2].map((j) => (i === j ? c : 0) + n * k[i][j] + (1 - c) * s[i] * s[j]));
+  },
+};
+
+// The benchmark values (SI) and the sketch's own points, from them: wheels, mass centres
+// and the steer axis are the bicycle's; the frame's tubes join them plausibly.
+function rideGeometry(v) {
+  const g = { w: v.w, c: v.c, lam: v.lam, rR: v.rR, rF: v.rF, xB: v.xB, zB: v.zB, xH: v.xH, zH: v.zH,
+    mB: v.mB, mH: v.mH, mR: v.mR, mF: v.mF };
+  g.sHat = [Math.sin(g.lam), 0, Math.cos(g.lam)];
+  const ax = g.w + g.c;
+  g.axisAt = (h) => [ax - h * Math.tan(g.lam), 0, -h]; // the steer axis at height h
+  const hLow = 2 * g.rF + 0.04, hTop = Math.max(hLow + 0.14, -g.zH + 0.1);
+  g.headLow = g.axisAt(hLow);
+  g.headTop = g.axisAt(hTop);
+  const xBB = Math.min(0.42 * g.w, g.w - g.rF - 0.05);
+  g.bb = [xBB, 0, -0.85 * Math.min(g.rR, g.rF)];
+  g.seat = [xBB - 0.2 * (hTop + 0.05), 0, -(hTop + 0.05)];
+  g.stem = g.axisAt(hTop + 0.08);
+  g.barC = V.add(g.stem, [0.08, 0, 0]);
+  return g;
+}
+
+// Wheel angles: the wheels' rates integrated (trapezoids), rear and front.
+function wheelAngles(s) {
+  const n = s.time_s.length, r = new Float64Array(n), f = new Float64Array(n);
+  for (let k = 1; k < n; k++) {
+    const h = s.time_s[k] - s.time_s[k - 1];
+    r[k] = r[k - 1] + 0.5 * h * (s.rear_wheel_rate_rad_per_s[k] + s.rear_wheel_rate_rad_per_s[k - 1]);
+    f[k] = f[k - 1] + 0.5 * h * (s.front_wheel_rate_rad_per_s[k] + s.front_wheel_rate_rad_per_s[k - 1]);
+  }
+  return { r, f };
+}
+
+// Every body at sample k.
+function ridePose(g, run, k) {
+  const s = run.result.series;
+  const L = M.mul(M.rz(s.yaw_rad[k]), M.rx(s.lean_rad[k]));
+  const B = M.mul(L, M.ry(s.pitch_rad[k]));
+  const H = M.mul(B, M.axis(g.sHat, s.steer_rad[k]));
+  const cR = V.sub([s.x_m[k], s.y_m[k], 0], V.scale(M.col(L, 2), g.rR));
+  const rear = (p) => V.add(cR, M.mv(B, V.sub(p, [0, 0, -g.rR])));
+  const A = rear([g.w + g.c, 0, 0]);
+  const front = (p) => V.add(A, M.mv(H, V.sub(p, [g.w + g.c, 0, 0])));
+  const cF = front([g.w, 0, -g.rF]);
+  // The front contact: the rim point lowest in the wheel plane (â = R_H ŷ the axle).
+  const a = M.col(H, 1), az = a[2];
+  const contact = V.add(cF, V.scale([-az * a[0], -az * a[1], 1 - az * a[2]], g.rF / Math.sqrt(1 - az * az)));
+  return { B, H, cR, cF, rear, front, contact, yaw: s.yaw_rad[k], wr: run.angles.r[k], wf: run.angles.f[k] };
+}
+
+// Sample at or before time t.
+function sampleAt(run, t) {
+  const s = run.result.series.time_s, n = s.length;
+  if (n < 2) return 0;
+  const dt = s[1] - s[0];
+  return Math.max(0, Math.min(n - 1, Math.floor(t / dt + 1e-9)));
+}
+
+// A chase camera behind the bicycle, to its left and above, looking at the middle of the
+// wheelbase; a perspective projection onto the canvas.
+function camera(p, cw, ch) {
+  const mid = V.scale(V.add(p.cR, p.cF), 0.5);
+  const target = [mid[0], mid[1], -0.45];
+  const h = p.yaw - 0.6, D = 2.9;
+  const eye = [target[0] - D * Math.cos(h), target[1] - D * Math.sin(h), -1.55];
+  const f = V.unit(V.sub(target, eye));
+  const r = V.unit(V.cross(f, [0, 0, -1]));
+  const u = V.cross(r, f);
+  const focal = 0.5 * ch / Math.tan(0.5 * 40 * Math.PI / 180);
+  const near = 0.2;
+  return {
+    eye, focal, near,
+    cam: (q) => { const d = V.sub(q, eye); return [V.dot(d, r), V.dot(d, u), V.dot(d, f)]; },
+    screen: (c) => [cw / 2 + focal * c[0] / c[2], ch * 0.55 - focal * c[1] / c[2]],
+  };
+}
+
+// Draws a polyline of world points (clipped at the near plane).
+function polyline(g2, cam, pts, close) {
+  const cs = pts.map(cam.cam);
+  if (close) cs.push(cs[0]);
+  g2.beginPath();
+  let pen = false;
+  for (let i = 0; i < cs.length; i++) {
+    let a = cs[i];
+    if (a[2] < cam.near) {
+      // Clip the segment from the previous point to the near plane.
+      const b = cs[i - 1];
+      if (pen && b && b[2] >= cam.near) {
+        const k = (b[2] - cam.near) / (b[2] - a[2]);
+        const m = cam.screen([b[0] + k * (a[0] - b[0]), b[1] + k * (a[1] - b[1]), cam.near]);
+        g2.lineTo(m[0], m[1]);
+      }
+      pen = false;
+      continue;
+    }
+    const b = cs[i - 1];
+    if (!pen && b && b[2] < cam.near) {
+      const k = (a[2] - cam.near) / (a[2] - b[2]);
+      const m = cam.screen([a[0] + k * (b[0] - a[0]), a[1] + k * (b[1] - a[1]), cam.near]);
+      g2.moveTo(m[0], m[1]);
+      pen = true;
+    }
+    const s = cam.screen(a);
+    if (pen) g2.lineTo(s[0], s[1]); else g2.moveTo(s[0], s[1]);
+    pen = true;
+  }
+  g2.stroke();
+}
+
+// A line width of `metres` at world point q, in pixels (at least `min`).
+function widthAt(cam, q, metres, min) {
+  const c = cam.cam(q);
+  return Math.max(min || 1, c[2] > cam.near ? cam.focal * metres / c[2] : min || 1);
+}
+
+// The rim of a wheel (centre, plane axes e1 forward and e3 down of its frame, radius) and
+// its spokes turned by the wheel's angle about the axle.
+function wheelPoints(centre, frame, r, angle, n) {
+  const e1 = M.col(frame, 0), e3 = M.col(frame, 2);
+  const at = (a) => V.add(centre, V.add(V.scale(e1, r * Math.cos(a)), V.scale(e3, r * Math.sin(a))));
+  const rim = [];
+  for (let i = 0; i < n; i++) rim.push(at(2 * Math.PI * i / n));
+  // Ry(θ) (x, 0, z) = (x cos θ + z sin θ, 0, −x sin θ + z cos θ): a point at angle a moves to a − θ.
+  const spokes = [];
+  for (let i = 0; i < 8; i++) spokes.push(at(Math.PI * i / 4 - angle));
+  return { rim, spokes };
+}
+
+function drawBicycle(g2, cam, g, p, shadow) {
+  const flat = shadow ? (q) => [q[0], q[1], 0] : (q) => q;
+  const line = (pts, colour, metres, close) => {
+    const q = pts.map(flat);
+    g2.strokeStyle = shadow ? 'rgba(0,0,0,0.12)' : colour;
+    g2.lineWidth = widthAt(cam, q[0], metres, 1);
+    polyline(g2, cam, q, close);
+  };
+  const drawn = {};
+  for (const [centre, frame, r, angle, key] of [[p.cR, p.B, g.rR, p.wr, 'rear'], [p.cF, p.H, g.rF, p.wf, 'front']]) {
+    const wp = wheelPoints(centre, frame, r, angle, 72);
+    line(wp.rim, '#222', 0.03, true);
+    if (!shadow) {
+      g2.lineCap = 'round';
+      for (const sp of wp.spokes) line([centre, sp], '#8a9199', 0.006);
+      line(wheelPoints(centre, frame, r * 0.93, angle, 72).rim, '#9aa1a8', 0.01, true);
+      drawn[key] = { centre, radius: Math.max(...wp.rim.map((q) => V.norm(V.sub(q, centre)))), lowest: Math.max(...wp.rim.map((q) => q[2])) };
+    }
+  }
+  const R = p.rear, F = p.front;
+  const rA = [0, 0, -g.rR];
+  const blue = '#0072B2', red = '#D55E00';
+  // The rear frame: stays, tubes, head tube, saddle.
+  line([R(rA), R(g.bb), R(g.seat), R(rA)], blue, 0.03);
+  line([R(g.bb), R(g.headLow)], blue, 0.035);
+  line([R(g.seat), R(g.headTop)], blue, 0.03);
+  line([R(g.headLow), R(g.headTop)], blue, 0.045);
+  line([R(V.add(g.seat, [-0.12, 0, -0.02])), R(V.add(g.seat, [0.1, 0, -0.02]))], '#333', 0.05);
+  // The front frame: fork blades to the front axle, steerer, stem, handlebar.
+  const fA = [g.w, 0, -g.rF];
+  for (const y of [-0.045, 0.045]) line([F(V.add(g.headLow, [0, y, 0])), F(V.add(fA, [0, y, 0]))], red, 0.022);
+  line([F(V.add(g.headLow, [0, -0.045, 0])), F(V.add(g.headLow, [0, 0.045, 0]))], red, 0.03);
+  line([F(g.headTop), F(g.stem), F(g.barC)], red, 0.028);
+  line([F(V.add(g.barC, [-0.09, -0.23, 0.02])), F(V.add(g.barC, [0, -0.23, 0])), F(V.add(g.barC, [0, 0.23, 0])), F(V.add(g.barC, [-0.09, 0.23, 0.02]))], red, 0.026);
+  if (shadow) return drawn;
+  // The steer axis, from the ground (the trail c behind it is the contact's).
+  g2.setLineDash([5, 4]);
+  line([R([g.w + g.c, 0, 0]), R(g.headLow)], '#666', 0.004);
+  g2.setLineDash([]);
+  // Mass centres: rear frame (B) and front frame (H); the wheels' are their hubs.
+  for (const [q, m, label] of [[R([g.xB, 0, g.zB]), g.mB, 'B'], [F([g.xH, 0, g.zH]), g.mH, 'H'], [p.cR, g.mR, ''], [p.cF, g.mF, '']]) {
+    const c = cam.cam(q);
+    if (c[2] < cam.near) continue;
+    const s = cam.screen(c), rad = Math.max(3, cam.focal * 0.035 * Math.cbrt(m / 4) / c[2]);
+    g2.fillStyle = '#fff'; g2.strokeStyle = '#111'; g2.lineWidth = 1.2;
+    g2.beginPath(); g2.arc(s[0], s[1], rad, 0, 2 * Math.PI); g2.fill(); g2.stroke();
+    g2.fillStyle = '#111';
+    for (const a0 of [0, Math.PI]) { g2.beginPath(); g2.moveTo(s[0], s[1]); g2.arc(s[0], s[1], rad, a0, a0 + Math.PI / 2); g2.closePath(); g2.fill(); }
+    if (label) { g2.font = '12px system-ui, sans-serif'; g2.fillText(label, s[0] + rad + 3, s[1] - rad); }
+  }
+  return drawn;
+}
+
+function eventText(e) {
+  if (!e) return null;
+  const what = { 'fell': 'fell', 'steer-limit': 'steer limit', 'no-solution': 'no solution' }[e.kind] || e.kind;
+  return what + ' at t = ' + e.time_s.toFixed(2) + ' s';
+}
+
+function drawRideView(name) {
+  const canvas = $('ride-' + name), run = ride.runs && ride.runs[name];
+  const dpr = window.devicePixelRatio || 1;
+  const cw = canvas.clientWidth, ch = canvas.clientHeight;
+  if (canvas.width !== Math.round(cw * dpr) || canvas.height !== Math.round(ch * dpr)) {
+    canvas.width = Math.round(cw * dpr); canvas.height = Math.round(ch * dpr);
+  }
+  const g2 = canvas.getContext('2d');
+  g2.setTransform(dpr, 0, 0, dpr, 0, 0);
+  g2.fillStyle = '#eef1f4';
+  g2.fillRect(0, 0, cw, ch);
+  g2.font = '13px system-ui, sans-serif';
+  if (!run || run.error) {
+    g2.fillStyle = run ? '#b00020' : '#5b6570';
+    const msg = run ? run.error : 'Run a ride to see it here.';
+    wrapText(g2, msg, 12, 24, cw - 24, 17);
+    ride.views[name] = null;
+    return;
+  }
+  const g = ride.geom, s = run.result.series, k = sampleAt(run, ride.t);
+  const p = ridePose(g, run, k);
+  const cam = camera(p, cw, ch);
+  // Sky and ground.
+  g2.fillStyle = '#f7f9fb'; g2.fillRect(0, 0, cw, ch * 0.3);
+  // The ground grid, 1 m squares around the bicycle, every fifth line darker.
+  const cx = Math.round(p.cR[0]), cy = Math.round(p.cR[1]), N = 14;
+  for (let i = -N; i <= N; i++) {
+    for (const [a, b] of [[[cx + i, cy - N, 0], [cx + i, cy + N, 0]], [[cx - N, cy + i, 0], [cx + N, cy + i, 0]]]) {
+      const major = ((a[0] === b[0] ? a[0] : a[1]) % 5) === 0;
+      g2.strokeStyle = major ? '#c3cbd3' : '#dde2e7'; g2.lineWidth = major ? 1.2 : 0.8;
+      const pts = []; for (let j = 0; j <= 28; j++) pts.push(V.add(a, V.scale(V.sub(b, a), j / 28)));
+      polyline(g2, cam, pts);
+    }
+  }
+  // The tracks so far: rear contact (blue), front contact (vermillion).
+  const from = Math.max(0, k - 4000);
+  const rear = [], front = [];
+  for (let j = from; j <= k; j++) { rear.push([s.x_m[j], s.y_m[j], 0]); front.push([s.front_contact_x_m[j], s.front_contact_y_m[j], 0]); }
+  if (rear.length > 1) {
+    g2.lineWidth = 2; g2.strokeStyle = 'rgba(0,114,178,0.75)'; polyline(g2, cam, rear);
+    g2.strokeStyle = 'rgba(213,94,0,0.75)'; polyline(g2, cam, front);
+  }
+  g2.lineCap = 'round'; g2.lineJoin = 'round';
+  drawBicycle(g2, cam, g, p, true);
+  const drawn = drawBicycle(g2, cam, g, p, false);
+  // What the drawing computed, for tests and the curious.
+  ride.views[name] = { k, time_s: s.time_s[k], front_contact: p.contact, rear_contact: [s.x_m[k], s.y_m[k], 0],
+    rear_radius: drawn.rear.radius, front_radius: drawn.front.radius, front_rim_lowest_z: drawn.front.lowest };
+  canvas.dataset.frontContact = p.contact[0] + ',' + p.contact[1];
+  // The numbers of the sample shown, and the event once reached.
+  const deg = 180 / Math.PI, u = ride.unit, f = SPEED_PER_MS[u] || 1;
+  g2.fillStyle = '#1d232a';
+  g2.font = '12px system-ui, sans-serif';
+  g2.fillText('t = ' + s.time_s[k].toFixed(2) + ' s   lean ' + (s.lean_rad[k] * deg).toFixed(1) + '°   steer ' + (s.steer_rad[k] * deg).toFixed(1) +
+    '°   ' + (s.forward_speed_m_per_s[k] * f).toFixed(2) + ' ' + u, 10, 18);
+  const e = run.result.event;
+  if (e && ride.t >= e.time_s - 1e-9) {
+    const text = eventText(e);
+    g2.font = '600 15px system-ui, sans-serif';
+    const w = g2.measureText(text).width + 20;
+    g2.fillStyle = 'rgba(176,0,32,0.9)';
+    g2.fillRect(cw / 2 - w / 2, ch - 40, w, 28);
+    g2.fillStyle = '#fff';
+    g2.fillText(text, cw / 2 - w / 2 + 10, ch - 21);
+  }
+}
+
+function wrapText(g2, text, x, y, width, lh) {
+  let line = '';
+  for (const word of text.split(' ')) {
+    const t = line ? line + ' ' + word : word;
+    if (g2.measureText(t).width > width && line) { g2.fillText(line, x, y); y += lh; line = word; } else line = t;
+  }
+  if (line) g2.fillText(line, x, y);
+}
+
+function drawRide() {
+  for (const [name] of RIDES) drawRideView(name);
+  $('ride-time').textContent = 't = ' + ride.t.toFixed(2) + ' s';
+  $('ride-time').dataset.t = String(ride.t);
+  const scrub = $('ride-scrub');
+  if (document.activeElement !== scrub || ride.playing) scrub.value = String(ride.t);
+  $('ride-play').disabled = !ride.runs || ride.playing;
+  $('ride-pause').disabled = !ride.playing;
+}
+
+function rideFrame(now) {
+  if (!ride.playing) return;
+  if (ride.last) ride.t = Math.min(ride.tMax, ride.t + (now - ride.last) / 1000 * ride.rate);
+  ride.last = now;
+  if (ride.t >= ride.tMax) ride.playing = false;
+  drawRide();
+  if (ride.playing) requestAnimationFrame(rideFrame);
+}
+
+function ridePlay() {
+  if (!ride.runs) return;
+  if (ride.t >= ride.tMax - 0.005) ride.t = 0; // at the end: from the start
+  ride.playing = true;
+  ride.last = 0;
+  drawRide();
+  requestAnimationFrame(rideFrame);
+}
+
+function ridePause() { ride.playing = false; drawRide(); }
+
+function rideMarks() {
+  const box = $('ride-marks');
+  box.textContent = '';
+  const lines = [];
+  for (const [name, title] of RIDES) {
+    const run = ride.runs[name];
+    if (run.error) { lines.push([title + ': ' + run.error, false]); continue; }
+    const e = run.result.event;
+    if (!e) { lines.push([title + ': no fall in ' + fmtNum(run.result.duration_s) + ' s', false]); continue; }
+    lines.push([title + ': ' + eventText(e) + ' — ' + e.message.replace(/^[^:]*:\s*/, ''), true]);
+    const m = document.createElement('span');
+    m.className = name;
+    m.textContent = eventText(e).replace(' at t = ', ' ');
+    m.title = e.message;
+    const at = e.time_s / ride.tMax;
+    m.style.left = 'calc(8px + (100% - 16px) * ' + at.toFixed(5) + ')';
+    if (at > 0.5) m.classList.add('end');
+    box.appendChild(m);
+  }
+  const p = $('ride-events');
+  p.textContent = '';
+  lines.forEach(([text, ev], i) => {
+    if (i) p.appendChild(document.createElement('br'));
+    const s = document.createElement('span');
+    if (ev) s.className = 'event';
+    s.textContent = text;
+    p.appendChild(s);
+  });
+}
+
+async function runRide() {
+  if (!rideAvailable()) { rideGate(); return; }
+  const unit = rideUnit();
+  const num = (id) => parseFloat($(id).value);
+  const v = num('ride-speed'), push = num('ride-push'), height = num('ride-push-height');
+  const torque = num('ride-torque'), pulse = num('ride-pulse'), duration = num('ride-duration');
+  if (!(v > 0)) { status('ride: the speed must be greater than zero (' + unit + ')', true); return; }
+  if (!(duration > 0 && duration <= 60)) { status('ride: the duration must be from 0 to 60 s', true); return; }
+  const body = { ...current(), model: 'whipple-nonlinear', speed: v + ' ' + unit, duration: duration + ' s',
+    samples: Math.round(duration * 100) + 1 };
+  if (Number.isFinite(push) && push !== 0) {
+    body.push = push + ' N*s';
+    if (Number.isFinite(height)) body['push-height'] = height + ' m';
+  }
+  if (Number.isFinite(torque) && torque !== 0) {
+    body['steer-torque'] = torque + ' N*m';
+    body.excitation = 'pulse';
+    body['pulse-length'] = (pulse > 0 ? pulse : 0.5) + ' s';
+  }
+  ridePause();
+  $('ride-go').disabled = true;
+  status('riding…');
+  try {
+    const show = api('show', current());
+    const ask = (b) => api('simulate', b).then((result) => ({ result }), (e) => ({ error: e.message }));
+    const [geom, nl, lin] = await Promise.all([show, ask(body), ask({ ...body, linearised: true })]);
+    if (!geom.values_si) throw new Error('this bicycle has no benchmark parameters');
+    ride.geom = rideGeometry(geom.values_si);
+    ride.bodies = { nonlinear: body, linearised: { ...body, linearised: true } };
+    ride.runs = { nonlinear: nl, linearised: lin };
+    let tMax = 0;
+    for (const [name, title] of RIDES) {
+      const run = ride.runs[name];
+      run.title = name === 'nonlinear' ? 'Nonlinear Whipple' : 'Linearised at ' + fmtNum(+(v).toFixed(3)) + ' ' + unit;
+      $('ride-cap-' + name).textContent = run.title;
+      if (run.error) continue;
+      run.angles = wheelAngles(run.result.series);
+      const ts = run.result.series.time_s;
+      tMax = Math.max(tMax, run.result.event ? run.result.event.time_s : ts[ts.length - 1]);
+    }
+    if (!(tMax > 0)) throw new Error(nl.error || lin.error || 'no samples');
+    ride.tMax = tMax;
+    ride.t = 0;
+    const scrub = $('ride-scrub');
+    scrub.max = String(tMax); scrub.step = 'any'; scrub.disabled = false;
+    rideMarks();
+    status(nl.error ? 'ride: ' + nl.error : '', !!nl.error);
+    ridePlay();
+    document.body.dataset.ride = String(Date.now());
+  } catch (e) { status('ride: ' + e.message, true); }
+  $('ride-go').disabled = !rideAvailable();
+}
+
+function rideInit() {
+  $('ride-go').addEventListener('click', runRide);
+  $('ride-play').addEventListener('click', ridePlay);
+  $('ride-pause').addEventListener('click', ridePause);
+  $('ride-rate').addEventListener('change', () => { ride.rate = parseFloat($('ride-rate').value) || 1; });
+  $('ride-scrub').addEventListener('input', () => { ride.t = Math.min(ride.tMax, parseFloat($('ride-scrub').value) || 0); drawRide(); });
+  window.addEventListener('resize', () => { if (!ride.playing) drawRide(); });
+  rideGate();
+  drawRide();
+}
+
 // ------------------------------------------------------------------ start
 
 async function start() {
@@ -879,6 +1327,7 @@ async function start() {
   $('check-go').addEventListener('click', showCheck);
   $('improve-go').addEventListener('click', showImprove);
   $('tornado-go').addEventListener('click', () => serverPlot('sensitivity', 'tornado'));
+  rideInit();
   // Drag and drop anywhere.
   let depth = 0;
   document.addEventListener('dragenter', (e) => { e.preventDefault(); depth++; $('drop').hidden = false; });

@@ -790,3 +790,229 @@ go();
     evil_server.abort();
     let _ = std::fs::remove_dir_all(&downloads);
 }
+
+/// One number of a JSON value.
+fn f(v: &Value) -> f64 {
+    v.as_f64().unwrap_or_else(|| panic!("not a number: {v}"))
+}
+
+/// Issue 19, item 4, in a real browser at 1024 and 1400 px: the ride panel refuses a
+/// Calspan bicycle with a message; with the benchmark bicycle a push at 3 m/s is ridden by
+/// the nonlinear model and its linearisation (both fall: the events are shown in the
+/// panel and on the timeline, as the API gives them); the animation advances at the
+/// replay speed while playing, stops when paused, and the scrub slider moves it; at every
+/// scrubbed sample the front contact the page's drawing computes from its own pose of the
+/// bodies is the simulation's (`front_contact_x_m`, `_y_m`) to 1e-6 m and on the ground,
+/// and the wheels drawn have the radii r_R and r_F.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+#[ignore = "needs chromium and chromium-driver: .ci/run installs them and runs this"]
+async fn the_ride_animates_the_bicycle_in_headless_chromium() {
+    let listener = tokio::net::TcpListener::bind("127.0.0.1:0").await.unwrap();
+    let addr = listener.local_addr().unwrap();
+    let (stop, stopped) = tokio::sync::oneshot::channel::<()>();
+    let server = tokio::spawn(bikestab_web::serve_on(
+        listener,
+        bikestab_web::AppState::new(vec![]),
+        async {
+            let _ = stopped.await;
+        },
+    ));
+    let downloads =
+        std::env::temp_dir().join(format!("bikestab-downloads-ride-{}", std::process::id()));
+    std::fs::create_dir_all(&downloads).unwrap();
+    let dir = shots().join("ride");
+    std::fs::create_dir_all(&dir).unwrap();
+    let d = driver();
+    let url = format!("http://{addr}/");
+    for (width, height) in [(1024u32, 1250u32), (1400, 1000)] {
+        let c = browser(&d, &downloads).await;
+        c.set_window_size(width, height).await.unwrap();
+        c.goto(&url).await.unwrap();
+        let seen = updated_after(&c, "").await;
+
+        // A Calspan bicycle (the baseline): no ride, and why.
+        assert_eq!(
+            js(&c, "return document.getElementById('ride-go').disabled").await,
+            json!(true)
+        );
+        let why = js(
+            &c,
+            "return document.getElementById('ride-message').textContent",
+        )
+        .await;
+        assert!(
+            why.as_str()
+                .unwrap()
+                .contains("needs a bicycle in benchmark form"),
+            "{why}"
+        );
+
+        // The benchmark bicycle: a push of 10 N*s at 3 m/s, replayed at a quarter speed.
+        c.execute("const s = document.getElementById('preset'); s.value = 'benchmark'; s.dispatchEvent(new Event('change'))", vec![]).await.unwrap();
+        let _ = updated_after(&c, &seen).await;
+        assert_eq!(
+            js(
+                &c,
+                "return document.getElementById('ride-speed-unit').textContent"
+            )
+            .await,
+            json!("m/s")
+        );
+        c.execute(
+            "const v = (id, x) => { const e = document.getElementById(id); e.value = x; e.dispatchEvent(new Event('change')); };
+             v('ride-speed', '3'); v('ride-push', '10'); v('ride-push-height', '1'); v('ride-torque', '0'); v('ride-duration', '6');
+             v('ride-rate', '0.25');
+             document.getElementById('ride-h').scrollIntoView();",
+            vec![],
+        )
+        .await
+        .unwrap();
+        click(&c, "#ride-go").await;
+        let events = wait_for(
+            &c,
+            "return document.getElementById('ride-events').textContent",
+            |v| {
+                v.as_str()
+                    .is_some_and(|s| s.contains("Nonlinear: ") && s.contains("Linearised: "))
+            },
+            "the ride's events",
+        )
+        .await;
+        let events = events.as_str().unwrap().to_string();
+
+        // The API's rides for the page's own requests: the events shown are theirs.
+        let bodies = js(&c, "return window.workbench.ride.bodies").await;
+        assert_eq!(bodies["nonlinear"]["speed"], json!("3 m/s"));
+        assert_eq!(bodies["nonlinear"]["push"], json!("10 N*s"));
+        assert_eq!(bodies["linearised"]["linearised"], json!(true));
+        let mut api_runs = serde_json::Map::new();
+        for name in ["nonlinear", "linearised"] {
+            let r = handle(Command::Simulate, bodies[name].to_string().as_bytes());
+            assert_eq!(r.status, 200, "{}", String::from_utf8_lossy(&r.body));
+            let v: Value = serde_json::from_slice(&r.body).unwrap();
+            let e = &v["event"];
+            let kind = match e["kind"].as_str().unwrap() {
+                "steer-limit" => "steer limit",
+                "no-solution" => "no solution",
+                k => k,
+            };
+            let shown = format!("{kind} at t = {:.2} s", f(&e["time_s"]));
+            assert!(events.contains(&shown), "{shown} not in {events}");
+            api_runs.insert(name.to_string(), v);
+        }
+        assert_eq!(
+            api_runs["linearised"]["dynamics"],
+            json!("linearised"),
+            "the linearised ride says so"
+        );
+        assert!(api_runs["nonlinear"].get("dynamics").is_none());
+        let marks = js(
+            &c,
+            "return [...document.querySelectorAll('#ride-marks span')].map(s => s.textContent)",
+        )
+        .await;
+        assert_eq!(marks.as_array().unwrap().len(), 2, "{marks}");
+
+        // Playing: the shown time advances at a quarter of real time.
+        let read = "return [window.workbench.ride.t, performance.now(), +document.getElementById('ride-time').dataset.t, window.workbench.ride.playing]";
+        let a = js(&c, read).await;
+        tokio::time::sleep(Duration::from_millis(1200)).await;
+        let b = js(&c, read).await;
+        assert_eq!(a[3], json!(true), "playing after Run: {a}");
+        let (dt, dwall) = (f(&b[0]) - f(&a[0]), (f(&b[1]) - f(&a[1])) / 1000.0);
+        assert!(dt > 0.0, "the animation advances: {a} then {b}");
+        assert!(
+            (0.15..0.32).contains(&(dt / dwall)),
+            "x0.25 of real time: {dt} s in {dwall} s"
+        );
+        assert_eq!(b[0], b[2], "the time shown is the time drawn");
+        // The bicycle is drawn: the rear frame's blue and the front frame's vermillion.
+        let colours = js(
+            &c,
+            "const cv = document.getElementById('ride-nonlinear'), d = cv.getContext('2d').getImageData(0, 0, cv.width, cv.height).data;
+             let blue = 0, red = 0;
+             for (let i = 0; i < d.length; i += 4) {
+               if (Math.abs(d[i] - 0) < 30 && Math.abs(d[i + 1] - 114) < 30 && Math.abs(d[i + 2] - 178) < 30) blue++;
+               if (Math.abs(d[i] - 213) < 30 && Math.abs(d[i + 1] - 94) < 30 && Math.abs(d[i + 2] - 0) < 30) red++;
+             }
+             return [blue, red];",
+        )
+        .await;
+        assert!(
+            f(&colours[0]) > 200.0 && f(&colours[1]) > 100.0,
+            "frames drawn: {colours}"
+        );
+        shot(&c, &format!("ride/ride-{width}-playing.png")).await;
+
+        // Paused: the time stands still.
+        click(&c, "#ride-pause").await;
+        let a = js(&c, read).await;
+        tokio::time::sleep(Duration::from_millis(600)).await;
+        let b = js(&c, read).await;
+        assert_eq!(a[0], b[0], "paused");
+        assert_eq!(b[3], json!(false));
+
+        // Scrubbed: the slider sets the time; at each sample the drawing's front contact
+        // is the simulation's, on the ground, and the wheels have the bicycle's radii.
+        let t_max = f(&js(&c, "return window.workbench.ride.tMax").await);
+        for t in [0.0, 0.37, 1.0, 1.5, t_max] {
+            c.execute(
+                "const s = document.getElementById('ride-scrub'); s.value = String(arguments[0]); s.dispatchEvent(new Event('input'));",
+                vec![json!(t)],
+            )
+            .await
+            .unwrap();
+            let shown = js(&c, "return [window.workbench.ride.t, document.getElementById('ride-time').textContent, window.workbench.ride.views]").await;
+            assert!(
+                (f(&shown[0]) - t.min(t_max)).abs() < 0.006,
+                "scrubbed to {t}: {}",
+                shown[0]
+            );
+            assert_eq!(shown[1], json!(format!("t = {:.2} s", f(&shown[0]))));
+            for name in ["nonlinear", "linearised"] {
+                let v = &shown[2][name];
+                let s = &api_runs[name]["series"];
+                let k = v["k"].as_u64().unwrap() as usize;
+                let times = s["time_s"].as_array().unwrap();
+                // The sample at or before the time shown.
+                let want_k = times
+                    .iter()
+                    .rposition(|x| f(x) <= f(&shown[0]) + 1e-9)
+                    .unwrap();
+                assert_eq!(k, want_k, "{name} at {t}");
+                let fc = &v["front_contact"];
+                let (x, y) = (f(&s["front_contact_x_m"][k]), f(&s["front_contact_y_m"][k]));
+                assert!(
+                    (f(&fc[0]) - x).abs() < 1e-6 && (f(&fc[1]) - y).abs() < 1e-6,
+                    "{name} at sample {k}: drawn front contact {fc}, simulated ({x}, {y})"
+                );
+                assert!(f(&fc[2]).abs() < 1e-6, "{name}: on the ground: {fc}");
+                assert!((f(&v["rear_radius"]) - 0.3).abs() < 1e-12, "{v}");
+                assert!((f(&v["front_radius"]) - 0.35).abs() < 1e-12, "{v}");
+                // The drawn front rim touches the ground (72 points: within r(1 - cos 2.5°)).
+                assert!(f(&v["front_rim_lowest_z"]).abs() < 1e-3, "{v}");
+            }
+            if (t - 1.0).abs() < 1e-9 {
+                shot(&c, &format!("ride/ride-{width}-1s.png")).await;
+                // The panel alone (the README's picture: docs/workbench-ride.png).
+                let panel = c.find(Locator::Id("ride-section")).await.unwrap();
+                let png = panel.screenshot().await.unwrap();
+                std::fs::write(dir.join(format!("ride-panel-{width}.png")), png).unwrap();
+            }
+        }
+        shot(&c, &format!("ride/ride-{width}-fell.png")).await;
+
+        // Legible: nothing overflows the window; the two views are at least 300 px wide.
+        let layout = js(&c, "const a = document.getElementById('ride-nonlinear').getBoundingClientRect(), b = document.getElementById('ride-linearised').getBoundingClientRect(); return [document.documentElement.scrollWidth, window.innerWidth, a.width, b.width]").await;
+        assert!(f(&layout[0]) <= f(&layout[1]), "no overflow: {layout}");
+        assert!(f(&layout[2]) >= 300.0 && f(&layout[3]) >= 300.0, "{layout}");
+        // Play again from the end: it starts over.
+        click(&c, "#ride-play").await;
+        let t = js(&c, "return window.workbench.ride.t").await;
+        assert!(f(&t) < 0.5, "replayed from the start: {t}");
+        c.close().await.unwrap();
+    }
+    let _ = stop.send(());
+    server.await.unwrap().unwrap();
+    let _ = std::fs::remove_dir_all(&downloads);
+}
