@@ -1697,7 +1697,7 @@ pub fn region_figure(r: &TurnsResult) -> bikestab_plot::Figure {
                         "{what}: {} deg, {} g at {}",
                         sig(p.lean_rad * DEG, 3),
                         sig(p.lateral_acceleration_m_per_s2 / g, 2),
-                        unit.short(p.speed_m_per_s)
+                        unit.fmt(p.speed_m_per_s)
                     ),
                     colour,
                 });
