@@ -1089,4 +1089,23 @@ mod turn_modes {
             "castering is the fastest"
         );
     }
+
+    /// Both members of a conjugate pair carry one name, also where the pair is born of two
+    /// real roots of different lineages: at 1 m/s and 30 m/s² (steer 90°, radius 3 cm)
+    /// capsize and castering have merged into a pair, once named "capsize" for one member
+    /// and "castering" for the other.
+    #[test]
+    fn a_conjugate_pair_has_one_name() {
+        let nl = NonlinearWhipple::new(&WhippleBicycle::BENCHMARK);
+        for (v, a) in [(1.0, 30.0), (5.0, 2.0), (3.0, 5.0)] {
+            let t = nl
+                .steady_turn(v, super::super::turns::TurnTarget::LateralAcceleration(a))
+                .unwrap();
+            let (_, _, named) = nl.turn_modes(v, t.lean, SpeedMode::FreeRolling).unwrap();
+            for r in named.iter().filter(|r| r.value.im != 0.0) {
+                let mate = named.iter().find(|m| m.value == r.value.conj()).unwrap();
+                assert_eq!(r.mode, mate.mode, "{v} m/s {a} m/s^2: {named:?}");
+            }
+        }
+    }
 }

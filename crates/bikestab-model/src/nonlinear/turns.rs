@@ -1695,15 +1695,41 @@ impl NonlinearWhipple {
             last = Some((t, s));
         }
         let (t, s) = last.expect("at least one step");
+        // A conjugate pair born of two real roots of different lineages (say capsize and
+        // castering merging at an extreme turn) is one mode: both members take the lineage
+        // first in weave, capsize, castering order.
+        let rank = |l: Lineage| match l {
+            Lineage::Weave => 0,
+            Lineage::Capsize => 1,
+            Lineage::Castor => 2,
+        };
+        let mut lineages: Vec<Lineage> = prev.iter().map(|&(_, l)| l).collect();
+        for i in 0..prev.len() {
+            let zi = prev[i].0;
+            if zi.im == 0.0 {
+                continue;
+            }
+            if let Some(j) = (0..prev.len()).find(|&j| j != i && prev[j].0 == zi.conj()) {
+                let l = if rank(lineages[i]) <= rank(lineages[j]) {
+                    lineages[i]
+                } else {
+                    lineages[j]
+                };
+                lineages[i] = l;
+                lineages[j] = l;
+            }
+        }
         let named = prev
             .iter()
-            .map(|&(z, l)| TurnMode {
+            .zip(&lineages)
+            .map(|(&(z, _), &l)| TurnMode {
                 value: z,
                 mode: match (l, z.im != 0.0) {
                     (Lineage::Weave, true) => Mode::Oscillatory,
                     (Lineage::Weave, false) => Mode::OscillatoryReal,
-                    (Lineage::Capsize, _) => Mode::Capsize,
-                    (Lineage::Castor, _) => Mode::FastReal,
+                    (_, true) => Mode::SecondOscillatory,
+                    (Lineage::Capsize, false) => Mode::Capsize,
+                    (Lineage::Castor, false) => Mode::FastReal,
                 },
             })
             .collect();
