@@ -33,6 +33,9 @@ mod assets {
     pub const INDEX: &str = include_str!("../assets/index.html");
     pub const APP_JS: &str = include_str!("../assets/app.js");
     pub const APP_CSS: &str = include_str!("../assets/app.css");
+    /// The Turns panel (its own section, appended by its script).
+    pub const TURNS_JS: &str = include_str!("../assets/turns.js");
+    pub const TURNS_CSS: &str = include_str!("../assets/turns.css");
 }
 
 /// A bicycle the page opens with (from the command line: the user's own files, read by
@@ -126,6 +129,14 @@ pub fn router(state: Arc<AppState>) -> Router {
         .route(
             "/app.css",
             get(|| async { page(assets::APP_CSS, "text/css; charset=utf-8") }),
+        )
+        .route(
+            "/turns.js",
+            get(|| async { page(assets::TURNS_JS, "text/javascript; charset=utf-8") }),
+        )
+        .route(
+            "/turns.css",
+            get(|| async { page(assets::TURNS_CSS, "text/css; charset=utf-8") }),
         )
         .route("/api/initial", get(initial))
         .route("/api/workbench/table", post(table_route))
