@@ -1197,10 +1197,16 @@ pub struct TurnsResult {
     pub tip: Option<RegionPoint>,
     /// Every point where a weave and a capsize boundary meet, in every part of the region.
     pub tips: Vec<RegionPoint>,
-    /// The boundary point of largest lean: the largest stable lean and its speed.
+    /// The boundary point of largest lean in any part of the region: the largest stable
+    /// lean and its speed (it may lie at the traced lean limit).
     pub max_stable_lean: Option<RegionPoint>,
-    /// The boundary point of largest lateral acceleration.
+    /// The boundary point of largest lateral acceleration in any part.
     pub max_stable_lateral_acceleration: Option<RegionPoint>,
+    /// The largest stable lean of the part containing upright running (reached from
+    /// upright through stable turns).
+    pub upright_part_max_stable_lean: Option<RegionPoint>,
+    /// The largest stable lateral acceleration of that part.
+    pub upright_part_max_stable_lateral_acceleration: Option<RegionPoint>,
     /// Stability evaluations (each a turn and its eigenvalues).
     pub evaluations: usize,
     /// Steer torque against lateral acceleration at several speeds.
@@ -1406,6 +1412,14 @@ pub fn turns(req: &TurnsRequest) -> Result<TurnsResult> {
             .as_ref()
             .and_then(|r| r.max_lateral_acceleration.as_ref())
             .map(RegionPoint::of),
+        upright_part_max_stable_lean: r
+            .as_ref()
+            .and_then(|r| r.upright_max_lean.as_ref())
+            .map(RegionPoint::of),
+        upright_part_max_stable_lateral_acceleration: r
+            .as_ref()
+            .and_then(|r| r.upright_max_lateral_acceleration.as_ref())
+            .map(RegionPoint::of),
         evaluations: r.as_ref().map_or(0, |r| r.evaluations),
         handling: handling(&nl, &speeds, a_max),
         hands_free,
@@ -1476,11 +1490,17 @@ impl Output for TurnsResult {
         }) {
             row("another tip", p);
         }
+        if let Some(p) = &self.upright_part_max_stable_lean {
+            row("largest stable lean from upright", p);
+        }
+        if let Some(p) = &self.upright_part_max_stable_lateral_acceleration {
+            row("largest stable lat. accel from upright", p);
+        }
         if let Some(p) = &self.max_stable_lean {
-            row("largest stable lean", p);
+            row("largest stable lean, any part", p);
         }
         if let Some(p) = &self.max_stable_lateral_acceleration {
-            row("largest stable lateral accel", p);
+            row("largest stable lat. accel, any part", p);
         }
         out += &format!("{t}\n");
         for b in &self.boundaries {
@@ -1650,6 +1670,14 @@ impl Output for TurnsResult {
                 "max-stable-lateral-acceleration",
                 &self.max_stable_lateral_acceleration,
             ),
+            (
+                "upright-part-max-stable-lean",
+                &self.upright_part_max_stable_lean,
+            ),
+            (
+                "upright-part-max-stable-lateral-acceleration",
+                &self.upright_part_max_stable_lateral_acceleration,
+            ),
         ] {
             if let Some(p) = p {
                 row(name, p);
@@ -1705,9 +1733,17 @@ pub fn region_figure(r: &TurnsResult) -> bikestab_plot::Figure {
         };
         mark(&r.tip, "tip", 7);
         if y_label.contains("lean") {
-            mark(&r.max_stable_lean, "largest lean", 5);
+            mark(
+                &r.upright_part_max_stable_lean,
+                "largest lean from upright",
+                5,
+            );
         } else {
-            mark(&r.max_stable_lateral_acceleration, "largest accel", 5);
+            mark(
+                &r.upright_part_max_stable_lateral_acceleration,
+                "largest accel from upright",
+                5,
+            );
         }
         ChartPanel {
             x_label: format!("speed ({})", unit.label()),

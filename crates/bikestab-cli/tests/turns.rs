@@ -127,6 +127,11 @@ fn the_benchmark_region_starts_at_the_linear_weave_and_capsize_speeds() {
     let m = &r["max_stable_lean"];
     assert!(f(&m["lean_rad"]) >= f(&tip["lean_rad"]), "{m}");
     assert!(r["max_stable_lateral_acceleration"].is_object());
+    // The part containing upright tops out at 12.47 deg near 4.5 m/s (the benchmark's
+    // island of stable turns at large lean is reported apart, as any part's largest).
+    let u = &r["upright_part_max_stable_lean"];
+    assert!((f(&u["lean_rad"]).to_degrees() - 12.47).abs() < 0.01, "{u}");
+    assert!(r["upright_part_max_stable_lateral_acceleration"].is_object());
     assert!(r["drive_torque_note"]
         .as_str()
         .unwrap()
@@ -136,7 +141,8 @@ fn the_benchmark_region_starts_at_the_linear_weave_and_capsize_speeds() {
         .map(|b| b["points"].as_array().unwrap().len())
         .sum();
     let csv = ok(&["turns", "benchmark", "--format", "csv"]);
-    assert_eq!(csv.lines().count(), 1 + n + 3, "{}", &csv[..200]);
+    // Header, the boundary points, and five special points (tip and four extremes).
+    assert_eq!(csv.lines().count(), 1 + n + 5, "{}", &csv[..200]);
     assert!(csv.starts_with(
         "point,speed_m_per_s,lean_rad,lateral_acceleration_m_per_s2,steer_rad,steer_torque_n_m\n"
     ));

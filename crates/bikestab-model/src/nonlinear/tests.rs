@@ -982,6 +982,13 @@ mod region {
             let last = b.points.last().unwrap();
             assert!((last.speed - tip.speed).abs() < 1e-8 && (last.lean - tip.lean).abs() < 1e-8);
         }
+        // The part containing upright tops out at 12.47° near 4.5 m/s (found on the capsize
+        // boundary, refined by golden section); the island reaches the traced limit.
+        let u = r.upright_max_lean.unwrap();
+        assert!(
+            (u.lean.to_degrees() - 12.47).abs() < 0.01 && (u.speed - 4.54).abs() < 0.05,
+            "{u:?}"
+        );
         let m = r.max_lean.unwrap();
         assert!(
             m.lean >= tip.lean

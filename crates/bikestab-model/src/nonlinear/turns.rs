@@ -603,10 +603,16 @@ pub struct TurnRegion {
     /// (the benchmark bicycle also has stable turns at large lean and high speed, an island
     /// not connected to upright running).
     pub tips: Vec<BoundaryPoint>,
-    /// The boundary point of largest lean.
+    /// The boundary point of largest lean, in any part (it may be the traced range's limit:
+    /// the benchmark bicycle's island of stable turns reaches 70° at 12 m/s).
     pub max_lean: Option<BoundaryPoint>,
     /// The boundary point of largest lateral acceleration.
     pub max_lateral_acceleration: Option<BoundaryPoint>,
+    /// The largest stable lean of the part containing upright running (the turns reached
+    /// from upright through stable turns), and its speed.
+    pub upright_max_lean: Option<BoundaryPoint>,
+    /// The largest stable lateral acceleration of that part.
+    pub upright_max_lateral_acceleration: Option<BoundaryPoint>,
     /// Stability evaluations (each a turn and its eigenvalues).
     pub evaluations: usize,
 }
@@ -1193,9 +1199,13 @@ impl NonlinearWhipple {
             }
             lean += scan_step;
         }
-        let all = || boundaries.iter().flat_map(|b| b.points.iter());
-        let max_by = |f: &dyn Fn(&BoundaryPoint) -> f64| {
-            all()
+        // Over every part of the region, or (`upright_only`) over the part containing
+        // upright running (the boundaries that leave the speed axis).
+        let max_by = |f: &dyn Fn(&BoundaryPoint) -> f64, upright_only: bool| {
+            boundaries
+                .iter()
+                .filter(|b| !upright_only || b.points[0].lean == 0.0)
+                .flat_map(|b| b.points.iter())
                 .copied()
                 .fold(None, |m: Option<BoundaryPoint>, p| match m {
                     Some(q) if f(&q) >= f(&p) => Some(q),
@@ -1267,11 +1277,12 @@ impl NonlinearWhipple {
             }
             Ok(Some(out))
         };
-        let max_lean = refine(max_by(&|p| p.lean), &|p| p.lean)?;
-        let max_lateral_acceleration =
-            refine(max_by(&|p| p.turn.lateral_acceleration.abs()), &|p| {
-                p.turn.lateral_acceleration.abs()
-            })?;
+        let lean = |p: &BoundaryPoint| p.lean;
+        let lateral = |p: &BoundaryPoint| p.turn.lateral_acceleration.abs();
+        let max_lean = refine(max_by(&lean, false), &lean)?;
+        let max_lateral_acceleration = refine(max_by(&lateral, false), &lateral)?;
+        let upright_max_lean = refine(max_by(&lean, true), &lean)?;
+        let upright_max_lateral_acceleration = refine(max_by(&lateral, true), &lateral)?;
         Ok(TurnRegion {
             settings: s,
             boundaries,
@@ -1279,6 +1290,8 @@ impl NonlinearWhipple {
             tips,
             max_lean,
             max_lateral_acceleration,
+            upright_max_lean,
+            upright_max_lateral_acceleration,
             evaluations: tr.evaluations,
         })
     }
