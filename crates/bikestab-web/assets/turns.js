@@ -422,6 +422,7 @@
     const xr = [r.speeds_traced_m_per_s[0] * f, r.speeds_traced_m_per_s[1] * f];
     const leanTop = r.max_lean_traced_rad * DEG;
     const polygons = [], series = [], marks = [];
+    const same = (a, b) => a && b && a.speed_m_per_s === b.speed_m_per_s && a.lean_rad === b.lean_rad;
     if (bw && bc) {
       // Stable between the weave and capsize speeds upright, up to where the two meet (or
       // the lean range's top).
@@ -429,6 +430,31 @@
       const closes = bw.end === 'meets-other' && bc.end === 'meets-other';
       const atTop = bw.end === 'lean-limit' && bc.end === 'lean-limit';
       if (closes || atTop) polygons.push({ points: wp.concat(cp.reverse()), fill: 'rgba(0,158,115,0.16)', cls: 'turns-stable' });
+    }
+    // Another part of the region closed by a tip: a weave and a capsize boundary not from
+    // upright that meet there, their free ends on the traced range's edges (the lean or the
+    // speed limit), enclose stable turns as the upright part's two do; shaded alike.
+    const vTop = xr[1];
+    const close = (p, t) => Math.abs(V(p) - V(t)) < 0.01 * vTop && Math.abs(L(p) - L(t)) < 0.01 * leanTop;
+    const onEdge = (q) => Math.abs(q[0] - vTop) < 0.01 * vTop ? 'right' : Math.abs(q[1] - leanTop) < 0.01 * leanTop ? 'top' : null;
+    const others = r.boundaries.filter((b) => b !== bw && b !== bc && b.points.length > 1);
+    // Each tip once (one may be listed by each of its two boundaries).
+    const tips = [];
+    for (const t of r.tips || []) if (!tips.some((u) => close(u, t))) tips.push(t);
+    const used = new Set();
+    for (const t of r.tips || []) {
+      if (same(t, r.tip)) continue;
+      const at = (b) => (close(b.points[0], t) ? 'first' : close(b.points[b.points.length - 1], t) ? 'last' : null);
+      const w = others.find((b) => b.kind === 'weave' && at(b)), c = others.find((b) => b.kind === 'capsize' && at(b));
+      if (!w || !c || used.has(w) || used.has(c)) continue; // (a tip may be listed once per boundary)
+      const toTip = (b) => (at(b) === 'last' ? b.points : [...b.points].reverse()).map((p) => [V(p), L(p)]);
+      const wp = toTip(w), cp = toTip(c).reverse(); // free end -> tip, tip -> free end
+      const a = cp[cp.length - 1], z = wp[0], ea = onEdge(a), ez = onEdge(z);
+      if (!ea || !ez) continue;
+      const pts = wp.concat(cp);
+      if (ea !== ez) pts.push([vTop, leanTop]); // around the corner
+      polygons.push({ points: pts, fill: 'rgba(0,158,115,0.16)', cls: 'turns-stable other' });
+      used.add(w); used.add(c);
     }
     const drawnBoundaries = [];
     r.boundaries.forEach((b, i) => {
@@ -439,12 +465,11 @@
     });
     if (bw) marks.push({ x: V(bw.points[0]), y: 0, colour: KIND_COLOUR.weave, label: fmt(V(bw.points[0]), 2), dy: -8, id: 'weave' });
     if (bc) marks.push({ x: V(bc.points[0]), y: 0, colour: KIND_COLOUR.capsize, label: fmt(V(bc.points[0]), 2), dy: -8, id: 'capsize' });
-    const same = (a, b) => a && b && a.speed_m_per_s === b.speed_m_per_s && a.lean_rad === b.lean_rad;
-    for (const tp of r.tips || []) {
+    for (const tp of tips) {
       const main = same(tp, r.tip);
       marks.push({ x: V(tp), y: L(tp), colour: '#1d232a', fill: main ? '#1d232a' : '#fff', r: 4.5, label: 'tip ' + fmt(V(tp), 2) + ' ' + u + ', ' + fmt(L(tp), 1) + '°', dy: -14, left: true, id: main ? 'tip' : 'tip-other' });
     }
-    if (r.tip && !(r.tips || []).some((t) => same(t, r.tip))) {
+    if (r.tip && !tips.some((t) => same(t, r.tip))) {
       marks.push({ x: V(r.tip), y: L(r.tip), colour: '#1d232a', fill: '#1d232a', r: 4.5, label: 'tip ' + fmt(V(r.tip), 2) + ' ' + u + ', ' + fmt(L(r.tip), 1) + '°', dy: -14, left: true, id: 'tip' });
     }
     const ml = r.max_stable_lean, ma = r.max_stable_lateral_acceleration;
@@ -453,7 +478,7 @@
     const legend = [
       { name: 'weave boundary', colour: KIND_COLOUR.weave },
       { name: 'capsize boundary', colour: KIND_COLOUR.capsize },
-      { name: 'stable, from upright', fill: 'rgba(0,158,115,0.16)' },
+      { name: polygons.length > 1 ? 'stable (closed parts)' : 'stable, from upright', fill: 'rgba(0,158,115,0.16)' },
     ];
     if (drawnBoundaries.some((b) => b.part === 'other')) legend.push({ name: 'other parts of the region (dashed)', colour: '#5b6570', dash: '6 3' });
     const region = $('turns-region');
@@ -509,7 +534,7 @@
     if (bw) row('upright weave speed', bw.points[0], 'weave');
     if (bc) row('upright capsize speed', bc.points[0], 'capsize');
     if (r.tip) row('tip (weave meets capsize)', r.tip, 'tip');
-    for (const tp of r.tips || []) if (!same(tp, r.tip)) row('tip of another part', tp, 'tip-other');
+    for (const tp of tips) if (!same(tp, r.tip)) row('tip of another part', tp, 'tip-other');
     if (ml) row('largest stable lean', ml, 'max-lean');
     if (ma) row('largest stable lateral acc.', ma, 'max-acc');
     const ht = $('turns-handling');
@@ -542,10 +567,10 @@
       weave_speed: bw ? V(bw.points[0]) : null,
       capsize_speed: bc ? V(bc.points[0]) : null,
       tip: r.tip ? { speed: V(r.tip), lean_deg: L(r.tip) } : null,
-      tips: (r.tips || []).map((t) => ({ speed: V(t), lean_deg: L(t) })),
+      tips: tips.map((t) => ({ speed: V(t), lean_deg: L(t) })),
       max_lean: ml ? { speed: V(ml), lean_deg: L(ml), lateral_acceleration_g: A(ml) } : null,
       max_lateral_acceleration: ma ? { speed: V(ma), lean_deg: L(ma), lateral_acceleration_g: A(ma) } : null,
-      stable_polygon: polygons.length ? polygons[0].points.length : 0,
+      stable_parts: polygons.map((p) => p.points),
       boundaries: drawnBoundaries,
       torque_curves: curves.map((c) => ({ speed: c.speed_m_per_s * f, points: c.steer_torque_n_m.length })),
       bicycle: r.bicycle,

@@ -8,7 +8,8 @@
 //! the bicycle named; the weave and capsize boundaries leaving the speed axis at 4.29 and
 //! 6.02 m/s, the tip, the large-lean island's boundaries, the torque curves); a burst of
 //! trail slider moves is answered by one recomputation (debounced) whose region is the
-//! API's for the new trail and has moved; a Calspan bicycle gets the server's error in the
+//! API's for the new trail and has moved (and whose large-lean island, closed there by a
+//! second tip, is shaded where `POST /api/turn` calls the turns stable); a Calspan bicycle gets the server's error in the
 //! panel; the benchmark again redraws.
 
 use bikestab_web::api::{handle, Command};
@@ -135,6 +136,18 @@ fn trail_of(toml: &str) -> f64 {
         .unwrap()
 }
 
+/// Whether `p` is inside the polygon `poly` (even-odd rule).
+fn inside(poly: &[(f64, f64)], p: (f64, f64)) -> bool {
+    let mut c = false;
+    for (i, a) in poly.iter().enumerate() {
+        let b = poly[(i + 1) % poly.len()];
+        if (a.1 > p.1) != (b.1 > p.1) && p.0 < a.0 + (p.1 - a.1) / (b.1 - a.1) * (b.0 - a.0) {
+            c = !c;
+        }
+    }
+    c
+}
+
 /// The API's answer to the panel's own request (the function `POST /api/turns` calls).
 fn api_turns(body: &Value) -> Value {
     let r = handle(Command::Turns, body.to_string().as_bytes());
@@ -196,7 +209,12 @@ async fn check_drawn(c: &Client, v: &Value, api: &Value) {
     assert_eq!(svg["boundaries"], json!(n), "{svg}");
     assert_eq!(svg["upright"], json!(2), "{svg}");
     assert_eq!(svg["other"], json!(n - 2), "{svg}");
-    assert_eq!(svg["stable"], json!(1), "the stable part is shaded: {svg}");
+    assert_eq!(
+        svg["stable"],
+        json!(d["stable_parts"].as_array().unwrap().len()),
+        "{svg}"
+    );
+    assert!(f(&svg["stable"]) >= 1.0, "the stable part is shaded: {svg}");
     assert_eq!(
         svg["curves"],
         json!(api["handling"]["curves"].as_array().unwrap().len()),
@@ -396,6 +414,47 @@ async fn the_turns_panel_draws_the_region_of_stable_turns_in_headless_chromium()
         assert!((trail - 0.06).abs() < 2.5e-4, "trail {trail} m");
         let api = api_turns(&body);
         check_drawn(&c, &v, &api).await;
+        // At this trail the island at large lean closes at a second tip: shaded too, and
+        // the turns the API calls stable are inside it (1 deg below the middle of its weave
+        // boundary), the unstable ones outside (1 deg above).
+        let parts = v["drawn"]["stable_parts"].as_array().unwrap();
+        assert_eq!(parts.len(), 2, "{}", v["drawn"]);
+        let island: Vec<(f64, f64)> = parts[1]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|q| (f(&q[0]), f(&q[1])))
+            .collect();
+        let weave = api["boundaries"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|b| b["kind"] == "weave" && f(&b["points"][0]["lean_rad"]) > 0.1)
+            .unwrap();
+        let pts = weave["points"].as_array().unwrap();
+        let mid = &pts[pts.len() / 2];
+        for (dl, stable) in [(-1.0, true), (1.0, false)] {
+            let (sp, lean) = (
+                f(&mid["speed_m_per_s"]),
+                f(&mid["lean_rad"]).to_degrees() + dl,
+            );
+            let mut b = json!({
+                "bicycle_toml": body["bicycle_toml"],
+                "bicycle_name": body["bicycle_name"],
+                "speed": format!("{sp} m/s"),
+                "lean": format!("{lean} deg"),
+            });
+            b["format"] = json!("json");
+            let r = handle(Command::Turn, b.to_string().as_bytes());
+            assert_eq!(r.status, 200, "{}", String::from_utf8_lossy(&r.body));
+            let t: Value = serde_json::from_slice(&r.body).unwrap();
+            assert_eq!(
+                t["stability"][0]["stable"],
+                json!(stable),
+                "{sp} m/s, {lean} deg"
+            );
+            assert_eq!(inside(&island, (sp, lean)), stable, "{sp} m/s, {lean} deg");
+        }
         let after = f(&v["drawn"]["weave_speed"]);
         assert!(
             (after - before).abs() > 0.05,
