@@ -1122,14 +1122,14 @@ fn turn_plot(req: &PlotRequest) -> Result<PlotResult> {
         );
     }
     let region = req.kind == PlotKind::TurnRegion;
-    let d = bikestab_model::nonlinear::turns::RegionSettings::default();
+    let d = bikestab_nonlinear::turns::RegionSettings::default();
     let options = crate::turns::TurnsOptions {
         speeds: (
             req.from.map(|s| s.si).unwrap_or(d.speeds.0),
             req.to.map(|s| s.si).unwrap_or(d.speeds.1),
         ),
         max_lean: d.max_lean,
-        mode: bikestab_model::nonlinear::SpeedMode::FreeRolling,
+        mode: bikestab_nonlinear::SpeedMode::FreeRolling,
         hands_free: false,
         torque_speeds: req.speeds.clone(),
         max_lateral_acceleration: None,

@@ -16,12 +16,12 @@ use crate::units::SpeedUnit;
 use bikestab_input::units::Kind;
 use bikestab_input::AnyBicycle;
 use bikestab_model::model::Model;
-pub use bikestab_model::nonlinear::simulate::Dynamics;
-use bikestab_model::nonlinear::simulate::{
+use bikestab_model::whipple::WhippleBicycle;
+pub use bikestab_nonlinear::simulate::Dynamics;
+use bikestab_nonlinear::simulate::{
     EventKind, Push, Simulation, SimulationError, TorqueHistory, Trajectory,
 };
-use bikestab_model::nonlinear::{Evaluation, Loads, NonlinearWhipple, SpeedMode, State};
-use bikestab_model::whipple::WhippleBicycle;
+use bikestab_nonlinear::{Evaluation, Loads, NonlinearWhipple, SpeedMode, State};
 use serde::Serialize;
 use std::path::PathBuf;
 
@@ -32,9 +32,9 @@ pub const MODEL_NAME: &str = "whipple-nonlinear";
 pub const AXES: &str = "Meijaard et al. (2007): x forward, y to the right, z down; lean and steer positive to the right, pitch positive nose up, yaw positive turning right; wheel rates relative to the frame that carries each, negative when rolling forward";
 
 /// Longest run (s): the model's bound.
-pub const MAX_DURATION: f64 = bikestab_model::nonlinear::simulate::MAX_DURATION;
+pub const MAX_DURATION: f64 = bikestab_nonlinear::simulate::MAX_DURATION;
 /// Most samples of one run: the model's bound.
-pub const MAX_SAMPLES: usize = bikestab_model::nonlinear::simulate::MAX_SAMPLES;
+pub const MAX_SAMPLES: usize = bikestab_nonlinear::simulate::MAX_SAMPLES;
 /// Most rows of a steer-torque table.
 pub const MAX_TORQUE_ROWS: usize = 100_000;
 /// Rows of a ride's table (a readable subsample; CSV and JSON have every sample).
@@ -394,7 +394,7 @@ pub struct StateResult {
     unit: Option<SpeedUnit>,
 }
 
-fn model_error(e: bikestab_model::nonlinear::NonlinearError) -> Error {
+fn model_error(e: bikestab_nonlinear::NonlinearError) -> Error {
     Error::Unsupported(format!(
         "the nonlinear Whipple model has no answer at this state: {e}"
     ))

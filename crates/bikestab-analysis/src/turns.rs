@@ -21,12 +21,12 @@ use crate::units::SpeedUnit;
 use bikestab_input::units::Kind;
 use bikestab_model::model::ModelId;
 use bikestab_model::modes::{ModalRoot, Mode};
-use bikestab_model::nonlinear::turns::{
+use bikestab_model::whipple::{BenchmarkMatrices, WhippleBicycle};
+use bikestab_nonlinear::turns::{
     BoundaryEnd, BoundaryKind, BoundaryPoint, FamilyEnd, HandsFreeFamily, HandsFreeSettings,
     RegionSettings, SteadyTurn, TurnError, TurnTarget,
 };
-use bikestab_model::nonlinear::{NonlinearWhipple, SpeedMode};
-use bikestab_model::whipple::{BenchmarkMatrices, WhippleBicycle};
+use bikestab_nonlinear::{NonlinearWhipple, SpeedMode};
 use serde::Serialize;
 
 const DEG: f64 = 180.0 / std::f64::consts::PI;

@@ -50,7 +50,6 @@ pub mod indices;
 mod linalg;
 pub mod model;
 pub mod modes;
-pub mod nonlinear;
 pub mod poly;
 pub mod response;
 pub mod roots;

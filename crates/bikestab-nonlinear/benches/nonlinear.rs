@@ -12,13 +12,13 @@
 //! Rounds are interleaved over both CPUs and the best of each is kept (this virtual machine
 //! runs the same binary up to 1.5× slower on one CPU for seconds at a time; see
 //! `benches/sweep.rs`).
-use bikestab_model::nonlinear::simulate::{Push, Simulation, Trajectory};
-use bikestab_model::nonlinear::{Loads, NonlinearWhipple, SpeedMode, State};
 use bikestab_model::whipple::WhippleBicycle;
+use bikestab_nonlinear::simulate::{Push, Simulation, Trajectory};
+use bikestab_nonlinear::{Loads, NonlinearWhipple, SpeedMode, State};
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 
-#[path = "common/cpus.rs"]
+#[path = "../../bikestab-model/benches/common/cpus.rs"]
 mod cpus;
 
 const STATES: usize = 1_000_000;

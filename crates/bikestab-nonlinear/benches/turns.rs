@@ -10,13 +10,13 @@
 //!    differ).
 //!
 //! Best of interleaved rounds over both CPUs (see `benches/sweep.rs`).
-use bikestab_model::nonlinear::turns::{BoundaryKind, RegionSettings, TurnTarget};
-use bikestab_model::nonlinear::{NonlinearWhipple, SpeedMode};
 use bikestab_model::whipple::WhippleBicycle;
+use bikestab_nonlinear::turns::{BoundaryKind, RegionSettings, TurnTarget};
+use bikestab_nonlinear::{NonlinearWhipple, SpeedMode};
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 
-#[path = "common/cpus.rs"]
+#[path = "../../bikestab-model/benches/common/cpus.rs"]
 mod cpus;
 
 fn best_of(rounds: usize, min: Duration, jobs: &mut [&mut dyn FnMut() -> f64]) -> Vec<f64> {

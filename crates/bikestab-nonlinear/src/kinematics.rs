@@ -37,7 +37,7 @@ pub(crate) struct Geometry {
 }
 
 impl Geometry {
-    pub fn new(b: &crate::whipple::WhippleBicycle) -> Geometry {
+    pub fn new(b: &bikestab_model::whipple::WhippleBicycle) -> Geometry {
         let (sl, cl) = b.lambda.sin_cos();
         let ax = b.w + b.c;
         Geometry {

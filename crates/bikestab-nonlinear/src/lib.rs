@@ -1,3 +1,5 @@
+//! # bikestab-nonlinear
+//!
 //! The nonlinear Carvallo–Whipple bicycle: the benchmark bicycle of Meijaard et al. (2007)
 //! without linearisation — four rigid bodies (rear wheel R, rear frame with rider B, front
 //! frame H, front wheel F), knife-edge wheels rolling without slip on flat, level ground.
@@ -53,13 +55,15 @@
 //! `dE/dt = T_δ δ̇ + T_R θ̇_R + F_y ŷ_ψ · v_p` (an independent check of Kane's equations);
 //! mirror symmetry.
 
+#![warn(missing_docs)]
+#![allow(clippy::needless_range_loop)]
 mod analytic;
 pub(crate) mod jet;
 pub(crate) mod kinematics;
 pub mod simulate;
 pub mod turns;
 
-use crate::whipple::WhippleBicycle;
+use bikestab_model::whipple::WhippleBicycle;
 use jet::{add, angular, cross, dot, dot1, dot2, matvec, rotate_inertia, scale, sub, val, Jet};
 use kinematics::{kinematics, Coords, Geometry};
 
@@ -371,13 +375,13 @@ pub(crate) fn above(x: f64, bound: f64) -> bool {
 
 /// A 3 × 3 LU factorisation with partial pivoting, for several right-hand sides; `None`
 /// when a pivot is below 1e-13 of the largest entry (singular to working precision).
-struct Lu3 {
+pub(crate) struct Lu3 {
     a: [[f64; 3]; 3],
     perm: [usize; 3],
 }
 
 impl Lu3 {
-    fn new(mut a: [[f64; 3]; 3]) -> Option<Lu3> {
+    pub(crate) fn new(mut a: [[f64; 3]; 3]) -> Option<Lu3> {
         let scale = a.iter().flatten().fold(0.0f64, |m, v| m.max(v.abs()));
         if !(scale > 0.0 && scale.is_finite()) {
             return None;
@@ -407,7 +411,7 @@ impl Lu3 {
         Some(Lu3 { a, perm })
     }
 
-    fn solve(&self, b: [f64; 3]) -> [f64; 3] {
+    pub(crate) fn solve(&self, b: [f64; 3]) -> [f64; 3] {
         let a = &self.a;
         let mut y = [b[self.perm[0]], b[self.perm[1]], b[self.perm[2]]];
         y[1] -= a[1][0] * y[0];
@@ -902,3 +906,11 @@ fn values(m: &jet::M3) -> [[f64; 3]; 3] {
 
 #[cfg(test)]
 mod tests;
+
+/// Distance from `z` to the nearest member of `set` (∞ for an empty set).
+#[cfg(test)]
+fn distance_to_nearest(set: &[num_complex::Complex64], z: num_complex::Complex64) -> f64 {
+    set.iter()
+        .map(|w| (w - z).norm())
+        .fold(f64::INFINITY, f64::min)
+}

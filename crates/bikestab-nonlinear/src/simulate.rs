@@ -180,8 +180,8 @@ struct Linearised {
 }
 
 impl Linearised {
-    fn new(b: &crate::whipple::WhippleBicycle, v: f64) -> Option<Linearised> {
-        let m = crate::whipple::BenchmarkMatrices::from_bicycle(b);
+    fn new(b: &bikestab_model::whipple::WhippleBicycle, v: f64) -> Option<Linearised> {
+        let m = bikestab_model::whipple::BenchmarkMatrices::from_bicycle(b);
         let det = m.m[0][0] * m.m[1][1] - m.m[0][1] * m.m[1][0];
         if !super::above(det, 0.0) {
             return None;

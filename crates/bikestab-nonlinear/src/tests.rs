@@ -1,7 +1,7 @@
 //! The nonlinear equations against a published state and against invariants.
 
 use super::*;
-use crate::whipple::{BenchmarkMatrices, WhippleBicycle};
+use bikestab_model::whipple::{BenchmarkMatrices, WhippleBicycle};
 
 /// Basu-Mandal, Chatterjee & Papadopoulos (2007), Table 1, in Meijaard's axes (the mapping
 /// from the paper's axes: lean = π/2 − ψ, steer = −ψ_f, pitch = π − φ; rates and
@@ -458,9 +458,9 @@ fn closed_form_contact_height_equals_the_kinematics() {
 mod simulation {
     use super::super::simulate::*;
     use super::*;
-    use crate::model::Model;
-    use crate::response::{Excitation, ModalResponse};
-    use crate::transfer::{transfer_function, Input, Output};
+    use bikestab_model::model::Model;
+    use bikestab_model::response::{Excitation, ModalResponse};
+    use bikestab_model::transfer::{transfer_function, Input, Output};
 
     fn benchmark() -> NonlinearWhipple {
         NonlinearWhipple::new(&WhippleBicycle::BENCHMARK)
@@ -799,12 +799,12 @@ mod turns {
         let lin = BenchmarkMatrices::from_bicycle(&WhippleBicycle::BENCHMARK);
         for v in [1.0, 3.0, 5.0, 8.0] {
             let t = nl.steady_turn(v, TurnTarget::Lean(0.0)).unwrap();
-            let want = crate::roots::solve(&lin.characteristic(9.81, v)).unwrap();
+            let want = bikestab_model::roots::solve(&lin.characteristic(9.81, v)).unwrap();
             for mode in [SpeedMode::FreeRolling, SpeedMode::HeldRearWheelRate] {
                 let s = nl.turn_stability(&t, mode).unwrap();
                 assert_eq!(s.eigenvalues.len(), 4);
                 for z in &s.eigenvalues {
-                    let d = crate::tests::distance_to_nearest(want.as_slice(), *z);
+                    let d = distance_to_nearest(want.as_slice(), *z);
                     assert!(d < 1e-7 * z.norm().max(1.0), "v {v} {mode:?}: {z} ({d})");
                 }
                 if let Some(n) = s.neutral {
@@ -862,8 +862,8 @@ mod turns {
 mod region {
     use super::super::turns::*;
     use super::*;
-    use crate::indices::{stability_indices, IndexSettings};
-    use crate::model::Model;
+    use bikestab_model::indices::{stability_indices, IndexSettings};
+    use bikestab_model::model::Model;
 
     fn region() -> TurnRegion {
         NonlinearWhipple::new(&WhippleBicycle::BENCHMARK)
@@ -1066,7 +1066,7 @@ mod hands_free {
 
 mod turn_modes {
     use super::*;
-    use crate::modes::Mode;
+    use bikestab_model::modes::Mode;
 
     /// Names follow continuity from upright: at 5 m/s (upright: a stable weave pair, a
     /// capsize root just below zero, a fast castering root) a 10° turn keeps one weave

@@ -38,9 +38,9 @@
 //! is conserved: one eigenvalue is structurally zero. It is divided out of the polynomial
 //! and reported apart.
 
-use super::{Evaluation, Loads, NonlinearError, NonlinearWhipple, SpeedMode, State};
-use crate::poly::Poly;
-use crate::roots;
+use super::{Evaluation, Loads, Lu3, NonlinearError, NonlinearWhipple, SpeedMode, State};
+use bikestab_model::poly::Poly;
+use bikestab_model::roots;
 use num_complex::Complex64;
 
 /// Which turn of the family at one speed.
@@ -1418,7 +1418,7 @@ impl NonlinearWhipple {
             let j = self.hands_free_jacobian(x, r).ok()?;
             let side = c[0] * (x[0] - x0[0]) + c[1] * (x[1] - x0[1]) + c[2] * (x[2] - x0[2]);
             let a = [j[0], j[1], c];
-            let dx = crate::linalg::solve(a, [-r[0], -r[1], -side])?;
+            let dx = Lu3::new(a).map(|lu| lu.solve([-r[0], -r[1], -side]))?;
             if dx.iter().any(|d| d.abs() > 0.3) {
                 return None;
             }
@@ -1510,7 +1510,7 @@ impl NonlinearWhipple {
         let mut families: Vec<HandsFreeFamily> = Vec::new();
         let mut seeds: Vec<([f64; 3], bool)> = Vec::new();
         // The branch from upright: near the capsize speed at a small lean.
-        let mats = crate::whipple::BenchmarkMatrices::from_bicycle(self.bicycle());
+        let mats = bikestab_model::whipple::BenchmarkMatrices::from_bicycle(self.bicycle());
         if let Some(vc) = mats.capsize_speed(self.bicycle().g) {
             let k = |i: usize, j: usize| self.bicycle().g * mats.k0[i][j] + vc * vc * mats.k2[i][j];
             let eps = 1e-3;
@@ -1653,7 +1653,7 @@ pub struct TurnMode {
     pub value: Complex64,
     /// The mode, named as upright (Whipple vocabulary: weave, capsize, castering), by
     /// continuity in lean from the upright turn at the same speed.
-    pub mode: crate::modes::Mode,
+    pub mode: bikestab_model::modes::Mode,
 }
 
 /// Families of roots followed from upright.
@@ -1675,10 +1675,10 @@ impl NonlinearWhipple {
         lean: f64,
         mode: SpeedMode,
     ) -> Result<(SteadyTurn, TurnStability, Vec<TurnMode>), TurnError> {
-        use crate::modes::Mode;
-        let model = crate::model::Model::whipple(*self.bicycle())
+        use bikestab_model::modes::Mode;
+        let model = bikestab_model::model::Model::whipple(*self.bicycle())
             .map_err(|_| TurnError::Nonlinear(NonlinearError::SingularMass))?;
-        let upright = crate::modes::modal_roots(&model, v)
+        let upright = bikestab_model::modes::modal_roots(&model, v)
             .map_err(|_| TurnError::Nonlinear(NonlinearError::SingularMass))?;
         let steps = ((lean.abs() / 0.01).ceil() as usize).clamp(1, 400);
         let mut prev: Vec<(Complex64, Lineage)> = Vec::new();
