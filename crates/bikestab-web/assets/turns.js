@@ -475,6 +475,12 @@
     const ml = r.max_stable_lean, ma = r.max_stable_lateral_acceleration;
     if (ml) marks.push({ x: V(ml), y: L(ml), colour: '#CC79A7', shape: 'diamond', label: 'largest stable lean ' + fmt(L(ml), 1) + '° (' + fmt(A(ml), 2) + ' g)', dy: 16, id: 'max-lean' });
     if (ma && !same(ma, ml)) marks.push({ x: V(ma), y: L(ma), colour: '#D55E00', shape: 'diamond', label: 'largest stable ' + fmt(A(ma), 2) + ' g', dy: 16, id: 'max-acc' });
+    // The largest stable lean and lateral acceleration of the part with upright running
+    // (labelled near upright; the whole region's view has no room beside the tip).
+    const uml = r.upright_part_max_stable_lean, ua = r.upright_part_max_stable_lateral_acceleration;
+    const zoomed = $('turns-view').value === 'upright';
+    if (uml && !same(uml, ml)) marks.push({ x: V(uml), y: L(uml), colour: '#CC79A7', shape: 'diamond', label: zoomed ? 'largest lean ' + fmt(L(uml), 1) + '°' : '', dy: -10, id: 'upright-max-lean' });
+    if (ua && !same(ua, uml) && !same(ua, ma)) marks.push({ x: V(ua), y: L(ua), colour: '#D55E00', shape: 'diamond', label: zoomed ? 'largest ' + fmt(A(ua), 2) + ' g' : '', dy: 16, id: 'upright-max-acc' });
     const legend = [
       { name: 'weave boundary', colour: KIND_COLOUR.weave },
       { name: 'capsize boundary', colour: KIND_COLOUR.capsize },
@@ -535,6 +541,8 @@
     if (bc) row('upright capsize speed', bc.points[0], 'capsize');
     if (r.tip) row('tip (weave meets capsize)', r.tip, 'tip');
     for (const tp of tips) if (!same(tp, r.tip)) row('tip of another part', tp, 'tip-other');
+    if (uml) row('largest stable lean from upright', uml, 'upright-max-lean');
+    if (ua) row('largest stable lateral acc. from upright', ua, 'upright-max-acc');
     if (ml) row('largest stable lean', ml, 'max-lean');
     if (ma) row('largest stable lateral acc.', ma, 'max-acc');
     const ht = $('turns-handling');

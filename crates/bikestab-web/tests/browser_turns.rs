@@ -233,7 +233,15 @@ async fn check_drawn(c: &Client, v: &Value, api: &Value) {
             .any(|t| t.as_str() == Some(tip.as_str())),
         "{tip} labelled: {svg}"
     );
-    for p in ["weave", "capsize", "tip", "max-lean", "max-acc"] {
+    for p in [
+        "weave",
+        "capsize",
+        "tip",
+        "upright-max-lean",
+        "upright-max-acc",
+        "max-lean",
+        "max-acc",
+    ] {
         assert!(
             svg["rows"].as_array().unwrap().contains(&json!(p)),
             "{p}: {svg}"
