@@ -964,6 +964,9 @@ mod region {
                     );
                 }
             }
+            if b.points[0].lean != 0.0 {
+                continue;
+            }
             let p = b.points[1];
             let (slow, fast) = (
                 stable(p.speed - 0.002, p.lean),

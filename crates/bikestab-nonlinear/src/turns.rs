@@ -1184,7 +1184,7 @@ impl NonlinearWhipple {
                         };
                         let q = [v0, lean];
                         let near = traced.iter().any(|(tk, p)| {
-                            *tk == kind && (p[0] - q[0]).hypot(p[1] - q[1]) < 2.0 * s.max_step
+                            *tk == kind && (p[0] - q[0]).hypot(p[1] - q[1]) < 0.6 * s.max_step
                         });
                         if !near {
                             tr.last = None;
