@@ -257,7 +257,8 @@ pub fn gains_of(
             let bike = *built.model.calspan_bicycle().ok_or_else(|| {
                 Error::Unsupported("a Calspan model without Calspan parameters".into())
             })?;
-            let g = steady_state_gains(&bike, v).context_with(|| format!("gains at {v} m/s"))?;
+            let g = steady_state_gains(&bike, v)
+                .context_with(|| format!("gains at {} m/s", bikestab_model::calspan::compact(v)))?;
             let items: [(GainId, Option<Gain>); 8] = [
                 (GainId::DeltaPerTorque, Some(g.delta_per_torque)),
                 (GainId::YawRatePerTorque, Some(g.yaw_rate_per_torque)),
@@ -279,7 +280,7 @@ pub fn gains_of(
                         let why = if reduced_only {
                             Some("the reduced model has only the report's closed forms; use --model calspan-full for the exact gain".to_string())
                         } else if exact.is_none() || x.reduced.is_none() {
-                            Some(format!("singular at {v} m/s (the gain's denominator vanishes)"))
+                            Some(format!("singular at {} m/s (the gain's denominator vanishes)", bikestab_model::calspan::compact(v)))
                         } else {
                             None
                         };
@@ -304,8 +305,9 @@ pub fn gains_of(
         for x in [g.exact, g.reduced].into_iter().flatten() {
             if !x.is_finite() {
                 return Err(Error::Unsupported(format!(
-                    "the gain {} at {v} m/s is not a finite number",
-                    g.gain.key()
+                    "the gain {} at {} m/s is not a finite number",
+                    g.gain.key(),
+                    bikestab_model::calspan::compact(v)
                 )));
             }
         }

@@ -54,7 +54,7 @@ pub fn settings(opts: &IndexOptions, defaults: &Defaults) -> Result<(IndexSettin
         if v <= 0.0 {
             return Err(Error::option_number(
                 flag,
-                format!("{v} m/s"),
+                format!("{} m/s", bikestab_model::calspan::compact(v)),
                 "give a speed greater than zero",
             ));
         }
@@ -62,10 +62,10 @@ pub fn settings(opts: &IndexOptions, defaults: &Defaults) -> Result<(IndexSettin
     if s.max_speed <= s.min_speed {
         return Err(Error::option_number(
             "--max-speed",
-            format!("{} m/s", s.max_speed),
+            format!("{} m/s", bikestab_model::calspan::compact(s.max_speed)),
             format!(
                 "must be above the lowest speed searched, {} m/s (0.1 mph)",
-                s.min_speed
+                bikestab_model::calspan::compact(s.min_speed)
             ),
         ));
     }

@@ -309,8 +309,9 @@ pub fn modes(req: &ModesRequest) -> Result<ModesResult> {
         };
         if residual > MAX_RESIDUAL {
             return Err(Error::Unsupported(format!(
-                "the {} mode's eigenvector at {v} m/s has a residual of {residual:.1e} (above {MAX_RESIDUAL:.0e}): the root is too close to another to separate its shape",
-                root.mode.key_for(id)
+                "the {} mode's eigenvector at {} m/s has a residual of {residual:.1e} (above {MAX_RESIDUAL:.0e}): the root is too close to another to separate its shape",
+                root.mode.key_for(id),
+                bikestab_model::calspan::compact(v)
             )));
         }
         out.push(shape(root, id, &states, residual)?);

@@ -8,7 +8,7 @@ use crate::subject::{Built, Subject};
 use crate::units::SpeedUnit;
 use bikestab_input::units::{factor, parse_quantity, Kind};
 use bikestab_input::UnitSystem;
-use bikestab_model::calspan::{CalspanParameter, ParameterDimension};
+use bikestab_model::calspan::{compact, CalspanParameter, ParameterDimension};
 use bikestab_model::indices::{stability_indices, IndexKind, IndexSettings};
 use bikestab_model::model::ModelId;
 use bikestab_model::modes::{sweep, ModalRoots, Mode};
@@ -31,6 +31,9 @@ pub const MAX_PLOT_POINTS: u64 = 100_000;
 /// Most speeds a Bode plot overlays (one magnitude and one phase curve each, as many curves
 /// as a plot has bicycles at most): a longer list is refused before any is computed.
 pub const MAX_BODE_SPEEDS: usize = 32;
+/// The frequencies a Bode plot may span (Hz): twelve decades around a bicycle's 0.01 to
+/// 100 Hz, where the transfer functions' polynomials are far from overflow.
+pub const BODE_FREQUENCIES_HZ: (f64, f64) = (1e-6, 1e6);
 
 /// Evenly spaced speeds in the display unit, `points` of them from `from` to `to`.
 pub fn speeds(from: Speed, to: Speed, points: u64, unit: SpeedUnit) -> Result<Vec<f64>> {
@@ -359,16 +362,28 @@ pub fn bode(
             format!("a Bode plot overlays at most {MAX_BODE_SPEEDS} speeds"),
         ));
     }
-    if !(f.0 > 0.0 && f.1 > f.0) {
-        bail!(
-            "--fmin and --fmax must be positive and increasing (got {} Hz and {} Hz)",
-            f.0,
-            f.1
-        );
+    let (lo, hi) = BODE_FREQUENCIES_HZ;
+    for (flag, x) in [("--fmin", f.0), ("--fmax", f.1)] {
+        if !(lo..=hi).contains(&x) {
+            return Err(Error::option_number(
+                flag,
+                format!("{} Hz", compact(x)),
+                format!("a Bode plot's frequencies are from {lo:e} to {hi:e} Hz (a bicycle's motions are between about 0.01 and 100 Hz)"),
+            ));
+        }
+    }
+    if f.1 <= f.0 {
+        return Err(Error::option_number(
+            "--fmax",
+            format!("{} Hz", compact(f.1)),
+            format!("must be above --fmin, {} Hz", compact(f.0)),
+        ));
     }
     let n = 400;
+    // Evenly spaced in log f (a ratio f.1 / f.0 may overflow; the logarithms cannot).
+    let (l0, l1) = (f.0.ln(), f.1.ln());
     let freqs: Vec<f64> = (0..n)
-        .map(|k| f.0 * (f.1 / f.0).powf(k as f64 / (n - 1) as f64))
+        .map(|k| (l0 + (l1 - l0) * (k as f64 / (n - 1) as f64)).exp())
         .collect();
     let mut mag = Vec::new();
     let mut ph = Vec::new();

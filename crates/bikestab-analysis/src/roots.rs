@@ -122,7 +122,7 @@ pub fn check_finite(r: &ModalRoots) -> Result<()> {
     {
         return Err(Error::Unsupported(format!(
             "a root at {} m/s is not a finite number: the bicycle's parameters are outside what the root solver can represent",
-            r.speed
+            bikestab_model::calspan::compact(r.speed)
         )));
     }
     Ok(())
@@ -695,7 +695,7 @@ pub fn check_speeds(speeds: &[f64]) -> Result<()> {
         if !(v.is_finite() && (0.0..=max).contains(&v)) {
             return Err(Error::option_number(
                 &format!("speeds[{k}]"),
-                format!("{v} m/s"),
+                format!("{} m/s", bikestab_model::calspan::compact(v)),
                 format!("each speed must be a finite number from 0 to {max} m/s (and greater than zero for the Calspan models, which are singular at rest)"),
             ));
         }
@@ -757,14 +757,15 @@ fn write_row(r: &ModalRoots, row: &mut [num_complex::Complex64]) -> Result<()> {
         return Err(Error::Unsupported(format!(
             "{} roots at {} m/s where the model has order {n}",
             r.roots.len(),
-            r.speed
+            bikestab_model::calspan::compact(r.speed)
         )));
     }
     for root in &r.roots {
         let slot = row.get_mut(root.track).ok_or_else(|| {
             Error::Unsupported(format!(
                 "root track {} at {} m/s is outside 0..{n}",
-                root.track, r.speed
+                root.track,
+                bikestab_model::calspan::compact(r.speed)
             ))
         })?;
         *slot = root.value;

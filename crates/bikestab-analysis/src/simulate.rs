@@ -163,9 +163,10 @@ pub fn response_of(built: &Built, v: f64, opts: &ResponseOptions) -> Result<Resp
         let values: Vec<f64> = y.iter().map(|x| x * amplitude).collect();
         if let Some(k) = values.iter().position(|x| !x.is_finite()) {
             return Err(Error::Unsupported(format!(
-                "the {} response at {v} m/s is not finite at t = {} s (an input of {amp_text} drives it beyond the floating-point range); use a smaller --amplitude or --duration",
+                "the {} response at {} m/s is not finite at t = {} s (an input of {amp_text} drives it beyond the floating-point range); use a smaller --amplitude or --duration",
                 o.key(),
-                times[k]
+                bikestab_model::calspan::compact(v),
+                bikestab_model::calspan::compact(times[k])
             )));
         }
         let steady = if excitation == Excitation::Step {

@@ -92,7 +92,8 @@ fn finite(what: &str, v: f64, xs: impl IntoIterator<Item = f64>) -> Result<()> {
         Ok(())
     } else {
         Err(Error::Unsupported(format!(
-            "the transfer function's {what} at {v} m/s is not finite: the bicycle's parameters are outside what the model's arithmetic can represent"
+            "the transfer function's {what} at {} m/s is not finite: the bicycle's parameters are outside what the model's arithmetic can represent",
+            bikestab_model::calspan::compact(v)
         )))
     }
 }

@@ -1488,3 +1488,231 @@ fn a_port_in_use_names_the_port_flag() {
         "{e}"
     );
 }
+
+/// The longest run of digits in `s` (a number echoed with all its decimals is a long run).
+fn longest_digit_run(s: &str) -> usize {
+    s.split(|c: char| !c.is_ascii_digit())
+        .map(str::len)
+        .max()
+        .unwrap_or(0)
+}
+
+#[test]
+fn echoed_numbers_are_compact() {
+    // Issue 25, item 11: `--speed "1e-300 m/s"` failed "at 0.0000…5494937423345589 m/s"
+    // (66 decimals), and the uncertified boundary named its interval as
+    // "0.000001 and 0.0000010000000000006708 m/s". A shortest round-trip mantissa has at
+    // most 17 digits: any longer run is a number written out in plain decimals.
+    let e = fails(&["roots", "baseline", "--speed", "1e-300 m/s"]);
+    assert!(longest_digit_run(&e) <= 17, "{e}");
+    assert!(e.contains("e-"), "exponent form expected: {e}");
+    let out = run(
+        &[
+            "sweep",
+            "baseline",
+            "--from",
+            "1e-6 m/s",
+            "--to",
+            "2 m/s",
+            "--model",
+            "calspan-full",
+        ],
+        None,
+    );
+    let text =
+        String::from_utf8_lossy(&out.stderr).to_string() + &String::from_utf8_lossy(&out.stdout);
+    let note = text
+        .lines()
+        .find(|l| l.contains("cannot be separated"))
+        .unwrap_or_else(|| panic!("the uncertified note: {text}"));
+    // Six significant digits and a one-digit width: no run longer than 6.
+    assert!(longest_digit_run(note) <= 6, "{note}");
+    assert!(note.contains("near 1e-6 m/s (an interval "), "{note}");
+}
+
+#[test]
+fn a_bode_range_beyond_the_cap_names_its_flag() {
+    // Issue 25, item 11: `--fmin "1e-300 Hz" --fmax "1e300 Hz"` failed "frequency inf Hz"
+    // (fmax / fmin overflowed in the frequency grid), naming neither flag nor the range.
+    let dir = scratch("bode-range");
+    let o = dir.join("b.svg");
+    let o = o.to_str().unwrap();
+    let e = fails(&[
+        "plot",
+        "bode",
+        "baseline",
+        "--speed",
+        "12 mph",
+        "--fmin",
+        "1e-300 Hz",
+        "--fmax",
+        "1e300 Hz",
+        "-o",
+        o,
+    ]);
+    assert!(!e.contains("inf"), "{e}");
+    assert!(e.contains("--fmin") && e.contains("1e-300 Hz"), "{e}");
+    assert!(e.contains("from 1e-6 to 1e6 Hz"), "{e}");
+    let e = fails(&[
+        "plot", "bode", "baseline", "--speed", "12 mph", "--fmin", "1 Hz", "--fmax", "1e300 Hz",
+        "-o", o,
+    ]);
+    assert!(e.contains("--fmax") && e.contains("1e300 Hz"), "{e}");
+    // The widest range allowed draws (the grid from logarithms: no overflow).
+    ok(&[
+        "plot", "bode", "baseline", "--speed", "12 mph", "--fmin", "1e-6 Hz", "--fmax", "1e6 Hz",
+        "-o", o,
+    ]);
+}
+
+#[test]
+fn a_picture_too_small_says_which_size_and_flag_fit() {
+    // Issue 25, item 11: "\"...\" would leave the canvas; make the image larger" said
+    // neither how large nor which of --width and --height.
+    let dir = scratch("too-small");
+    let o = dir.join("r.png");
+    // (`run`, not `fails`: the plot prints its note of default speed marks on stdout
+    // before it finds the canvas too small.)
+    let out = run(
+        &[
+            "plot",
+            "root-locus",
+            "baseline",
+            "--width",
+            "200",
+            "--height",
+            "8000",
+            "-o",
+            o.to_str().unwrap(),
+        ],
+        None,
+    );
+    assert_eq!(out.status.code(), Some(ERROR_EXIT));
+    let e = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert!(e.contains("would leave the canvas"), "{e}");
+    // The title is too wide: only a larger width helps (a height does not narrow it).
+    let w: u32 = e
+        .split("give --width ")
+        .nth(1)
+        .and_then(|t| t.split(' ').next())
+        .and_then(|t| t.parse().ok())
+        .unwrap_or_else(|| panic!("a --width to give: {e}"));
+    assert!(e.contains(&format!("it fits at {w} x 8000 px")), "{e}");
+    // The advice is true: at that width the picture is written.
+    let w = w.to_string();
+    ok(&[
+        "plot",
+        "root-locus",
+        "baseline",
+        "--width",
+        &w,
+        "--height",
+        "8000",
+        "-o",
+        o.to_str().unwrap(),
+    ]);
+}
+
+/// The string literals of a Rust source (plain and raw strings; comments and char
+/// literals skipped), each with its line.
+fn string_literals(src: &str) -> Vec<(usize, String)> {
+    let b = src.as_bytes();
+    let (mut i, mut out) = (0, Vec::new());
+    let line = |i: usize| src[..i].matches('\n').count() + 1;
+    while i < b.len() {
+        let rest = &src[i..];
+        if rest.starts_with("//") {
+            i += rest.find('\n').unwrap_or(rest.len());
+        } else if rest.starts_with("/*") {
+            i += rest.find("*/").map_or(rest.len(), |k| k + 2);
+        } else if b[i] == b'r'
+            && (i == 0 || !(b[i - 1].is_ascii_alphanumeric() || b[i - 1] == b'_'))
+            && matches!(b.get(i + 1), Some(b'#') | Some(b'"'))
+        {
+            let hashes = rest[1..].bytes().take_while(|&c| c == b'#').count();
+            if rest.as_bytes().get(1 + hashes) != Some(&b'"') {
+                i += 1;
+                continue;
+            }
+            let end = format!("\"{}", "#".repeat(hashes));
+            let body = &rest[2 + hashes..];
+            let k = body.find(&end).unwrap_or(body.len());
+            out.push((line(i), body[..k].to_string()));
+            i += 2 + hashes + k + end.len();
+        } else if b[i] == b'\'' {
+            // A char literal ('"', '\'', '(') or a lifetime.
+            if let Some(esc) = rest.strip_prefix("'\\") {
+                i += 2 + esc.find('\'').map_or(0, |k| k + 1);
+            } else if rest.chars().nth(2) == Some('\'') {
+                i += rest.chars().take(3).map(char::len_utf8).sum::<usize>();
+            } else {
+                i += 1;
+            }
+        } else if b[i] == b'"' {
+            let mut k = i + 1;
+            while k < b.len() && b[k] != b'"' {
+                k += if b[k] == b'\\' { 2 } else { 1 };
+            }
+            out.push((line(i), src[i + 1..k.min(b.len())].to_string()));
+            i = k + 1;
+        } else {
+            i += 1;
+        }
+    }
+    out
+}
+
+#[test]
+fn message_strings_have_balanced_parentheses() {
+    // Issue 25, item 11: "missing key `head_angle` (or `steer_axis_tilt` (the steer
+    // axis…)" and "`…cg_above_pivot` needs `rider_upper_body_weight` (or
+    // `rider_upper_body_mass` too" opened a parenthesis they never closed (a key text
+    // "a` (or `b" wrapped in backticks by the message). Every string literal of the
+    // libraries and front ends must balance, except the few that are code, not prose.
+    const CODE: [&str; 2] = ["Error(", "sprintf("];
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let mut dirs = vec![root.join("python/src")];
+    for c in std::fs::read_dir(root.join("crates")).unwrap() {
+        dirs.push(c.unwrap().path().join("src"));
+    }
+    let mut bad = Vec::new();
+    let mut files = 0;
+    while let Some(d) = dirs.pop() {
+        let Ok(entries) = std::fs::read_dir(&d) else {
+            continue;
+        };
+        for e in entries {
+            let p = e.unwrap().path();
+            if p.is_dir() {
+                dirs.push(p);
+            } else if p.extension().is_some_and(|x| x == "rs") {
+                files += 1;
+                let src = std::fs::read_to_string(&p).unwrap();
+                for (line, s) in string_literals(&src) {
+                    let balanced = s.matches('(').count() == s.matches(')').count();
+                    if !balanced && !CODE.contains(&s.as_str()) {
+                        bad.push(format!("{}:{line}: {s:?}", p.display()));
+                    }
+                }
+            }
+        }
+    }
+    assert!(files > 50, "the sources were found ({files} files)");
+    assert!(
+        bad.is_empty(),
+        "unbalanced parentheses:\n{}",
+        bad.join("\n")
+    );
+    // The two messages themselves, as the user sees them.
+    let dir = scratch("parens");
+    let g = dir.join("g.toml");
+    std::fs::write(&g, "parameterization = \"geometry\"\n").unwrap();
+    let e = fails(&["show", g.to_str().unwrap()]);
+    assert!(
+        e.contains("`head_angle` or `steer_axis_tilt` (the steer axis"),
+        "{e}"
+    );
+    for l in e.lines() {
+        assert_eq!(l.matches('(').count(), l.matches(')').count(), "{l}");
+    }
+}

@@ -504,7 +504,7 @@ pub fn parse_bicycle(text: &str, origin: &str) -> Result<LoadedBicycle, InputErr
         values.push(problems.take(get(spec)).flatten());
     }
     let key_of = |spec: &KeySpec| match spec.alias {
-        Some(a) => format!("{}` (or `{a}", spec.key),
+        Some(a) => format!("{}` or `{a}", spec.key),
         None => spec.key.to_string(),
     };
     if missing.len() <= 3 {
@@ -598,7 +598,7 @@ pub fn parse_bicycle(text: &str, origin: &str) -> Result<LoadedBicycle, InputErr
             return Err(InputError::RiderIncomplete {
                 origin: origin.to_string(),
                 given: "rider_upper_body_cg_above_pivot",
-                missing: "rider_upper_body_weight` (or `rider_upper_body_mass",
+                missing: "rider_upper_body_weight` or `rider_upper_body_mass",
             })
         }
     };

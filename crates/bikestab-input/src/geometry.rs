@@ -400,7 +400,7 @@ impl Reader<'_> {
             (None, None) => {
                 return Err(InputError::MissingKey {
                     origin: self.origin.to_string(),
-                    key: format!("{key}.radius` (or `{key}.size"),
+                    key: format!("{key}.radius` or `{key}.size"),
                     meaning: "the wheel's rolling radius, or its tyre size (\"700x25c\", \"25-622\", \"29x2.2\")",
                     expected: Kind::Length.describe(),
                 })
@@ -532,7 +532,7 @@ impl Reader<'_> {
             (None, None) => {
                 return Err(InputError::MissingKey {
                     origin: self.origin.to_string(),
-                    key: "rider.posture` (or `rider.trunk_angle".into(),
+                    key: "rider.posture` or `rider.trunk_angle".into(),
                     meaning: "how the rider sits, for the estimate of the rider's c.g. and inertia",
                     expected:
                         "one of \"upright\", \"mtb\", \"road-hoods\", \"road-drops\", \"aero\"",
@@ -711,7 +711,7 @@ fn quantity_kind(key: &str) -> Option<Kind> {
 fn missing_steer_axis(origin: &str) -> InputError {
     InputError::MissingKey {
         origin: origin.to_string(),
-        key: "head_angle` (or `steer_axis_tilt".into(),
+        key: "head_angle` or `steer_axis_tilt".into(),
         meaning: "the steer axis: head angle from the horizontal, or tilt from the vertical",
         expected: Kind::Angle.describe(),
     }

@@ -355,7 +355,7 @@ fn every_problem_of_a_file_is_reported_in_one_run() {
     assert!(matches!(e, InputError::MissingKey { .. }), "{t}");
     assert!(
         t.starts_with(
-            "bad.toml: missing key `wheelbase`, `steer_axis_tilt` (or `head_angle`, `trail`"
+            "bad.toml: missing key `wheelbase`, `steer_axis_tilt` or `head_angle`, `trail`"
         ),
         "{t}"
     );

@@ -39,7 +39,7 @@
 //! the Table 6 family it costs about seven cold root solves per design in all
 //! (`benches/map.rs`), against about a thousand solves for a 0.1 mph grid.
 
-use crate::calspan::CalspanBicycle;
+use crate::calspan::{compact, CalspanBicycle};
 use crate::indices::Limit;
 use crate::model::{AnalysisError, Model, ModelId};
 use crate::poly::Poly;
@@ -94,7 +94,7 @@ pub enum BoundaryError {
     },
     /// The characteristic polynomial loses degree at this speed: a root passes through
     /// infinity, where stability can change without an imaginary-axis crossing.
-    #[error("the characteristic leading coefficient vanishes at {speed} m/s (a root passes through infinity); exact boundaries are not defined across it")]
+    #[error("the characteristic leading coefficient vanishes at {} m/s (a root passes through infinity); exact boundaries are not defined across it", compact(*speed))]
     LeadingCoefficientVanishes {
         /// Speed (m/s).
         speed: f64,
@@ -106,14 +106,14 @@ pub enum BoundaryError {
     ZeroRootAtEverySpeed,
     /// Zeros of the two criteria coincide within their certified enclosures: a real root
     /// and a pair (or two events) at one speed.
-    #[error("two stability events coincide at {speed} m/s (zeros of a_0 and Δ_(n−1) within rounding of each other)")]
+    #[error("two stability events coincide at {} m/s (zeros of a_0 and Δ_(n−1) within rounding of each other)", compact(*speed))]
     SimultaneousZeros {
         /// Speed (m/s).
         speed: f64,
     },
     /// The number of unstable roots changes across a zero by an amount its classification
     /// does not allow (a tangency, or two crossings at one speed).
-    #[error("at {speed} m/s the number of unstable roots changes by {found}, but a {what} allows {allowed}")]
+    #[error("at {} m/s the number of unstable roots changes by {found}, but a {what} allows {allowed}", compact(*speed))]
     Inconsistent {
         /// Speed (m/s).
         speed: f64,
@@ -125,7 +125,7 @@ pub enum BoundaryError {
         found: i64,
     },
     /// A bisection was given a bracket whose ends do not differ.
-    #[error("no change to bisect between {lo} and {hi} m/s: both ends give the same answer")]
+    #[error("no change to bisect between {} and {} m/s: both ends give the same answer", compact(*lo), compact(*hi))]
     NoChangeInBracket {
         /// Lower end (m/s).
         lo: f64,
@@ -134,7 +134,7 @@ pub enum BoundaryError {
     },
     /// An iteration for a quantity did not converge inside the bracket where it must lie.
     #[error(
-        "{what}: the iteration did not converge to a verified solution between {lo} and {hi} m/s"
+        "{what}: the iteration did not converge to a verified solution between {} and {} m/s", compact(*lo), compact(*hi)
     )]
     NoConvergence {
         /// The quantity.
@@ -145,7 +145,7 @@ pub enum BoundaryError {
         hi: f64,
     },
     /// A quantity that must be finite is not.
-    #[error("{what} is not finite at {speed} m/s")]
+    #[error("{what} is not finite at {} m/s", compact(*speed))]
     NonFinite {
         /// The quantity.
         what: &'static str,

@@ -16,7 +16,7 @@ use crate::boundaries::{
     lowest_numerator_zero, stability_boundaries, stable_windows, BoundaryError, Criterion,
     Crossing, CrossingKind, Direction, NonCrossing, SpeedCharacteristic, StableWindow,
 };
-use crate::calspan::{equations_of_motion, CalspanBicycle};
+use crate::calspan::{compact, equations_of_motion, CalspanBicycle};
 use crate::criteria;
 use crate::gains;
 use crate::model::{check_speed, AnalysisError, Model, ModelId};
@@ -71,26 +71,28 @@ impl IndexSettings {
         ] {
             check_speed(v).map_err(|_| {
                 AnalysisError::InvalidArgument(format!(
-                    "{name} {v} m/s is not allowed: give a finite speed greater than zero"
+                    "{name} {} m/s is not allowed: give a finite speed greater than zero",
+                    compact(v)
                 ))
             })?;
         }
         if self.max_speed <= self.min_speed {
             return Err(AnalysisError::InvalidArgument(format!(
                 "maximum search speed {} m/s must be above the minimum search speed {} m/s",
-                self.max_speed, self.min_speed
+                compact(self.max_speed),
+                compact(self.min_speed)
             )));
         }
         if !(self.grid_step > 0.0 && self.grid_step.is_finite()) {
             return Err(AnalysisError::InvalidArgument(format!(
                 "grid step {} m/s must be finite and greater than zero",
-                self.grid_step
+                compact(self.grid_step)
             )));
         }
         if !(self.tolerance > 0.0 && self.tolerance.is_finite()) {
             return Err(AnalysisError::InvalidArgument(format!(
                 "tolerance {} m/s must be finite and greater than zero",
-                self.tolerance
+                compact(self.tolerance)
             )));
         }
         Ok(())

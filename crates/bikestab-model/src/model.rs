@@ -83,7 +83,7 @@ enum Params {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum AnalysisError {
     /// The linear models divide by the forward speed: V must be positive and finite.
-    #[error("speed {value} m/s is not allowed: the models are singular at zero speed; give a finite speed greater than zero")]
+    #[error("speed {} m/s is not allowed: the models are singular at zero speed; give a finite speed greater than zero", calspan::compact(*value))]
     InvalidSpeed {
         /// The speed given (m/s).
         value: f64,
@@ -95,7 +95,7 @@ pub enum AnalysisError {
     #[error(transparent)]
     WhippleParameter(#[from] WhippleParameterError),
     /// The roots could not be found to the required accuracy.
-    #[error("at {speed} m/s: {source}")]
+    #[error("at {} m/s: {source}", calspan::compact(*speed))]
     Roots {
         /// Speed of the failed solve (m/s).
         speed: f64,
@@ -104,7 +104,7 @@ pub enum AnalysisError {
     },
     /// A quantity is undefined for this bicycle (for example a steady-state gain exactly
     /// at the inversion speed, where it is infinite).
-    #[error("{what} is undefined at {speed} m/s: {why}")]
+    #[error("{what} is undefined at {} m/s: {why}", calspan::compact(*speed))]
     Undefined {
         /// The quantity.
         what: &'static str,
@@ -187,7 +187,8 @@ impl Model {
             Params::Calspan(_) => check_speed(v),
             Params::Whipple(..) if v.is_finite() && v >= 0.0 => Ok(()),
             Params::Whipple(..) => Err(AnalysisError::InvalidArgument(format!(
-                "speed {v} m/s is not allowed for the whipple model: give a finite speed of zero or more"
+                "speed {} m/s is not allowed for the whipple model: give a finite speed of zero or more",
+                calspan::compact(v)
             ))),
         }
     }

@@ -205,7 +205,8 @@ pub fn frequency_response(
     for &f in frequencies_hz {
         if !(f.is_finite() && f > 0.0) {
             return Err(AnalysisError::InvalidArgument(format!(
-                "frequency {f} Hz must be finite and greater than zero"
+                "frequency {} Hz must be finite and greater than zero",
+                crate::calspan::compact(f)
             )));
         }
         let s = Complex64::new(0.0, std::f64::consts::TAU * f);

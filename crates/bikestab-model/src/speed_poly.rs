@@ -154,7 +154,7 @@ pub enum IsolationError {
     IdenticallyZero,
     /// The roots in `[lo, hi]` (m/s) cannot be counted with certainty: a double root or a
     /// tangency there, or roots closer than the rounding error resolves.
-    #[error("the roots between {lo} and {hi} m/s cannot be separated with certainty (a double root or tangency, or roots closer than rounding resolves)")]
+    #[error("the roots {} cannot be separated with certainty (a double root or tangency, or roots closer than rounding resolves)", crate::calspan::interval(*lo, *hi, "m/s"))]
     Uncertified {
         /// Lower end (m/s).
         lo: f64,

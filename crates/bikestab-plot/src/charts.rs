@@ -56,6 +56,7 @@ pub(crate) fn bars(c: &mut Canvas, d: &Bars) -> Pass {
                 width: c.scene.width,
                 height: c.scene.height,
                 reason: format!("{} rows need {:.0} px each", d.bars.len(), lfs * 1.1),
+                fits: None,
             });
         }
         let zero = a.x.map(0.0);
@@ -236,6 +237,7 @@ pub(crate) fn phasors(c: &mut Canvas, d: &Phasors) -> Pass {
                 width: c.scene.width,
                 height: c.scene.height,
                 reason: format!("{n} phasor panels need more room each"),
+                fits: None,
             });
         }
         // Centred in the room below the panel's title.

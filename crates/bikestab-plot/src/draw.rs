@@ -709,6 +709,7 @@ fn check_fit(c: &Canvas) -> Result<(), PlotError> {
         width: c.scene.width,
         height: c.scene.height,
         reason,
+        fits: None,
     };
     for (i, a) in boxes.iter().enumerate() {
         if !canvas.contains(&a.rect) {

@@ -68,7 +68,7 @@ pub enum PlotError {
         reason: String,
     },
     /// The canvas is too small for the figure's text.
-    #[error("a {width} x {height} px image is too small for this figure: {reason}; make the image larger")]
+    #[error("a {width} x {height} px image is too small for this figure: {reason}; {}", larger(*width, *height, *fits))]
     TooSmall {
         /// Width (px).
         width: u32,
@@ -76,6 +76,9 @@ pub enum PlotError {
         height: u32,
         /// Which text does not fit.
         reason: String,
+        /// The smallest size found (width, height in px) at which the figure fits, when one
+        /// up to 8000 x 8000 px does: the advice in the message.
+        fits: Option<(u32, u32)>,
     },
     /// Nothing to draw.
     #[error("nothing to plot: {0}")]
@@ -445,8 +448,60 @@ impl ImageFormat {
     }
 }
 
+/// The advice of [`PlotError::TooSmall`]: which size fits and which flag gives it.
+fn larger(width: u32, height: u32, fits: Option<(u32, u32)>) -> String {
+    match fits {
+        Some((w, h)) if h == height => format!("it fits at {w} x {h} px: give --width {w} or more"),
+        Some((w, h)) if w == width => format!("it fits at {w} x {h} px: give --height {h} or more"),
+        Some((w, h)) => format!("it fits at {w} x {h} px: give --width {w} --height {h} or more"),
+        None => format!("it does not fit at any size up to {MAX_SIZE} x {MAX_SIZE} px (--width, --height): shorten its labels or notes"),
+    }
+}
+
+/// The smallest and largest width or height of a picture (px).
+const MIN_SIZE: u32 = 200;
+/// See [`MIN_SIZE`].
+const MAX_SIZE: u32 = 8000;
+
+/// The smallest size found at which `fig` fits, trying larger widths alone, larger heights
+/// alone, then both in proportion (each in steps of 15 %, rounded up to 10 px, up to
+/// [`MAX_SIZE`]: at most 3 × 28 layouts, only after a figure did not fit); the smallest
+/// area of the three.
+fn fitting_size(fig: &Figure, notes: &Annotations, width: u32, height: u32) -> Option<(u32, u32)> {
+    let fits = |w: u32, h: u32| draw::draw(fig, notes, w, h).is_ok();
+    let grow = |x: u32, k: i32| -> u32 {
+        let y = (x as f64 * 1.15f64.powi(k) / 10.0).ceil() as u32 * 10;
+        y.min(MAX_SIZE)
+    };
+    let first = |size: &dyn Fn(i32) -> (u32, u32)| -> Option<(u32, u32)> {
+        let mut last = (width, height);
+        for k in 1..=28 {
+            let (w, h) = size(k);
+            if (w, h) == last {
+                if w == MAX_SIZE || h == MAX_SIZE {
+                    break;
+                }
+                continue;
+            }
+            last = (w, h);
+            if fits(w, h) {
+                return Some((w, h));
+            }
+        }
+        None
+    };
+    [
+        first(&|k| (grow(width, k), height)),
+        first(&|k| (width, grow(height, k))),
+        first(&|k| (grow(width, k), grow(height, k))),
+    ]
+    .into_iter()
+    .flatten()
+    .min_by_key(|&(w, h)| w as u64 * h as u64)
+}
+
 fn check_size(width: u32, height: u32) -> Result<(), PlotError> {
-    if (200..=8000).contains(&width) && (200..=8000).contains(&height) {
+    if (MIN_SIZE..=MAX_SIZE).contains(&width) && (MIN_SIZE..=MAX_SIZE).contains(&height) {
         Ok(())
     } else {
         Err(PlotError::InvalidSize { width, height })
@@ -460,7 +515,20 @@ fn scene(
     height: u32,
 ) -> Result<draw::Canvas, PlotError> {
     check_size(width, height)?;
-    draw::draw(fig, notes, width, height)
+    match draw::draw(fig, notes, width, height) {
+        Err(PlotError::TooSmall {
+            width,
+            height,
+            reason,
+            ..
+        }) => Err(PlotError::TooSmall {
+            width,
+            height,
+            reason,
+            fits: fitting_size(fig, notes, width, height),
+        }),
+        other => other,
+    }
 }
 
 /// The layout of the figure at `width` × `height` px: the text boxes it places.

@@ -15,8 +15,8 @@ mod reduced;
 
 pub use full::equations_of_motion;
 pub use params::{
-    compact, CalspanBicycle, CalspanParameter, ParameterDimension, ParameterError, PlausibleRange,
-    RiderLean, CALSPAN_PLAUSIBLE, STANDARD_GRAVITY,
+    compact, interval, short, CalspanBicycle, CalspanParameter, ParameterDimension, ParameterError,
+    PlausibleRange, RiderLean, CALSPAN_PLAUSIBLE, STANDARD_GRAVITY,
 };
 pub use reduced::{reduced_coefficients, ReducedCoefficients};
 

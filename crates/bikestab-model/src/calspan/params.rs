@@ -349,6 +349,50 @@ pub fn compact(x: f64) -> String {
     }
 }
 
+/// `x` to 6 significant digits for a message, trailing zeros dropped, in exponent form for
+/// very large or small magnitudes (`2.62225`, `1.5e-7`): for computed values, whose last
+/// digits are rounding noise to a reader.
+pub fn short(x: f64) -> String {
+    if !x.is_finite() || x == 0.0 {
+        return format!("{x}");
+    }
+    let a = x.abs();
+    let trim = |s: String| -> String {
+        if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            s
+        }
+    };
+    if !(1e-4..1e6).contains(&a) {
+        let e = format!("{x:.5e}");
+        match e.split_once('e') {
+            Some((m, exp)) => format!("{}e{exp}", trim(m.to_string())),
+            None => e,
+        }
+    } else {
+        let mag = a.log10().floor() as i32;
+        let decimals = (5 - mag).max(0) as usize;
+        trim(format!("{x:.decimals$}"))
+    }
+}
+
+/// An interval `[lo, hi]` in `unit` for a message: `between 1.2 and 3.4 m/s`, or, when its
+/// ends agree to about six digits, `near 1e-6 m/s (an interval 6.7e-22 m/s wide)` instead of
+/// two twenty-digit numbers that differ in their last places.
+pub fn interval(lo: f64, hi: f64, unit: &str) -> String {
+    let width = hi - lo;
+    let scale = lo.abs().max(hi.abs());
+    if width.is_finite() && width >= 0.0 && width <= 1e-5 * scale {
+        format!(
+            "near {} {unit} (an interval {width:.1e} {unit} wide)",
+            short(lo + 0.5 * width)
+        )
+    } else {
+        format!("between {} and {} {unit}", short(lo), short(hi))
+    }
+}
+
 /// 45° in radians: the largest plausible steer-axis tilt either way (a head angle of 45° or
 /// 135°); beyond it a file's tilt is almost surely a head angle, which the input layer asks.
 const FORTY_FIVE_DEG: f64 = std::f64::consts::FRAC_PI_4;
