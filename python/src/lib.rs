@@ -362,6 +362,51 @@ enum Change {
     Si(f64),
 }
 
+/// `v` (SI) as text in the unit of the file's current value of `key`, when one such text
+/// reads back as exactly `v` (v / factor and its 4 neighbours either way are tried; a unit
+/// factor above 1 does not reach every double). `None` when the key has no value with a
+/// unit of its kind.
+fn in_files_unit(any: &AnyBicycle, table: &toml::Table, key: &str, v: f64) -> Option<String> {
+    let kind = match any {
+        AnyBicycle::Calspan(_) => bikestab_input::bicycle::kind_of(key),
+        AnyBicycle::Benchmark(_) => bikestab_input::benchmark::BENCHMARK_KEYS
+            .iter()
+            .find(|(k, _, _)| *k == key)
+            .map(|(_, kind, _)| *kind)?,
+    };
+    let mut t = table;
+    let mut parts: Vec<&str> = key.split('.').collect();
+    let last = parts.pop()?;
+    for p in parts {
+        t = t.get(p)?.as_table()?;
+    }
+    let unit = bikestab_input::units::unit_of(t.get(last)?.as_str()?)?.trim();
+    if unit.is_empty() {
+        return None;
+    }
+    let factor = bikestab_input::units::parse_quantity(&format!("1 {unit}"), kind).ok()?;
+    let x0 = v / factor;
+    if !(x0.is_finite() && factor > 0.0) {
+        return None;
+    }
+    let step = |x: f64, up: bool| {
+        let b = x.to_bits() as i64;
+        // Toward larger or smaller magnitude by one ulp (the sign bit kept).
+        f64::from_bits((if up == (x >= 0.0) { b + 1 } else { b - 1 }) as u64)
+    };
+    let mut candidates = vec![x0];
+    let (mut up, mut down) = (x0, x0);
+    for _ in 0..4 {
+        up = step(up, true);
+        down = step(down, false);
+        candidates.extend([up, down]);
+    }
+    candidates.into_iter().find_map(|x| {
+        let text = format!("{} {unit}", bikestab_model::calspan::compact(x));
+        (bikestab_input::units::parse_quantity(&text, kind).ok()? == v).then_some(text)
+    })
+}
+
 /// The bicycle file text with `changes` applied (keys as in the file; dotted keys reach
 /// into tables).
 fn rewrite(any: &AnyBicycle, changes: &[(String, Change)]) -> Result<String, String> {
@@ -379,9 +424,13 @@ fn rewrite(any: &AnyBicycle, changes: &[(String, Change)]) -> Result<String, Str
                 if !v.is_finite() {
                     return Err(format!("{key} = {v}: not a finite number"));
                 }
-                match si_unit_of(any, key) {
-                    Some("") | None => format!("{v:e}"),
-                    Some(u) => format!("{v:e} {u}"),
+                // In the unit the file has for the key when that reads back as the same
+                // double: an SI float must not turn an imperial file (its wheelbase in
+                // inches) into a metric one, with metric default speeds.
+                match (in_files_unit(any, &table, key, *v), si_unit_of(any, key)) {
+                    (Some(t), _) => t,
+                    (None, Some("") | None) => format!("{v:e}"),
+                    (None, Some(u)) => format!("{v:e} {u}"),
                 }
             }
         };

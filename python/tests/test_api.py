@@ -139,6 +139,25 @@ def test_parameters_round_trip_exactly(preset):
     np.testing.assert_array_equal(again.eigenvalues(v), b.eigenvalues(v))
 
 
+def test_si_floats_keep_the_bicycles_units():
+    # Issue 25, item 13: an SI float was written back in SI units, so an imperial bicycle's
+    # wheelbase in metres made it a metric one: its default evaluation speeds became
+    # 20 km/h instead of 12 mph (oscillatory damping 0.38887 instead of 0.32574). A float
+    # is now written in the unit the file already has for its key (when that reads back as
+    # the same double), so the variant is the same bicycle, units and defaults included.
+    b = bikestab.load("baseline")
+    w = b.with_(wheelbase=b.parameters["wheelbase"])
+    assert w.parameters == b.parameters
+    # The same doubles and the same defaults give the same numbers to the last bit.
+    assert w.indices()["oscillatory_damping_ratio"] == b.indices()["oscillatory_damping_ratio"]
+    again = b.with_(**b.parameters)
+    for key in ("oscillatory_damping_ratio", "defaults_used", "stable_speed_range_m_per_s"):
+        assert again.indices()[key] == b.indices()[key], key
+    assert 'wheelbase = "41.5 in"' in again.toml()
+    # A changed value is written in the file's unit too: 0.0508 m of trail is 2 in.
+    assert 'trail = "2 in"' in b.with_(trail=0.0508).toml()
+
+
 def test_benchmark_variant_by_bicycleparameters_key():
     bench = bikestab.load("benchmark")
     c = bench.with_(c=0.1, mB="90 kg")

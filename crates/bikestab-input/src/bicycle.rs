@@ -353,7 +353,8 @@ fn all_keys() -> Vec<&'static str> {
         .collect()
 }
 
-fn kind_of(key: &str) -> Kind {
+/// The kind of quantity a Calspan file key holds (a length unless named otherwise).
+pub fn kind_of(key: &str) -> Kind {
     match key {
         "steer_axis_tilt" | "head_angle" => Kind::Angle,
         "front_cornering_stiffness" | "rear_cornering_stiffness" => Kind::CorneringStiffness,
