@@ -44,6 +44,9 @@ __all__ = [
     "from_bicycleparameters",
     "MODELS",
     "MAX_SPEEDS",
+    "MAX_SIMULATE_SAMPLES",
+    "MAX_UNCERTAINTY_SAMPLES",
+    "MAX_THREADS",
 ]
 
 #: The model names, as ``model=`` takes them (``simulate`` also takes
@@ -74,9 +77,50 @@ def _opt(value: Optional[Quantity], unit: str, name: str) -> Optional[str]:
     return None if value is None else _text(value, unit, name)
 
 
+#: The most samples of a linear ``simulate`` (the CLI's cap).
+MAX_SIMULATE_SAMPLES = 1_000_000
+#: The most Monte Carlo samples of ``uncertainty`` (the CLI's cap).
+MAX_UNCERTAINTY_SAMPLES = 100_000
+#: The most ``threads`` of ``eigenvalues`` (each takes at least 1024 speeds).
+MAX_THREADS = 1024
+
+
+def _whole(value: Any, name: str, lo: int, hi: int, why: str = "") -> int:
+    """A count or seed: a whole number (int or numpy integer, not bool or float) in
+    ``lo..=hi``, or a BikestabError naming it (never OverflowError, never truncation)."""
+    if isinstance(value, (bool, _np.bool_)) or not isinstance(value, (int, _np.integer)):
+        raise BikestabError(
+            f"{name} = {value!r}: give a whole number from {lo:,} to {hi:,}{why}"
+        )
+    n = int(value)
+    if not lo <= n <= hi:
+        raise BikestabError(f"{name} = {n:,}: must be from {lo:,} to {hi:,}{why}")
+    return n
+
+
 def _speeds_array(speeds: Any) -> _np.ndarray:
+    what = "speeds: a 1-D array of real speeds in m/s"
+    if isinstance(speeds, (bool, _np.bool_)):
+        raise BikestabError(f"{what}, not a bool ({speeds!r})")
+    if isinstance(speeds, (list, tuple)):
+        # numpy would turn True into 1.0 and warn (only) that it drops an imaginary part.
+        for k, x in enumerate(speeds):
+            if isinstance(x, (bool, _np.bool_, complex, _np.complexfloating)):
+                raise BikestabError(f"{what}: speeds[{k}] = {x!r} is not a real number")
+    a = _np.asarray(speeds) if not isinstance(speeds, _np.ndarray) else speeds
+    if a.dtype.kind in "bc" or (
+        a.dtype.kind == "O"
+        and any(isinstance(x, (bool, _np.bool_, complex, _np.complexfloating)) for x in a.flat)
+    ):
+        raise BikestabError(
+            f"{what}, not an array of {'booleans' if a.dtype.kind == 'b' else 'complex numbers'} (dtype {a.dtype})"
+            if a.dtype.kind in "bc"
+            else f"{what}: it holds a bool or a complex number"
+        )
+    if a.ndim == 1 and a.shape[0] > MAX_SPEEDS:
+        raise BikestabError(f"speeds: {a.shape[0]:,} speeds; at most {MAX_SPEEDS:,} in one call")
     try:
-        v = _np.ascontiguousarray(speeds, dtype=_np.float64)
+        v = _np.ascontiguousarray(a, dtype=_np.float64)
     except (TypeError, ValueError) as e:
         raise BikestabError(f"speeds: not an array of numbers (m/s): {e}") from None
     if v.ndim == 0:
@@ -260,8 +304,9 @@ class Bicycle:
     ) -> _np.ndarray:
         """The roots at every speed: complex128, shape ``(len(speeds), n)``.
 
-        ``speeds`` in m/s, any 1-D array-like, in any order (0 is allowed for Whipple, not
-        for the singular-at-rest Calspan models). ``n`` is 6 for the Calspan models and 4
+        ``speeds`` in m/s, any 1-D array-like of real numbers (not bools or complex), at
+        most ``MAX_SPEEDS`` (10⁶), in any order (0 is allowed for Whipple, not for the
+        singular-at-rest Calspan models). ``n`` is 6 for the Calspan models and 4
         for Whipple. Column ``k`` is one root followed continuously through the speeds in
         the order given (the CLI sweep's ``track``; the same numbers as :meth:`sweep`).
         Computed with the GIL released.
@@ -271,21 +316,23 @@ class Bicycle:
         rounding, continuous columns, but where two real roots meet and form a pair a
         column may hold the other member of the pair than one thread would.
         """
-        if isinstance(threads, bool) or not isinstance(threads, int) or threads < 0:
-            raise BikestabError(f"threads = {threads!r}: a whole number, 0 (one per core) or more")
+        threads = _whole(threads, "threads", 0, MAX_THREADS, " (0: one per core)")
         return self._b.eigenvalues(_speeds_array(speeds), model, threads)
 
     def sweep(self, speeds: Any, model: Optional[str] = None) -> Sweep:
         """:meth:`eigenvalues` with each root's mode and each speed's stability."""
         v = _speeds_array(speeds)
-        lam, modes, stable, model_name = self._b.sweep(v, model)
+        lam, codes, names, stable, model_name = self._b.sweep(v, model)
         n = lam.shape[1]
+        # One str object per mode name, shared by every cell (not one per root).
+        table = _np.empty(len(names), dtype=object)
+        table[:] = names
         return Sweep(
             model=model_name,
             speeds=v.copy(),
             eigenvalues=lam,
-            modes=_np.array(modes, dtype=object).reshape(len(v), n),
-            stable=_np.array(stable, dtype=bool),
+            modes=table[codes].reshape(len(v), n),
+            stable=stable,
         )
 
     def roots(
@@ -402,7 +449,7 @@ class Bicycle:
                     _text(pulse_length, "s", "pulse_length"),
                     None if torque_file is None else os.fspath(torque_file),
                     _text(duration, "s", "duration"),
-                    int(samples),
+                    _whole(samples, "samples", 2, MAX_SIMULATE_SAMPLES),
                     None if rtol is None else repr(float(rtol)),
                     _opt(fall_lean, "rad", "fall_lean"),
                     bool(hold_speed),
@@ -430,7 +477,7 @@ class Bicycle:
                 _opt(amplitude, amp_unit, "amplitude"),
                 _text(pulse_length, "s", "pulse_length"),
                 _text(duration, "s", "duration"),
-                int(samples),
+                _whole(samples, "samples", 2, MAX_SIMULATE_SAMPLES),
             )
         )
 
@@ -575,8 +622,8 @@ class Bicycle:
         return _result(
             self._b.uncertainty_json(
                 pairs,
-                int(samples),
-                int(seed),
+                _whole(samples, "samples", 0, MAX_UNCERTAINTY_SAMPLES, " (0: first order only)"),
+                _whole(seed, "seed", 0, 2**64 - 1),
                 model,
                 _opt(eval_speed, "m/s", "eval_speed"),
                 _opt(capsize_speed, "m/s", "capsize_speed"),
@@ -669,12 +716,12 @@ class Bicycle:
             kind,
             [_bicycle(o)._b for o in others],
             _models(model),
-            int(width),
-            int(height),
+            _whole(width, "width", 200, 8000, " px"),
+            _whole(height, "height", 200, 8000, " px"),
             speed_unit_=speed_unit,
             from_=_opt(from_, "m/s", "from_"),
             to=_opt(to, "m/s", "to"),
-            points=int(points),
+            points=_whole(points, "points", 0, 2**32),
             marks=None if marks is None else [_text(m, "m/s", "marks") for m in marks],
             xlim=lim(xlim, "xlim"),
             ylim=lim(ylim, "ylim"),
@@ -687,25 +734,25 @@ class Bicycle:
             amplitude=_opt(amplitude, amp_unit, "amplitude"),
             pulse_length=_text(pulse_length, "s", "pulse_length"),
             duration=_text(duration, "s", "duration"),
-            samples=int(samples),
+            samples=_whole(samples, "samples", 2, MAX_SIMULATE_SAMPLES),
             rule=rule,
             trail=trail,
             x=x,
             x_range=x_range,
-            x_steps=int(x_steps),
+            x_steps=_whole(x_steps, "x_steps", 0, 2**32),
             y=y,
             y_range=y_range,
-            y_steps=int(y_steps),
+            y_steps=_whole(y_steps, "y_steps", 0, 2**32),
             index=index,
-            contours=int(contours),
+            contours=_whole(contours, "contours", 0, 2**32),
             map_max_speed=_opt(map_max_speed, "m/s", "map_max_speed"),
             of=of,
             sigmas=[
                 (str(k), v if isinstance(v, str) else _text(v, "", str(k)))
                 for k, v in (sigmas or {}).items()
             ],
-            mc_samples=int(mc_samples),
-            seed=int(seed),
+            mc_samples=_whole(mc_samples, "mc_samples", 0, MAX_UNCERTAINTY_SAMPLES),
+            seed=_whole(seed, "seed", 0, 2**64 - 1),
         )
         return Svg(svg)
 

@@ -10,6 +10,9 @@ Quantity = Union[float, int, str]
 
 MODELS: tuple[str, str, str]
 MAX_SPEEDS: int
+MAX_SIMULATE_SAMPLES: int
+MAX_UNCERTAINTY_SAMPLES: int
+MAX_THREADS: int
 
 class BikestabError(ValueError): ...
 

@@ -630,8 +630,10 @@ impl PyBicycle {
         PyArray1::from_vec(py, flat).reshape([rows, n])
     }
 
-    /// Labelled roots at every speed: (eigenvalues (N, n) by track, mode keys (N × n, by
-    /// track, row-major), stable (N)).
+    /// Labelled roots at every speed: (eigenvalues (N, n) by track, mode codes (N, n) by
+    /// track as uint8, the mode keys the codes index, stable (N) as bool, the model). Rows
+    /// are written into the arrays as they are computed (no labelled row is kept, no
+    /// string per root: a million speeds peak near the arrays' own 110 MB).
     #[pyo3(signature = (speeds, model=None))]
     #[allow(clippy::type_complexity)]
     fn sweep<'py>(
@@ -641,42 +643,63 @@ impl PyBicycle {
         model: Option<&str>,
     ) -> PyResult<(
         Bound<'py, numpy::PyArray2<num_complex::Complex64>>,
-        Vec<String>,
-        Vec<bool>,
+        Bound<'py, numpy::PyArray2<u8>>,
+        Vec<&'static str>,
+        Bound<'py, PyArray1<bool>>,
         String,
     )> {
         let v: Vec<f64> = speeds.as_array().iter().copied().collect();
         let id = self.inner.subject.model_or_default(model_id(model)?);
         let inner = self.inner.clone();
-        type Swept = (usize, Vec<num_complex::Complex64>, Vec<String>, Vec<bool>);
-        let (n, flat, modes, stable) = py
+        type Swept = (
+            usize,
+            Vec<num_complex::Complex64>,
+            Vec<u8>,
+            Vec<&'static str>,
+            Vec<bool>,
+        );
+        let (n, flat, codes, names, stable) = py
             .detach(move || -> an::Result<Swept> {
                 let b = inner.subject.build(id)?;
                 let n = b.model.order();
-                let rows = an::roots::sweep_at(&b.model, &v)?;
-                let mut flat = vec![num_complex::Complex64::new(0.0, 0.0); rows.len() * n];
-                let mut modes = vec![String::new(); rows.len() * n];
-                let mut stable = Vec::with_capacity(rows.len());
-                for (i, r) in rows.iter().enumerate() {
+                let mut flat = vec![num_complex::Complex64::new(0.0, 0.0); v.len() * n];
+                let mut codes = vec![0u8; v.len() * n];
+                let mut names: Vec<&'static str> = Vec::new();
+                let mut stable = Vec::with_capacity(v.len());
+                an::roots::sweep_each(&b.model, &v, |i, r| {
                     stable.push(r.is_stable());
                     for root in &r.roots {
                         let k = i * n + root.track;
-                        if root.track < n {
-                            if let (Some(z), Some(m)) = (flat.get_mut(k), modes.get_mut(k)) {
-                                *z = root.value;
-                                *m = root.mode.key_for(id).to_string();
+                        let name = root.mode.key_for(id);
+                        // A handful of mode names: the code is its index among them.
+                        let code = match names.iter().position(|m| *m == name) {
+                            Some(c) => c,
+                            None => {
+                                names.push(name);
+                                names.len() - 1
                             }
+                        };
+                        if let (true, Some(z), Some(c), Ok(code)) = (
+                            root.track < n,
+                            flat.get_mut(k),
+                            codes.get_mut(k),
+                            u8::try_from(code),
+                        ) {
+                            *z = root.value;
+                            *c = code;
                         }
                     }
-                }
-                Ok((n, flat, modes, stable))
+                    Ok(())
+                })?;
+                Ok((n, flat, codes, names, stable))
             })
             .map_err(|e| fail(&[&self.inner], e))?;
         let rows = flat.len() / n.max(1);
         Ok((
             PyArray1::from_vec(py, flat).reshape([rows, n])?,
-            modes,
-            stable,
+            PyArray1::from_vec(py, codes).reshape([rows, n])?,
+            names,
+            PyArray1::from_vec(py, stable),
             id.name().to_string(),
         ))
     }
@@ -767,6 +790,7 @@ impl PyBicycle {
     #[allow(clippy::too_many_arguments)]
     fn simulate_json(
         &self,
+        py: Python<'_>,
         speed: &str,
         model: Option<&str>,
         input: &str,
@@ -796,7 +820,9 @@ impl PyBicycle {
                 })
             })
         };
-        json(&[&self.inner], r)
+        // Up to a million samples: the response and its JSON text without the GIL.
+        let inner = &*self.inner;
+        py.detach(|| json(&[inner], r))
     }
 
     /// `bikestab state --format json`: the nonlinear Whipple bicycle at one state.

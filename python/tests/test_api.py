@@ -352,3 +352,110 @@ def test_nonlinear_simulate_arrays_are_the_clis(cli):
     assert got["speed_mode"] == "rear-wheel-rate-held"
     with pytest.raises(bikestab.BikestabError, match="whipple-nonlinear"):
         bikestab.load("benchmark").simulate(5.0, push=50.0)
+
+
+# Issue 25, item 12: arguments of the wrong kind or out of range raised OverflowError
+# (negative counts and seeds, threads=2**70), were truncated (samples=2.9 gave 2), lost
+# their imaginary part with only a warning, or took a bool for 1 m/s.
+@pytest.mark.parametrize(
+    "call",
+    [
+        lambda b: b.simulate(5.0, samples=-1),
+        lambda b: b.simulate(5.0, samples=2.9),
+        lambda b: b.simulate(5.0, samples=2**70),
+        lambda b: b.uncertainty({"trail": "0.1 in"}, samples=-1),
+        lambda b: b.uncertainty({"trail": "0.1 in"}, seed=-1),
+        lambda b: b.uncertainty({"trail": "0.1 in"}, seed=2**64),
+        lambda b: b.uncertainty({"trail": "0.1 in"}, samples=10.0),
+        lambda b: b.eigenvalues([5.0], threads=2**70),
+        lambda b: b.eigenvalues([5.0], threads=-1),
+        lambda b: b.plot("uncertainty", of="weave-speed", seed=-1),
+        lambda b: b.plot("root-locus", width=640.5),
+    ],
+)
+def test_counts_and_seeds_are_whole_numbers_in_range(call):
+    with pytest.raises(bikestab.BikestabError) as e:
+        call(bikestab.load("baseline"))
+    assert "from" in str(e.value), str(e.value)
+
+
+@pytest.mark.parametrize(
+    "speeds",
+    [np.array([5.0 + 1j]), np.array([5.0 + 0j]), [5.0, 6 + 0j], np.array([True]), [True, 5.0], True, np.bool_(True)],
+)
+def test_speeds_are_real_numbers(speeds):
+    import warnings
+
+    b = bikestab.load("baseline")
+    for f in (b.eigenvalues, b.sweep):
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")  # refused, not merely warned about
+            with pytest.raises(bikestab.BikestabError, match="real"):
+                f(speeds)
+
+
+def test_simulate_releases_the_gil():
+    # A million samples took 1.9 s with the GIL held (a ticking thread stood still). The
+    # response and its JSON text are now computed without it: a thread that ticks every
+    # millisecond never waits long. 0.25 s is far above a tick and the interpreter's 5 ms
+    # switch interval, far below the ~0.6 s (release build) the Rust part takes; json.loads
+    # in Python holds the GIL by nature, so the Rust call is timed alone.
+    import threading
+    import time
+
+    b = bikestab.load("baseline")
+    gaps, stop = [], threading.Event()
+
+    def tick():
+        last = time.perf_counter()
+        while not stop.is_set():
+            time.sleep(0.001)
+            now = time.perf_counter()
+            gaps.append(now - last)
+            last = now
+
+    t = threading.Thread(target=tick)
+    t.start()
+    time.sleep(0.05)
+    try:
+        start = time.perf_counter()
+        text, _ = b._b.simulate_json("5 m/s", None, "torque", "step", None, "0.5 s", "10 s", 1_000_000)
+        took = time.perf_counter() - start
+    finally:
+        stop.set()
+        t.join()
+    assert len(text) > 10_000_000
+    assert took > 0.25, f"too quick to tell ({took:.2f} s)"
+    assert max(gaps) < 0.25, f"a tick waited {max(gaps):.2f} s of {took:.2f} s"
+
+
+def test_a_million_speed_sweep_keeps_only_its_arrays():
+    # 10⁶ speeds peaked at 694 MB: a labelled row per speed and a str per root. Now the
+    # arrays are filled as rows are computed and mode names are shared. The arrays: roots
+    # 96 MB, mode codes 6 MB, the object array of modes 48 MB, speeds 8 MB twice, stable
+    # 1 MB: ~167 MB. 260 MB above the interpreter's start allows allocator slack and the
+    # eigenvalue input copy; before the fix the growth was ~650 MB. In a subprocess, so the
+    # peak is the sweep's own.
+    import subprocess
+    import sys
+
+    script = (
+        "import resource, numpy as np, bikestab\n"
+        "b = bikestab.load('baseline')\n"
+        "v = np.linspace(1.0, 15.0, 1_000_000)\n"
+        "b.sweep(v[:10])\n"
+        "before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss\n"
+        "s = b.sweep(v)\n"
+        "after = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss\n"
+        "assert s.modes.shape == (1_000_000, 6) and s.stable.dtype == bool\n"
+        "print((after - before) // 1024, s.modes[500_000].tolist(), int(s.stable.sum()))\n"
+    )
+    r = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    grew_mb = int(r.stdout.split()[0])
+    assert grew_mb < 260, r.stdout
+    # The same labels and flags as a short sweep at those speeds.
+    b = bikestab.load("baseline")
+    v = np.linspace(1.0, 15.0, 1_000_000)
+    short = b.sweep(v[499_990:500_010])
+    assert str(short.modes[10].tolist()) in r.stdout

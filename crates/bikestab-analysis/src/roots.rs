@@ -718,6 +718,24 @@ pub fn sweep_at(model: &bikestab_model::model::Model, speeds: &[f64]) -> Result<
     Ok(out)
 }
 
+/// [`sweep_at`] row by row: `sink` gets each speed's index and labelled roots (checked
+/// finite) and nothing is kept, so a million speeds take the memory of one row (Python's
+/// `sweep` fills its arrays from it).
+pub fn sweep_each(
+    model: &bikestab_model::model::Model,
+    speeds: &[f64],
+    mut sink: impl FnMut(usize, &ModalRoots) -> Result<()>,
+) -> Result<()> {
+    check_speeds(speeds)?;
+    let mut t = Tracker::new(model)?;
+    for (i, &v) in speeds.iter().enumerate() {
+        let r = t.advance_to(v)?;
+        check_finite(&r)?;
+        sink(i, &r)?;
+    }
+    Ok(())
+}
+
 /// The roots of `model` at each of `speeds` (m/s, in the order given), as a row-major
 /// `speeds.len() × model.order()` array: row `i` holds the roots at `speeds[i]`, and
 /// column `k` is continuity track `k` of [`Tracker`] (the same root followed through every
