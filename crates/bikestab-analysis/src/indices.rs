@@ -337,7 +337,107 @@ pub fn index_rows(
 
 /// What the index notes say under every index table.
 pub const INDEX_NOTES: &str = "Frequencies are natural frequencies |λ|/2π; the damping ratio is −Re λ/|λ| (Table 7's \"% of critical\" column holds this ratio).\n\
-Crossing speeds are solved on their polynomial criterion (constant coefficient or Hurwitz determinant) to machine precision. The minimum free-control speeds come from the report's earlier steady-state study (its Reference 2): the speed where the steady-state roll response to the control changes sign.";
+Crossing speeds are solved on their polynomial criterion (constant coefficient or Hurwitz determinant); each has an error bound from that polynomial's conditioning (`crossings` in JSON), machine precision only where the bound is within 1e-12 relative. The minimum free-control speeds come from the report's earlier steady-state study (its Reference 2): the speed where the steady-state roll response to the control changes sign.";
+
+/// The largest relative error bound of a crossing speed still called machine precision:
+/// about 4500 ulps, far above the few ulps of a simple root's enclosure ends and far below
+/// the 1e-9 of a near-double root.
+pub const MACHINE_PRECISION_RELATIVE: f64 = 1e-12;
+
+/// Real root or pair, as JSON names it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, schemars::JsonSchema)]
+#[serde(rename_all = "kebab-case")]
+pub enum CrossingKindKey {
+    /// A real root through s = 0 (a zero of the constant coefficient).
+    RealRoot,
+    /// A complex pair through s = ±iω (a zero of the Hurwitz determinant).
+    ComplexPair,
+}
+
+/// Which way a crossing goes as speed rises, as JSON names it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, schemars::JsonSchema)]
+#[serde(rename_all = "kebab-case")]
+pub enum DirectionKey {
+    /// A root enters the right half-plane.
+    ToUnstable,
+    /// A root leaves it.
+    ToStable,
+}
+
+/// One imaginary-axis crossing with the error bound of its speed.
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
+pub struct CrossingRow {
+    /// Speed (m/s).
+    pub speed_m_per_s: f64,
+    /// A bound on the error of the speed (m/s) from the conditioning of its criterion
+    /// polynomial at the root: ρ/|p′| at a simple root, √(2ρ/|p″|) at a near-double one
+    /// (ρ the polynomial's rounding radius there), at least the certified enclosure.
+    pub error_bound_m_per_s: f64,
+    /// Whether the bound is within [`MACHINE_PRECISION_RELATIVE`] of the speed.
+    pub machine_precision: bool,
+    /// Real root or pair.
+    pub kind: CrossingKindKey,
+    /// Which way as speed rises.
+    pub direction: DirectionKey,
+    /// The mode of the crossing root, by continuity.
+    pub mode: String,
+}
+
+fn crossing_rows(ix: &StabilityIndices) -> Vec<CrossingRow> {
+    use bikestab_model::boundaries::{CrossingKind, Direction};
+    ix.crossings
+        .iter()
+        .map(|c| {
+            let x = c.crossing;
+            CrossingRow {
+                speed_m_per_s: x.speed,
+                error_bound_m_per_s: x.error_bound,
+                machine_precision: x.error_bound <= MACHINE_PRECISION_RELATIVE * x.speed.abs(),
+                kind: match x.kind {
+                    CrossingKind::RealRoot => CrossingKindKey::RealRoot,
+                    CrossingKind::ComplexPair => CrossingKindKey::ComplexPair,
+                },
+                direction: match x.direction {
+                    Direction::ToUnstable => DirectionKey::ToUnstable,
+                    Direction::ToStable => DirectionKey::ToStable,
+                },
+                mode: c.mode.key_for(ix.model).to_string(),
+            }
+        })
+        .collect()
+}
+
+/// The table's line on the crossings' accuracy: machine precision with the largest
+/// relative bound, or each crossing that is not, with its bound.
+fn accuracy_line(rows: &[CrossingRow], unit: SpeedUnit) -> Option<String> {
+    if rows.is_empty() {
+        return None;
+    }
+    let worst = rows
+        .iter()
+        .map(|r| r.error_bound_m_per_s / r.speed_m_per_s.abs())
+        .fold(0.0, f64::max);
+    let loose: Vec<String> = rows
+        .iter()
+        .filter(|r| !r.machine_precision)
+        .map(|r| {
+            format!(
+                "{} (± {:.1e} m/s, {:.0e} relative)",
+                unit.fmt(r.speed_m_per_s),
+                r.error_bound_m_per_s,
+                r.error_bound_m_per_s / r.speed_m_per_s.abs()
+            )
+        })
+        .collect();
+    Some(if loose.is_empty() {
+        format!("Every crossing speed is good to machine precision (error bounds within {worst:.0e} relative).")
+    } else {
+        format!(
+            "Not to machine precision, the criterion polynomial ill-conditioned there (its rounding error over its slope; large near a double root, such as two windows nearly touching): {}.",
+            loose.join(", ")
+        )
+    })
+}
 
 /// Whether an end of an interval is a crossing or the end of the searched range.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, schemars::JsonSchema)]
@@ -427,6 +527,9 @@ pub struct IndicesResult {
     pub defaults_used: Vec<String>,
     /// Why each blank index is blank, by its id.
     pub blank: Vec<Blank>,
+    /// Every imaginary-axis crossing in the searched range, with the error bound of its
+    /// speed.
+    pub crossings: Vec<CrossingRow>,
     /// What building the model converted or assumed.
     pub notes: Vec<String>,
     /// The model's result, for exporters.
@@ -512,6 +615,7 @@ impl IndicesResult {
             search_m_per_s: [ix.settings.min_speed, ix.settings.max_speed],
             defaults_used,
             blank,
+            crossings: crossing_rows(&ix),
             notes,
             unit: Some(unit),
             has_lean,
@@ -667,6 +771,9 @@ impl Output for IndicesResult {
                 "\nThe real root that crosses at the capsize speed is, by continuity, from the {} mode, not the capsize root.",
                 m.label_for(ix.model)
             );
+        }
+        if let Some(line) = accuracy_line(&self.crossings, unit) {
+            notes += &format!("\n{line}");
         }
         notes += &blank_lines(&rows);
         if !self.defaults_used.is_empty() {
@@ -987,4 +1094,46 @@ impl Output for CompareResult {
 /// For `heading` users elsewhere.
 pub fn indices_heading(subject: &Subject, model: ModelId, extra: &str) -> String {
     heading(subject, model, extra)
+}
+
+#[cfg(test)]
+mod accuracy_tests {
+    use super::*;
+
+    fn row(speed: f64, bound: f64) -> CrossingRow {
+        CrossingRow {
+            speed_m_per_s: speed,
+            error_bound_m_per_s: bound,
+            machine_precision: bound <= MACHINE_PRECISION_RELATIVE * speed,
+            kind: CrossingKindKey::ComplexPair,
+            direction: DirectionKey::ToStable,
+            mode: "weave".into(),
+        }
+    }
+
+    #[test]
+    fn an_ill_conditioned_crossing_is_named_with_its_bound() {
+        // Issue 25, item 14: the edges of two windows nearly touching (2.6222454 m/s, good
+        // to ~1.4e-9 m/s) were called machine precision. The line names the loose ones.
+        let line = accuracy_line(
+            &[row(2.6222454192879, 1.4e-9), row(6.0, 1e-14)],
+            SpeedUnit::MS,
+        )
+        .unwrap();
+        assert!(line.starts_with("Not to machine precision"), "{line}");
+        assert!(
+            line.contains("2.62 m/s (± 1.4e-9 m/s, 5e-10 relative)"),
+            "{line}"
+        );
+        assert!(
+            !line.contains("6.00"),
+            "the well-conditioned one is not listed: {line}"
+        );
+        let line = accuracy_line(&[row(6.0, 1e-14)], SpeedUnit::MS).unwrap();
+        assert!(
+            line.starts_with("Every crossing speed is good to machine precision"),
+            "{line}"
+        );
+        assert_eq!(accuracy_line(&[], SpeedUnit::MS), None);
+    }
 }

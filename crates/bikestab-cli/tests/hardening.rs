@@ -1716,3 +1716,36 @@ fn message_strings_have_balanced_parentheses() {
         assert_eq!(l.matches('(').count(), l.matches(')').count(), "{l}");
     }
 }
+
+#[test]
+fn every_crossing_speed_has_an_error_bound() {
+    // Issue 25, item 14: the notes said every crossing was "solved to machine precision",
+    // also where a near-double root of the criterion made an edge good to only ~1e-9
+    // relative. Each crossing now carries its bound (JSON `crossings`), and the table claims
+    // machine precision only when every bound is within 1e-12 relative (the
+    // ill-conditioned case, a near-double root, is tested on the polynomial in
+    // bikestab-model's speed_poly tests; the wording of its table line in indices' tests).
+    for bike in ["benchmark", "baseline"] {
+        let j: Value = serde_json::from_str(&ok(&["indices", bike, "--format", "json"])).unwrap();
+        let crossings = j["crossings"].as_array().expect("crossings");
+        assert!(!crossings.is_empty(), "{j}");
+        for c in crossings {
+            let v = c["speed_m_per_s"].as_f64().unwrap();
+            let b = c["error_bound_m_per_s"].as_f64().unwrap();
+            // At least an ulp; these well-conditioned crossings within 1e-12 relative.
+            assert!(b >= v * f64::EPSILON / 2.0 && b <= 1e-12 * v, "{c}");
+            assert_eq!(c["machine_precision"], Value::Bool(true), "{c}");
+        }
+        // The weave (or oscillatory) speed is one of the crossings, to the bit.
+        let lo = j["stable_speed_range_m_per_s"][0].as_f64().unwrap();
+        assert!(crossings
+            .iter()
+            .any(|c| c["speed_m_per_s"].as_f64() == Some(lo)));
+        let t = ok(&["indices", bike]);
+        assert!(
+            t.contains("Every crossing speed is good to machine precision (error bounds within"),
+            "{t}"
+        );
+        assert!(!t.contains("to machine precision. The minimum"), "{t}");
+    }
+}

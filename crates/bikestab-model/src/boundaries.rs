@@ -540,6 +540,9 @@ pub struct Crossing {
     pub speed: f64,
     /// An interval (m/s) certain to contain the zero of the criterion.
     pub enclosure: (f64, f64),
+    /// A bound on the error of `speed` (m/s) from the criterion polynomial's conditioning
+    /// ([`SpeedPoly::root_error_bound`]).
+    pub error_bound: f64,
     /// Real root or pair.
     pub kind: CrossingKind,
     /// Direction as speed rises.
@@ -844,6 +847,7 @@ pub fn stability_boundaries(
                 crossings.push(Crossing {
                     speed: v,
                     enclosure: zero.enclosure,
+                    error_bound: zero.error_bound,
                     kind: CrossingKind::RealRoot,
                     direction,
                     root,
@@ -881,6 +885,7 @@ pub fn stability_boundaries(
                     crossings.push(Crossing {
                         speed: v,
                         enclosure: zero.enclosure,
+                        error_bound: zero.error_bound,
                         kind: CrossingKind::ComplexPair,
                         direction,
                         root,

@@ -179,6 +179,10 @@ pub struct IsolatedRoot {
     /// An interval whose ends have certified opposite signs (m/s). Its ends are computed
     /// split points, good to a few ulps.
     pub enclosure: (f64, f64),
+    /// A bound on the error of `value` (m/s) from the polynomial's conditioning at the
+    /// root: see [`SpeedPoly::root_error_bound`]. Near a double root (a tangency, two
+    /// windows that nearly touch) it is far above an ulp.
+    pub error_bound: f64,
 }
 
 impl SpeedPoly {
@@ -487,10 +491,40 @@ impl SpeedPoly {
                 }
             }
         }
+        let value = 0.5 * (l + h);
         IsolatedRoot {
-            value: 0.5 * (l + h),
+            value,
             enclosure,
+            error_bound: self.root_error_bound(value, enclosure),
         }
+    }
+
+    /// How far the root `x` (with its certified `enclosure`) may be from the root of the
+    /// exact polynomial, or of one whose coefficients differ by their rounding radii
+    /// (about what a 1-ulp change of the parameters does). Near `x` the polynomial is
+    /// uncertain by ρ = the radius of [`SpeedPoly::eval_ball`] (coefficient radii and
+    /// Horner's rounding), and a root moves by δ where |p′| δ + |p″| δ²/2 = ρ:
+    /// δ = 2ρ / (|p′| + √(p′² + 2 |p″| ρ)), which is ρ/|p′| at a simple root and
+    /// √(2ρ/|p″|) at a double one. The bound is the largest of δ, the distance from `x` to
+    /// the enclosure's ends and one ulp of `x`; infinite when p′ and p″ both vanish.
+    pub fn root_error_bound(&self, x: f64, enclosure: (f64, f64)) -> f64 {
+        let d1 = self.derivative();
+        let rho = self.eval_ball(x).r;
+        let p1 = d1.eval(x).abs();
+        let p2 = d1.derivative().eval(x).abs();
+        let delta = if rho == 0.0 {
+            0.0
+        } else {
+            let q = p1 + (p1 * p1 + 2.0 * p2 * rho).sqrt();
+            if q > 0.0 {
+                2.0 * rho / q
+            } else {
+                f64::INFINITY
+            }
+        };
+        let ulp = f64::from_bits(x.abs().to_bits() + 1) - x.abs();
+        let delta = if delta.is_nan() { f64::INFINITY } else { delta };
+        delta.max(x - enclosure.0).max(enclosure.1 - x).max(ulp)
     }
 }
 
@@ -708,6 +742,42 @@ mod tests {
             assert!((g.value - w).abs() <= 1e-12 * w, "{} vs {w}", g.value);
             assert!(g.enclosure.0 <= w && w <= g.enclosure.1);
         }
+    }
+
+    #[test]
+    fn a_near_double_root_gets_an_error_bound_from_its_conditioning() {
+        // Issue 25, item 14: two stable windows nearly touching are a near-double root of
+        // a criterion; its roots were reported as if to machine precision while a 1-ulp
+        // change of the inputs moved them by ~1e-9. Here two roots 1e-6 m/s apart beside a
+        // simple one: a 1-ulp change of the constant coefficient moves the close pair by
+        // ρ/|p′| ≈ 1e-9, the simple root by ~1e-15.
+        let (a, eps) = (2.6222454165599, 1e-5);
+        let p = product_of_roots(&[a, a + eps, 5.0]);
+        let got = p.isolate_roots(0.1, 10.0).unwrap();
+        assert_eq!(got.len(), 3, "{got:?}");
+        let mut q = p;
+        q.c[0] = f64::from_bits(q.c[0].to_bits() + 1);
+        let moved = q.isolate_roots(0.1, 10.0).unwrap();
+        for (g, m) in got.iter().zip(&moved) {
+            let shift = (g.value - m.value).abs();
+            // The bound covers what a 1-ulp change does (first order, so within a factor 4
+            // of ρ/|p′|: ρ sums a few ulps of every coefficient).
+            assert!(shift <= g.error_bound, "{g:?} moved {shift:e}");
+        }
+        let (close, simple) = (&got[0], &got[2]);
+        // The close pair is not good to machine precision (1e-12 relative, the analysis
+        // layer's threshold), and says so; the simple root is (its bound is its certified
+        // enclosure, ~1.5e-13 relative: Horner's running-error bound is pessimistic).
+        assert!(close.error_bound > 1e-12 * close.value, "{close:?}");
+        assert!(close.error_bound < 1e-7, "a bound, not a shrug: {close:?}");
+        assert!(simple.error_bound < 1e-12 * simple.value, "{simple:?}");
+        assert!((simple.value - 5.0).abs() <= simple.error_bound);
+        // At an exact double root the bound is the square-root one: √(2ρ/|p″|).
+        let d = product_of_roots(&[a, a, 5.0]);
+        let rho = d.eval_ball(a).r;
+        let p2 = d.derivative().derivative().eval(a).abs();
+        let b = d.root_error_bound(a, (a, a));
+        assert!((b / (2.0 * rho / p2).sqrt() - 1.0).abs() < 0.5, "{b:e}");
     }
 
     #[test]
