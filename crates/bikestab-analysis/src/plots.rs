@@ -74,17 +74,49 @@ pub struct LocusInput<'a> {
     pub ylim: Option<(f64, f64)>,
 }
 
+/// One legend label per bicycle and model, distinct: `name [model]`, with the bicycle's
+/// label (preset name or file stem) added where two share a name and model (`improve`
+/// writes a design under its original's name), and its position where even that is shared.
+fn legend_labels(subjects: &[(Subject, Built)]) -> Vec<String> {
+    let plain: Vec<String> = subjects
+        .iter()
+        .map(|(s, b)| format!("{} [{}]", s.name(), b.model.id().name()))
+        .collect();
+    let with_label: Vec<String> = subjects
+        .iter()
+        .zip(&plain)
+        .map(|((s, _), p)| {
+            if plain.iter().filter(|q| *q == p).count() > 1 {
+                format!("{p} ({})", s.label())
+            } else {
+                p.clone()
+            }
+        })
+        .collect();
+    with_label
+        .iter()
+        .enumerate()
+        .map(|(k, p)| {
+            if with_label.iter().filter(|q| *q == p).count() > 1 {
+                format!("{p} #{}", k + 1)
+            } else {
+                p.clone()
+            }
+        })
+        .collect()
+}
+
 /// The root locus (the report's Figure B-1).
 pub fn root_locus(inp: &LocusInput) -> Result<Figure> {
     let mut curves = Vec::new();
     let mut markers = Vec::new();
     let mut all_rows = Vec::new();
-    for (b, (subject, built)) in inp.subjects.iter().enumerate() {
-        let id = built.model.id();
+    let labels = legend_labels(inp.subjects);
+    for (b, ((_, built), label)) in inp.subjects.iter().zip(&labels).enumerate() {
         let rows = sweep(&built.model, &inp.speeds)?;
         for (_, pts) in tracks(&rows) {
             curves.push(Curve {
-                label: format!("{} [{}]", subject.name(), id.name()),
+                label: label.clone(),
                 points: pts
                     .iter()
                     .filter(|p| p.1.im >= 0.0 || p.2 != Mode::Oscillatory)
@@ -224,24 +256,71 @@ pub fn eigenvalues(
             }
         }
     }
-    let ((x0, x1), (_, y1)) = slow_view(&rows);
+    let (_, (_, y1)) = slow_view(&rows);
+    // The real-part scale is set by the roots that decide stability (the oscillatory or
+    // weave pair, its real roots and capsize); the always-stable fast ones (castering,
+    // fast real, the second oscillatory pair) are cut off where they leave it, and the
+    // note says how far they go: a castering root near −65 1/s crushed the weave and
+    // capsize crossings against the top edge.
+    let deciding = |m: Mode| match m {
+        Mode::Oscillatory | Mode::OscillatoryReal | Mode::Capsize => true,
+        Mode::FastReal | Mode::SecondOscillatory => false,
+    };
+    let (mut x0, mut x1) = (f64::INFINITY, f64::NEG_INFINITY);
+    for x in rows
+        .iter()
+        .flat_map(|r| &r.roots)
+        .filter(|x| deciding(x.mode))
+    {
+        x0 = x0.min(x.value.re);
+        x1 = x1.max(x.value.re);
+    }
+    if x0
+        .partial_cmp(&x1)
+        .is_none_or(|o| o == std::cmp::Ordering::Greater)
+    {
+        (x0, x1) = (-1.0, 1.0);
+    }
+    let w = (x1 - x0).max(1.0);
+    let (x0, x1) = (x0 - 0.05 * w, x1 + 0.05 * w);
+    let mut off: std::collections::BTreeMap<&'static str, f64> = Default::default();
+    for x in rows
+        .iter()
+        .flat_map(|r| &r.roots)
+        .filter(|x| x.value.re < x0)
+    {
+        let e = off.entry(x.mode.label_for(id)).or_insert(0.0);
+        *e = e.min(x.value.re);
+    }
     let settings = IndexSettings {
         max_speed: speeds[speeds.len() - 1],
         ..IndexSettings::default()
     };
     let ix = stability_indices(&built.model, &settings)?;
     let mut marks = Vec::new();
+    // The inversion speed is the reduced model's upper limit: where the two coincide
+    // (as shown, to the label's decimals) one mark says both.
+    let inversion = ix.inversion_speed;
+    let same_as_inversion = |v: f64| inversion.is_some_and(|i| unit.fmt(i) == unit.fmt(v));
     if let Some(r) = ix.stable_range {
         marks.push(SpeedMark {
             at: r.lo.speed() / unit.factor(),
             label: format!("stable from {}", unit.fmt(r.lo.speed())),
         });
+        let hi = r.hi.speed();
         marks.push(SpeedMark {
-            at: r.hi.speed() / unit.factor(),
-            label: format!("to {}", unit.fmt(r.hi.speed())),
+            at: hi / unit.factor(),
+            label: if same_as_inversion(hi) {
+                format!("to {} (inversion)", unit.fmt(hi))
+            } else {
+                format!("to {}", unit.fmt(hi))
+            },
         });
     }
-    if let Some(v) = ix.inversion_speed {
+    if let Some(v) = inversion.filter(|&v| {
+        ix.stable_range
+            .is_none_or(|r| unit.fmt(r.hi.speed()) != unit.fmt(v))
+    }) {
         marks.push(SpeedMark {
             at: v / unit.factor(),
             label: format!("inversion {}", unit.fmt(v)),
@@ -263,16 +342,39 @@ pub fn eigenvalues(
         })
         .fold(1.0f64, f64::max);
     Ok(Figure::Eigenvalues(Eigenvalues {
-        title: format!("Eigenvalues against speed — {} — model {}", subject.name(), id.name()),
+        title: format!(
+            "Eigenvalues against speed — {} — model {}",
+            subject.name(),
+            id.name()
+        ),
         speed_label: format!("speed ({})", unit.label()),
         real,
         frequency: freq,
-        shaded: ix.stable_intervals.iter().map(|i| (i.lo.speed() / unit.factor(), i.hi.speed() / unit.factor())).collect(),
+        shaded: ix
+            .stable_intervals
+            .iter()
+            .map(|i| (i.lo.speed() / unit.factor(), i.hi.speed() / unit.factor()))
+            .collect(),
         marks,
-        speed_range: (speeds[0] / unit.factor(), speeds[speeds.len() - 1] / unit.factor()),
+        speed_range: (
+            speeds[0] / unit.factor(),
+            speeds[speeds.len() - 1] / unit.factor(),
+        ),
         real_range: (x0, x1.max(0.5)),
         frequency_range: (0.0, (1.15 * fmax).max(y1 / std::f64::consts::TAU)),
-        note: "Shaded: every root stable. Colours follow the modes (identified by continuity); frequencies are |λ|/2π of the complex roots.".into(),
+        note: {
+            let mut note = "Shaded: every root stable. Colours follow the modes (identified by continuity); frequencies are |λ|/2π of the complex roots.".to_string();
+            if !off.is_empty() {
+                note += &format!(
+                    "\nRe λ scaled to the roots that decide stability; cut off below {x0:.1} 1/s: {}.",
+                    off.iter()
+                        .map(|(m, re)| format!("{m} (down to {re:.0} 1/s)"))
+                        .collect::<Vec<_>>()
+                        .join("; ")
+                );
+            }
+            note
+        },
     }))
 }
 
@@ -387,9 +489,22 @@ pub fn bode(
         .collect();
     let mut mag = Vec::new();
     let mut ph = Vec::new();
+    // Every curve on one branch: each is unwrapped continuously, then shifted by whole
+    // turns so that its phase at the highest frequency (where every speed's transfer
+    // function has the same asymptote) is the first curve's, which lies in (−360°, 0°]
+    // (a strictly proper response lags). Unwrapped from the lowest frequency alone, a
+    // curve that started at +180° stayed there and the others at −180°.
+    let mut top: Option<f64> = None;
     for (k, &v) in speeds.iter().enumerate() {
         let h = transfer_function(&built.model, v, input, output)?;
-        let fr = frequency_response(&h, &freqs)?;
+        let mut fr = frequency_response(&h, &freqs)?;
+        if let Some(last) = fr.last().map(|p| p.phase_deg) {
+            let target = *top.get_or_insert(last - 360.0 * (last / 360.0).ceil());
+            let turns = ((target - last) / 360.0).round();
+            for p in &mut fr {
+                p.phase_deg += 360.0 * turns;
+            }
+        }
         mag.push(Curve {
             label: unit.fmt(v),
             points: fr
@@ -1193,11 +1308,11 @@ pub fn plot(req: &PlotRequest, progress: Progress<'_>) -> Result<PlotResult> {
             let marks = match &req.marks {
                 Some(m) => m.iter().map(|s| s.si).collect(),
                 None => {
-                    messages.push(format!(
-                        "speed marks (default): {}",
-                        d.marks.map(|x| d.text(x)).join(", ")
-                    ));
-                    d.marks.map(|x| d.si(x)).to_vec()
+                    // Round in the unit the picture is labelled in (--speed-unit or the
+                    // bicycle's).
+                    let (si, text) = unit.default_marks_si();
+                    messages.push(format!("speed marks (default): {}", text.join(", ")));
+                    si.to_vec()
                 }
             };
             root_locus(&LocusInput {

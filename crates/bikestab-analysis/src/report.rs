@@ -322,10 +322,11 @@ pub fn report(req: &ReportRequest) -> Result<ReportResult> {
         400,
         d.unit,
     )?;
-    let marks = d.marks.map(|x| d.si(x)).to_vec();
+    let (marks, marks_text) = unit.default_marks_si();
+    let marks = marks.to_vec();
     let mut body = svg(
         &figures::root_locus(&figures::LocusInput { subjects: &subjects, speeds: sweep_speeds.clone(), marks, unit, xlim: None, ylim: None })?,
-        &format!("Root locus (the report's Figure B-1): one colour per bicycle, arrows toward increasing speed, circles at {}.", d.marks.map(|x| d.text(x)).join(", ")),
+        &format!("Root locus (the report's Figure B-1): one colour per bicycle, arrows toward increasing speed, circles at {}.", marks_text.join(", ")),
     )?;
     body += &svg(
         &figures::eigenvalues(first, main, &sweep_speeds, unit)?,

@@ -31,6 +31,25 @@ impl SpeedUnit {
         SpeedUnit::FtS,
     ];
 
+    /// Root-locus speed marks in this unit, round in it (10, 20, 30 mph; 15, 30, 45 km/h;
+    /// 4, 8, 12 m/s; 15, 30, 45 ft/s): a metric reader of a benchmark bicycle gets
+    /// 15 km/h, not 14.4 (4 m/s).
+    pub fn default_marks(self) -> [f64; 3] {
+        match self {
+            SpeedUnit::Mph => [10.0, 20.0, 30.0],
+            SpeedUnit::KmH => [15.0, 30.0, 45.0],
+            SpeedUnit::MS => [4.0, 8.0, 12.0],
+            SpeedUnit::FtS => [15.0, 30.0, 45.0],
+        }
+    }
+    /// The default marks of [`SpeedUnit::default_marks`] in m/s and as text (`"15 km/h"`).
+    pub fn default_marks_si(self) -> ([f64; 3], [String; 3]) {
+        let m = self.default_marks();
+        (
+            m.map(|x| self.to_si(x)),
+            m.map(|x| format!("{} {}", crate::fmt::trim(x), self.label())),
+        )
+    }
     /// The unit's symbol (`mph`, `km/h`, `m/s`, `ft/s`).
     pub fn label(self) -> &'static str {
         match self {

@@ -1749,3 +1749,54 @@ fn every_crossing_speed_has_an_error_bound() {
         assert!(!t.contains("to machine precision. The minimum"), "{t}");
     }
 }
+
+#[test]
+fn default_marks_are_round_in_the_readers_unit_and_the_report_names_both_of_a_pair() {
+    // Issue 25, item 18: a benchmark bicycle read in km/h had its root-locus circles at
+    // 14.4, 28.8 and 43.2 km/h (4, 8, 12 m/s); and a bicycle and its `improve`d design,
+    // which keeps the name, shared one legend entry in the report's root locus.
+    let dir = scratch("marks-legend");
+    let o = dir.join("rl.svg");
+    let out = run(
+        &[
+            "plot",
+            "root-locus",
+            "benchmark",
+            "--speed-unit",
+            "km/h",
+            "-o",
+            o.to_str().unwrap(),
+        ],
+        None,
+    );
+    assert_eq!(out.status.code(), Some(0));
+    let said = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        said.contains("speed marks (default): 15 km/h, 30 km/h, 45 km/h"),
+        "{said}"
+    );
+    let svg = std::fs::read_to_string(&o).unwrap();
+    assert!(svg.contains("circles mark 15.00 km/h, 30.00 km/h, 45.00 km/h"));
+    let base = std::fs::read_to_string(
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../bikestab-input/presets/baseline.toml"),
+    )
+    .unwrap();
+    let better = dir.join("better.toml");
+    std::fs::write(
+        &better,
+        base.replace("trail = \"3.0 in\"", "trail = \"2.0 in\""),
+    )
+    .unwrap();
+    let html = dir.join("r.html");
+    ok(&[
+        "report",
+        "baseline",
+        better.to_str().unwrap(),
+        "-o",
+        html.to_str().unwrap(),
+    ]);
+    let html = std::fs::read_to_string(&html).unwrap();
+    for l in ["[calspan-reduced] (baseline)", "[calspan-reduced] (better)"] {
+        assert!(html.contains(l), "{l} in the report's legend");
+    }
+}

@@ -989,6 +989,10 @@ fn eigenvalues(c: &mut Canvas, d: &Eigenvalues, reserve: Option<Reserve>) -> Pas
         .filter(|m| m.at.is_finite() && m.at >= sx.0 && m.at <= sx.1)
         .collect();
     marks.sort_by(|a, b| a.at.total_cmp(&b.at));
+    // Mark labels keep an em apart on a row: "to 17.02 mph" right of 16.90's
+    // "inversion 16.90 mph" read as one phrase though their boxes did not touch.
+    let gap = fs;
+    let mut mark_boxes: Vec<Rect> = Vec::new();
     for m in marks {
         let p = a0.x.map(m.at);
         let mut cands = Vec::new();
@@ -1013,8 +1017,18 @@ fn eigenvalues(c: &mut Canvas, d: &Eigenvalues, reserve: Option<Reserve>) -> Pas
         for (t, _) in &mut cands {
             t.halo = true;
         }
+        cands.retain(|(t, _)| {
+            let b = t.bounds();
+            let wide = Rect::new(b.x0 - gap, b.y0, b.x1 + gap, b.y1);
+            !mark_boxes.iter().any(|r| r.overlaps(&wide))
+        });
+        let texts: Vec<Text> = cands.iter().map(|(t, _)| t.clone()).collect();
         // Labels may cross the dashed mark lines (their halo keeps them legible), not the curves.
-        c.place(cands, TextRole::Mark, &a0.area, Some(&curve_ink));
+        if let Some(k) = c.place(cands, TextRole::Mark, &a0.area, Some(&curve_ink)) {
+            if let Some(t) = texts.get(k) {
+                mark_boxes.push(t.bounds());
+            }
+        }
     }
     Ok(None)
 }
