@@ -362,6 +362,51 @@ enum Change {
     Si(f64),
 }
 
+/// `v` (SI) as text in the unit of the file's current value of `key`, when one such text
+/// reads back as exactly `v` (v / factor and its 4 neighbours either way are tried; a unit
+/// factor above 1 does not reach every double). `None` when the key has no value with a
+/// unit of its kind.
+fn in_files_unit(any: &AnyBicycle, table: &toml::Table, key: &str, v: f64) -> Option<String> {
+    let kind = match any {
+        AnyBicycle::Calspan(_) => bikestab_input::bicycle::kind_of(key),
+        AnyBicycle::Benchmark(_) => bikestab_input::benchmark::BENCHMARK_KEYS
+            .iter()
+            .find(|(k, _, _)| *k == key)
+            .map(|(_, kind, _)| *kind)?,
+    };
+    let mut t = table;
+    let mut parts: Vec<&str> = key.split('.').collect();
+    let last = parts.pop()?;
+    for p in parts {
+        t = t.get(p)?.as_table()?;
+    }
+    let unit = bikestab_input::units::unit_of(t.get(last)?.as_str()?)?.trim();
+    if unit.is_empty() {
+        return None;
+    }
+    let factor = bikestab_input::units::parse_quantity(&format!("1 {unit}"), kind).ok()?;
+    let x0 = v / factor;
+    if !(x0.is_finite() && factor > 0.0) {
+        return None;
+    }
+    let step = |x: f64, up: bool| {
+        let b = x.to_bits() as i64;
+        // Toward larger or smaller magnitude by one ulp (the sign bit kept).
+        f64::from_bits((if up == (x >= 0.0) { b + 1 } else { b - 1 }) as u64)
+    };
+    let mut candidates = vec![x0];
+    let (mut up, mut down) = (x0, x0);
+    for _ in 0..4 {
+        up = step(up, true);
+        down = step(down, false);
+        candidates.extend([up, down]);
+    }
+    candidates.into_iter().find_map(|x| {
+        let text = format!("{} {unit}", bikestab_model::calspan::compact(x));
+        (bikestab_input::units::parse_quantity(&text, kind).ok()? == v).then_some(text)
+    })
+}
+
 /// The bicycle file text with `changes` applied (keys as in the file; dotted keys reach
 /// into tables).
 fn rewrite(any: &AnyBicycle, changes: &[(String, Change)]) -> Result<String, String> {
@@ -379,9 +424,13 @@ fn rewrite(any: &AnyBicycle, changes: &[(String, Change)]) -> Result<String, Str
                 if !v.is_finite() {
                     return Err(format!("{key} = {v}: not a finite number"));
                 }
-                match si_unit_of(any, key) {
-                    Some("") | None => format!("{v:e}"),
-                    Some(u) => format!("{v:e} {u}"),
+                // In the unit the file has for the key when that reads back as the same
+                // double: an SI float must not turn an imperial file (its wheelbase in
+                // inches) into a metric one, with metric default speeds.
+                match (in_files_unit(any, &table, key, *v), si_unit_of(any, key)) {
+                    (Some(t), _) => t,
+                    (None, Some("") | None) => format!("{v:e}"),
+                    (None, Some(u)) => format!("{v:e} {u}"),
                 }
             }
         };
@@ -581,8 +630,10 @@ impl PyBicycle {
         PyArray1::from_vec(py, flat).reshape([rows, n])
     }
 
-    /// Labelled roots at every speed: (eigenvalues (N, n) by track, mode keys (N × n, by
-    /// track, row-major), stable (N)).
+    /// Labelled roots at every speed: (eigenvalues (N, n) by track, mode codes (N, n) by
+    /// track as uint8, the mode keys the codes index, stable (N) as bool, the model). Rows
+    /// are written into the arrays as they are computed (no labelled row is kept, no
+    /// string per root: a million speeds peak near the arrays' own 110 MB).
     #[pyo3(signature = (speeds, model=None))]
     #[allow(clippy::type_complexity)]
     fn sweep<'py>(
@@ -592,42 +643,63 @@ impl PyBicycle {
         model: Option<&str>,
     ) -> PyResult<(
         Bound<'py, numpy::PyArray2<num_complex::Complex64>>,
-        Vec<String>,
-        Vec<bool>,
+        Bound<'py, numpy::PyArray2<u8>>,
+        Vec<&'static str>,
+        Bound<'py, PyArray1<bool>>,
         String,
     )> {
         let v: Vec<f64> = speeds.as_array().iter().copied().collect();
         let id = self.inner.subject.model_or_default(model_id(model)?);
         let inner = self.inner.clone();
-        type Swept = (usize, Vec<num_complex::Complex64>, Vec<String>, Vec<bool>);
-        let (n, flat, modes, stable) = py
+        type Swept = (
+            usize,
+            Vec<num_complex::Complex64>,
+            Vec<u8>,
+            Vec<&'static str>,
+            Vec<bool>,
+        );
+        let (n, flat, codes, names, stable) = py
             .detach(move || -> an::Result<Swept> {
                 let b = inner.subject.build(id)?;
                 let n = b.model.order();
-                let rows = an::roots::sweep_at(&b.model, &v)?;
-                let mut flat = vec![num_complex::Complex64::new(0.0, 0.0); rows.len() * n];
-                let mut modes = vec![String::new(); rows.len() * n];
-                let mut stable = Vec::with_capacity(rows.len());
-                for (i, r) in rows.iter().enumerate() {
+                let mut flat = vec![num_complex::Complex64::new(0.0, 0.0); v.len() * n];
+                let mut codes = vec![0u8; v.len() * n];
+                let mut names: Vec<&'static str> = Vec::new();
+                let mut stable = Vec::with_capacity(v.len());
+                an::roots::sweep_each(&b.model, &v, |i, r| {
                     stable.push(r.is_stable());
                     for root in &r.roots {
                         let k = i * n + root.track;
-                        if root.track < n {
-                            if let (Some(z), Some(m)) = (flat.get_mut(k), modes.get_mut(k)) {
-                                *z = root.value;
-                                *m = root.mode.key_for(id).to_string();
+                        let name = root.mode.key_for(id);
+                        // A handful of mode names: the code is its index among them.
+                        let code = match names.iter().position(|m| *m == name) {
+                            Some(c) => c,
+                            None => {
+                                names.push(name);
+                                names.len() - 1
                             }
+                        };
+                        if let (true, Some(z), Some(c), Ok(code)) = (
+                            root.track < n,
+                            flat.get_mut(k),
+                            codes.get_mut(k),
+                            u8::try_from(code),
+                        ) {
+                            *z = root.value;
+                            *c = code;
                         }
                     }
-                }
-                Ok((n, flat, modes, stable))
+                    Ok(())
+                })?;
+                Ok((n, flat, codes, names, stable))
             })
             .map_err(|e| fail(&[&self.inner], e))?;
         let rows = flat.len() / n.max(1);
         Ok((
             PyArray1::from_vec(py, flat).reshape([rows, n])?,
-            modes,
-            stable,
+            PyArray1::from_vec(py, codes).reshape([rows, n])?,
+            names,
+            PyArray1::from_vec(py, stable),
             id.name().to_string(),
         ))
     }
@@ -718,6 +790,7 @@ impl PyBicycle {
     #[allow(clippy::too_many_arguments)]
     fn simulate_json(
         &self,
+        py: Python<'_>,
         speed: &str,
         model: Option<&str>,
         input: &str,
@@ -747,7 +820,9 @@ impl PyBicycle {
                 })
             })
         };
-        json(&[&self.inner], r)
+        // Up to a million samples: the response and its JSON text without the GIL.
+        let inner = &*self.inner;
+        py.detach(|| json(&[inner], r))
     }
 
     /// `bikestab state --format json`: the nonlinear Whipple bicycle at one state.
