@@ -1248,7 +1248,7 @@ impl RideSeries {
             &mut self.steer_torque_n_m,
         ]
     }
-    /// The columns in [`COLUMNS`] order.
+    /// The columns in `COLUMNS` order.
     pub fn columns(&self) -> [&[f64]; 18] {
         [
             &self.time_s,
