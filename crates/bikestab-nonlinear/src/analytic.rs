@@ -84,9 +84,14 @@ pub(crate) fn contact_z_with(
 }
 
 /// Positions and the per-unit-rate columns (see the module docs).
-pub(crate) fn columns(g: &Geometry, st: &State, pitch: f64) -> ([Column; 6], Place) {
+pub(crate) fn columns(
+    g: &Geometry,
+    st: &State,
+    pitch: f64,
+    (sl, cl): (f64, f64),
+    steer_rot: &M,
+) -> ([Column; 6], Place) {
     let (sy, cy) = st.yaw.sin_cos();
-    let (sl, cl) = st.lean.sin_cos();
     let (sp, cp) = pitch.sin_cos();
     let l: M = [
         [cy, -sy * cl, sy * sl],
@@ -95,7 +100,7 @@ pub(crate) fn columns(g: &Geometry, st: &State, pitch: f64) -> ([Column; 6], Pla
     ];
     let ry: M = [[cp, 0.0, sp], [0.0, 1.0, 0.0], [-sp, 0.0, cp]];
     let rot_b = mul(&l, &ry);
-    let rot_h = mul(&rot_b, &steer_rotation(g.s_hat, st.steer));
+    let rot_h = mul(&rot_b, steer_rot);
     let p = [st.x, st.y, 0.0];
     let z_l = col(&l, 2);
     let c_r = sub(p, scale(z_l, g.r_r));

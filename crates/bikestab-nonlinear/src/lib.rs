@@ -489,16 +489,28 @@ impl NonlinearWhipple {
 
     /// The pitch θ that puts the front wheel on the ground at this lean and steer: Newton's
     /// method on `z(P_F)(θ) = 0` from θ = 0 (the upright branch), steps limited to 0.5 rad,
-    /// at most 60 iterations, converged when the step is below 4 ulp of max(|θ|, 1), with
-    /// the residual there checked against 1e-12 of the bicycle's size.
+    /// at most 60 iterations, converged one step after a step below 1e-9 of max(|θ|, 1)
+    /// (quadratic convergence), with the residual there checked against 1e-12 of the
+    /// bicycle's size.
     pub fn pitch(&self, lean: f64, steer: f64) -> Result<f64, NonlinearError> {
+        let rot = analytic::steer_rotation(self.geo.s_hat, steer);
+        self.pitch_with(lean, lean.sin_cos(), steer, &rot)
+    }
+
+    /// [`NonlinearWhipple::pitch`] with the lean's sine and cosine and the steer rotation
+    /// already formed (the evaluation reuses them).
+    fn pitch_with(
+        &self,
+        lean: f64,
+        lean_sc: (f64, f64),
+        steer: f64,
+        rot: &[[f64; 3]; 3],
+    ) -> Result<f64, NonlinearError> {
         let g = &self.geo;
         let size = self.bike.w + g.r_r + g.r_f;
         let mut theta = 0.0;
-        let lean_sc = lean.sin_cos();
-        let rot = analytic::steer_rotation(g.s_hat, steer);
         for _ in 0..60 {
-            let (z, dz, flat) = analytic::contact_z_with(g, lean_sc, theta, &rot);
+            let (z, dz, flat) = analytic::contact_z_with(g, lean_sc, theta, rot);
             if flat <= 1e-24 {
                 return Err(NonlinearError::WheelFlat {
                     lean_rad: lean,
@@ -513,11 +525,14 @@ impl NonlinearWhipple {
                 });
             }
             let step = (z / dz).clamp(-0.5, 0.5);
-            // Converged when the step is at rounding: the residual z of this iterate (before
-            // the step) is then at rounding too, and is checked.
-            if step.abs() <= 4.0 * f64::EPSILON * theta.abs().max(1.0) {
+            // Newton converges quadratically: after a step below 1e-9 the error of the next
+            // iterate is of order step² · |z''/z'| ≈ 1e-18, below rounding. The residual of
+            // that iterate is checked.
+            if step.abs() <= 1e-9 * theta.abs().max(1.0) {
+                theta -= step;
+                let (z, _, _) = analytic::contact_z_with(g, lean_sc, theta, rot);
                 if z.abs() <= 1e-12 * size {
-                    return Ok(theta - step);
+                    return Ok(theta);
                 }
                 break;
             }
@@ -666,10 +681,12 @@ impl NonlinearWhipple {
             lean_rad: state.lean,
             steer_rad: state.steer,
         };
-        let pitch = self.pitch(state.lean, state.steer)?;
+        let lean_sc = state.lean.sin_cos();
+        let steer_rot = analytic::steer_rotation(g.s_hat, state.steer);
+        let pitch = self.pitch_with(state.lean, lean_sc, state.steer, &steer_rot)?;
         let (cols, place) = match how {
             Derivation::Jets => self.columns_by_jets(state, pitch),
-            Derivation::Analytic => analytic::columns(g, state, pitch),
+            Derivation::Analytic => analytic::columns(g, state, pitch, lean_sc, &steer_rot),
         };
 
         // B = −A_dep⁻¹ A_ind, column by column (∂q̇_dep/∂u_k).
@@ -742,27 +759,44 @@ impl NonlinearWhipple {
 
         // Kane's equations.
         let rots = [&place.rot_b, &place.rot_b, &place.rot_h, &place.rot_h];
-        let inertia: [[[f64; 3]; 3]; 4] =
-            std::array::from_fn(|i| rotate_inertia(rots[i], &self.inertia[i]));
+        // The wheels' tensors are diag(I_xx, I_yy, I_xx) in their carrier's axes, that is
+        // I_xx 1 + (I_yy − I_xx) â âᵀ with â the axle: no rotation needed.
+        let axisymmetric = |i: usize, axle: [f64; 3]| -> [[f64; 3]; 3] {
+            let (a, b) = (self.inertia[i][0][0], self.inertia[i][1][1]);
+            std::array::from_fn(|r| {
+                std::array::from_fn(|c| {
+                    (if r == c { a } else { 0.0 }) + (b - a) * axle[r] * axle[c]
+                })
+            })
+        };
+        let inertia: [[[f64; 3]; 3]; 4] = [
+            axisymmetric(R, [place.rot_b[0][1], place.rot_b[1][1], place.rot_b[2][1]]),
+            rotate_inertia(rots[B], &self.inertia[B]),
+            rotate_inertia(rots[H], &self.inertia[H]),
+            axisymmetric(F, [place.rot_h[0][1], place.rot_h[1][1], place.rot_h[2][1]]),
+        ];
         let gz = [0.0, 0.0, self.bike.g];
+        // Per body, once: I W_l (for M) and the inertial and gravity terms (for F).
+        let ipw: [[[f64; 3]; 4]; 3] =
+            std::array::from_fn(|l| std::array::from_fn(|i| matvec(&inertia[i], pw[l][i])));
+        let lin: [[f64; 3]; 4] = std::array::from_fn(|i| scale(sub(gz, acc[i]), self.mass[i]));
+        let rot: [[f64; 3]; 4] = std::array::from_fn(|i| {
+            let iw = matvec(&inertia[i], omega[i]);
+            add(matvec(&inertia[i], alpha[i]), cross(omega[i], iw))
+        });
         let mut m = [[0.0; 3]; 3];
         let mut f = [0.0; 3];
         for k in 0..3 {
-            for l in 0..3 {
-                m[k][l] = (0..4)
-                    .map(|i| {
-                        self.mass[i] * dot(pv[k][i], pv[l][i])
-                            + dot(pw[k][i], matvec(&inertia[i], pw[l][i]))
-                    })
+            // M is symmetric: the upper triangle, mirrored.
+            for l in k..3 {
+                let v: f64 = (0..4)
+                    .map(|i| self.mass[i] * dot(pv[k][i], pv[l][i]) + dot(pw[k][i], ipw[l][i]))
                     .sum();
+                m[k][l] = v;
+                m[l][k] = v;
             }
             f[k] = (0..4)
-                .map(|i| {
-                    let lin = scale(sub(gz, acc[i]), self.mass[i]);
-                    let iw = matvec(&inertia[i], omega[i]);
-                    let rot = add(matvec(&inertia[i], alpha[i]), cross(omega[i], iw));
-                    dot(pv[k][i], lin) - dot(pw[k][i], rot)
-                })
+                .map(|i| dot(pv[k][i], lin[i]) - dot(pw[k][i], rot[i]))
                 .sum();
         }
         // Applied loads: the steer and drive torques act between bodies whose relative
