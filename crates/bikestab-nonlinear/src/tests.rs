@@ -113,13 +113,22 @@ fn richardson(f: impl Fn(f64) -> f64, h: f64) -> f64 {
     (4.0 * d2 - d1) / 3.0
 }
 
+/// `f'(0)` extrapolated twice (central differences at h, h/2, h/4): error O(h⁶) ≈ 1e-12 at
+/// h = 1e-2, rounding ≈ 1e-16 / h ≈ 1e-14 — what the 1e-10 agreement with Appendix A needs.
+fn richardson2(f: impl Fn(f64) -> f64, h: f64) -> f64 {
+    let d = |h: f64| (f(h) - f(-h)) / (2.0 * h);
+    let (a, b, c) = (d(h), d(h / 2.0), d(h / 4.0));
+    let (r1, r2) = ((4.0 * b - a) / 3.0, (4.0 * c - b) / 3.0);
+    (16.0 * r2 - r1) / 15.0
+}
+
 /// About upright straight running at speed v the nonlinear equations linearise to the
 /// benchmark's `M q̈ + v C1 q̇ + (g K0 + v² K2) q = f` of Appendix A (an independent
 /// derivation in closed form): M from the nonlinear mass matrix, `v C1` and
 /// `g K0 + v² K2` from the Jacobian of the accelerations times M, K0 and K2 separated from
-/// two speeds. Tolerance 1e-9 relative to each matrix's largest entry: the Richardson
-/// derivatives are good to about 1e-12 relative, multiplied by M (entries up to 30) and,
-/// for K2, divided by the difference of two squared speeds.
+/// two speeds. Tolerance 1e-10 (the issue's) relative to each matrix's largest entry: the
+/// twice-extrapolated derivatives are good to about 1e-12 relative, multiplied by M
+/// (entries up to 30) and, for K2, divided by the difference of two squared speeds.
 #[test]
 fn jacobian_about_upright_is_the_benchmark_linear_model() {
     for bike in bicycles() {
@@ -130,7 +139,7 @@ fn jacobian_about_upright_is_the_benchmark_linear_model() {
             for i in 0..2 {
                 for j in 0..2 {
                     assert!(
-                        (got[i][j] - want[i][j]).abs() <= 1e-9 * scale,
+                        (got[i][j] - want[i][j]).abs() <= 1e-10 * scale,
                         "{what}[{i}][{j}]: {} vs {} (bike {bike:?})",
                         got[i][j],
                         want[i][j]
@@ -162,8 +171,8 @@ fn jacobian_about_upright_is_the_benchmark_linear_model() {
                     d[7 + which]
                 };
                 [
-                    richardson(|h| acc(h, 0), 1e-3),
-                    richardson(|h| acc(h, 1), 1e-3),
+                    richardson2(|h| acc(h, 0), 1e-2),
+                    richardson2(|h| acc(h, 1), 1e-2),
                 ]
             };
             let (jl, js, jlr, jsr) = (jac(3), jac(4), jac(7), jac(8));
