@@ -15,8 +15,7 @@
 use bikestab_model::whipple::WhippleBicycle;
 use bikestab_nonlinear::simulate::{Push, Simulation, Trajectory};
 use bikestab_nonlinear::{Loads, NonlinearWhipple, SpeedMode, State};
-use std::hint::black_box;
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 #[path = "../../bikestab-model/benches/common/cpus.rs"]
 mod cpus;
@@ -45,24 +44,6 @@ fn states() -> Vec<State> {
             ..State::default()
         })
         .collect()
-}
-
-fn best_of(rounds: usize, min: Duration, jobs: &mut [&mut dyn FnMut() -> f64]) -> Vec<f64> {
-    let cpus = cpus::available();
-    let mut best = vec![f64::INFINITY; jobs.len()];
-    let start = Instant::now();
-    let mut round = 0;
-    while round < 200 && (round < rounds || start.elapsed() < min) {
-        cpus::pin(cpus[round % cpus.len()]);
-        for (job, b) in jobs.iter_mut().zip(&mut best) {
-            let t = Instant::now();
-            black_box(job());
-            *b = b.min(t.elapsed().as_secs_f64());
-        }
-        round += 1;
-    }
-    cpus::unpin(&cpus);
-    best
 }
 
 /// Fixed-step classical Runge–Kutta on the same derivative, sampled where the adaptive run
@@ -121,7 +102,7 @@ fn main() {
         .iter()
         .filter(|s| nl.evaluate(s, &loads, SpeedMode::FreeRolling).is_ok())
         .count();
-    let t = best_of(4, Duration::from_secs(8), &mut [&mut fast, &mut reference]);
+    let t = cpus::best_of(4, Duration::from_secs(8), &mut [&mut fast, &mut reference]);
     let per = |s: f64| s * 1e9 / STATES as f64;
     println!(
         "nonlinear state derivative, 10^6 random states ({solved} with a solution), one core:"
@@ -178,7 +159,7 @@ fn main() {
             .unwrap_or(0.0)
     };
     let mut fixed = || rk4(&nl, y0, 10.0, steps)[3];
-    let t = best_of(10, Duration::from_secs(6), &mut [&mut adaptive, &mut fixed]);
+    let t = cpus::best_of(10, Duration::from_secs(6), &mut [&mut adaptive, &mut fixed]);
     let s = &run.statistics;
     println!("10 s of the benchmark bicycle at 5 m/s after a 20 N*s push (end-state error against a 1e-13 run):");
     println!(

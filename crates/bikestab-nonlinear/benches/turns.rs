@@ -19,24 +19,6 @@ use std::time::{Duration, Instant};
 #[path = "../../bikestab-model/benches/common/cpus.rs"]
 mod cpus;
 
-fn best_of(rounds: usize, min: Duration, jobs: &mut [&mut dyn FnMut() -> f64]) -> Vec<f64> {
-    let cpus = cpus::available();
-    let mut best = vec![f64::INFINITY; jobs.len()];
-    let start = Instant::now();
-    let mut round = 0;
-    while round < 100 && (round < rounds || start.elapsed() < min) {
-        cpus::pin(cpus[round % cpus.len()]);
-        for (job, b) in jobs.iter_mut().zip(&mut best) {
-            let t = Instant::now();
-            black_box(job());
-            *b = b.min(t.elapsed().as_secs_f64());
-        }
-        round += 1;
-    }
-    cpus::unpin(&cpus);
-    best
-}
-
 /// Even–odd rule for a closed polygon.
 fn inside(poly: &[(f64, f64)], p: (f64, f64)) -> bool {
     let mut c = false;
@@ -74,7 +56,7 @@ fn main() {
         .iter_mut()
         .map(|j| j.as_mut() as &mut dyn FnMut() -> f64)
         .collect();
-    let t = best_of(10, Duration::from_secs(3), &mut refs);
+    let t = cpus::best_of(10, Duration::from_secs(3), &mut refs);
     println!("one steady turn of the benchmark bicycle at 5 m/s, continued from upright:");
     for (target, s) in targets.iter().zip(&t) {
         let (what, value) = target.describe();
@@ -116,7 +98,7 @@ fn main() {
         }
         stable
     };
-    let t_traced = best_of(5, Duration::from_secs(2), &mut [&mut traced])[0];
+    let t_traced = cpus::best_of(5, Duration::from_secs(2), &mut [&mut traced])[0];
     // The grid once: it takes seconds.
     let start = Instant::now();
     black_box(gridded());

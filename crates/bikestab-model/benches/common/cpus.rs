@@ -66,3 +66,27 @@ mod imp {
 }
 
 pub use imp::{available, pin, unpin};
+
+/// The best time (s) of each job over interleaved rounds, each round on the next CPU: at
+/// least `rounds` rounds and `min` of time, at most 200 rounds.
+pub fn best_of(
+    rounds: usize,
+    min: std::time::Duration,
+    jobs: &mut [&mut dyn FnMut() -> f64],
+) -> Vec<f64> {
+    let cpus = available();
+    let mut best = vec![f64::INFINITY; jobs.len()];
+    let start = std::time::Instant::now();
+    let mut round = 0;
+    while round < 200 && (round < rounds || start.elapsed() < min) {
+        pin(cpus[round % cpus.len()]);
+        for (job, b) in jobs.iter_mut().zip(&mut best) {
+            let t = std::time::Instant::now();
+            std::hint::black_box(job());
+            *b = b.min(t.elapsed().as_secs_f64());
+        }
+        round += 1;
+    }
+    unpin(&cpus);
+    best
+}
