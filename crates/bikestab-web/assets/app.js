@@ -5,7 +5,7 @@
 
 const $ = (id) => document.getElementById(id);
 const SVGNS = 'http://www.w3.org/2000/svg';
-// Okabe-Ito, by continuity track.
+// Okabe-Ito.
 const PALETTE = ['#0072B2', '#56B4E9', '#E69F00', '#CC79A7', '#D55E00', '#009E73', '#F0E442', '#000000'];
 const SPEED_PER_MS = { 'mph': 1 / 0.44704, 'km/h': 3.6, 'm/s': 1, 'ft/s': 1 / 0.3048 };
 const MARKS = { 'mph': [10, 20, 30], 'km/h': [15, 30, 45], 'm/s': [4, 8, 12], 'ft/s': [15, 30, 45] };
@@ -53,6 +53,106 @@ function status(msg, error) {
   const s = $('status');
   s.textContent = msg || '';
   s.className = error ? 'error' : '';
+}
+
+// A message where the action was taken: the line of its panel (section `where`), made
+// when first needed under the panel's controls; the page's status line says it too.
+function say(where, msg, error) {
+  status(msg, error);
+  local(where, msg, error);
+}
+function local(where, msg, error) {
+  const sec = where && $(where);
+  if (!sec) return;
+  let p = sec.querySelector('.local-status');
+  if (!p) {
+    p = document.createElement('p');
+    p.className = 'local-status';
+    p.setAttribute('role', 'status');
+    p.setAttribute('aria-live', 'polite');
+    const bar = sec.querySelector('.bar');
+    if (bar) bar.after(p); else sec.appendChild(p);
+  }
+  p.textContent = msg || '';
+  p.classList.toggle('error', !!error);
+}
+
+// ------------------------------------------------------------------ what each panel shows
+//
+// Each panel computed on demand names the bicycle and model it shows; when the bicycle (a
+// new file, preset, template, pin or URL) or the model changes it is cleared; when the
+// design is edited it says so (its answer is for the design before the edit).
+
+function bikeLabel() {
+  const name = $('bike-name').textContent;
+  return name && name !== state.base ? state.base + ' (' + name + ')' : state.base;
+}
+function modelLabel() { return model() || (state.sweep && state.sweep.model ? state.sweep.model + ', the bicycle\'s own' : 'the bicycle\'s own'); }
+function designKey() { return state.base + '\n' + (model() || ''); }
+// The design an action is asked for: its answer is shown only if the bicycle and model are
+// still those when it comes.
+// `shows` names the model the panel's answer is computed with when it is not the page's.
+function snapshot(shows) { return { key: designKey(), text: state.text, label: 'Shows ' + bikeLabel() + ', model ' + (shows || modelLabel()) + '.' }; }
+function current_(snap) { return snap.key === designKey(); }
+
+const PANELS = {
+  'modes-section': () => { $('modes').textContent = ''; $('modes-table').tBodies[0].textContent = ''; $('modes-note').textContent = ''; state.modes = null; },
+  'assist-section': () => {
+    $('check').tBodies[0].textContent = ''; $('check-verdict').textContent = ''; $('improve').textContent = ''; $('tornado').textContent = '';
+    delete state.serverPlots.sensitivity; delete state.serverPlots['sensitivity:body'];
+  },
+  'rule-section': () => { $('rule').textContent = ''; $('rule-messages').textContent = ''; delete state.serverPlots['design-chart']; delete state.serverPlots['design-chart:body']; },
+  'map-section': () => { $('map').textContent = ''; $('map-progress').value = 0; delete state.serverPlots.map; delete state.serverPlots['map:body']; },
+  'resp-section': () => { $('response').textContent = ''; delete state.serverPlots.response; delete state.serverPlots['response:body']; },
+  'bode-section': () => { $('bode').textContent = ''; delete state.serverPlots.bode; delete state.serverPlots['bode:body']; },
+  'ride-section': () => {
+    ride.playing = false; ride.runs = null; ride.t = 0; ride.tMax = 0;
+    $('ride-marks').textContent = ''; $('ride-events').textContent = '';
+    $('ride-cap-nonlinear').textContent = 'Nonlinear'; $('ride-cap-linearised').textContent = 'Linearised';
+    $('ride-scrub').disabled = true; $('ride-scrub').value = '0';
+    drawRide();
+  },
+};
+const shownIn = {}; // section id -> {key, text, label}
+
+function showsLine(where) {
+  const sec = $(where);
+  let p = sec.querySelector('p.shows');
+  if (!p) {
+    p = document.createElement('p');
+    p.className = 'shows hint';
+    const bar = sec.querySelector('.bar');
+    if (bar) bar.before(p); else sec.querySelector('h2').after(p);
+  }
+  return p;
+}
+
+// Panel `where` now shows the design of `snap` (by default the current one).
+function shown(where, snap) {
+  shownIn[where] = snap || snapshot();
+  const p = showsLine(where);
+  p.textContent = shownIn[where].label;
+  p.classList.remove('stale');
+  refreshPanels();
+}
+
+// After any change of the design: clear the panels of another bicycle or model, mark those
+// of an earlier edit of this one.
+function refreshPanels() {
+  for (const where of Object.keys(shownIn)) {
+    const s = shownIn[where];
+    if (s.key !== designKey()) {
+      PANELS[where]();
+      delete shownIn[where];
+      showsLine(where).textContent = '';
+      local(where, '');
+    } else if (s.text !== state.text) {
+      const p = showsLine(where);
+      p.textContent = s.label.replace(/\.$/, '') + ' as it was before the latest edit: compute again for the design as it is now.';
+      p.classList.add('stale');
+    }
+  }
+  for (const id of ['eig-shows', 'locus-shows']) $(id).textContent = state.sweep ? '— ' + bikeLabel() + ', ' + state.sweep.model : '';
 }
 
 function fileName() { return state.base + '.toml'; }
@@ -191,7 +291,8 @@ function buildEditor() {
   const calspan = !/^\s*parameterization\s*=/m.test(state.text);
   $('units').disabled = !calspan;
   $('units').title = calspan ? '' : 'the benchmark and geometry forms are written in SI';
-  if (calspan) $('units').value = /"[^"]*\b(in|lbf)\b/.test(state.text) ? 'imperial' : 'metric';
+  // The units of the quantities (not of any text: a name may say "22 in").
+  if (calspan) $('units').value = state.fields.some((f) => /\b(in|ft|lbf|lb|slug|mph)\b/.test(f.unit)) ? 'imperial' : 'metric';
   const name = state.text.match(/^\s*name\s*=\s*"([^"]*)"/m);
   $('bike-name').textContent = name ? name[1] : state.base;
   rideGate();
@@ -224,7 +325,10 @@ async function openFile(name, text) {
 function setDesign(base, text) {
   state.base = base.replace(/[^A-Za-z0-9._ -]/g, '') || 'bicycle';
   state.text = text;
+  // The Bicycle selector names the preset this design comes from, or none.
+  $('preset').value = [...$('preset').options].some((o) => o.value && o.value === state.base) ? state.base : '';
   buildEditor();
+  refreshPanels();
   update();
 }
 
@@ -265,9 +369,10 @@ async function update() {
     drawIndices(table);
     drawEigen();
     drawLocus();
+    refreshPanels();
     fillModes();
     rideUnit();
-    if (state.pins.length) updateCompare();
+    updateCompare();
     status(overlay && overlay.error ? 'overlay: ' + overlay.error : '', !!(overlay && overlay.error));
     document.body.dataset.updated = String(Date.now());
   } catch (e) {
@@ -311,9 +416,10 @@ function ticks(lo, hi, n) {
 
 // A line chart: series [{points: [[x, y] | null], colour, dash, name}], shaded x bands.
 function lineChart(o) {
-  const W = o.width || 560, H = o.height || 250;
-  const m = { l: 52, r: 12, t: 10, b: 38 };
-  const svg = el('svg', { xmlns: SVGNS, viewBox: `0 0 ${W} ${H}`, role: 'img', 'aria-label': o.title, 'font-family': 'sans-serif', 'font-size': 11 });
+  // Drawn at the width it is shown at (o.width, the box's), so its 12 px text is 12 px.
+  const W = Math.max(280, Math.round(o.width || 560)), H = o.height || 250;
+  const m = { l: 56, r: 12, t: 10, b: 40 };
+  const svg = el('svg', { xmlns: SVGNS, viewBox: `0 0 ${W} ${H}`, width: W, role: 'img', 'aria-label': o.title, 'font-family': 'sans-serif', 'font-size': 12 });
   const bg = el('rect', { x: 0, y: 0, width: W, height: H, fill: '#fff' }, svg);
   const [x0, x1] = o.xr, [y0, y1] = o.yr;
   const X = (x) => m.l + (x - x0) / (x1 - x0) * (W - m.l - m.r);
@@ -327,13 +433,13 @@ function lineChart(o) {
     if (xb > xa) el('rect', { x: xa, y: m.t, width: xb - xa, height: H - m.t - m.b, fill: 'rgba(0,158,115,0.14)', class: 'stable-band' }, svg);
   }
   const g = el('g', { stroke: '#e3e7eb' }, svg);
-  for (const t of ticks(x0, x1, 8)) {
+  for (const t of ticks(x0, x1, Math.max(3, Math.min(8, Math.floor((W - m.l - m.r) / 60))))) {
     el('line', { x1: X(t), x2: X(t), y1: m.t, y2: H - m.b }, g);
-    el('text', { x: X(t), y: H - m.b + 14, 'text-anchor': 'middle', fill: '#333', stroke: 'none' }, svg).textContent = +t.toPrecision(6);
+    el('text', { x: X(t), y: H - m.b + 15, 'text-anchor': 'middle', fill: '#333', stroke: 'none', class: 'tick' }, svg).textContent = +t.toPrecision(6);
   }
-  for (const t of ticks(y0, y1, 6)) {
+  for (const t of ticks(y0, y1, Math.max(3, Math.min(6, Math.floor((H - m.t - m.b) / 32))))) {
     el('line', { x1: m.l, x2: W - m.r, y1: Y(t), y2: Y(t), stroke: t === 0 ? '#888' : '#e3e7eb' }, g);
-    el('text', { x: m.l - 5, y: Y(t) + 4, 'text-anchor': 'end', fill: '#333' }, svg).textContent = +t.toPrecision(6);
+    el('text', { x: m.l - 5, y: Y(t) + 4, 'text-anchor': 'end', fill: '#333', class: 'tick' }, svg).textContent = +t.toPrecision(6);
   }
   if (o.vzero && x0 < 0 && x1 > 0) el('line', { x1: X(0), x2: X(0), y1: m.t, y2: H - m.b, stroke: '#888' }, svg);
   el('rect', { x: m.l, y: m.t, width: W - m.l - m.r, height: H - m.t - m.b, fill: 'none', stroke: '#999' }, svg);
@@ -358,8 +464,8 @@ function lineChart(o) {
   const lg = el('g', { class: 'legend' }, svg);
   let lx = m.l, ly = H + 12;
   for (const n of names) {
-    const w = 34 + 6.2 * n.name.length;
-    if (lx + w > W - m.r) { lx = m.l; ly += 15; }
+    const w = 34 + 6.8 * n.name.length;
+    if (lx + w > W - m.r && lx > m.l) { lx = m.l; ly += 16; }
     el('line', { x1: lx, x2: lx + 20, y1: ly - 4, y2: ly - 4, stroke: n.colour, 'stroke-width': 2, 'stroke-dasharray': n.dash || '' }, lg);
     el('text', { x: lx + 24, y: ly, fill: '#333' }, lg).textContent = n.name;
     lx += w;
@@ -372,12 +478,24 @@ function lineChart(o) {
 
 function unitOf(sweep) { return sweep.speed_unit; }
 
-// Tracks of a sweep: track id -> {mode at the top speed, points}.
-const COLOURS = new Map();
+// A mode's colour is the mode's own (never its place in a list, so it is the same in every
+// session, for every bicycle and model, and in the Turns panel's boundaries): the weave (the
+// Calspan models' oscillatory mode) orange, vermillion as two real roots, capsize blue,
+// castering (fast real) green, the second oscillatory mode purple.
+const MODE_COLOURS = {
+  'weave': '#E69F00', 'oscillatory': '#E69F00', 'weave-real': '#D55E00', 'oscillatory-real': '#D55E00',
+  'capsize': '#0072B2', 'castering': '#009E73', 'fast-real': '#009E73', 'second-oscillatory': '#CC79A7',
+};
 function colourOf(mode) {
-  if (!COLOURS.has(mode)) COLOURS.set(mode, PALETTE[COLOURS.size % PALETTE.length]);
-  return COLOURS.get(mode);
+  if (MODE_COLOURS[mode]) return MODE_COLOURS[mode];
+  // Another name: a colour from its letters (the same every time).
+  const spare = ['#56B4E9', '#000000', '#999999'];
+  let h = 0;
+  for (const ch of String(mode)) h = (h * 31 + ch.charCodeAt(0)) >>> 0;
+  return spare[h % spare.length];
 }
+
+// Tracks of a sweep: track id -> {mode at the top speed, points}.
 
 function tracks(sweep) {
   const t = new Map();
@@ -416,11 +534,12 @@ function drawEigen() {
   if (state.overlay) add(state.overlay, '5 3', ' [' + state.overlay.model + ']');
   const re = $('eig-re'), im = $('eig-im');
   re.textContent = ''; im.textContent = '';
-  re.appendChild(lineChart({ title: 'Real parts against speed, ' + s.model, xr, yr: [-20, 10], series: reSeries, bands: bands(),
+  const width = re.clientWidth;
+  re.appendChild(lineChart({ title: 'Real parts against speed, ' + s.model, width, xr, yr: [-20, 10], series: reSeries, bands: bands(),
     xlabel: 'speed (' + u + ')', ylabel: 'Re λ (1/s)', legend: legend.slice(0, 10) }));
   let fmax = 0.5;
   for (const se of imSeries) for (const p of se.points) if (p && p[1] < 20) fmax = Math.max(fmax, p[1]);
-  im.appendChild(lineChart({ title: 'Frequencies against speed', xr, yr: [0, Math.min(fmax * 1.1, 12)], series: imSeries, bands: bands(),
+  im.appendChild(lineChart({ title: 'Frequencies against speed', width, xr, yr: [0, Math.min(fmax * 1.1, 12)], series: imSeries, bands: bands(),
     xlabel: 'speed (' + u + ')  — shaded: stable speeds', ylabel: 'Im λ / 2π (Hz)', height: 200 }));
 }
 
@@ -446,8 +565,9 @@ function drawLocus() {
   if (state.overlay) add(state.overlay, '5 3', ' [' + state.overlay.model + ']');
   const box = $('locus');
   box.textContent = '';
-  box.appendChild(lineChart({ title: 'Root locus, ' + s.model, xr: [-16, 6], yr: [-14, 14], series, marks, vzero: true,
-    xlabel: 'Re λ (1/s)', ylabel: 'Im λ (1/s)', height: 470, legend: legend.slice(0, 10) }));
+  const width = box.clientWidth;
+  box.appendChild(lineChart({ title: 'Root locus, ' + s.model, width, xr: [-16, 6], yr: [-14, 14], series, marks, vzero: true,
+    xlabel: 'Re λ (1/s)', ylabel: 'Im λ (1/s)', height: Math.round(Math.min(470, Math.max(300, width * 0.85))), legend: legend.slice(0, 10) }));
 }
 
 // ------------------------------------------------------------------ pins and compare
@@ -467,7 +587,7 @@ function renderPins() {
     rm.type = 'button';
     rm.textContent = '×';
     rm.setAttribute('aria-label', 'Remove ' + p.name);
-    rm.addEventListener('click', () => { state.pins.splice(k, 1); renderPins(); updateCompare(); });
+    rm.addEventListener('click', () => { state.pins.splice(k, 1); renderPins(); updateCompare(); saveHash(); });
     li.append(reset, rm);
     ul.appendChild(li);
   });
@@ -478,6 +598,7 @@ function pin() {
   state.pins.push({ name: state.base + '-pin' + n, base: state.base, text: state.text });
   renderPins();
   updateCompare();
+  saveHash();
   status('pinned ' + state.base + '-pin' + n);
 }
 
@@ -514,13 +635,20 @@ async function updateCompare() {
         }
       }
     }
-  } catch (e) { status('compare: ' + e.message, true); }
+  } catch (e) { say('pins-section', 'compare: ' + e.message, true); }
 }
 
 // ------------------------------------------------------------------ server-drawn plots
 
+// The box each server-drawn plot is shown in.
+const PLOT_BOX = { 'design-chart': 'rule', response: 'response', bode: 'bode', sensitivity: 'tornado', map: 'map' };
+
 function plotBody(kind) {
-  const b = { kind, format: 'json', width: 900, height: 560 };
+  // Drawn at the width it is shown at (at most 900 px): its text is the plot crate's size
+  // (ticks 11 px at this height), not scaled down.
+  const box = PLOT_BOX[kind] && $(PLOT_BOX[kind]);
+  const shown = box && box.clientWidth ? box.clientWidth - 2 : 900;
+  const b = { kind, format: 'json', width: Math.max(400, Math.min(900, Math.floor(shown))), height: 560 };
   const m = model();
   if (m) b.model = m;
   if (kind === 'design-chart') {
@@ -549,24 +677,27 @@ function plotBody(kind) {
   return b;
 }
 
-function showServerPlot(kind, boxId, r) {
+function showServerPlot(kind, boxId, r, snap) {
   state.serverPlots[kind] = r;
   const box = $(boxId);
+  shown(box.closest('section[id]').id, snap);
   box.innerHTML = r.svg; // our own server's SVG
   const svg = box.querySelector('svg');
   if (svg) { svg.setAttribute('role', 'img'); svg.setAttribute('aria-label', kind + ' plot'); }
 }
 
 async function serverPlot(kind, boxId, after) {
+  const where = $(boxId).closest('section[id]').id, snap = snapshot();
   try {
-    status('drawing ' + kind + '…');
+    say(where, 'drawing ' + kind + '…');
     const body = plotBody(kind);
     const r = await api('plot', body);
+    if (!current_(snap)) { say(where, ''); return; } // another bicycle or model since
     state.serverPlots[kind + ':body'] = body;
-    showServerPlot(kind, boxId, r);
+    showServerPlot(kind, boxId, r, snap);
     if (after) after(r);
-    status('');
-  } catch (e) { status(kind + ': ' + e.message, true); }
+    say(where, '');
+  } catch (e) { say(where, kind + ': ' + e.message, true); }
 }
 
 // An HTML element (el makes SVG ones).
@@ -579,9 +710,11 @@ function hel(name, attrs, parent) {
 
 // The acceptance criteria with margins (`bikestab check`).
 async function showCheck() {
+  const snap = snapshot();
   try {
-    status('checking…');
+    say('assist-section', 'checking…');
     const r = await api('check', withModel({ ...current() }, model()));
+    if (!current_(snap)) { say('assist-section', ''); return; }
     const tb = $('check').tBodies[0];
     tb.innerHTML = '';
     const f = (x) => (x === null || x === undefined ? '—' : fmtNum(x));
@@ -596,18 +729,21 @@ async function showCheck() {
       p.textContent = v.pass ? 'pass' : 'FAIL';
     }
     $('check-verdict').textContent = (r.pass ? 'PASS' : 'FAIL') + ': ' + r.criteria.filter((v) => v.pass).length + ' of ' + r.criteria.length + ' criteria pass.';
-    status('');
-  } catch (e) { status('check: ' + e.message, true); }
+    shown('assist-section', snap);
+    say('assist-section', '');
+  } catch (e) { say('assist-section', 'check: ' + e.message, true); }
 }
 
 // The smallest change that passes (`bikestab improve`); the result can be opened.
 async function showImprove() {
+  const snap = snapshot();
   try {
-    status('searching…');
+    say('assist-section', 'searching for the smallest passing change…');
     const body = withModel({ ...current(), vary: $('improve-vary').value.split(',').map((x) => x.trim()).filter(Boolean) }, model());
     const w = $('improve-within').value.trim();
     if (w) body.within = w.split(';').map((x) => x.trim()).filter(Boolean);
     const r = await api('improve', body);
+    if (!current_(snap)) { say('assist-section', ''); return; }
     const box = $('improve');
     box.innerHTML = '';
     const p = hel('p', {}, box);
@@ -628,29 +764,34 @@ async function showImprove() {
       open.textContent = 'Open the changed design';
       open.addEventListener('click', () => setDesign(state.base + '-improved', r.file));
     }
-    status('');
-  } catch (e) { status('improve: ' + e.message, true); }
+    shown('assist-section', snap);
+    say('assist-section', '');
+  } catch (e) { say('assist-section', 'improve: ' + e.message, true); }
 }
 
 async function startMap() {
   const body = plotBody('map');
   const go = $('map-go'), cancel = $('map-cancel'), prog = $('map-progress');
+  const snap = snapshot(), say_ = (m, e) => say('map-section', m, e);
   try {
     const { job } = await api('jobs/map', body);
     state.job = job;
     state.serverPlots['map:body'] = body;
     go.disabled = true; cancel.disabled = false;
-    status('computing the map…');
+    say_('computing the map…');
     for (let k = 0; k < 100000; k++) {
       await new Promise((res) => setTimeout(res, 250));
       const s = await api('jobs/' + job, undefined, { method: 'GET' });
       if (s.state === 'running') { prog.max = s.total || 1; prog.value = s.done; continue; }
-      if (s.state === 'done') { prog.value = prog.max; showServerPlot('map', 'map', s.result); status((s.result.messages || []).join(' ')); }
-      else if (s.state === 'cancelled') status('map cancelled');
-      else status('map: ' + s.error, true);
+      if (s.state === 'done') {
+        prog.value = prog.max;
+        if (current_(snap)) { showServerPlot('map', 'map', s.result, snap); say_((s.result.messages || []).join(' ')); }
+        else say_('the map was for another bicycle or model: compute it again');
+      } else if (s.state === 'cancelled') say_('map cancelled');
+      else say_('map: ' + s.error, true);
       break;
     }
-  } catch (e) { status('map: ' + e.message, true); }
+  } catch (e) { say_('map: ' + e.message, true); }
   state.job = null;
   go.disabled = false; cancel.disabled = true;
 }
@@ -664,10 +805,13 @@ async function cancelMap() {
 function fillModes() {
   const sel = $('modes-mode');
   if (!sel || !state.sweep) return;
-  const seen = new Set([...sel.options].map((o) => o.value));
+  // This sweep's modes (not those of a bicycle opened before), the choice kept if still one.
+  const was = sel.value, seen = new Set();
+  sel.textContent = '';
   for (const [, tr] of tracks(state.sweep)) {
     if (!seen.has(tr.mode)) { seen.add(tr.mode); sel.add(new Option(tr.mode, tr.mode)); }
   }
+  if (seen.has(was)) sel.value = was;
   if (!$('modes-speed').value) $('modes-speed').placeholder = (MARKS[unitOf(state.sweep)] || [12])[0] + ' ' + unitOf(state.sweep);
 }
 
@@ -679,8 +823,11 @@ async function showModes() {
   let m = model();
   // The reduced expression has no eigenvectors: its bicycles' shapes come from the full model.
   if (!m || m === 'calspan-reduced') m = /^\s*parameterization\s*=/m.test(state.text) ? 'whipple' : 'calspan-full';
+  const page = model() || (state.sweep && state.sweep.model);
+  const snap = snapshot(m === page ? null : m + ' (the page\'s ' + page + ' has no eigenvectors)');
   try {
     const r = await api('modes', { ...current(), speed, model: m });
+    if (!current_(snap)) return;
     const want = $('modes-mode').value;
     const shape = r.modes.find((x) => x.mode === want) || r.modes[0];
     if (!shape) throw new Error('no modes at ' + speed);
@@ -690,12 +837,19 @@ async function showModes() {
     }
     state.modes = r;
     drawPhasors(shape, r);
-  } catch (e) { status('modes: ' + e.message, true); }
+    shown('modes-section', snap);
+    say('modes-section', '');
+  } catch (e) { say('modes-section', 'modes: ' + e.message, true); }
 }
 
 function drawPhasors(shape, r) {
   const W = 340, H = 340, cx = W / 2, cy = H / 2, R = 105;
-  const svg = el('svg', { xmlns: SVGNS, viewBox: `0 0 ${W} ${H}`, role: 'img', 'aria-label': 'Mode shape phasors, ' + shape.mode, 'font-family': 'sans-serif', 'font-size': 11 });
+  const svg = el('svg', { xmlns: SVGNS, viewBox: `0 0 ${W} ${H}`, width: W, role: 'img', 'aria-label': 'Mode shape phasors, ' + shape.mode, 'font-family': 'sans-serif', 'font-size': 12 });
+  // In the page from the start: the labels are placed by their measured boxes.
+  const box = $('modes');
+  box.textContent = '';
+  box.appendChild(svg);
+  const placed = [];
   el('rect', { x: 0, y: 0, width: W, height: H, fill: '#fff' }, svg);
   for (const f of [0.5, 1]) el('circle', { cx, cy, r: R * f, fill: 'none', stroke: '#e3e7eb' }, svg);
   el('line', { x1: cx - R - 8, x2: cx + R + 8, y1: cy, y2: cy, stroke: '#bbb' }, svg);
@@ -704,21 +858,28 @@ function drawPhasors(shape, r) {
   // (a rate) is drawn dashed on its own scale, reaching 0.9 of the circle.
   const ref = (shape.components.find((c) => c.state === shape.normalised_to) || shape.components[0]).unit;
   const amax = Math.max(...shape.components.filter((c) => c.unit === ref).map((c) => c.amplitude), 1e-300);
-  shape.components.forEach((c, k) => {
+  // The arrows and their dots first; then each label beside its dot, clear of every arrow,
+  // dot and label already placed.
+  const tips = shape.components.map((c, k) => {
     const same = c.unit === ref;
     const a = (same ? c.amplitude / amax : 0.9) * R, th = c.phase_deg * Math.PI / 180;
     const x = cx + a * Math.cos(th), y = cy - a * Math.sin(th);
     const colour = PALETTE[k % PALETTE.length];
     el('line', { x1: cx, y1: cy, x2: x, y2: y, stroke: colour, 'stroke-width': 2.5, 'stroke-dasharray': same ? '' : '6 3', class: 'phasor', 'data-state': c.state }, svg);
-    el('circle', { cx: x, cy: y, r: 3.5, fill: colour }, svg);
-    const left = x < cx - 1;
-    el('text', { x: x + (left ? -6 : 6), y: y + 4 + 12 * (k - 1.5) * (Math.abs(y - cy) < 20 ? 1 : 0), 'text-anchor': left ? 'end' : 'start', fill: colour }, svg).textContent = c.state;
+    el('circle', { cx: x, cy: y, r: 3.5, fill: colour, class: 'phasor-tip' }, svg);
+    placed.push({ x: x - 4, y: y - 4, width: 8, height: 8 });
+    const n = Math.ceil(a / 5);
+    for (let i = 1; i < n; i++) placed.push({ x: cx + (x - cx) * i / n - 1.5, y: cy + (y - cy) * i / n - 1.5, width: 3, height: 3 });
+    return { c, x, y, colour };
   });
+  for (const { c, x, y, colour } of tips) {
+    const left = x < cx - 1;
+    const t = el('text', { x: x + (left ? -6 : 6), y: y + 4, 'text-anchor': left ? 'end' : 'start', fill: colour, class: 'phasor-label' }, svg);
+    t.textContent = c.state;
+    placeLabel(t, placed, y + 4, W, H);
+  }
   el('text', { x: 8, y: 16, fill: '#333' }, svg).textContent = shape.mode + ', ' + r.model + ', ' + fmtNum(r.speed_m_per_s) + ' m/s';
   el('text', { x: 8, y: H - 8, fill: '#666' }, svg).textContent = 'λ = ' + fmtNum(shape.eigenvalue.re) + (shape.eigenvalue.im >= 0 ? ' + ' : ' − ') + fmtNum(Math.abs(shape.eigenvalue.im)) + 'i 1/s';
-  const box = $('modes');
-  box.textContent = '';
-  box.appendChild(svg);
   const tb = $('modes-table').tBodies[0];
   tb.textContent = '';
   for (const c of shape.components) {
@@ -728,6 +889,27 @@ function drawPhasors(shape, r) {
     const p = tr.insertCell(); p.className = 'num'; p.textContent = c.phase_deg.toFixed(1);
   }
   $('modes-note').textContent = 'Normalised to ' + shape.normalised_to + '; arrows in ' + ref + ' to scale; dashed arrows (other units) show phase only, their amplitude is in the table; residual ' + shape.residual.toExponential(1) + '.';
+}
+
+// Moves a label up or down from its place (baseline y0) to the nearest place where its box
+// meets no label placed before (2 px apart), inside the picture (W × H).
+function placeLabel(t, placed, y0, W, H) {
+  // Inside the picture's width first (a label at the right edge is moved left).
+  const b0 = t.getBBox();
+  const x = +t.getAttribute('x');
+  if (b0.x + b0.width > W - 3) t.setAttribute('x', x - (b0.x + b0.width - (W - 3)));
+  else if (b0.x < 3) t.setAttribute('x', x + (3 - b0.x));
+  const hit = (b) => placed.some((p) => b.x < p.x + p.width + 2 && p.x < b.x + b.width + 2 && b.y < p.y + p.height + 2 && p.y < b.y + b.height + 2);
+  for (let k = 0; k < 40; k++) {
+    const dy = (k % 2 ? 1 : -1) * Math.ceil(k / 2) * 4;
+    const y = y0 + dy;
+    if (y < 30 || y > H - 22) continue;
+    t.setAttribute('y', y);
+    const b = t.getBBox();
+    if (!hit(b)) { placed.push(b); return; }
+  }
+  t.setAttribute('y', y0);
+  placed.push(t.getBBox());
 }
 
 // ------------------------------------------------------------------ downloads
@@ -792,8 +974,9 @@ async function downloadPlot(kind, fmt) {
     return;
   }
   const body = state.serverPlots[kind + ':body'];
-  if (!body) { status('draw the ' + kind + ' first', true); return; }
-  try { save(name, await api('plot', { ...body, format: fmt }, { blob: true })); } catch (e) { status(e.message, true); }
+  const where = PLOT_BOX[kind] ? $(PLOT_BOX[kind]).closest('section[id]').id : null;
+  if (!body) { say(where, 'draw the ' + kind + ' first', true); return; }
+  try { save(name, await api('plot', { ...body, format: fmt }, { blob: true })); } catch (e) { say(where, kind + ': ' + e.message, true); }
 }
 
 // ------------------------------------------------------------------ the URL holds the design
@@ -815,6 +998,8 @@ function saveHash() {
   if (model()) p.set('model', model());
   if ($('overlay').value) p.set('overlay', $('overlay').value);
   p.set('design', b64encode(state.text));
+  // The pinned designs too: the link opens the comparison as it was.
+  for (const q of state.pins) p.append('pin', b64encode(JSON.stringify([q.name, q.base, q.text])));
   const h = '#' + p.toString();
   if (location.hash !== h) history.replaceState(null, '', h);
   state.hash = h;
@@ -827,6 +1012,8 @@ function loadHash() {
   try {
     $('model').value = p.get('model') || '';
     $('overlay').value = p.get('overlay') || '';
+    state.pins = p.getAll('pin').map((x) => { const [name, base, text] = JSON.parse(b64decode(x)); return { name, base, text }; });
+    renderPins();
     setDesign(p.get('name') || 'bicycle', b64decode(p.get('design')));
     return true;
   } catch (e) { status('the link does not hold a design: ' + e.message, true); return false; }
@@ -1220,8 +1407,8 @@ async function runRide() {
   const num = (id) => parseFloat($(id).value);
   const v = num('ride-speed'), push = num('ride-push'), height = num('ride-push-height');
   const torque = num('ride-torque'), pulse = num('ride-pulse'), duration = num('ride-duration');
-  if (!(v > 0)) { status('ride: the speed must be greater than zero (' + unit + ')', true); return; }
-  if (!(duration > 0 && duration <= 60)) { status('ride: the duration must be from 0 to 60 s', true); return; }
+  if (!(v > 0)) { say('ride-section', 'ride: the speed must be greater than zero (' + unit + ')', true); return; }
+  if (!(duration > 0 && duration <= 60)) { say('ride-section', 'ride: the duration must be from 0 to 60 s', true); return; }
   const body = { ...current(), model: 'whipple-nonlinear', speed: v + ' ' + unit, duration: duration + ' s',
     samples: Math.round(duration * 100) + 1 };
   if (Number.isFinite(push) && push !== 0) {
@@ -1235,11 +1422,13 @@ async function runRide() {
   }
   ridePause();
   $('ride-go').disabled = true;
-  status('riding…');
+  say('ride-section', 'riding…');
+  const snap = snapshot();
   try {
     const show = api('show', current());
     const ask = (b) => api('simulate', b).then((result) => ({ result }), (e) => ({ error: e.message }));
     const [geom, nl, lin] = await Promise.all([show, ask(body), ask({ ...body, linearised: true })]);
+    if (!current_(snap)) { say('ride-section', ''); $('ride-go').disabled = !rideAvailable(); return; }
     if (!geom.values_si) throw new Error('this bicycle has no benchmark parameters');
     ride.geom = rideGeometry(geom.values_si);
     ride.bodies = { nonlinear: body, linearised: { ...body, linearised: true } };
@@ -1260,10 +1449,11 @@ async function runRide() {
     const scrub = $('ride-scrub');
     scrub.max = String(tMax); scrub.step = 'any'; scrub.disabled = false;
     rideMarks();
-    status(nl.error ? 'ride: ' + nl.error : '', !!nl.error);
+    shown('ride-section', snap);
+    say('ride-section', nl.error ? 'ride: ' + nl.error : '', !!nl.error);
     ridePlay();
     document.body.dataset.ride = String(Date.now());
-  } catch (e) { status('ride: ' + e.message, true); }
+  } catch (e) { say('ride-section', 'ride: ' + e.message, true); }
   $('ride-go').disabled = !rideAvailable();
 }
 
@@ -1284,7 +1474,7 @@ async function start() {
   const presets = await api('presets', {});
   for (const p of presets.presets) $('preset').add(new Option(p.preset + ' — ' + p.summary, p.preset));
   for (const k of INDEX_KINDS) $('map-index').add(new Option(k, k));
-  $('preset').add(new Option('(a file)', ''), 0);
+  $('preset').add(new Option('(not a preset)', ''), 0);
   $('preset').addEventListener('change', () => { if ($('preset').value) openPreset($('preset').value).catch((e) => status(e.message, true)); });
   $('template').addEventListener('change', async () => {
     const t = $('template').value;
@@ -1301,10 +1491,11 @@ async function start() {
     $('template').value = '';
   });
   $('file').addEventListener('change', () => { const f = $('file').files[0]; if (f) readFile(f); $('file').value = ''; });
-  $('model').addEventListener('change', update);
+  $('model').addEventListener('change', () => { refreshPanels(); update(); });
   $('overlay').addEventListener('change', update);
   $('units').addEventListener('change', async () => {
-    try { setDesign(state.base, await api('show', { ...current(), format: 'toml', units: $('units').value })); } catch (e) { status(e.message, true); }
+    const units = $('units').value;
+    try { setDesign(state.base, await api('show', { ...current(), format: 'toml', units })); $('units').value = units; } catch (e) { status(e.message, true); }
   });
   $('pin').addEventListener('click', pin);
   for (const w of ['toml', 'json', 'csv', 'sweep', 'report']) $('dl-' + w).addEventListener('click', () => download(w));
@@ -1328,6 +1519,12 @@ async function start() {
   $('improve-go').addEventListener('click', showImprove);
   $('tornado-go').addEventListener('click', () => serverPlot('sensitivity', 'tornado'));
   rideInit();
+  // The charts are drawn at the width they are shown at: again when it changes.
+  let resizing = 0;
+  window.addEventListener('resize', () => {
+    clearTimeout(resizing);
+    resizing = setTimeout(() => { if (state.sweep && state.table) { drawEigen(); drawLocus(); } }, 150);
+  });
   // Drag and drop anywhere.
   let depth = 0;
   document.addEventListener('dragenter', (e) => { e.preventDefault(); depth++; $('drop').hidden = false; });
