@@ -299,8 +299,16 @@ async fn workbench_in_headless_chromium() {
         w[0].as_f64().unwrap() / 0.44704,
         w[1].as_f64().unwrap() / 0.44704,
     );
-    // The chart maps 1 mph (first sweep speed) .. 40 mph onto x = 52 .. 548 (viewBox 560).
-    let x = |v: f64| 52.0 + (v - 1.0) / 39.0 * 496.0;
+    // The chart maps 1 mph (first sweep speed) .. 40 mph onto x = 56 .. W - 12 (its margins;
+    // W the viewBox's width, the width it is shown at).
+    let width = js(
+        &c,
+        "return document.querySelector('#eig-re svg').viewBox.baseVal.width",
+    )
+    .await
+    .as_f64()
+    .unwrap();
+    let x = |v: f64| 56.0 + (v - 1.0) / 39.0 * (width - 68.0);
     let b = band.as_array().expect("a shaded stable band");
     assert!(
         (b[0].as_f64().unwrap() - x(lo)).abs() < 0.01,
