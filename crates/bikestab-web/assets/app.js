@@ -292,7 +292,8 @@ function buildEditor() {
   $('units').disabled = !calspan;
   $('units').title = calspan ? '' : 'the benchmark and geometry forms are written in SI';
   // The units of the quantities (not of any text: a name may say "22 in").
-  if (calspan) $('units').value = state.fields.some((f) => /\b(in|ft|lbf|lb|slug|mph)\b/.test(f.unit)) ? 'imperial' : 'metric';
+  // The benchmark and geometry forms are SI: metric (not what the bicycle before was).
+  $('units').value = calspan && state.fields.some((f) => /\b(in|ft|lbf|lb|slug|mph)\b/.test(f.unit)) ? 'imperial' : 'metric';
   const name = state.text.match(/^\s*name\s*=\s*"([^"]*)"/m);
   $('bike-name').textContent = name ? name[1] : state.base;
   rideGate();

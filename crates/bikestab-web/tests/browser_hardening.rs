@@ -427,6 +427,16 @@ async fn panels_follow_the_bicycle_and_model_in_headless_chromium() {
         let _ = updated_after(&c, &before).await;
         let left = js(&c, "return {check: document.querySelectorAll('#check tbody tr').length, verdict: document.getElementById('check-verdict').textContent,
             tornado: document.querySelectorAll('#tornado svg').length, response: document.querySelectorAll('#response svg').length}").await;
+        let units = js(
+            &c,
+            "const u = document.getElementById('units'); return [u.value, u.disabled]",
+        )
+        .await;
+        soft!(
+            fails,
+            units == json!(["metric", true]),
+            "{w} px: Units of a benchmark (SI) file: {units}"
+        );
         soft!(
             fails,
             left == json!({"check": 0, "verdict": "", "tornado": 0, "response": 0}),
