@@ -667,6 +667,11 @@ async fn plots_and_mode_shapes_are_legible_in_headless_chromium() {
                       svg: (() => { const r = document.querySelector('#modes svg').getBoundingClientRect(); return [r.left, r.top, r.right, r.bottom]; })(),
                       dots: [...document.querySelectorAll('#modes svg circle.phasor-tip')].map(c => { const r = c.getBoundingClientRect(); return [r.left, r.top, r.right, r.bottom]; }),
                       boxes: ts.map(t => { const r = t.getBoundingClientRect(); return [r.left, r.top, r.right, r.bottom, t.textContent]; })};").await;
+                if mode == "oscillatory" && speed != "25 mph" {
+                    // The shapes whose "steer" and "yaw_rate" labels overlapped.
+                    let name = format!("17-modes-oscillatory-{}-{w}.png", speed.replace(' ', ""));
+                    section_shot(&c, "modes-section", &name).await;
+                }
                 let boxes = l["boxes"].as_array().unwrap();
                 assert_eq!(boxes.len(), l["states"].as_array().unwrap().len(), "{l}");
                 for (i, a) in boxes.iter().enumerate() {
