@@ -118,7 +118,7 @@ pub enum TurnError {
         allowed: &'static str,
     },
     /// The branch from upright does not reach the target.
-    #[error("no steady turn with {what} = {value} at {speed} m/s on the branch from upright: it stops at {what} = {reached} ({why})")]
+    #[error("no steady turn with {what} = {} at {} m/s on the branch from upright: it stops at {what} = {} ({why})", with_unit(what, *value), bikestab_model::calspan::compact(*speed), with_unit(what, *reached))]
     NoTurn {
         /// The target.
         what: &'static str,
@@ -134,6 +134,15 @@ pub enum TurnError {
     /// The equations have no solution on the way.
     #[error(transparent)]
     Nonlinear(#[from] NonlinearError),
+}
+
+/// A target's value with its unit (angles also in degrees).
+fn with_unit(what: &str, x: f64) -> String {
+    match what {
+        "lean" | "steer" => format!("{x:.5} rad ({:.3} deg)", x.to_degrees()),
+        "radius" => format!("{x:.5} m"),
+        _ => format!("{x:.5} m/s^2"),
+    }
 }
 
 /// The eigenvalues of a steady turn.
@@ -162,6 +171,8 @@ impl TurnStability {
 const NEWTON_ITERATIONS: usize = 16;
 /// The continuation's bound.
 const CONTINUATION_STEPS: usize = 400;
+/// Largest move of (φ, δ) in one continuation step (rad).
+const MAX_TURN_STEP: f64 = 0.2;
 
 #[derive(Clone, Copy)]
 enum Goal {
@@ -311,21 +322,34 @@ impl NonlinearWhipple {
             if t_cur == t_end {
                 break;
             }
+            // Tangent dx/dt from J dx/dt = (0, 1); a step moves (φ, δ) by at most 0.2 rad.
+            let tangent = solve2(&cur.jac, [0.0, 1.0]).unwrap_or([0.0, 0.0]);
+            let speed_along = tangent[0].hypot(tangent[1]);
+            if speed_along * dt.abs() > MAX_TURN_STEP {
+                dt = dt.signum() * MAX_TURN_STEP / speed_along;
+            }
             let t_next = if (t_end - t_cur).abs() <= dt.abs() {
                 t_end
             } else {
                 t_cur + dt
             };
-            // Tangent dx/dt from J dx/dt = (0, 1).
-            let tangent = solve2(&cur.jac, [0.0, 1.0]).unwrap_or([0.0, 0.0]);
             let step = t_next - t_cur;
             let pred = [cur.x[0] + tangent[0] * step, cur.x[1] + tangent[1] * step];
             let moved = (tangent[0] * step).hypot(tangent[1] * step);
             let accepted = match self.turn_newton(v, goal, t_next, pred) {
-                Ok(Some(p)) => {
+                // A turn leans less than 90° (beyond, the bicycle would lie through the
+                // ground), and the branch from upright does not carry the front wheel across
+                // the frame: at ±90° of steer the rolling constraints are singular, and a step
+                // over it lands on another branch.
+                Ok(Some(p))
+                    if p.x[0].abs() < std::f64::consts::FRAC_PI_2
+                        && (p.x[1].abs() < std::f64::consts::FRAC_PI_2)
+                            == (cur.x[1].abs() < std::f64::consts::FRAC_PI_2) =>
+                {
                     let stray = (p.x[0] - pred[0]).hypot(p.x[1] - pred[1]);
                     (stray <= 0.25 * moved + 1e-9).then_some(p)
                 }
+                Ok(Some(_)) => None,
                 Ok(None) | Err(_) => None,
             };
             match accepted {
@@ -811,74 +835,75 @@ impl Tracer<'_> {
         Ok((back, end0, end1))
     }
 
-    /// Where along the chord from `a` (not bounding) to `z` (bounding) the curve starts
-    /// bounding stable turns: bisection on the flag, then Newton on both criteria from
-    /// there. A converged Newton point is a tip (both criteria zero).
+    /// Where between `a` (not bounding) and `z` (bounding) the curve starts bounding stable
+    /// turns: bisection on the flag at points of the curve itself (each chord point is
+    /// projected onto `kind`'s zero set along the chord's normal), to the tolerance. The
+    /// point is a tip when the other criterion (a₀ on a weave curve, Δ₃ on a capsize curve)
+    /// vanishes there too, and otherwise a point where another Hurwitz condition fails. (Newton on both criteria at once was
+    /// used before; near the benchmark island's tip the two curves are almost tangent, the
+    /// 2 × 2 system nearly singular, and whether it converged depended on rounding.)
     fn transition(
         &mut self,
         kind: BoundaryKind,
         a: BoundaryPoint,
         z: BoundaryPoint,
     ) -> Result<(BoundaryPoint, bool), TurnError> {
-        let (mut lo, mut hi) = (0.0, 1.0);
+        let other = match kind {
+            BoundaryKind::Weave => BoundaryKind::Capsize,
+            BoundaryKind::Capsize => BoundaryKind::Weave,
+        };
+        let t = normalise([z.speed - a.speed, z.lean - a.lean]);
         let len = (z.speed - a.speed).hypot(z.lean - a.lean);
-        let at = |m: f64| {
+        let chord = |m: f64| {
             [
                 a.speed + m * (z.speed - a.speed),
                 a.lean + m * (z.lean - a.lean),
             ]
         };
+        // The curve's point across from chord parameter m (the chord point itself if the
+        // corrector fails, which only loosens the answer by the chord's sag).
+        let on_curve = |tr: &mut Self, m: f64| -> [f64; 2] {
+            let q = chord(m);
+            match tr.correct(kind, q, t) {
+                Ok(Some((p, _))) if (p[0] - q[0]).hypot(p[1] - q[1]) < len => p,
+                _ => q,
+            }
+        };
+        let (mut lo, mut hi) = (0.0, 1.0);
+        let (mut p_lo, mut p_hi) = ([a.speed, a.lean], [z.speed, z.lean]);
         for _ in 0..60 {
             if (hi - lo) * len <= self.settings.tolerance {
                 break;
             }
             let m = 0.5 * (lo + hi);
-            let q = at(m);
+            let q = on_curve(self, m);
             if self.bounds(kind, q[0], q[1]).unwrap_or(false) {
                 hi = m;
+                p_hi = q;
             } else {
                 lo = m;
+                p_lo = q;
             }
         }
-        let mut q = at(hi);
-        let start = q;
-        for _ in 0..20 {
-            let (Ok(gw), Ok(gc), Ok(dw), Ok(dc)) = (
-                self.g(BoundaryKind::Weave, q),
-                self.g(BoundaryKind::Capsize, q),
-                self.gradient(BoundaryKind::Weave, q),
-                self.gradient(BoundaryKind::Capsize, q),
-            ) else {
-                break;
-            };
-            let Some(dq) = solve2(&[dw, dc], [-gw, -gc]) else {
-                break;
-            };
-            q = [q[0] + dq[0], q[1] + dq[1]];
-            if (q[0] - start[0]).hypot(q[1] - start[1]) > 0.1 {
-                break;
+        // A tip when the other criterion's zero set passes through the bracket: its distance
+        // |G| / |∇G| from the point is within 1e-6 (the bracket is 1e-8 wide; where another
+        // Hurwitz condition ends the part instead, that distance is of order the curves').
+        let _ = p_lo;
+        let tip = match (self.g(other, p_hi), self.gradient(other, p_hi)) {
+            (Ok(g), Ok(d)) => {
+                let n = d[0].hypot(d[1]);
+                n > 0.0 && g.abs() / n <= 1e-6
             }
-            if dq[0].hypot(dq[1]) <= 0.01 * self.settings.tolerance {
-                let (_, turn) = self.criteria(q[0], q[1])?;
-                return Ok((
-                    BoundaryPoint {
-                        speed: q[0],
-                        lean: q[1],
-                        turn,
-                    },
-                    true,
-                ));
-            }
-        }
-        let q = at(hi);
-        let (_, turn) = self.criteria(q[0], q[1])?;
+            _ => false,
+        };
+        let (_, turn) = self.criteria(p_hi[0], p_hi[1])?;
         Ok((
             BoundaryPoint {
-                speed: q[0],
-                lean: q[1],
+                speed: p_hi[0],
+                lean: p_hi[1],
                 turn,
             },
-            false,
+            tip,
         ))
     }
 
