@@ -1,5 +1,5 @@
 //! The workbench's Turns panel in a real browser: headless Chromium driven through
-//! chromedriver (WebDriver, fantoccini), as `browser.rs` (whose minimal setup this copies).
+//! chromedriver (WebDriver, fantoccini), as `browser.rs` (the set-up in `support/chrome.rs`).
 //! Needs Debian's `chromium` and `chromium-driver`; `.ci/run` installs them and runs this
 //! with `--ignored`. Screenshots go to `target/screenshots/turns/`.
 //!
@@ -13,117 +13,16 @@
 //! panel; the benchmark again redraws.
 
 use bikestab_web::api::{handle, Command};
-use fantoccini::{Client, ClientBuilder, Locator};
+use fantoccini::{Client, Locator};
 use serde_json::{json, Value};
-use std::path::{Path, PathBuf};
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
-const CHROMEDRIVER: &str = "/usr/bin/chromedriver";
+/// Screenshots go to `target/screenshots/turns/`; Chromium profiles are named after it.
+const SUITE: &str = "turns";
 
-fn shots() -> PathBuf {
-    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../..")
-        .canonicalize()
-        .unwrap();
-    let d = root.join("target/screenshots/turns");
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-/// A chromedriver on a free port, killed when dropped.
-struct Driver {
-    child: std::process::Child,
-    url: String,
-}
-
-impl Drop for Driver {
-    fn drop(&mut self) {
-        let _ = self.child.kill();
-        let _ = self.child.wait();
-    }
-}
-
-fn driver() -> Driver {
-    assert!(
-        Path::new(CHROMEDRIVER).exists(),
-        "{CHROMEDRIVER} is missing: apt-get install chromium chromium-driver (.ci/run does)"
-    );
-    let port = std::net::TcpListener::bind("127.0.0.1:0")
-        .unwrap()
-        .local_addr()
-        .unwrap()
-        .port();
-    let child = std::process::Command::new(CHROMEDRIVER)
-        .arg(format!("--port={port}"))
-        .stdout(std::process::Stdio::null())
-        .stderr(std::process::Stdio::null())
-        .spawn()
-        .unwrap();
-    let t = Instant::now();
-    while std::net::TcpStream::connect(("127.0.0.1", port)).is_err() {
-        assert!(
-            t.elapsed() < Duration::from_secs(20),
-            "chromedriver did not start"
-        );
-        std::thread::sleep(Duration::from_millis(50));
-    }
-    Driver {
-        child,
-        url: format!("http://127.0.0.1:{port}"),
-    }
-}
-
-async fn browser(driver: &Driver, n: usize) -> Client {
-    let profile = std::env::temp_dir().join(format!(
-        "bikestab-chromium-turns-{}-{n}",
-        std::process::id()
-    ));
-    let caps = json!({
-        "browserName": "chrome",
-        "goog:chromeOptions": {
-            "binary": "/usr/bin/chromium",
-            "args": [
-                "--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
-                "--disable-component-update", "--disable-sync", "--no-first-run",
-                "--window-size=1400,1000", format!("--user-data-dir={}", profile.display()),
-            ],
-        },
-    });
-    let Value::Object(caps) = caps else {
-        unreachable!()
-    };
-    let connector = hyper_util::client::legacy::connect::HttpConnector::new();
-    ClientBuilder::new(connector)
-        .capabilities(caps)
-        .connect(&driver.url)
-        .await
-        .expect("a chromium session")
-}
-
-async fn js(c: &Client, script: &str) -> Value {
-    c.execute(script, vec![]).await.unwrap()
-}
-
-async fn wait_for<F: Fn(&Value) -> bool>(c: &Client, script: &str, ok: F, what: &str) -> Value {
-    let t = Instant::now();
-    loop {
-        let v = js(c, script).await;
-        if ok(&v) {
-            return v;
-        }
-        assert!(
-            t.elapsed() < Duration::from_secs(60),
-            "timed out waiting for {what}: {v}"
-        );
-        tokio::time::sleep(Duration::from_millis(100)).await;
-    }
-}
-
-/// One number of a JSON value.
-fn f(v: &Value) -> f64 {
-    v.as_f64().unwrap_or_else(|| panic!("not a number: {v}"))
-}
-
+#[path = "support/chrome.rs"]
+mod chrome;
+use chrome::*;
 /// The trail `c` (m) of a benchmark TOML.
 fn trail_of(toml: &str) -> f64 {
     let line = toml
