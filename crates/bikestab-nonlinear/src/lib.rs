@@ -295,7 +295,6 @@ pub struct NonlinearWhipple {
 /// Bodies, in the order of `mass` and `inertia`.
 const R: usize = 0;
 const B: usize = 1;
-#[allow(dead_code)]
 const H: usize = 2;
 const F: usize = 3;
 

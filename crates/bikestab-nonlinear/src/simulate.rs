@@ -418,10 +418,9 @@ impl Rhs<'_> {
         }
     }
 
-    fn solout(&mut self, t: f64, y: &Vector, _dy: &Vector) -> bool {
+    fn solout(&mut self, _t: f64, y: &Vector, _dy: &Vector) -> bool {
         // `y` is the latest output (in dense mode the latest sample, not the step's end):
         // enough to stop; the event is located from the outputs afterwards.
-        let _ = t;
         self.watch && fallen(y, self.fall_lean, self.fall_steer) >= 0.0
     }
 }
@@ -549,20 +548,19 @@ impl NonlinearWhipple {
             if ends_run {
                 last = sim.samples;
             }
-            let mut t = a;
             let mut pieces: Vec<(f64, f64, bool)> = Vec::new();
             if first < last {
                 let g0 = grid(first);
-                if g0 > t {
-                    pieces.push((t, g0, false));
+                if g0 > a {
+                    pieces.push((a, g0, false));
                 }
                 let g1 = grid(last - 1);
-                pieces.push((g0.max(t), g1, true));
+                pieces.push((g0.max(a), g1, true));
                 if g1 < b {
                     pieces.push((g1, b, false));
                 }
             } else {
-                pieces.push((t, b, false));
+                pieces.push((a, b, false));
             }
             for (p0, p1, dense) in pieces {
                 if p1 <= p0 {
@@ -601,9 +599,7 @@ impl NonlinearWhipple {
                     }
                 }
                 y = *ys.last().expect("an integration returns its end state");
-                t = p1;
             }
-            let _ = t;
             out.statistics.evaluations += rhs.evaluations.get();
         }
         Ok(out)

@@ -870,7 +870,7 @@ impl Tracer<'_> {
             }
         };
         let (mut lo, mut hi) = (0.0, 1.0);
-        let (mut p_lo, mut p_hi) = ([a.speed, a.lean], [z.speed, z.lean]);
+        let mut p_hi = [z.speed, z.lean];
         for _ in 0..60 {
             if (hi - lo) * len <= self.settings.tolerance {
                 break;
@@ -882,13 +882,11 @@ impl Tracer<'_> {
                 p_hi = q;
             } else {
                 lo = m;
-                p_lo = q;
             }
         }
         // A tip when the other criterion's zero set passes through the bracket: its distance
         // |G| / |∇G| from the point is within 1e-6 (the bracket is 1e-8 wide; where another
         // Hurwitz condition ends the part instead, that distance is of order the curves').
-        let _ = p_lo;
         let tip = match (self.g(other, p_hi), self.gradient(other, p_hi)) {
             (Ok(g), Ok(d)) => {
                 let n = d[0].hypot(d[1]);
